@@ -1,0 +1,6 @@
+//! beamfmu: geometrically exact beams with cross-sections from the variational asymptotic
+//! method (Wang 2015, Yu 2002), for FMI 2.0 Co-Simulation.
+//!
+//! Data flow: model file → section properties → beam model → solver → FMU instance.
+
+pub mod section;

@@ -1,0 +1,12 @@
+//! Cross-section analysis: materials, 2D meshes, and the variational asymptotic method
+//! (Wang 2015 §2.3, Yu 2002) giving the Timoshenko stiffness C*, the sectional mass M* and
+//! the recovery of 3D warping and strain. No beam, no FFI.
+
+pub mod generate;
+pub mod material;
+pub mod mesh;
+pub mod shape;
+
+pub use material::{Material, MaterialError};
+pub use mesh::{Element, Mesh, MeshError};
+pub use shape::ElementKind;
