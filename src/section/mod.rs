@@ -10,3 +10,10 @@ pub mod shape;
 pub use material::{Material, MaterialError};
 pub use mesh::{Element, Mesh, MeshError};
 pub use shape::ElementKind;
+pub mod operators;
+pub mod recovery;
+pub mod vam;
+pub mod warping;
+
+pub use recovery::RecoveryPoint;
+pub use vam::{analyze, SectionAnalysis, SectionError, SectionProperties};

@@ -1,0 +1,164 @@
+//! The constrained warping solve `E V = F` of the section problem.
+//!
+//! The section energy matrix E = ∫(Γh S)ᵀ D (Γh S) is singular: the three rigid translations
+//! and the rigid rotation about x1 (the columns of Ψ) strain nothing. Yu's method constrains
+//! the warping to be orthogonal to them, Ψᵀ H V = 0 with H = ∫Sᵀ S, which fixes the 1D
+//! displacement and twist as section averages. With Lagrange multipliers λ the system
+//! [E HΨ; (HΨ)ᵀ 0][V; λ] = [F; 0] is equivalent to
+//!   1. F̃ = F − HΨ (ΨᵀHΨ)⁻¹ Ψᵀ F   (the multipliers remove the load's rigid-mode content),
+//!   2. E V = F̃ solved with four dofs pinned (F̃ ⊥ ker E, so the pins carry no reaction),
+//!   3. V ← V − Ψ (ΨᵀHΨ)⁻¹ (HΨ)ᵀ V (the unique solution satisfying the constraints).
+//!
+//! The pinned E is symmetric positive definite and factored once by faer's sparse Cholesky.
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+use nalgebra::{DMatrix, Matrix4};
+
+/// Why the warping system could not be solved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WarpingError(pub String);
+
+/// The factored, constrained warping system.
+pub struct WarpingSolver {
+    /// Free-dof number of each dof, or `usize::MAX` for the four pinned ones.
+    free: Vec<usize>,
+    n_free: usize,
+    llt: faer::sparse::linalg::solvers::Llt<usize, f64>,
+    /// Nodal values of the rigid modes Ψ (dofs × 4).
+    psi: DMatrix<f64>,
+    /// HΨ (dofs × 4).
+    h_psi: DMatrix<f64>,
+    /// (ΨᵀHΨ)⁻¹.
+    gram_inv: Matrix4<f64>,
+}
+
+/// Collects the lower triangle of E over the free dofs.
+pub struct EnergyAssembly {
+    free: Vec<usize>,
+    n_free: usize,
+    triplets: Vec<Triplet<usize, usize, f64>>,
+}
+
+/// The four dofs pinned to remove the rigid modes: all of node `a`, and at node `b` (the
+/// node farthest from `a`) the in-plane component that the rotation about `a` moves most.
+fn pinned_dofs(nodes: &[[f64; 2]]) -> [usize; 4] {
+    let a = 0;
+    let pa = nodes[a];
+    let d2 = |p: &[f64; 2]| (p[0] - pa[0]).powi(2) + (p[1] - pa[1]).powi(2);
+    let (b, pb) =
+        nodes.iter().enumerate().fold(
+            (a, pa),
+            |best, (i, p)| if d2(p) > d2(&best.1) { (i, *p) } else { best },
+        );
+    // rotation θ about a moves node b by θ (−(x3b − x3a), x2b − x2a)
+    let dof_b = if (pb[0] - pa[0]).abs() >= (pb[1] - pa[1]).abs() {
+        3 * b + 2
+    } else {
+        3 * b + 1
+    };
+    [3 * a, 3 * a + 1, 3 * a + 2, dof_b]
+}
+
+impl EnergyAssembly {
+    /// Prepares the assembly for a mesh with these node coordinates.
+    pub fn new(nodes: &[[f64; 2]], expected_entries: usize) -> Self {
+        let n = 3 * nodes.len();
+        let pinned = pinned_dofs(nodes);
+        let mut free = vec![0; n];
+        let mut next = 0;
+        for (i, f) in free.iter_mut().enumerate() {
+            if pinned.contains(&i) {
+                *f = usize::MAX;
+            } else {
+                *f = next;
+                next += 1;
+            }
+        }
+        EnergyAssembly {
+            free,
+            n_free: next,
+            triplets: Vec::with_capacity(expected_entries),
+        }
+    }
+
+    /// Adds an element matrix `ke` over the global dofs `dofs`.
+    pub fn add(&mut self, dofs: &[usize], ke: &DMatrix<f64>) {
+        for (c, &gc) in dofs.iter().enumerate() {
+            let fc = self.free[gc];
+            if fc == usize::MAX {
+                continue;
+            }
+            for (r, &gr) in dofs.iter().enumerate() {
+                let fr = self.free[gr];
+                if fr == usize::MAX || fr < fc {
+                    continue;
+                }
+                self.triplets.push(Triplet::new(fr, fc, ke[(r, c)]));
+            }
+        }
+    }
+
+    /// Factors the pinned system; `psi` and `h_psi` are the rigid modes and their H-products.
+    pub fn factor(
+        self,
+        psi: DMatrix<f64>,
+        h_psi: DMatrix<f64>,
+    ) -> Result<WarpingSolver, WarpingError> {
+        let e = SparseColMat::<usize, f64>::try_new_from_triplets(
+            self.n_free,
+            self.n_free,
+            &self.triplets,
+        )
+        .map_err(|e| WarpingError(format!("sparse assembly failed: {e:?}")))?;
+        let llt = e.sp_cholesky(Side::Lower).map_err(|e| {
+            WarpingError(format!(
+                "the section energy matrix is not positive definite once the rigid modes are \
+                 removed ({e}); check for materials with zero shear stiffness or elements \
+                 joined at a single node"
+            ))
+        })?;
+        let gram = psi.transpose() * &h_psi;
+        let gram = Matrix4::from_fn(|i, j| gram[(i, j)]);
+        let gram_inv = gram
+            .try_inverse()
+            .ok_or_else(|| WarpingError("the rigid-mode Gram matrix is singular".into()))?;
+        Ok(WarpingSolver {
+            free: self.free,
+            n_free: self.n_free,
+            llt,
+            psi,
+            h_psi,
+            gram_inv,
+        })
+    }
+}
+
+impl WarpingSolver {
+    /// Solves E V = F under the constraints Ψᵀ H V = 0 (F: dofs × k).
+    pub fn solve(&self, f: &DMatrix<f64>) -> DMatrix<f64> {
+        let k = f.ncols();
+        let gi = nalgebra::DMatrix::from_fn(4, 4, |i, j| self.gram_inv[(i, j)]);
+        let f = f - &self.h_psi * (&gi * (self.psi.transpose() * f));
+        let mut rhs = Mat::<f64>::zeros(self.n_free, k);
+        for (g, &fr) in self.free.iter().enumerate() {
+            if fr != usize::MAX {
+                for j in 0..k {
+                    rhs[(fr, j)] = f[(g, j)];
+                }
+            }
+        }
+        self.llt.solve_in_place(rhs.as_mut());
+        let mut v = DMatrix::zeros(f.nrows(), k);
+        for (g, &fr) in self.free.iter().enumerate() {
+            if fr != usize::MAX {
+                for j in 0..k {
+                    v[(g, j)] = rhs[(fr, j)];
+                }
+            }
+        }
+        let correction = &self.psi * (&gi * (self.h_psi.transpose() * &v));
+        v - correction
+    }
+}
