@@ -466,3 +466,40 @@ fn recovery_of_shear_stress_under_a_unit_shear_force() {
     assert!((s13 - 1.0).abs() < 2e-3, "∫τ13 = {s13}");
     assert!(s12.abs() < 1e-9, "∫τ12 = {s12}");
 }
+
+#[test]
+fn shear_factor_of_solid_circle_and_thin_tube() {
+    // Solid circle: k = 6(1+ν)²/(7+14ν+8ν²) (elasticity flexure energy, issue 2);
+    // thin tube ri/ro = 0.9, ν = 0.3: k = 0.5023 (issue 2).
+    let nu = 0.3;
+    let g = 1.0 / (2.0 * (1.0 + nu));
+    let circle = analyze(
+        &generate::solid_circle(1.0, 48, 8, ElementKind::Q8, 0),
+        &[iso(1.0, nu)],
+    )
+    .expect("analysis");
+    let p = circle.properties();
+    let k_exact = 6.0 * (1.0 + nu).powi(2) / (7.0 + 14.0 * nu + 8.0 * nu * nu);
+    for i in [1, 2] {
+        let k = p.stiffness[(i, i)] / (g * p.area);
+        assert!(rel(k, k_exact) < 1e-4, "circle k{i} = {k} vs {k_exact}");
+    }
+    // torsion of a circle: J = π r⁴ / 2 exactly (no warping)
+    assert!(rel(p.stiffness[(3, 3)], g * std::f64::consts::PI / 2.0) < 1e-4);
+    let wall = [Layer {
+        material: 0,
+        thickness: 0.1,
+        elements: 2,
+        angle: 0.0,
+    }];
+    let tube = analyze(
+        &generate::tube(0.9, &wall, 96, ElementKind::Q8),
+        &[iso(1.0, nu)],
+    )
+    .expect("analysis");
+    let p = tube.properties();
+    for i in [1, 2] {
+        let k = p.stiffness[(i, i)] / (g * p.area);
+        assert!((k - 0.5023).abs() < 1e-4, "tube k{i} = {k}");
+    }
+}
