@@ -8,15 +8,22 @@
 //! - Γl w′ = [w1′, w2′, w3′, 0, 0, 0]  (derivatives along the beam).
 //!
 //! With the warping interpolated as w = S V (3 unknowns a node), the element's columns are
-//! ordered node by node: (w1, w2, w3) of node 0, then of node 1, …
+//! ordered node by node: (w1, w2, w3) of node 0, then of node 1, … Each column of Γh S has
+//! exactly two non-zero rows and each column of Γl S one; the kernels below use that.
 
-use super::shape::MappedPoint;
-use nalgebra::{DMatrix, SMatrix};
+use super::shape::{MappedPoint, MAX_NODES};
+use nalgebra::{Matrix6, SMatrix};
+
+/// Largest number of element dofs.
+pub const MAX_DOFS: usize = 3 * MAX_NODES;
+
+/// 6×4 matrices (strain or stress per classical strain).
+pub type M64 = SMatrix<f64, 6, 4>;
 
 /// Γε at (x2, x3): a 6×4 matrix.
-pub fn gamma_eps(x: [f64; 2]) -> SMatrix<f64, 6, 4> {
+pub fn gamma_eps(x: [f64; 2]) -> M64 {
     let [x2, x3] = x;
-    let mut g = SMatrix::<f64, 6, 4>::zeros();
+    let mut g = M64::zeros();
     g[(0, 0)] = 1.0;
     g[(0, 2)] = x3;
     g[(0, 3)] = -x2;
@@ -25,29 +32,77 @@ pub fn gamma_eps(x: [f64; 2]) -> SMatrix<f64, 6, 4> {
     g
 }
 
-/// Γh S: 6 × 3n for an element of n nodes, written into `b` (resized as needed).
-pub fn gamma_h(p: &MappedPoint, n: usize, b: &mut DMatrix<f64>) {
-    b.resize_mut(6, 3 * n, 0.0);
-    b.fill(0.0);
-    for k in 0..n {
-        let [a, c] = p.dn[k];
-        let j = 3 * k;
-        b[(1, j)] = a; // 2ε12 ← w1,2
-        b[(2, j)] = c; // 2ε13 ← w1,3
-        b[(3, j + 1)] = a; // ε22 ← w2,2
-        b[(4, j + 1)] = c; // 2ε23 ← w2,3
-        b[(4, j + 2)] = a; //      + w3,2
-        b[(5, j + 2)] = c; // ε33 ← w3,3
+/// The column of Γh S for one element dof: two rows and their values.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct HColumn {
+    /// Row indices.
+    pub rows: [usize; 2],
+    /// Values.
+    pub vals: [f64; 2],
+}
+
+impl HColumn {
+    /// (Γh S)ᵀ applied to a 6-vector given row by row: the column's dot product with `v(row)`.
+    #[inline]
+    pub fn dot(&self, v: impl Fn(usize) -> f64) -> f64 {
+        self.vals[0] * v(self.rows[0]) + self.vals[1] * v(self.rows[1])
     }
 }
 
-/// Γl S: 6 × 3n, the shape functions placing w′ into the axial and transverse shear rows.
-pub fn gamma_l(p: &MappedPoint, n: usize, l: &mut DMatrix<f64>) {
-    l.resize_mut(6, 3 * n, 0.0);
-    l.fill(0.0);
+/// The columns of Γh S at a point for an element of `n` nodes:
+/// w1 → (2ε12, 2ε13) by (∂2, ∂3); w2 → (ε22, 2ε23); w3 → (2ε23, ε33).
+pub fn gamma_h(p: &MappedPoint, n: usize) -> [HColumn; MAX_DOFS] {
+    let mut cols = [HColumn::default(); MAX_DOFS];
     for k in 0..n {
-        for i in 0..3 {
-            l[(i, 3 * k + i)] = p.n[k];
+        let [a, c] = p.dn[k];
+        cols[3 * k] = HColumn {
+            rows: [1, 2],
+            vals: [a, c],
+        };
+        cols[3 * k + 1] = HColumn {
+            rows: [3, 4],
+            vals: [a, c],
+        };
+        cols[3 * k + 2] = HColumn {
+            rows: [4, 5],
+            vals: [a, c],
+        };
+    }
+    cols
+}
+
+/// D times each column of Γh S (a 6-vector per dof).
+pub fn d_times_h(d: &Matrix6<f64>, cols: &[HColumn]) -> [[f64; 6]; MAX_DOFS] {
+    let mut out = [[0.0; 6]; MAX_DOFS];
+    for (o, c) in out.iter_mut().zip(cols) {
+        for (r, v) in o.iter_mut().enumerate() {
+            *v = c.vals[0] * d[(r, c.rows[0])] + c.vals[1] * d[(r, c.rows[1])];
         }
     }
+    out
+}
+
+/// Γh S applied to element values `v` (dofs × 4): the 6×4 strain of the warping modes.
+pub fn h_times(cols: &[HColumn], v: &[[f64; 4]]) -> M64 {
+    let mut out = M64::zeros();
+    for (c, row) in cols.iter().zip(v) {
+        for (&r, &val) in c.rows.iter().zip(&c.vals) {
+            for j in 0..4 {
+                out[(r, j)] += val * row[j];
+            }
+        }
+    }
+    out
+}
+
+/// Γl S applied to element values `v` (dofs × 4): rows 0..3 carry Σ N_k v(k, i).
+pub fn l_times(p: &MappedPoint, v: &[[f64; 4]]) -> M64 {
+    let mut out = M64::zeros();
+    for (dof, row) in v.iter().enumerate() {
+        let (k, i) = (dof / 3, dof % 3);
+        for j in 0..4 {
+            out[(i, j)] += p.n[k] * row[j];
+        }
+    }
+    out
 }

@@ -8,10 +8,10 @@
 //!   ε3D = (Γh S V0 + Γε) ε̄ + (Γh S V1 + Γl S V0) ε̄′.
 //! Everything is linear in ε*, so a point's recovery is a pair of matrices computed once.
 
-use super::operators::{gamma_eps, gamma_h, gamma_l};
+use super::operators::{gamma_eps, gamma_h, h_times, l_times};
 use super::shape::ElementKind;
 use super::vam::{element_dofs, SectionAnalysis, SectionError, CLASSICAL_IN_6};
-use nalgebra::{DMatrix, Matrix6, SMatrix, Vector3, Vector6};
+use nalgebra::{Matrix6, SMatrix, Vector3, Vector6};
 
 /// A point of the section prepared for recovery: linear maps from ε* to the 3D quantities.
 #[derive(Clone, Debug, PartialEq)]
@@ -70,21 +70,19 @@ impl SectionAnalysis {
         let nn = el.kind.node_count();
         let xy = self.mesh.element_coords(el);
         let p = el.kind.map(&xy, xi, eta);
-        let (mut bh, mut l) = (DMatrix::zeros(6, 0), DMatrix::zeros(6, 0));
-        gamma_h(&p, nn, &mut bh);
-        gamma_l(&p, nn, &mut l);
         let mut dofs = Vec::new();
         element_dofs(&el.nodes, &mut dofs);
-        let v0 = DMatrix::from_fn(3 * nn, 4, |r, c| self.v0[(dofs[r], c)]);
-        let v1 = DMatrix::from_fn(3 * nn, 4, |r, c| self.v1[(dofs[r], c)]);
-        let r0 = &bh * &v0 + DMatrix::from_fn(6, 4, |i, j| gamma_eps(p.x)[(i, j)]);
-        let r1 = &bh * &v1 + &l * &v0;
+        let gather = |v: &nalgebra::DMatrix<f64>| -> Vec<[f64; 4]> {
+            dofs.iter()
+                .map(|&g| [v[(g, 0)], v[(g, 1)], v[(g, 2)], v[(g, 3)]])
+                .collect()
+        };
+        let (v0, v1) = (gather(&self.v0), gather(&self.v1));
+        let cols = gamma_h(&p, nn);
+        let r0 = h_times(&cols[..3 * nn], &v0) + gamma_eps(p.x);
+        let r1 = h_times(&cols[..3 * nn], &v1) + l_times(&p, &v0);
         let (t0, t1) = self.classical_maps();
-        let strain = Matrix6::from_fn(|i, j| {
-            (0..4)
-                .map(|k| r0[(i, k)] * t0[(k, j)] + r1[(i, k)] * t1[(k, j)])
-                .sum()
-        });
+        let strain: Matrix6<f64> = r0 * t0 + r1 * t1;
         let mut warping = SMatrix::<f64, 3, 6>::zeros();
         for i in 0..3 {
             for j in 0..6 {
@@ -92,7 +90,7 @@ impl SectionAnalysis {
                 for a in 0..nn {
                     for k in 0..4 {
                         s += p.n[a]
-                            * (v0[(3 * a + i, k)] * t0[(k, j)] + v1[(3 * a + i, k)] * t1[(k, j)]);
+                            * (v0[3 * a + i][k] * t0[(k, j)] + v1[3 * a + i][k] * t1[(k, j)]);
                     }
                 }
                 warping[(i, j)] = s;

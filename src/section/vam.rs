@@ -21,7 +21,7 @@
 
 use super::material::Material;
 use super::mesh::{Mesh, MeshError};
-use super::operators::{gamma_eps, gamma_h, gamma_l};
+use super::operators::{d_times_h, gamma_eps, gamma_h, h_times, l_times, MAX_DOFS};
 use super::warping::{EnergyAssembly, WarpingSolver};
 use nalgebra::{DMatrix, Matrix2, Matrix4, Matrix6, SMatrix};
 use std::fmt;
@@ -146,30 +146,33 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
     let mut d_ee = Matrix4::<f64>::zeros();
     let mut h_psi = DMatrix::<f64>::zeros(n, 4);
     let mut mass = MassIntegrals::default();
-    let mut bh = DMatrix::zeros(6, 0);
-    let mut ke = DMatrix::zeros(0, 0);
+    let mut ke = [[0.0; MAX_DOFS]; MAX_DOFS];
     let mut dofs = Vec::new();
     for (el, de) in mesh.elements.iter().zip(&d) {
         let nn = el.kind.node_count();
+        let nd = 3 * nn;
         let xy = mesh.element_coords(el);
         element_dofs(&el.nodes, &mut dofs);
-        ke.resize_mut(3 * nn, 3 * nn, 0.0);
-        ke.fill(0.0);
+        for row in ke.iter_mut().take(nd) {
+            row[..nd].fill(0.0);
+        }
         let rho = materials[el.material].density;
         for &(xi, eta, w) in el.kind.quadrature() {
             let p = el.kind.map(&xy, xi, eta);
             let wd = w * p.det;
-            gamma_h(&p, nn, &mut bh);
+            let cols = gamma_h(&p, nn);
+            let dcols = d_times_h(de, &cols[..nd]);
             let ge = gamma_eps(p.x);
-            let dbh = de * &bh; // 6 × 3n
-            ke.gemm_tr(wd, &bh, &dbh, 1.0);
-            let bhtdge = bh.transpose() * (de * ge) * wd;
-            for (r, &g) in dofs.iter().enumerate() {
+            let dge = de * ge;
+            for i in 0..nd {
+                for j in i..nd {
+                    ke[i][j] += wd * cols[i].dot(|r| dcols[j][r]);
+                }
                 for c in 0..4 {
-                    d_he[(g, c)] += bhtdge[(r, c)];
+                    d_he[(dofs[i], c)] += wd * cols[i].dot(|r| dge[(r, c)]);
                 }
             }
-            d_ee += ge.transpose() * de * ge * wd;
+            d_ee += ge.transpose() * dge * wd;
             mass.add(p.x, rho * wd, wd);
             for (k, &node) in el.nodes.iter().enumerate() {
                 let nw = p.n[k] * wd;
@@ -180,7 +183,7 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
                 h_psi[(3 * node + 2, 3)] += nw * p.x[0];
             }
         }
-        assembly.add(&dofs, &ke);
+        assembly.add_upper(&dofs, &ke);
     }
     let mut psi = DMatrix::<f64>::zeros(n, 4);
     for (k, x) in mesh.nodes.iter().enumerate() {
@@ -273,32 +276,38 @@ fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> Firs
         dle: DMatrix::zeros(n, 4),
         v0_dll_v0: Matrix4::zeros(),
     };
-    let (mut bh, mut l) = (DMatrix::zeros(6, 0), DMatrix::zeros(6, 0));
     let mut dofs = Vec::new();
+    let mut v0e = [[0.0; 4]; MAX_DOFS];
     for (el, de) in mesh.elements.iter().zip(d) {
         let nn = el.kind.node_count();
+        let nd = 3 * nn;
         let xy = mesh.element_coords(el);
         element_dofs(&el.nodes, &mut dofs);
-        let v0e = DMatrix::from_fn(3 * nn, 4, |r, c| v0[(dofs[r], c)]);
+        for (row, &g) in v0e.iter_mut().zip(&dofs) {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = v0[(g, c)];
+            }
+        }
         for &(xi, eta, w) in el.kind.quadrature() {
             let p = el.kind.map(&xy, xi, eta);
             let wd = w * p.det;
-            gamma_h(&p, nn, &mut bh);
-            gamma_l(&p, nn, &mut l);
-            let ge = gamma_eps(p.x);
-            let l_v0 = &l * &v0e; // 6 × 4: Γl S V0
-            let bh_v0 = &bh * &v0e; // 6 × 4: Γh S V0
-            let dhl_v0 = bh.transpose() * (de * &l_v0) * wd;
-            let dhlt_v0 = l.transpose() * (de * &bh_v0) * wd;
-            let dle = l.transpose() * (de * ge) * wd;
-            for (r, &g) in dofs.iter().enumerate() {
+            let cols = gamma_h(&p, nn);
+            let l_v0 = l_times(&p, &v0e[..nd]); // Γl S V0
+            let bh_v0 = h_times(&cols[..nd], &v0e[..nd]); // Γh S V0
+            let d_l_v0 = de * l_v0;
+            let d_bh_v0 = de * bh_v0;
+            let dge = de * gamma_eps(p.x);
+            for (i, &g) in dofs.iter().enumerate() {
+                let (k, comp) = (i / 3, i % 3);
+                let nk = p.n[k] * wd;
                 for c in 0..4 {
-                    out.dhl_v0[(g, c)] += dhl_v0[(r, c)];
-                    out.dhlt_v0[(g, c)] += dhlt_v0[(r, c)];
-                    out.dle[(g, c)] += dle[(r, c)];
+                    // (Γh S)ᵀ D Γl S V0, (Γl S)ᵀ D Γh S V0 and (Γl S)ᵀ D Γε
+                    out.dhl_v0[(g, c)] += wd * cols[i].dot(|r| d_l_v0[(r, c)]);
+                    out.dhlt_v0[(g, c)] += nk * d_bh_v0[(comp, c)];
+                    out.dle[(g, c)] += nk * dge[(comp, c)];
                 }
             }
-            out.v0_dll_v0 += to4(&(l_v0.transpose() * de * &l_v0)) * wd;
+            out.v0_dll_v0 += l_v0.transpose() * d_l_v0 * wd;
         }
     }
     out

@@ -11,6 +11,7 @@
 //!
 //! The pinned E is symmetric positive definite and factored once by faer's sparse Cholesky.
 
+use super::operators::MAX_DOFS;
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
@@ -83,19 +84,22 @@ impl EnergyAssembly {
         }
     }
 
-    /// Adds an element matrix `ke` over the global dofs `dofs`.
-    pub fn add(&mut self, dofs: &[usize], ke: &DMatrix<f64>) {
-        for (c, &gc) in dofs.iter().enumerate() {
-            let fc = self.free[gc];
-            if fc == usize::MAX {
+    /// Adds an element matrix over the global dofs `dofs`, given by its upper triangle
+    /// `ke[i][j]`, j ≥ i (element-local indices).
+    pub fn add_upper(&mut self, dofs: &[usize], ke: &[[f64; MAX_DOFS]; MAX_DOFS]) {
+        for (i, &gi) in dofs.iter().enumerate() {
+            let fi = self.free[gi];
+            if fi == usize::MAX {
                 continue;
             }
-            for (r, &gr) in dofs.iter().enumerate() {
-                let fr = self.free[gr];
-                if fr == usize::MAX || fr < fc {
+            for (j, &gj) in dofs.iter().enumerate().skip(i) {
+                let fj = self.free[gj];
+                if fj == usize::MAX {
                     continue;
                 }
-                self.triplets.push(Triplet::new(fr, fc, ke[(r, c)]));
+                // lower triangle of the global matrix: row ≥ column
+                let (r, c) = if fi >= fj { (fi, fj) } else { (fj, fi) };
+                self.triplets.push(Triplet::new(r, c, ke[i][j]));
             }
         }
     }

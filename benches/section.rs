@@ -1,0 +1,56 @@
+//! Section-analysis timings (issue 2): the paper's 192-Q8 four-layer section and sections of
+//! about 20 000 elements. Goals: under 5 ms and under 0.5 s on one core.
+//! Run: `cargo bench --bench section`.
+
+use beamfmu::section::generate::{self, Layer};
+use beamfmu::section::{analyze, ElementKind, Material, Mesh};
+use std::time::Instant;
+
+fn four_layer(nx: usize, per_layer: usize, kind: ElementKind) -> (Mesh, Vec<Material>) {
+    let stiff = Material::isotropic("stiff", 1.792637e11, 0.3, 7800.0).expect("material");
+    let soft = Material::isotropic("soft", 1.792637e10, 0.3, 7800.0).expect("material");
+    let layer = |material| Layer {
+        material,
+        thickness: 0.0127,
+        elements: per_layer,
+        angle: 0.0,
+    };
+    let mesh =
+        generate::layered_rectangle(0.0254, nx, &[layer(0), layer(1), layer(1), layer(0)], kind);
+    (mesh, vec![stiff, soft])
+}
+
+/// Best wall time of `runs` analyses, in seconds.
+fn time(mesh: &Mesh, materials: &[Material], runs: usize) -> f64 {
+    (0..runs)
+        .map(|_| {
+            let t = Instant::now();
+            let an = analyze(mesh, materials).expect("analysis");
+            std::hint::black_box(an.properties().stiffness[(0, 0)]);
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn main() {
+    let cases = [
+        ("paper 192 Q8 (8 x 24)", 8, 6, ElementKind::Q8, 50),
+        ("20 000 Q4 (100 x 200)", 100, 50, ElementKind::Q4, 3),
+        ("20 000 Q8 (100 x 200)", 100, 50, ElementKind::Q8, 3),
+    ];
+    println!(
+        "{:<28} {:>9} {:>9} {:>12}",
+        "section", "elements", "dofs", "best time"
+    );
+    for (name, nx, per_layer, kind, runs) in cases {
+        let (mesh, materials) = four_layer(nx, per_layer, kind);
+        let t = time(&mesh, &materials, runs);
+        println!(
+            "{:<28} {:>9} {:>9} {:>9.3} ms",
+            name,
+            mesh.elements.len(),
+            3 * mesh.nodes.len(),
+            1e3 * t
+        );
+    }
+}
