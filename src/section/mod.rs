@@ -3,6 +3,7 @@
 //! the recovery of 3D warping and strain. No beam, no FFI.
 
 pub mod generate;
+pub mod gmsh;
 pub mod material;
 pub mod mesh;
 pub mod shape;
