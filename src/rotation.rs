@@ -1,0 +1,798 @@
+//! Finite rotations parametrised by Wiener–Milenković parameters, the conformal rotation
+//! vector `c = 4 tan(φ/4) n̄` (Wang 2015 §3, Bauchau, *Flexible Multibody Dynamics*, ch. 13).
+//!
+//! Notation: `ṽ` is the skew matrix of `v` (`ṽ u = v × u`), `φ` the rotation angle, `n̄` the
+//! unit axis, `q = (q₀, q⃗)` the unit quaternion (Euler parameters) `q₀ = cos(φ/2)`,
+//! `q⃗ = sin(φ/2) n̄`. Every formula below is derived from the quaternion by the scalings
+//!
+//! ```text
+//! c₀ = 2 − cᵀc/8,   Δ(c) = 4 − c₀ = 2 + cᵀc/8 ≥ 2,
+//! q₀ = c₀/Δ,        q⃗ = c/Δ,              (so q₀² + q⃗ᵀq⃗ = 1 ⇔ c₀² + cᵀc = Δ²)
+//! c  = 4 q⃗/(1 + q₀)                       (tan(φ/4) = sin(φ/2)/(1 + cos(φ/2))).
+//! ```
+//!
+//! Every finite `c` is a valid rotation; `|c| ≤ 4` ⇔ `|φ| ≤ π` ⇔ `q₀ ≥ 0`. The functions that
+//! *produce* parameters (`from_matrix`, `from_quaternion`, `from_rotation_vector`, `compose`,
+//! `relative`, `compose_inverse`, `rescale`) always return `|c| ≤ 4`, so that the singularity
+//! at `φ = 2π` (`|c| → ∞`) is never approached. The "shadow" of `c`, `c' = −16 c/|c|²`, is the
+//! same rotation as `c` (angle `φ − 2π` about `n̄`, since `4 tan(φ/4 − π/2) = −16/(4 tan(φ/4))`).
+//!
+//! Angular velocities: the spatial (inertial-frame) one is `ω̃ = Ṙ Rᵀ`, `ω = H(c) ċ` (Wang 2015,
+//! eq. 34, written there for the incremental parameters `Δc`); the material one is
+//! `ω̃* = Rᵀ Ṙ`, `ω* = Rᵀ ω = H(c)ᵀ ċ`.
+
+use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::{PI, TAU};
+
+/// Below this norm, `atan(x)/x` and `tan(x)/x` use their Taylor series (truncation ≈ 1e-34).
+const SERIES_LIMIT: f64 = 1e-8;
+
+/// Below this rotation angle a rotation is treated as the identity by the unwrapper, so that the
+/// (noise-dominated) axis of a near-identity rotation is replaced by the previous axis; √ε.
+const UNWRAP_IDENTITY_ANGLE: f64 = 1.5e-8;
+
+/// Skew-symmetric matrix `ṽ` of `v`, such that `ṽ u = v × u`:
+///
+/// ```text
+///       ⎡  0  −v₃   v₂ ⎤
+/// ṽ  =  ⎢  v₃   0  −v₁ ⎥
+///       ⎣ −v₂   v₁   0 ⎦
+/// ```
+pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+/// Axial vector of the skew-symmetric part of `m`, the inverse of [`skew`]:
+/// `axial(M) = ½ (M₃₂ − M₂₃, M₁₃ − M₃₁, M₂₁ − M₁₂)`, so `axial(ṽ) = v` and
+/// `axial(M) = axial(½(M − Mᵀ))`.
+pub fn axial(m: &Matrix3<f64>) -> Vector3<f64> {
+    0.5 * Vector3::new(
+        m[(2, 1)] - m[(1, 2)],
+        m[(0, 2)] - m[(2, 0)],
+        m[(1, 0)] - m[(0, 1)],
+    )
+}
+
+/// Scalar parameter `c₀ = 2 − cᵀc/8` (equal to `2(1 − tan²(φ/4))`).
+pub fn c0(c: &Vector3<f64>) -> f64 {
+    2.0 - c.norm_squared() / 8.0
+}
+
+/// `Δ(c) = 4 − c₀ = 2 + cᵀc/8 = 2(1 + tan²(φ/4))`, never below 2.
+fn delta(c: &Vector3<f64>) -> f64 {
+    4.0 - c0(c)
+}
+
+/// Rotation angle `φ = 4 atan(|c|/4)` in `[0, 2π)`; it is `≤ π` exactly when `|c| ≤ 4`.
+pub fn rotation_angle(c: &Vector3<f64>) -> f64 {
+    4.0 * (c.norm() / 4.0).atan()
+}
+
+/// Rotation tensor of the Wiener–Milenković parameters `c`:
+///
+/// ```text
+/// R(c) = I + 2 (c₀ c̃ + c̃ c̃) / (4 − c₀)²
+/// ```
+///
+/// Derivation: `R = I + 2 q₀ q̃ + 2 q̃ q̃` (Euler–Rodrigues, using `q₀² + q⃗ᵀq⃗ = 1`) with
+/// `q₀ = c₀/Δ`, `q⃗ = c/Δ`, `Δ = 4 − c₀`. Orthogonal with det = 1 for every finite `c`.
+pub fn rotation_matrix(c: &Vector3<f64>) -> Matrix3<f64> {
+    let ct = skew(c);
+    let d = delta(c);
+    Matrix3::identity() + (ct * c0(c) + ct * ct) * (2.0 / (d * d))
+}
+
+/// Unit quaternion `[q₀, q₁, q₂, q₃]` of the rotation matrix `r` by Shepperd's method, with the
+/// convention `q₀ ≥ 0`.
+///
+/// From `R = (2q₀² − 1) I + 2 q⃗q⃗ᵀ + 2 q₀ q̃`: `tr R = 4q₀² − 1`, `Rᵢᵢ = 2qᵢ² + 2q₀² − 1`,
+/// `R₃₂ − R₂₃ = 4q₀q₁` (and cyclic), `R₁₂ + R₂₁ = 4q₁q₂` (and cyclic). The largest of
+/// `{tr R, R₁₁, R₂₂, R₃₃}` picks the largest `|qᵢ|`, computed from a square root bounded away
+/// from zero; the others follow by division. The result is normalised, so a slightly
+/// non-orthogonal `r` yields a unit quaternion nearby.
+pub fn quaternion_from_matrix(r: &Matrix3<f64>) -> [f64; 4] {
+    let tr = r.trace();
+    let diag = [r[(0, 0)], r[(1, 1)], r[(2, 2)]];
+    // Antisymmetric parts 4 q₀ qᵢ and symmetric off-diagonal parts 4 qᵢ qⱼ.
+    let a = [
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ];
+    let s01 = r[(0, 1)] + r[(1, 0)];
+    let s02 = r[(0, 2)] + r[(2, 0)];
+    let s12 = r[(1, 2)] + r[(2, 1)];
+    let imax = (0..3).fold(0, |best, i| if diag[i] > diag[best] { i } else { best });
+    let q = if tr >= diag[imax] {
+        let f = 2.0 * (1.0 + tr).sqrt(); // 4 q₀
+        [f / 4.0, a[0] / f, a[1] / f, a[2] / f]
+    } else {
+        let f = 2.0 * (1.0 + 2.0 * diag[imax] - tr).sqrt(); // 4 q_imax
+        match imax {
+            0 => [a[0] / f, f / 4.0, s01 / f, s02 / f],
+            1 => [a[1] / f, s01 / f, f / 4.0, s12 / f],
+            _ => [a[2] / f, s02 / f, s12 / f, f / 4.0],
+        }
+    };
+    let sign = if q[0] < 0.0 { -1.0 } else { 1.0 };
+    let n = sign / q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    [q[0] * n, q[1] * n, q[2] * n, q[3] * n]
+}
+
+/// Wiener–Milenković parameters of the rotation matrix `r`, with `|c| ≤ 4` (`|φ| ≤ π`).
+///
+/// Quaternion extraction by Shepperd's method ([`quaternion_from_matrix`], `q₀ ≥ 0`), then
+/// `c = 4 q⃗/(1 + q₀)`; the denominator is ≥ 1, so this is robust up to and including `φ = π`.
+pub fn from_matrix(r: &Matrix3<f64>) -> Vector3<f64> {
+    from_quaternion(&quaternion_from_matrix(r))
+}
+
+/// Unit quaternion `[q₀, q₁, q₂, q₃]` of `c`, with the convention `q₀ ≥ 0` (`|φ| ≤ π`).
+///
+/// `q₀ = c₀/Δ`, `q⃗ = c/Δ`, `Δ = 4 − c₀`; for a shadow parameter `|c| > 4` this gives `q₀ < 0`
+/// and the sign of the whole quaternion is flipped (`q` and `−q` are the same rotation).
+pub fn to_quaternion(c: &Vector3<f64>) -> [f64; 4] {
+    let cz = c0(c);
+    let sign = if cz < 0.0 { -1.0 } else { 1.0 };
+    let s = sign / delta(c);
+    [cz * s, c.x * s, c.y * s, c.z * s]
+}
+
+/// Wiener–Milenković parameters of the quaternion `q = [q₀, q₁, q₂, q₃]`, with `|c| ≤ 4`.
+///
+/// `c = 4 q⃗/(|q| + q₀)` after choosing the sign of `q` so that `q₀ ≥ 0`; the division by `|q|`
+/// makes the result independent of the quaternion's scaling (a non-unit `q` is normalised).
+/// The zero quaternion, which is no rotation at all, is mapped to `c = 0`.
+pub fn from_quaternion(q: &[f64; 4]) -> Vector3<f64> {
+    let v = Vector3::new(q[1], q[2], q[3]);
+    let norm = (q[0] * q[0] + v.norm_squared()).sqrt();
+    let den = norm + q[0].abs();
+    if den > 0.0 {
+        let sign = if q[0] < 0.0 { -1.0 } else { 1.0 };
+        v * (4.0 * sign / den)
+    } else {
+        Vector3::zeros()
+    }
+}
+
+/// Rotation vector `θ = φ n̄` of `c`: `θ = c · 4 atan(|c|/4)/|c|`.
+///
+/// `|θ| ≤ π` when `|c| ≤ 4`; a shadow parameter (`|c| > 4`) gives the equivalent rotation
+/// vector with `π < |θ| < 2π` (use [`rescale`] first, or [`wrap_rotation_vector`] after, to get
+/// `|θ| ≤ π`). Near `c = 0`, `atan(x)/x = 1 − x²/3 + …` with `x = |c|/4`.
+pub fn to_rotation_vector(c: &Vector3<f64>) -> Vector3<f64> {
+    let x = c.norm() / 4.0;
+    let factor = if x < SERIES_LIMIT {
+        1.0 - x * x / 3.0
+    } else {
+        x.atan() / x
+    };
+    c * factor
+}
+
+/// Wiener–Milenković parameters of the rotation vector `θ = φ n̄`, with `|c| ≤ 4`.
+///
+/// The angle is first wrapped to `φ' = φ − 2πk ∈ (−π, π]` (same rotation), then
+/// `c = 4 tan(φ'/4) n̄ = θ · 4 tan(φ'/4)/φ`; near `θ = 0`, `4 tan(φ/4)/φ = 1 + φ²/48 + …`.
+/// Any finite `θ` is accepted, e.g. `θ = 2π n̄` gives `c = 0`.
+pub fn from_rotation_vector(theta: &Vector3<f64>) -> Vector3<f64> {
+    let phi = theta.norm();
+    if phi < SERIES_LIMIT {
+        return theta * (1.0 + phi * phi / 48.0);
+    }
+    theta * (4.0 * (wrap_angle(phi) / 4.0).tan() / phi)
+}
+
+/// Angles up to this are not wrapped: π plus a few ulps, so that `|θ| = π` computed from a
+/// unit axis with round-off keeps its sign (the result then has `|c| ≤ 4 + 1e-14`).
+const PI_WITH_SLACK: f64 = PI * (1.0 + 4.0 * f64::EPSILON);
+
+/// `φ − 2πk ∈ (−π, π]` for an angle `φ ≥ 0`, with `k = ⌈(φ − π)/2π⌉` (`k = 0` up to
+/// [`PI_WITH_SLACK`]).
+fn wrap_angle(phi: f64) -> f64 {
+    if phi <= PI_WITH_SLACK {
+        phi
+    } else {
+        phi - TAU * ((phi - PI) / TAU).ceil()
+    }
+}
+
+/// The equivalent rotation vector with `|θ| ≤ π`: `θ' = (φ − 2πk) n̄`, `φ − 2πk ∈ (−π, π]`.
+pub fn wrap_rotation_vector(theta: &Vector3<f64>) -> Vector3<f64> {
+    let phi = theta.norm();
+    if phi <= PI_WITH_SLACK {
+        *theta
+    } else {
+        theta * (wrap_angle(phi) / phi)
+    }
+}
+
+/// The same rotation with `|c| ≤ 4` (`|φ| ≤ π`): a parameter beyond 4 is replaced by its shadow
+/// `c' = −16 c/|c|²` (angle `φ − 2π` about the same axis; in quaternions, `q → −q`).
+pub fn rescale(c: &Vector3<f64>) -> Vector3<f64> {
+    let s = c.norm_squared();
+    if s > 16.0 {
+        c * (-16.0 / s)
+    } else {
+        *c
+    }
+}
+
+/// Inverse rotation: `R(−c) = R(c)ᵀ` (the `c̃` term of [`rotation_matrix`] changes sign, the
+/// `c̃ c̃` term does not).
+pub fn inverse(c: &Vector3<f64>) -> Vector3<f64> {
+    -c
+}
+
+/// Parameters of the composed rotation `R(c) = R(c₂) R(c₁)` (first `c₁`, then `c₂` in the
+/// spatial frame), with `|c| ≤ 4`.
+///
+/// Quaternion product `q = q₂ q₁`: `q₀ = q₂₀q₁₀ − q⃗₂ᵀq⃗₁`, `q⃗ = q₂₀q⃗₁ + q₁₀q⃗₂ + q⃗₂ × q⃗₁`.
+/// Substituting `qᵢ = (cᵢ₀, cᵢ)/Δᵢ` and `c = ±4 q⃗/(1 ± q₀)`:
+///
+/// ```text
+/// s = c₁₀ c₂₀ − c₂ᵀc₁        (∝ q₀, the cosine of half the composed angle)
+/// c = 4 sgn(s) (c₂₀ c₁ + c₁₀ c₂ + c̃₂ c₁) / (Δ₁ Δ₂ + |s|),   Δᵢ = 4 − cᵢ₀
+/// ```
+///
+/// With `s ≥ 0` this is Bauchau's composition formula; when the composed angle exceeds π
+/// (`s < 0`) the formula with `|s|` and the sign flip gives the shadow parameters directly, so
+/// the result always has `|c| ≤ 4`. The denominator is ≥ 4: the formula is singular nowhere and
+/// accepts shadow inputs as well.
+pub fn compose(c2: &Vector3<f64>, c1: &Vector3<f64>) -> Vector3<f64> {
+    let (a0, b0) = (c0(c2), c0(c1));
+    let s = a0 * b0 - c2.dot(c1);
+    let den = (4.0 - a0) * (4.0 - b0) + s.abs();
+    let num = c1 * a0 + c2 * b0 + c2.cross(c1);
+    let sign = if s < 0.0 { -1.0 } else { 1.0 };
+    num * (4.0 * sign / den)
+}
+
+/// Parameters of the relative rotation `R(c_a)ᵀ R(c_b)` (the rotation from frame `a` to frame
+/// `b`, expressed in frame `a`): `compose(−c_a, c_b)`. Undoes `compose` from the left:
+/// `relative(c₂, compose(c₂, c₁)) = c₁`.
+pub fn relative(c_a: &Vector3<f64>, c_b: &Vector3<f64>) -> Vector3<f64> {
+    compose(&inverse(c_a), c_b)
+}
+
+/// Parameters of `R(c_a) R(c_b)ᵀ`: `compose(c_a, −c_b)`. Undoes `compose` from the right:
+/// `compose_inverse(compose(c₂, c₁), c₁) = c₂`.
+pub fn compose_inverse(c_a: &Vector3<f64>, c_b: &Vector3<f64>) -> Vector3<f64> {
+    compose(c_a, &inverse(c_b))
+}
+
+/// Tangent operator `H(c)` mapping parameter rates to the spatial angular velocity,
+/// `ω = H(c) ċ` with `ω̃ = Ṙ Rᵀ` (Wang 2015, eq. 34):
+///
+/// ```text
+/// H(c) = 2/Δ² (c₀ I + c̃ + c cᵀ/4),   Δ = 4 − c₀
+/// ```
+///
+/// Derivation: `ω = 2 (q₀ q̇⃗ − q̇₀ q⃗ + q⃗ × q̇⃗)` (from `q̇ = ½ ω q`), with `q₀ = c₀/Δ`, `q⃗ = c/Δ`,
+/// `ċ₀ = −cᵀċ/4 = −Δ̇`. Then `q₀ q̇⃗ − q̇₀ q⃗ = (c₀ ċ − ċ₀ c)/Δ²` and `q⃗ × q̇⃗ = c̃ ċ/Δ²`.
+/// `H(0) = I`. The material angular velocity (`ω̃* = Rᵀ Ṙ`) is `ω* = Rᵀ H ċ = H(c)ᵀ ċ`,
+/// i.e. `R(c) H(c)ᵀ = H(c)` (from `ω* = 2 (q₀ q̇⃗ − q̇₀ q⃗ − q⃗ × q̇⃗)`).
+pub fn h_matrix(c: &Vector3<f64>) -> Matrix3<f64> {
+    let d = delta(c);
+    (Matrix3::identity() * c0(c) + skew(c) + c * c.transpose() / 4.0) * (2.0 / (d * d))
+}
+
+/// Inverse of the tangent operator, `ċ = H(c)⁻¹ ω`:
+///
+/// ```text
+/// H(c)⁻¹ = ½ (c₀ I − c̃ + c cᵀ/4) = (Δ²/4) H(c)ᵀ
+/// ```
+///
+/// Check: `c̃` commutes with `A = c₀ I + c cᵀ/4`, so `(A + c̃)(A − c̃) = A² − c̃c̃
+/// = (c₀² + cᵀc) I + c cᵀ (c₀/2 + cᵀc/16 − 1) = Δ² I`. Defined for every finite `c`.
+pub fn h_inverse(c: &Vector3<f64>) -> Matrix3<f64> {
+    (Matrix3::identity() * c0(c) - skew(c) + c * c.transpose() / 4.0) * 0.5
+}
+
+/// Directional derivative of the tangent operator: the Jacobian `∂(H(c) a)/∂c` of the map
+/// `c ↦ H(c) a` for a fixed vector `a`:
+///
+/// ```text
+/// ∂(H a)/∂c = −(H a) cᵀ/(2Δ) + 2/Δ² (−ã + (c aᵀ − a cᵀ)/4 + (cᵀa/4) I)
+/// ```
+///
+/// From `H a = (2/Δ²) g`, `g = c₀ a + c × a + c (cᵀa)/4`, with `∂Δ/∂c = cᵀ/4`,
+/// `∂c₀/∂c = −cᵀ/4`, `∂(c × a)/∂c = −ã`, `∂(c cᵀa)/∂c = c aᵀ + (cᵀa) I`.
+pub fn h_derivative(c: &Vector3<f64>, a: &Vector3<f64>) -> Matrix3<f64> {
+    let d = delta(c);
+    let ha = h_matrix(c) * a;
+    let dg = -skew(a)
+        + (c * a.transpose() - a * c.transpose()) / 4.0
+        + Matrix3::identity() * (c.dot(a) / 4.0);
+    -(ha * c.transpose()) / (2.0 * d) + dg * (2.0 / (d * d))
+}
+
+/// The rotation vector equivalent to the parameters `c_new` that is closest to `prev_theta`,
+/// giving a continuous rotation vector `θ = φ n̄` (with `|θ|` unbounded) along a path of small
+/// steps; e.g. a rotation about a fixed axis going from 0 to 2π reads 2π at the end.
+///
+/// With `θ₀ = φ₀ n̄₀`, `|φ₀| ≤ π`, the rotation vectors of the same rotation are
+/// `(φ₀ + 2πk) n̄₀`, `k ∈ ℤ`; `|(φ₀ + 2πk) n̄₀ − θ_prev|` is smallest for
+/// `k = round((n̄₀ᵀθ_prev − φ₀)/2π)`.
+///
+/// Near the identity (`φ₀` below √ε ≈ 1.5e-8) the axis `n̄₀` of `c_new` is dominated by
+/// round-off while every `2πk m̄` is the identity; there `θ = θ₀ + 2πk m̄` with `m̄` the axis of
+/// `θ_prev` and `k = round(|θ_prev|/2π)` (the rotation it represents is off by at most φ₀).
+/// This is the intrinsic singularity of the rotation vector at `|θ| = 2πk`, k ≠ 0.
+///
+/// `|θ|` keeps growing turn after turn only for paths that pass through (or very near) the
+/// identity along their axis, such as rotations about a fixed axis. A path passing *beside* the
+/// identity makes the continuous vector sweep quickly around the sphere `|θ| ≈ 2πk`, after which
+/// `|θ|` decreases again (the number of turns is not a topological invariant of a path of
+/// rotations); steps near that sphere may then jump.
+pub fn unwrap_parameters(prev_theta: &Vector3<f64>, c_new: &Vector3<f64>) -> Vector3<f64> {
+    let theta0 = to_rotation_vector(&rescale(c_new));
+    let phi0 = theta0.norm();
+    if phi0 < UNWRAP_IDENTITY_ANGLE {
+        let p = prev_theta.norm();
+        let k = (p / TAU).round();
+        return if k > 0.0 {
+            theta0 + prev_theta * (TAU * k / p)
+        } else {
+            theta0
+        };
+    }
+    let axis = theta0 / phi0;
+    let k = ((axis.dot(prev_theta) - phi0) / TAU).round();
+    axis * (phi0 + TAU * k)
+}
+
+/// [`unwrap_parameters`] for a rotation matrix: the rotation vector of `r_new` closest to
+/// `prev_theta`.
+pub fn unwrap_rotation_vector(prev_theta: &Vector3<f64>, r_new: &Matrix3<f64>) -> Vector3<f64> {
+    unwrap_parameters(prev_theta, &from_matrix(r_new))
+}
+
+/// Keeps a continuous rotation vector along a path of rotations (see [`unwrap_parameters`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RotationVectorUnwrapper {
+    theta: Vector3<f64>,
+}
+
+impl RotationVectorUnwrapper {
+    /// Starts the path at the rotation vector `theta` (any magnitude).
+    pub fn new(theta: Vector3<f64>) -> Self {
+        Self { theta }
+    }
+
+    /// The current continuous rotation vector.
+    pub fn theta(&self) -> Vector3<f64> {
+        self.theta
+    }
+
+    /// Advances to the rotation with parameters `c` and returns its continuous rotation vector.
+    pub fn update(&mut self, c: &Vector3<f64>) -> Vector3<f64> {
+        self.theta = unwrap_parameters(&self.theta, c);
+        self.theta
+    }
+
+    /// Advances to the rotation matrix `r` and returns its continuous rotation vector.
+    pub fn update_matrix(&mut self, r: &Matrix3<f64>) -> Vector3<f64> {
+        self.update(&from_matrix(r))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// xorshift64* generator: deterministic, dependency-free.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next_u64(&mut self) -> u64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+        }
+
+        /// Uniform in [0, 1).
+        fn uniform(&mut self) -> f64 {
+            (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        }
+
+        /// Uniform in [lo, hi).
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.uniform()
+        }
+
+        fn vector(&mut self, scale: f64) -> Vector3<f64> {
+            Vector3::new(
+                self.range(-scale, scale),
+                self.range(-scale, scale),
+                self.range(-scale, scale),
+            )
+        }
+
+        fn unit(&mut self) -> Vector3<f64> {
+            loop {
+                let v = self.vector(1.0);
+                let n = v.norm();
+                if n > 0.1 && n <= 1.0 {
+                    return v / n;
+                }
+            }
+        }
+
+        /// Angle in (−π, π], with the end point π itself now and then.
+        fn angle(&mut self) -> f64 {
+            if self.next_u64() % 8 == 0 {
+                PI
+            } else {
+                PI - TAU * self.uniform()
+            }
+        }
+    }
+
+    fn rodrigues(n: &Vector3<f64>, phi: f64) -> Matrix3<f64> {
+        let nt = skew(n);
+        Matrix3::identity() + nt * phi.sin() + nt * nt * (1.0 - phi.cos())
+    }
+
+    fn same_rotation(c_a: &Vector3<f64>, c_b: &Vector3<f64>, tol: f64) -> bool {
+        (rotation_matrix(c_a) - rotation_matrix(c_b)).norm() < tol
+    }
+
+    #[test]
+    fn skew_and_axial() {
+        let mut rng = Rng(1);
+        for _ in 0..50 {
+            let (v, u) = (rng.vector(3.0), rng.vector(3.0));
+            assert!((skew(&v) * u - v.cross(&u)).norm() < 1e-14);
+            assert!((axial(&skew(&v)) - v).norm() < 1e-15);
+            let m = Matrix3::from_fn(|_, _| rng.range(-1.0, 1.0));
+            assert!((axial(&m) - axial(&((m - m.transpose()) * 0.5))).norm() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn rotation_matrix_matches_rodrigues() {
+        let mut rng = Rng(2);
+        for _ in 0..500 {
+            let (n, phi) = (rng.unit(), rng.angle());
+            let c = n * (4.0 * (phi / 4.0).tan());
+            let r = rotation_matrix(&c);
+            assert!((r - rodrigues(&n, phi)).norm() < 1e-12);
+            assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-13);
+            assert!((r.determinant() - 1.0).abs() < 1e-13);
+            assert!((rotation_angle(&c) - phi.abs()).abs() < 1e-12);
+        }
+        assert_eq!(rotation_matrix(&Vector3::zeros()), Matrix3::identity());
+    }
+
+    #[test]
+    fn shadow_parameters_are_the_same_rotation() {
+        let mut rng = Rng(3);
+        for _ in 0..200 {
+            let c = rng.unit() * rng.range(0.1, 30.0);
+            let cs = -c * (16.0 / c.norm_squared());
+            assert!(same_rotation(&c, &cs, 1e-12));
+            let r = rescale(&c);
+            assert!(r.norm() <= 4.0 + 1e-12);
+            assert!(same_rotation(&c, &r, 1e-12));
+            let r = rotation_matrix(&c);
+            assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn matrix_round_trip() {
+        let mut rng = Rng(4);
+        for i in 0..500 {
+            let phi = match i % 5 {
+                0 => PI - 1e-9 * rng.uniform(),
+                1 => PI,
+                _ => rng.angle(),
+            };
+            let c = rng.unit() * (4.0 * (phi / 4.0).tan());
+            let r = rotation_matrix(&c);
+            let back = from_matrix(&r);
+            assert!(back.norm() <= 4.0 + 1e-12);
+            assert!((rotation_matrix(&back) - r).norm() < 1e-12);
+            if phi.abs() < 3.0 {
+                assert!((back - c).norm() < 1e-12);
+            }
+        }
+        // small angles about each axis, and the identity
+        for k in 0..3 {
+            let c = Vector3::ith(k, 1e-10);
+            assert!((from_matrix(&rotation_matrix(&c)) - c).norm() < 1e-20);
+        }
+        assert_eq!(from_matrix(&Matrix3::identity()), Vector3::zeros());
+    }
+
+    #[test]
+    fn quaternion_round_trip() {
+        let mut rng = Rng(5);
+        for _ in 0..300 {
+            let (n, phi) = (rng.unit(), rng.angle());
+            let c = n * (4.0 * (phi / 4.0).tan());
+            let q = to_quaternion(&c);
+            let (s, co) = (phi / 2.0).sin_cos();
+            let sign = if co < 0.0 { -1.0 } else { 1.0 };
+            let expected = [co * sign, n.x * s * sign, n.y * s * sign, n.z * s * sign];
+            for k in 0..4 {
+                assert!((q[k] - expected[k]).abs() < 1e-12);
+            }
+            assert!(q[0] >= 0.0);
+            assert!((q.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-14);
+            assert!(same_rotation(&from_quaternion(&q), &c, 1e-12));
+            let neg = [-q[0], -q[1], -q[2], -q[3]];
+            assert!(same_rotation(&from_quaternion(&neg), &c, 1e-12));
+            let scaled = [3.0 * q[0], 3.0 * q[1], 3.0 * q[2], 3.0 * q[3]];
+            assert!((from_quaternion(&scaled) - from_quaternion(&q)).norm() < 1e-13);
+            let qm = quaternion_from_matrix(&rotation_matrix(&c));
+            assert!(same_rotation(&from_quaternion(&qm), &c, 1e-12));
+            // shadow parameters give the same quaternion (q₀ ≥ 0 convention)
+            if c.norm() > 1e-3 && phi.abs() < 3.0 {
+                let qs = to_quaternion(&(-c * (16.0 / c.norm_squared())));
+                let qc = to_quaternion(&rescale(&c));
+                for k in 0..4 {
+                    assert!((qs[k] - qc[k]).abs() < 1e-12);
+                }
+            }
+        }
+        assert_eq!(from_quaternion(&[0.0; 4]), Vector3::zeros());
+    }
+
+    #[test]
+    fn rotation_vector_round_trip() {
+        let mut rng = Rng(6);
+        for _ in 0..300 {
+            let (n, phi) = (rng.unit(), rng.angle());
+            let theta = n * phi;
+            let c = from_rotation_vector(&theta);
+            assert!((c - n * (4.0 * (phi / 4.0).tan())).norm() < 1e-12);
+            assert!((to_rotation_vector(&c) - theta).norm() < 1e-12);
+            assert!((rotation_matrix(&c) - rodrigues(&n, phi)).norm() < 1e-12);
+            // beyond π: wrapped to the same rotation with |c| ≤ 4
+            let big = n * (phi + TAU * rng.range(-3.0, 3.0).round());
+            let cb = from_rotation_vector(&big);
+            assert!(cb.norm() <= 4.0 + 1e-12);
+            assert!((rotation_matrix(&cb) - rodrigues(&n, phi)).norm() < 1e-11);
+            let w = wrap_rotation_vector(&big);
+            assert!(w.norm() <= PI + 1e-12);
+            assert!(
+                (rotation_matrix(&from_rotation_vector(&w)) - rodrigues(&n, phi)).norm() < 1e-11
+            );
+        }
+        // shadow parameters map to angles in (π, 2π)
+        let c = Vector3::new(0.0, 0.0, 8.0);
+        let t = to_rotation_vector(&c);
+        assert!((t.z - 4.0 * 2.0f64.atan()).abs() < 1e-14 && t.z > PI);
+        assert!(from_rotation_vector(&Vector3::new(0.0, TAU, 0.0)).norm() < 1e-15);
+        let tiny = Vector3::new(1e-12, -2e-12, 3e-13);
+        assert!((to_rotation_vector(&from_rotation_vector(&tiny)) - tiny).norm() < 1e-28);
+    }
+
+    #[test]
+    fn composition_equals_matrix_product() {
+        let mut rng = Rng(7);
+        let mut passed_pi = 0;
+        for _ in 0..1000 {
+            let c1 = rng.unit() * (4.0 * (rng.angle() / 4.0).tan());
+            let c2 = rng.unit() * (4.0 * (rng.angle() / 4.0).tan());
+            let c = compose(&c2, &c1);
+            assert!(c.norm() <= 4.0 + 1e-12);
+            let r = rotation_matrix(&c2) * rotation_matrix(&c1);
+            assert!((rotation_matrix(&c) - r).norm() < 1e-12);
+            // the naive (Bauchau, s ≥ 0) formula would exceed |c| = 4 here
+            if c0(&c2) * c0(&c1) - c2.dot(&c1) < 0.0 {
+                passed_pi += 1;
+            }
+        }
+        assert!(passed_pi > 100, "only {passed_pi} products beyond π");
+        // shadow inputs are accepted too
+        for _ in 0..100 {
+            let c1 = rng.vector(20.0);
+            let c2 = rng.vector(20.0);
+            let r = rotation_matrix(&c2) * rotation_matrix(&c1);
+            let c = compose(&c2, &c1);
+            assert!(c.norm() <= 4.0 + 1e-12);
+            assert!((rotation_matrix(&c) - r).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn composition_through_pi_about_one_axis() {
+        // two rotations of 0.6π about z: the product is 1.2π ≡ −0.8π
+        let n = Vector3::z();
+        let c1 = from_rotation_vector(&(n * 0.6 * PI));
+        let c = compose(&c1, &c1);
+        assert!((c - n * (4.0 * (-0.2 * PI).tan())).norm() < 1e-12);
+        assert!((rotation_matrix(&c) - rodrigues(&n, 1.2 * PI)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn relative_and_inverse() {
+        let mut rng = Rng(8);
+        for _ in 0..300 {
+            let ca = rng.unit() * (4.0 * (rng.angle() / 4.0).tan());
+            let cb = rng.unit() * (4.0 * (rng.angle() / 4.0).tan());
+            let (ra, rb) = (rotation_matrix(&ca), rotation_matrix(&cb));
+            assert!((rotation_matrix(&inverse(&ca)) - ra.transpose()).norm() < 1e-13);
+            assert!((rotation_matrix(&relative(&ca, &cb)) - ra.transpose() * rb).norm() < 1e-12);
+            let ci = compose_inverse(&ca, &cb);
+            assert!((rotation_matrix(&ci) - ra * rb.transpose()).norm() < 1e-12);
+            let c = compose(&ca, &cb);
+            assert!(same_rotation(&relative(&ca, &c), &cb, 1e-12));
+            assert!(same_rotation(&compose_inverse(&c, &cb), &ca, 1e-12));
+            assert!(relative(&ca, &ca).norm() < 1e-14);
+        }
+    }
+
+    /// `axial(Ṙ Rᵀ)` and `axial(Rᵀ Ṙ)` along `c(t) = c + t ċ`, by central differences.
+    fn fd_angular_velocities(
+        c: &Vector3<f64>,
+        cdot: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let h = 1e-5;
+        let rdot =
+            (rotation_matrix(&(c + cdot * h)) - rotation_matrix(&(c - cdot * h))) / (2.0 * h);
+        let r = rotation_matrix(c);
+        (
+            axial(&(rdot * r.transpose())),
+            axial(&(r.transpose() * rdot)),
+        )
+    }
+
+    #[test]
+    fn tangent_operator_against_finite_differences() {
+        let mut rng = Rng(9);
+        for i in 0..300 {
+            // include shadow parameters: H holds for every finite c
+            let c = rng.unit()
+                * if i % 3 == 0 {
+                    rng.range(4.0, 8.0)
+                } else {
+                    rng.range(0.0, 4.0)
+                };
+            let cdot = rng.vector(1.0);
+            let (w, w_mat) = fd_angular_velocities(&c, &cdot);
+            let h = h_matrix(&c);
+            assert!((h * cdot - w).norm() < 1e-7 * w.norm());
+            assert!((h.transpose() * cdot - w_mat).norm() < 1e-7 * w_mat.norm());
+            // material/spatial identity Rᵀ H = Hᵀ
+            assert!((rotation_matrix(&c).transpose() * h - h.transpose()).norm() < 1e-13);
+        }
+        assert_eq!(h_matrix(&Vector3::zeros()), Matrix3::identity());
+        assert_eq!(h_inverse(&Vector3::zeros()), Matrix3::identity());
+    }
+
+    #[test]
+    fn tangent_operator_inverse() {
+        let mut rng = Rng(10);
+        for _ in 0..300 {
+            let c = rng.vector(5.0);
+            let (h, hi) = (h_matrix(&c), h_inverse(&c));
+            assert!((h * hi - Matrix3::identity()).norm() < 1e-13);
+            let d = delta(&c);
+            assert!((hi - h.transpose() * (d * d / 4.0)).norm() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn h_derivative_against_finite_differences() {
+        let mut rng = Rng(11);
+        let step = 1e-6;
+        for _ in 0..300 {
+            let c = rng.vector(4.0);
+            let a = rng.vector(2.0);
+            let j = h_derivative(&c, &a);
+            let fd = (0..3).fold(Matrix3::zeros(), |mut m, k| {
+                let e = Vector3::ith(k, step);
+                let col = (h_matrix(&(c + e)) * a - h_matrix(&(c - e)) * a) / (2.0 * step);
+                m.set_column(k, &col);
+                m
+            });
+            assert!((j - fd).norm() < 1e-7 * fd.norm().max(1e-3));
+        }
+        // at c = 0: H a = a + ½ c × a + O(c²), so the Jacobian is −ã/2
+        let a = Vector3::new(0.3, -1.0, 2.0);
+        assert!((h_derivative(&Vector3::zeros(), &a) + skew(&a) * 0.5).norm() < 1e-15);
+    }
+
+    /// Composes `steps` increments of `total/steps` about `n` and checks the unwrapped rotation
+    /// vector after each one.
+    fn check_unwrap_about_axis(n: Vector3<f64>, total: f64, steps: usize, spatial: bool) {
+        let dphi = total / steps as f64;
+        let inc = from_rotation_vector(&(n * dphi));
+        let mut c = Vector3::zeros();
+        let mut unwrapper = RotationVectorUnwrapper::default();
+        let mut prev = Vector3::zeros();
+        for k in 1..=steps {
+            c = if spatial {
+                compose(&inc, &c)
+            } else {
+                compose(&c, &inc)
+            };
+            assert!(c.norm() <= 4.0 + 1e-12);
+            let theta = unwrapper.update(&c);
+            let expected = n * (dphi * k as f64);
+            assert!(
+                (theta - expected).norm() < 1e-9,
+                "step {k}: {theta} vs {expected}"
+            );
+            // same answer from the matrix
+            let tm = unwrap_rotation_vector(&prev, &rotation_matrix(&c));
+            assert!((tm - expected).norm() < 1e-9, "step {k} (matrix): {tm}");
+            prev = theta;
+        }
+        assert!((unwrapper.theta().norm() - total.abs()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn unwrap_continuous_through_pi_and_two_pi() {
+        // 300 steps of π/100: lands exactly (up to round-off) on π, 2π and 3π
+        check_unwrap_about_axis(Vector3::z(), 3.0 * PI, 300, true);
+        check_unwrap_about_axis(Vector3::x(), -3.0 * PI, 300, false);
+        let tilted = Vector3::new(1.0, 2.0, -0.5).normalize();
+        check_unwrap_about_axis(tilted, 3.0 * PI, 300, true);
+        check_unwrap_about_axis(tilted, 3.0 * PI, 301, false);
+        check_unwrap_about_axis(-tilted, 4.5 * PI, 997, true);
+    }
+
+    #[test]
+    fn unwrap_follows_a_random_path() {
+        // a wandering path of small spatial increments: the unwrapped vector always represents
+        // the current rotation and moves by little at each step (away from |θ| = 2πk)
+        let mut rng = Rng(12);
+        let drift = Vector3::new(0.02, -0.01, 0.03);
+        let mut c = Vector3::zeros();
+        let mut u = RotationVectorUnwrapper::new(Vector3::zeros());
+        let mut prev = Vector3::zeros();
+        let mut longest: f64 = 0.0;
+        for _ in 0..2000 {
+            let inc = from_rotation_vector(&(drift + rng.vector(0.01)));
+            c = compose(&inc, &c);
+            let theta = u.update(&c);
+            assert!(same_rotation(&from_rotation_vector(&theta), &c, 1e-10));
+            let near_singular = (theta.norm() / TAU - (theta.norm() / TAU).round()).abs() < 0.15;
+            if !near_singular {
+                assert!((theta - prev).norm() < 1.0, "jump {prev} -> {theta}");
+            }
+            longest = longest.max(theta.norm());
+            prev = theta;
+        }
+        // the path leaves the wrapped range |θ| ≤ π (it passes beside the identity, not through
+        // it, so |θ| does not keep growing: there the vector sweeps around the sphere |θ| ≈ 2π)
+        assert!(longest > 5.5, "max |θ| = {longest}");
+    }
+
+    #[test]
+    fn unwrap_recovers_a_wobbling_path() {
+        // θ(t) = α(t) n(t) with α: 0 → 3.1π and a slowly precessing axis; the parameters of each
+        // sample (|c| ≤ 4, wrapped) are unwrapped back to θ(t). No sample lies within 1e-8 of
+        // |θ| = 2π, where the axis of the data is undetermined.
+        let steps = 500;
+        let mut u = RotationVectorUnwrapper::default();
+        for k in 1..=steps {
+            let t = k as f64 / steps as f64;
+            let n = Vector3::new(1.0, 0.3 * (TAU * t).sin(), 0.2 * (TAU * t).cos()).normalize();
+            let theta = n * (3.1 * PI * t);
+            let c = from_rotation_vector(&theta);
+            assert!(c.norm() <= 4.0 + 1e-12);
+            let got = u.update(&c);
+            assert!((got - theta).norm() < 1e-9, "step {k}: {got} vs {theta}");
+        }
+    }
+
+    #[test]
+    fn unwrap_of_identity() {
+        assert_eq!(
+            unwrap_rotation_vector(&Vector3::zeros(), &Matrix3::identity()),
+            Vector3::zeros()
+        );
+        let prev = Vector3::new(0.0, 0.0, TAU + 0.01);
+        let t = unwrap_parameters(&prev, &Vector3::zeros());
+        assert!((t - Vector3::new(0.0, 0.0, TAU)).norm() < 1e-14);
+        let u = RotationVectorUnwrapper::new(prev);
+        assert_eq!(u.theta(), prev);
+    }
+}
