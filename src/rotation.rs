@@ -21,7 +21,7 @@
 //! eq. 34, written there for the incremental parameters `Δc`); the material one is
 //! `ω̃* = Rᵀ Ṙ`, `ω* = Rᵀ ω = H(c)ᵀ ċ`.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, RealField, Vector3};
 use std::f64::consts::{PI, TAU};
 
 /// Below this norm, `atan(x)/x` and `tan(x)/x` use their Taylor series (truncation ≈ 1e-34).
@@ -31,6 +31,12 @@ const SERIES_LIMIT: f64 = 1e-8;
 /// (noise-dominated) axis of a near-identity rotation is replaced by the previous axis; √ε.
 const UNWRAP_IDENTITY_ANGLE: f64 = 1.5e-8;
 
+/// The constant `x` in the scalar type `T` (f64, or a dual number for exact derivatives).
+#[inline]
+fn k<T: RealField + Copy>(x: f64) -> T {
+    nalgebra::convert(x)
+}
+
 /// Skew-symmetric matrix `ṽ` of `v`, such that `ṽ u = v × u`:
 ///
 /// ```text
@@ -38,8 +44,9 @@ const UNWRAP_IDENTITY_ANGLE: f64 = 1.5e-8;
 /// ṽ  =  ⎢  v₃   0  −v₁ ⎥
 ///       ⎣ −v₂   v₁   0 ⎦
 /// ```
-pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+pub fn skew<T: RealField + Copy>(v: &Vector3<T>) -> Matrix3<T> {
+    let z = T::zero();
+    Matrix3::new(z, -v.z, v.y, v.z, z, -v.x, -v.y, v.x, z)
 }
 
 /// Axial vector of the skew-symmetric part of `m`, the inverse of [`skew`]:
@@ -54,13 +61,13 @@ pub fn axial(m: &Matrix3<f64>) -> Vector3<f64> {
 }
 
 /// Scalar parameter `c₀ = 2 − cᵀc/8` (equal to `2(1 − tan²(φ/4))`).
-pub fn c0(c: &Vector3<f64>) -> f64 {
-    2.0 - c.norm_squared() / 8.0
+pub fn c0<T: RealField + Copy>(c: &Vector3<T>) -> T {
+    k::<T>(2.0) - c.norm_squared() / k(8.0)
 }
 
 /// `Δ(c) = 4 − c₀ = 2 + cᵀc/8 = 2(1 + tan²(φ/4))`, never below 2.
-fn delta(c: &Vector3<f64>) -> f64 {
-    4.0 - c0(c)
+fn delta<T: RealField + Copy>(c: &Vector3<T>) -> T {
+    k::<T>(4.0) - c0(c)
 }
 
 /// Rotation angle `φ = 4 atan(|c|/4)` in `[0, 2π)`; it is `≤ π` exactly when `|c| ≤ 4`.
@@ -76,10 +83,10 @@ pub fn rotation_angle(c: &Vector3<f64>) -> f64 {
 ///
 /// Derivation: `R = I + 2 q₀ q̃ + 2 q̃ q̃` (Euler–Rodrigues, using `q₀² + q⃗ᵀq⃗ = 1`) with
 /// `q₀ = c₀/Δ`, `q⃗ = c/Δ`, `Δ = 4 − c₀`. Orthogonal with det = 1 for every finite `c`.
-pub fn rotation_matrix(c: &Vector3<f64>) -> Matrix3<f64> {
+pub fn rotation_matrix<T: RealField + Copy>(c: &Vector3<T>) -> Matrix3<T> {
     let ct = skew(c);
     let d = delta(c);
-    Matrix3::identity() + (ct * c0(c) + ct * ct) * (2.0 / (d * d))
+    Matrix3::identity() + (ct * c0(c) + ct * ct) * (k::<T>(2.0) / (d * d))
 }
 
 /// Unit quaternion `[q₀, q₁, q₂, q₃]` of the rotation matrix `r` by Shepperd's method, with the
@@ -220,7 +227,7 @@ pub fn rescale(c: &Vector3<f64>) -> Vector3<f64> {
 
 /// Inverse rotation: `R(−c) = R(c)ᵀ` (the `c̃` term of [`rotation_matrix`] changes sign, the
 /// `c̃ c̃` term does not).
-pub fn inverse(c: &Vector3<f64>) -> Vector3<f64> {
+pub fn inverse<T: RealField + Copy>(c: &Vector3<T>) -> Vector3<T> {
     -c
 }
 
@@ -239,25 +246,30 @@ pub fn inverse(c: &Vector3<f64>) -> Vector3<f64> {
 /// (`s < 0`) the formula with `|s|` and the sign flip gives the shadow parameters directly, so
 /// the result always has `|c| ≤ 4`. The denominator is ≥ 4: the formula is singular nowhere and
 /// accepts shadow inputs as well.
-pub fn compose(c2: &Vector3<f64>, c1: &Vector3<f64>) -> Vector3<f64> {
+pub fn compose<T: RealField + Copy>(c2: &Vector3<T>, c1: &Vector3<T>) -> Vector3<T> {
     let (a0, b0) = (c0(c2), c0(c1));
     let s = a0 * b0 - c2.dot(c1);
-    let den = (4.0 - a0) * (4.0 - b0) + s.abs();
+    let four = k::<T>(4.0);
+    let (s_abs, sign) = if s < T::zero() {
+        (-s, -four)
+    } else {
+        (s, four)
+    };
+    let den = (four - a0) * (four - b0) + s_abs;
     let num = c1 * a0 + c2 * b0 + c2.cross(c1);
-    let sign = if s < 0.0 { -1.0 } else { 1.0 };
-    num * (4.0 * sign / den)
+    num * (sign / den)
 }
 
 /// Parameters of the relative rotation `R(c_a)ᵀ R(c_b)` (the rotation from frame `a` to frame
 /// `b`, expressed in frame `a`): `compose(−c_a, c_b)`. Undoes `compose` from the left:
 /// `relative(c₂, compose(c₂, c₁)) = c₁`.
-pub fn relative(c_a: &Vector3<f64>, c_b: &Vector3<f64>) -> Vector3<f64> {
+pub fn relative<T: RealField + Copy>(c_a: &Vector3<T>, c_b: &Vector3<T>) -> Vector3<T> {
     compose(&inverse(c_a), c_b)
 }
 
 /// Parameters of `R(c_a) R(c_b)ᵀ`: `compose(c_a, −c_b)`. Undoes `compose` from the right:
 /// `compose_inverse(compose(c₂, c₁), c₁) = c₂`.
-pub fn compose_inverse(c_a: &Vector3<f64>, c_b: &Vector3<f64>) -> Vector3<f64> {
+pub fn compose_inverse<T: RealField + Copy>(c_a: &Vector3<T>, c_b: &Vector3<T>) -> Vector3<T> {
     compose(c_a, &inverse(c_b))
 }
 
@@ -272,9 +284,10 @@ pub fn compose_inverse(c_a: &Vector3<f64>, c_b: &Vector3<f64>) -> Vector3<f64> {
 /// `ċ₀ = −cᵀċ/4 = −Δ̇`. Then `q₀ q̇⃗ − q̇₀ q⃗ = (c₀ ċ − ċ₀ c)/Δ²` and `q⃗ × q̇⃗ = c̃ ċ/Δ²`.
 /// `H(0) = I`. The material angular velocity (`ω̃* = Rᵀ Ṙ`) is `ω* = Rᵀ H ċ = H(c)ᵀ ċ`,
 /// i.e. `R(c) H(c)ᵀ = H(c)` (from `ω* = 2 (q₀ q̇⃗ − q̇₀ q⃗ − q⃗ × q̇⃗)`).
-pub fn h_matrix(c: &Vector3<f64>) -> Matrix3<f64> {
+pub fn h_matrix<T: RealField + Copy>(c: &Vector3<T>) -> Matrix3<T> {
     let d = delta(c);
-    (Matrix3::identity() * c0(c) + skew(c) + c * c.transpose() / 4.0) * (2.0 / (d * d))
+    (Matrix3::identity() * c0(c) + skew(c) + (c * c.transpose()) / k::<T>(4.0))
+        * (k::<T>(2.0) / (d * d))
 }
 
 /// Inverse of the tangent operator, `ċ = H(c)⁻¹ ω`:
@@ -463,7 +476,10 @@ mod tests {
             assert!((r.determinant() - 1.0).abs() < 1e-13);
             assert!((rotation_angle(&c) - phi.abs()).abs() < 1e-12);
         }
-        assert_eq!(rotation_matrix(&Vector3::zeros()), Matrix3::identity());
+        assert_eq!(
+            rotation_matrix(&Vector3::<f64>::zeros()),
+            Matrix3::identity()
+        );
     }
 
     #[test]
@@ -661,7 +677,7 @@ mod tests {
             // material/spatial identity Rᵀ H = Hᵀ
             assert!((rotation_matrix(&c).transpose() * h - h.transpose()).norm() < 1e-13);
         }
-        assert_eq!(h_matrix(&Vector3::zeros()), Matrix3::identity());
+        assert_eq!(h_matrix(&Vector3::<f64>::zeros()), Matrix3::identity());
         assert_eq!(h_inverse(&Vector3::zeros()), Matrix3::identity());
     }
 

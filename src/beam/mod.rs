@@ -1,0 +1,4 @@
+//! The one-dimensional geometrically exact beam: reference geometry, the element, the
+//! assembled model and its static solution.
+
+pub mod element;
