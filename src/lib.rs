@@ -3,4 +3,5 @@
 //!
 //! Data flow: model file → section properties → beam model → solver → FMU instance.
 
+pub mod model;
 pub mod section;

@@ -1,0 +1,119 @@
+//! The model file (CONTRACT.md, "Model file"): reading, checking and turning it into the
+//! inputs of the analyses, with every error located by file, line and key.
+//!
+//! Stages, one module each:
+//! - [`schema`]: serde structures of the file; unknown keys are errors;
+//! - [`locate`]: key paths ↔ lines, from the spans of the parsed document;
+//! - [`validate`] (with [`names`] and [`matrix`]): each part checked on its own;
+//! - [`build`]: names resolved, stations placed, section meshes generated or read
+//!   ([`mesh_file`]), giving a [`Model`] of the types in [`parts`].
+//!
+//! Key paths in errors count array entries from 1 in file order: `section[2].layers[1].n` is
+//! `n` of the first layer of the second `[[section]]`.
+//!
+//! Extensions of the contract's file format accepted here:
+//! - `[beam] twist = { s = [...], angle_deg = [...] }`: pretwist piecewise linear in arc
+//!   length;
+//! - `[[support]] name = "..."` (optional; reaction outputs need it), `axis = [x, y, z]` with
+//!   `fix = "hinge"`, and dof lists from `u1, u2, u3, theta1, theta2, theta3` (inertial);
+//! - `[[strain_point]] section = "..."` (default: the beam's section);
+//! - `[solver]` and `[beam]` are optional (the `section` command needs neither); `[solver]`
+//!   defaults: `analysis = "dynamic"`, `integrator = "radau2"`, `tolerance = 1e-8`, no `dt`.
+//!
+//! Not yet accepted: `tube = {...}` and `box = {...}` sections (their generators are being
+//! written), distributed loads.
+
+mod build;
+mod error;
+mod locate;
+mod matrix;
+mod mesh_file;
+mod names;
+mod parts;
+mod schema;
+mod validate;
+
+pub use error::ModelError;
+pub use parts::{
+    Analysis, Beam, Dof, Fixity, Integrator, Load, ReferenceLine, Section, SectionSource, Sensor,
+    Solver, Station, StrainPoint, Support, Twist,
+};
+
+use crate::section::Material;
+use error::Fault;
+use locate::Locator;
+use serde::Deserialize;
+use std::path::Path;
+
+/// A checked model: everything the analyses need, in file order.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// `[model].name`, a C identifier (the FMU's modelIdentifier).
+    pub name: String,
+    /// `[model].description`.
+    pub description: String,
+    /// The `[[material]]`s.
+    pub materials: Vec<Material>,
+    /// The `[[section]]`s.
+    pub sections: Vec<Section>,
+    /// The `[beam]`, if the file has one.
+    pub beam: Option<Beam>,
+    /// The `[[support]]`s (empty without a beam).
+    pub supports: Vec<Support>,
+    /// The `[[load]]`s.
+    pub loads: Vec<Load>,
+    /// The `[[sensor]]`s.
+    pub sensors: Vec<Sensor>,
+    /// The `[[strain_point]]`s.
+    pub strain_points: Vec<StrainPoint>,
+    /// `[solver]`, with defaults.
+    pub solver: Solver,
+    /// Lines of the file's keys, for [`Model::error`].
+    locator: Locator,
+}
+
+impl Model {
+    /// The section called `name`, with its index.
+    pub fn section(&self, name: &str) -> Option<(usize, &Section)> {
+        self.sections
+            .iter()
+            .enumerate()
+            .find(|(_, s)| s.name == name)
+    }
+
+    /// An error about `key` (a key path such as `section[2]`), located in the model file;
+    /// for the problems later stages find (a section analysis that fails, say).
+    pub fn error(&self, key: &str, message: impl Into<String>) -> ModelError {
+        self.locator.error(Fault::new(key, message))
+    }
+}
+
+/// Reads and checks the model file at `path`; relative paths in it (meshes) start at its
+/// directory.
+pub fn load(path: &Path) -> Result<Model, ModelError> {
+    let file_name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ModelError {
+        file: file_name.clone(),
+        line: None,
+        key: "(file)".to_string(),
+        message: format!("cannot read the model file: {e}"),
+    })?;
+    let base_dir = path.parent().unwrap_or(Path::new("."));
+    parse(&text, &file_name, base_dir)
+}
+
+/// Checks the model file text `text`; errors name `file_name`, relative paths start at
+/// `base_dir`.
+pub fn parse(text: &str, file_name: &str, base_dir: &Path) -> Result<Model, ModelError> {
+    let (document, syntax_errors) = toml::de::DeTable::parse_recoverable(text);
+    let locator = Locator::new(file_name, text, &document);
+    if let Some(error) = syntax_errors.first() {
+        return Err(locator.toml_error(error));
+    }
+    let file = schema::ModelFile::deserialize(toml::de::Deserializer::from(document))
+        .map_err(|e| locator.toml_error(&e))?;
+    if let Some(fault) = locator.non_finite() {
+        return Err(locator.error(fault));
+    }
+    build::build(&file, base_dir, locator.clone()).map_err(|fault| locator.error(fault))
+}

@@ -1,0 +1,277 @@
+//! The validated model, in the form the analyses use: names resolved to indices, angles in
+//! radians, defaults filled in, sections turned into meshes or given matrices.
+
+use crate::section::{Material, Mesh};
+use nalgebra::{Matrix6, Vector3};
+use serde::Deserialize;
+
+/// A named cross-section.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Section {
+    /// Its `name`.
+    pub name: String,
+    /// How its properties are obtained.
+    pub source: SectionSource,
+}
+
+/// Where a section's properties come from.
+// A model has a handful of sections: the inline 6×6 matrices cost less than boxing them.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug, PartialEq)]
+pub enum SectionSource {
+    /// A 2D mesh to analyse; element material indices point into `materials`, which is the
+    /// model's whole material list in file order.
+    Mesh {
+        /// The section mesh (validated).
+        mesh: Mesh,
+        /// The model's materials.
+        materials: Vec<Material>,
+    },
+    /// Properties given in the model file.
+    Direct {
+        /// Timoshenko stiffness C*, symmetric positive definite, strain order
+        /// `[γ11, 2γ12, 2γ13, κ1, κ2, κ3]`.
+        stiffness: Matrix6<f64>,
+        /// Sectional mass M*, symmetric positive semi-definite, order `[v, ω]`.
+        mass: Matrix6<f64>,
+    },
+}
+
+/// The beam.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Beam {
+    /// Reference line.
+    pub line: ReferenceLine,
+    /// Number of elements, ≥ 1.
+    pub elements: usize,
+    /// Lagrange order, 1..=8.
+    pub order: usize,
+    /// Index into [`Model::sections`](super::Model::sections).
+    pub section: usize,
+    /// Direction of the section's x2 axis at the root (unit, normal to the root tangent).
+    pub x2: [f64; 3],
+    /// Pretwist, if any.
+    pub twist: Option<Twist>,
+}
+
+/// The beam's reference line.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReferenceLine {
+    /// Straight segments through the points (at least 2, no two consecutive alike).
+    Polyline(Vec<[f64; 3]>),
+    /// A circular arc from `start`, turning about the axis through `center` along `normal`.
+    Arc {
+        /// First point.
+        start: [f64; 3],
+        /// A point of the axis.
+        center: [f64; 3],
+        /// Turning angle (radians), right-hand rule about `normal`; 0 < |sweep| ≤ 2π.
+        sweep: f64,
+        /// Unit axis direction.
+        normal: [f64; 3],
+    },
+}
+
+impl ReferenceLine {
+    /// Arc length of the whole line (m).
+    pub fn length(&self) -> f64 {
+        match self {
+            ReferenceLine::Polyline(points) => points
+                .windows(2)
+                .map(|w| (Vector3::from(w[1]) - Vector3::from(w[0])).norm())
+                .sum(),
+            ReferenceLine::Arc {
+                start,
+                center,
+                sweep,
+                normal,
+            } => arc_radius(*start, *center, *normal) * sweep.abs(),
+        }
+    }
+
+    /// Unit tangent at the root, pointing into the beam (NaN for a polyline of fewer than two
+    /// points, which validation rejects).
+    pub fn root_tangent(&self) -> [f64; 3] {
+        let t = match self {
+            ReferenceLine::Polyline(points) => match points.as_slice() {
+                [a, b, ..] => Vector3::from(*b) - Vector3::from(*a),
+                _ => Vector3::zeros(),
+            },
+            ReferenceLine::Arc {
+                start,
+                center,
+                sweep,
+                normal,
+            } => {
+                let n = Vector3::from(*normal);
+                let r = Vector3::from(*start) - Vector3::from(*center);
+                sweep.signum() * n.cross(&(r - r.dot(&n) * n))
+            }
+        };
+        t.normalize().into()
+    }
+}
+
+/// Distance from `start` to the axis through `center` along `normal` (any length ≠ 0).
+pub(crate) fn arc_radius(start: [f64; 3], center: [f64; 3], normal: [f64; 3]) -> f64 {
+    let r = Vector3::from(start) - Vector3::from(center);
+    let n = Vector3::from(normal).normalize();
+    (r - r.dot(&n) * n).norm()
+}
+
+/// Pretwist: angle about x1, piecewise linear in arc length between the stations, constant
+/// outside them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Twist {
+    /// Stations (m), strictly increasing, within the beam.
+    pub s: Vec<f64>,
+    /// Angles (radians) at the stations.
+    pub angle: Vec<f64>,
+}
+
+/// A place on the beam.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Station {
+    /// s = 0.
+    Root,
+    /// s = length.
+    Tip,
+    /// 0 ≤ s ≤ length (m).
+    At(f64),
+}
+
+impl Station {
+    /// Arc length of the station on a beam of `length`.
+    pub fn arc_length(self, length: f64) -> f64 {
+        match self {
+            Station::Root => 0.0,
+            Station::Tip => length,
+            Station::At(s) => s,
+        }
+    }
+}
+
+/// A degree of freedom a support can hold: displacement or rotation component, inertial
+/// frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+pub enum Dof {
+    /// Displacement along i1.
+    #[serde(rename = "u1")]
+    U1,
+    /// Displacement along i2.
+    #[serde(rename = "u2")]
+    U2,
+    /// Displacement along i3.
+    #[serde(rename = "u3")]
+    U3,
+    /// Rotation about i1.
+    #[serde(rename = "theta1")]
+    Theta1,
+    /// Rotation about i2.
+    #[serde(rename = "theta2")]
+    Theta2,
+    /// Rotation about i3.
+    #[serde(rename = "theta3")]
+    Theta3,
+}
+
+/// What a support holds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Fixity {
+    /// All six dofs.
+    Clamp,
+    /// The three displacements.
+    Pin,
+    /// The displacements and the rotations about axes normal to `axis` (unit, inertial).
+    Hinge {
+        /// Axis the section may turn about.
+        axis: [f64; 3],
+    },
+    /// The listed dofs (no repeats, at least one).
+    Dofs(Vec<Dof>),
+}
+
+/// A `[[support]]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Support {
+    /// Its name, if given (reaction outputs need one).
+    pub name: Option<String>,
+    /// Where.
+    pub at: Station,
+    /// What is held.
+    pub fix: Fixity,
+}
+
+/// A `[[load]]`: a point force and moment, each an FMU input port.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Load {
+    /// Name.
+    pub name: String,
+    /// Where.
+    pub at: Station,
+    /// Force start values (N).
+    pub force: [f64; 3],
+    /// Moment start values (N·m).
+    pub moment: [f64; 3],
+    /// Turns with the section when true, else fixed in the inertial frame.
+    pub follower: bool,
+}
+
+/// A `[[sensor]]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sensor {
+    /// Name.
+    pub name: String,
+    /// Where.
+    pub at: Station,
+}
+
+/// A `[[strain_point]]`: where 3D strain is recovered.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StrainPoint {
+    /// Name.
+    pub name: String,
+    /// Arc length (m), within the beam.
+    pub s: f64,
+    /// Section coordinates (m), within the section's bounding box.
+    pub x2: f64,
+    /// See `x2`.
+    pub x3: f64,
+    /// Index into [`Model::sections`](super::Model::sections): a meshed section.
+    pub section: usize,
+}
+
+/// Kind of analysis an FMU step performs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Analysis {
+    /// Time integration.
+    #[default]
+    Dynamic,
+    /// Equilibrium at each step.
+    Static,
+}
+
+/// Time integrator.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Integrator {
+    /// 2-stage Radau IIA (order 3).
+    #[default]
+    Radau2,
+    /// 3-stage Radau IIA (order 5).
+    Radau3,
+}
+
+/// `[solver]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solver {
+    /// Dynamic or static.
+    pub analysis: Analysis,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// Internal step (s) if given, > 0.
+    pub dt: Option<f64>,
+    /// Newton tolerance, in (0, 1).
+    pub tolerance: f64,
+}

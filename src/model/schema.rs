@@ -1,0 +1,340 @@
+//! The model file as written: serde structures for every table of CONTRACT.md, with unknown
+//! keys rejected (`deny_unknown_fields`) so that typos are caught. Values are checked by
+//! [`validate`](super::validate) and turned into the analysis inputs by [`build`](super::build).
+
+use super::parts::{Analysis, Dof, Integrator};
+use serde::Deserialize;
+
+/// The whole file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ModelFile {
+    /// `[model]`.
+    pub model: ModelInfo,
+    /// `[[material]]`.
+    #[serde(default)]
+    pub material: Vec<MaterialEntry>,
+    /// `[[section]]`.
+    #[serde(default)]
+    pub section: Vec<SectionEntry>,
+    /// `[beam]`; the `section` command does not need it.
+    pub beam: Option<BeamEntry>,
+    /// `[[support]]`.
+    #[serde(default)]
+    pub support: Vec<SupportEntry>,
+    /// `[[load]]`.
+    #[serde(default)]
+    pub load: Vec<LoadEntry>,
+    /// `[[sensor]]`.
+    #[serde(default)]
+    pub sensor: Vec<SensorEntry>,
+    /// `[[strain_point]]`.
+    #[serde(default)]
+    pub strain_point: Vec<StrainPointEntry>,
+    /// `[solver]`.
+    #[serde(default)]
+    pub solver: SolverEntry,
+}
+
+/// `[model]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ModelInfo {
+    /// The FMU's modelIdentifier: a C identifier.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+}
+
+/// `[[material]]`: isotropic when `E` and `nu` are numbers, orthotropic when they (and `G`)
+/// are arrays of 3.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct MaterialEntry {
+    /// Name, referred to by layers, rectangles and Gmsh physical groups.
+    pub name: String,
+    /// `E` or `[E1, E2, E3]` (Pa).
+    #[serde(rename = "E")]
+    pub e: Constants,
+    /// `[G23, G13, G12]` (Pa), orthotropic only.
+    #[serde(rename = "G")]
+    pub g: Option<[f64; 3]>,
+    /// `nu` or `[nu23, nu13, nu12]`.
+    pub nu: Constants,
+    /// Density (kg/m³).
+    pub rho: f64,
+}
+
+/// One number (isotropic) or three (orthotropic).
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a number (isotropic) or an array of 3 numbers (orthotropic)"
+)]
+pub(crate) enum Constants {
+    /// Isotropic.
+    One(f64),
+    /// Orthotropic, material axes 1, 2, 3 (for `G` and `nu`: 23, 13, 12).
+    Three([f64; 3]),
+}
+
+/// `[[section]]`: exactly one of `rectangle`, `mesh`, `stiffness` + `mass`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SectionEntry {
+    /// Name, referred to by `[beam]` and strain points.
+    pub name: String,
+    /// Element family for generated meshes (default Q8).
+    pub element: Option<ElementName>,
+    /// A generated rectangle: layered (`width`, `nx` with `layers`) or homogeneous
+    /// (`width`, `height`, `nx`, `ny`, `material`).
+    pub rectangle: Option<RectangleEntry>,
+    /// Layers of a layered rectangle, bottom (−x3) to top (+x3).
+    pub layers: Option<Vec<LayerEntry>>,
+    /// A Gmsh `.msh` file, relative to the model file.
+    pub mesh: Option<String>,
+    /// Timoshenko stiffness 6×6, given directly (row by row).
+    pub stiffness: Option<[[f64; 6]; 6]>,
+    /// Sectional mass 6×6, given directly with `stiffness`.
+    pub mass: Option<[[f64; 6]; 6]>,
+}
+
+/// Element names of the model file.
+#[derive(Clone, Copy, Debug, Deserialize)]
+pub(crate) enum ElementName {
+    /// 4-node quadrilateral.
+    Q4,
+    /// 8-node quadrilateral.
+    Q8,
+    /// 3-node triangle.
+    T3,
+    /// 6-node triangle.
+    T6,
+}
+
+/// `rectangle = {...}`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RectangleEntry {
+    /// Extent along x2 (m).
+    pub width: f64,
+    /// Elements along x2.
+    pub nx: usize,
+    /// Extent along x3 (m), homogeneous rectangles only.
+    pub height: Option<f64>,
+    /// Elements along x3, homogeneous rectangles only.
+    pub ny: Option<usize>,
+    /// Material, homogeneous rectangles only.
+    pub material: Option<String>,
+}
+
+/// One entry of `layers = [...]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct LayerEntry {
+    /// Material name.
+    pub material: String,
+    /// Thickness (m).
+    pub thickness: f64,
+    /// Elements through the thickness.
+    pub n: usize,
+    /// Ply angle (degrees), default 0.
+    #[serde(default)]
+    pub angle: f64,
+}
+
+/// `[beam]`: exactly one of `points`, `arc`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct BeamEntry {
+    /// Polyline of the reference line.
+    pub points: Option<Vec<[f64; 3]>>,
+    /// Circular arc reference line.
+    pub arc: Option<ArcEntry>,
+    /// Number of beam elements.
+    pub elements: usize,
+    /// Lagrange order of the elements (default 3).
+    #[serde(default = "default_order")]
+    pub order: usize,
+    /// Section name.
+    pub section: String,
+    /// Direction of the section's x2 axis at the root.
+    pub x2: [f64; 3],
+    /// Pretwist law.
+    pub twist: Option<TwistEntry>,
+}
+
+fn default_order() -> usize {
+    3
+}
+
+/// `arc = {...}`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ArcEntry {
+    /// First point.
+    pub start: [f64; 3],
+    /// A point of the axis the arc turns about.
+    pub center: [f64; 3],
+    /// Turning angle (degrees), right-hand rule about `normal`.
+    pub sweep_deg: f64,
+    /// Direction of the axis.
+    pub normal: [f64; 3],
+}
+
+/// `twist = { s = [...], angle_deg = [...] }`: the section turned about x1 by an angle that
+/// is piecewise linear in arc length between the given stations (constant beyond them).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TwistEntry {
+    /// Stations (m of arc length), increasing.
+    pub s: Vec<f64>,
+    /// Twist angle at each station (degrees).
+    pub angle_deg: Vec<f64>,
+}
+
+/// `at = "root" | "tip" | { s = ... }`.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(untagged, expecting = "\"root\", \"tip\" or { s = arc length }")]
+pub(crate) enum StationEntry {
+    /// One end of the beam.
+    End(BeamEnd),
+    /// A station by arc length.
+    At(ArcLength),
+}
+
+/// `"root"` or `"tip"`.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum BeamEnd {
+    /// s = 0.
+    Root,
+    /// s = length.
+    Tip,
+}
+
+/// `{ s = ... }`.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ArcLength {
+    /// Arc length (m).
+    pub s: f64,
+}
+
+/// `[[support]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SupportEntry {
+    /// Optional name (for reaction outputs).
+    pub name: Option<String>,
+    /// Where.
+    pub at: StationEntry,
+    /// What is held.
+    pub fix: FixEntry,
+    /// Hinge axis (inertial frame), with `fix = "hinge"` only.
+    pub axis: Option<[f64; 3]>,
+}
+
+/// `fix = "clamp" | "pin" | "hinge" | ["u1", ...]`.
+#[derive(Debug, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "\"clamp\", \"pin\", \"hinge\" or a list of dofs from \
+                 [\"u1\", \"u2\", \"u3\", \"theta1\", \"theta2\", \"theta3\"]"
+)]
+pub(crate) enum FixEntry {
+    /// A named kind.
+    Kind(FixKind),
+    /// Listed degrees of freedom.
+    Dofs(Vec<Dof>),
+}
+
+/// The named kinds of support.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum FixKind {
+    /// All six dofs.
+    Clamp,
+    /// The three displacements.
+    Pin,
+    /// Displacements and the rotations about axes normal to `axis`.
+    Hinge,
+}
+
+/// `[[load]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct LoadEntry {
+    /// Name: the FMU inputs `<name>.F[i]`, `<name>.M[i]`.
+    pub name: String,
+    /// Where.
+    pub at: StationEntry,
+    /// Start values of the force inputs (N), default 0.
+    #[serde(default)]
+    pub force: [f64; 3],
+    /// Start values of the moment inputs (N·m), default 0.
+    #[serde(default)]
+    pub moment: [f64; 3],
+    /// Follows the section's rotation when true.
+    #[serde(default)]
+    pub follower: bool,
+}
+
+/// `[[sensor]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SensorEntry {
+    /// Name: the FMU outputs `<name>.u[i]`, ...
+    pub name: String,
+    /// Where.
+    pub at: StationEntry,
+}
+
+/// `[[strain_point]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct StrainPointEntry {
+    /// Name: the FMU outputs `<name>.eps11`, ...
+    pub name: String,
+    /// Arc length (m).
+    pub s: f64,
+    /// Section coordinate x2 (m).
+    pub x2: f64,
+    /// Section coordinate x3 (m).
+    pub x3: f64,
+    /// Section to recover in (default: the beam's).
+    pub section: Option<String>,
+}
+
+/// `[solver]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SolverEntry {
+    /// Dynamic or static.
+    #[serde(default)]
+    pub analysis: Analysis,
+    /// Radau IIA variant.
+    #[serde(default)]
+    pub integrator: Integrator,
+    /// Internal step (s).
+    pub dt: Option<f64>,
+    /// Newton tolerance.
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+}
+
+fn default_tolerance() -> f64 {
+    1e-8
+}
+
+impl Default for SolverEntry {
+    fn default() -> Self {
+        SolverEntry {
+            analysis: Analysis::default(),
+            integrator: Integrator::default(),
+            dt: None,
+            tolerance: default_tolerance(),
+        }
+    }
+}
