@@ -4,4 +4,5 @@
 //! Data flow: model file → section properties → beam model → solver → FMU instance.
 
 pub mod model;
+pub mod rotation;
 pub mod section;

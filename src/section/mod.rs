@@ -3,6 +3,7 @@
 //! the recovery of 3D warping and strain. No beam, no FFI.
 
 pub mod generate;
+pub mod gmsh;
 pub mod material;
 pub mod mesh;
 pub mod shape;
@@ -10,3 +11,10 @@ pub mod shape;
 pub use material::{Material, MaterialError};
 pub use mesh::{Element, Mesh, MeshError};
 pub use shape::ElementKind;
+pub mod operators;
+pub mod recovery;
+pub mod vam;
+pub mod warping;
+
+pub use recovery::RecoveryPoint;
+pub use vam::{analyze, SectionAnalysis, SectionError, SectionProperties};
