@@ -510,3 +510,132 @@ fn gmsh_sections_report_the_mesh_file() {
         "missing.msh",
     );
 }
+
+#[test]
+fn tube_circle_and_box_sections() {
+    let text = r#"
+[model]
+name = "Shapes"
+
+[[material]]
+name = "steel"
+E = 2.1e11
+nu = 0.3
+rho = 7850.0
+
+[[section]]
+name = "tube"
+element = "Q4"
+tube = { inner_radius = 0.04, circumferential = 16, layers = [
+  { material = "steel", thickness = 0.01, n = 2 },
+] }
+
+[[section]]
+name = "disk"
+circle = { radius = 0.05, circumferential = 16, radial = 2, material = "steel" }
+
+[[section]]
+name = "box"
+[section.box]
+width = 0.2
+height = 0.1
+along_width = 4
+along_height = 2
+walls = [{ material = "steel", thickness = 0.01, n = 1 }]
+top = [{ material = "steel", thickness = 0.02, n = 2, angle = 45.0 }]
+"#;
+    let m = parse_text(text).unwrap();
+    let area = |i: usize| match &m.sections[i].source {
+        SectionSource::Mesh { mesh, .. } => mesh.area(),
+        SectionSource::Direct { .. } => panic!("generated"),
+    };
+    // Q4 tube: the polygon of 16 sides, 2 elements through the wall
+    let polygon = |r: f64| 8.0 * r * r * (std::f64::consts::PI / 8.0).sin();
+    assert!((area(0) - (polygon(0.05) - polygon(0.04))).abs() < 1e-12);
+    assert!((area(1) / (std::f64::consts::PI * 0.05 * 0.05) - 1.0).abs() < 1e-4);
+    assert!((area(2) - (0.2 * 0.1 - (0.2 - 0.02) * (0.1 - 0.03))).abs() < 1e-12);
+
+    let e = assert_error(
+        &text.replace("height = 0.1\n", "height = 0.03\n"),
+        "height = 0.03",
+        "section[3].box.height",
+        "must exceed the thickness of the walls",
+    );
+    assert!(e.message.contains("0.03"), "{e}");
+    assert_error(
+        &text.replace(
+            "{ material = \"steel\", thickness = 0.01, n = 2 }",
+            "{ material = \"iron\", thickness = 0.01, n = 2 }",
+        ),
+        "\"iron\"",
+        "section[1].tube.layers[1].material",
+        "unknown material `iron`; known: steel",
+    );
+    assert_error(
+        &text.replace(
+            "circumferential = 16, radial",
+            "circumferential = 2, radial",
+        ),
+        "circumferential = 2",
+        "section[2].circle.circumferential",
+        "must be >= 4",
+    );
+}
+
+#[test]
+fn gmsh_mesh_files_are_read_relative_to_the_model_file() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gmsh");
+    let text = r#"
+[model]
+name = "Msh"
+
+[[material]]
+name = "steel"
+E = 2.1e11
+nu = 0.3
+rho = 7850.0
+
+[[material]]
+name = "foam"
+E = 1.0e8
+nu = 0.3
+rho = 50.0
+
+[[section]]
+name = "squares"
+mesh = "two_squares_q8_flipped_v41.msh"
+"#;
+    let m = parse(text, "m.toml", &dir).unwrap();
+    let SectionSource::Mesh { mesh, materials } = &m.sections[0].source else {
+        panic!("a mesh");
+    };
+    assert_eq!(materials.len(), 2);
+    assert!((mesh.area() - 2.0).abs() < 1e-9);
+    // without the material `foam` the reader's complaint names the .msh file and line
+    let start = text.find("[[material]]\nname = \"foam\"").unwrap();
+    let end = text.find("[[section]]").unwrap();
+    let text = format!("{}{}", &text[..start], &text[end..]);
+    let e = parse(&text, "m.toml", &dir).unwrap_err();
+    assert_eq!(e.key, "section[1].mesh", "{e}");
+    assert_eq!(e.line, Some(line_of(&text, "mesh =")), "{e}");
+    assert!(e.message.contains("two_squares_q8_flipped_v41.msh:"), "{e}");
+    assert!(e.message.contains("foam"), "{e}");
+}
+
+#[test]
+fn absurd_element_counts_are_refused_before_meshing() {
+    let text = edited("nx = 8", "nx = 9223372036854775807");
+    assert_error(
+        &text,
+        "rectangle =",
+        "section[1].rectangle",
+        "at most 1000000",
+    );
+    let text = edited("elements = 5", "elements = 1000000000");
+    assert_error(
+        &text,
+        "elements =",
+        "beam.elements",
+        "must be in 1..=100000",
+    );
+}

@@ -54,10 +54,11 @@ impl Locator {
 
     fn add_table(&mut self, prefix: &str, table: &DeTable<'_>) {
         for (key, value) in table.iter() {
+            let segment = segment(key.get_ref());
             let path = if prefix.is_empty() {
-                key.get_ref().to_string()
+                segment
             } else {
-                format!("{prefix}.{}", key.get_ref())
+                format!("{prefix}.{segment}")
             };
             let anchor = key.span();
             let extent = anchor.start.min(value.span().start)..value.span().end.max(anchor.end);
@@ -186,6 +187,20 @@ impl Locator {
     }
 }
 
+/// A key as it appears in a path: bare when TOML allows it bare, else quoted and escaped
+/// (so that `"a.b"` and control characters stay readable and unambiguous).
+fn segment(key: &str) -> String {
+    if !key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        key.to_string()
+    } else {
+        format!("\"{}\"", key.escape_debug())
+    }
+}
+
 /// The parent of a key path: `a.b[2]` → `a.b`, `a.b` → `a`, `a` → none.
 fn parent(path: &str) -> Option<&str> {
     let cut = path.rfind(['.', '['])?;
@@ -234,6 +249,13 @@ mod tests {
         assert_eq!(at("2.0"), "a.b[1].d");
         assert_eq!(at("c"), "a.b[1].c");
         assert_eq!(at("[a]"), "a");
+    }
+
+    #[test]
+    fn odd_keys_are_quoted() {
+        let l = locator("\"a.b\" = 1\n[t]\n\"\" = 2\n");
+        assert_eq!(l.line("\"a.b\""), Some(1));
+        assert_eq!(l.line("t.\"\""), Some(3));
     }
 
     #[test]

@@ -1,9 +1,6 @@
 //! Section meshes read from Gmsh `.msh` files named by `mesh = "file.msh"`.
-//!
-//! The reader itself is `crate::section::gmsh::read_msh`, being written on another branch;
-//! until it is merged, [`parse_msh`] is the one place to wire it and reports that `.msh`
-//! sections are not available yet.
 
+use crate::section::gmsh::read_msh;
 use crate::section::Mesh;
 use std::path::Path;
 
@@ -13,18 +10,8 @@ use std::path::Path;
 pub(crate) fn read(path: &Path, material_names: &[&str]) -> Result<Mesh, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    parse_msh(&text, material_names).map_err(|(line, message)| match line {
-        Some(line) => format!("{}:{line}: {message}", path.display()),
-        None => format!("{}: {message}", path.display()),
+    read_msh(&text, material_names).map_err(|e| match e.line {
+        Some(line) => format!("{}:{line}: {}", path.display(), e.message),
+        None => format!("{}: {}", path.display(), e.message),
     })
-}
-
-/// Parses a `.msh` text: `(line, message)` on failure.
-fn parse_msh(_text: &str, _material_names: &[&str]) -> Result<Mesh, (Option<usize>, String)> {
-    Err((
-        None,
-        "sections from Gmsh meshes are not available in this build yet (the .msh reader is \
-         not merged)"
-            .to_string(),
-    ))
 }

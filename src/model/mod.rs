@@ -2,11 +2,13 @@
 //! inputs of the analyses, with every error located by file, line and key.
 //!
 //! Stages, one module each:
-//! - [`schema`]: serde structures of the file; unknown keys are errors;
-//! - [`locate`]: key paths ↔ lines, from the spans of the parsed document;
-//! - [`validate`] (with [`names`] and [`matrix`]): each part checked on its own;
-//! - [`build`]: names resolved, stations placed, section meshes generated or read
-//!   ([`mesh_file`]), giving a [`Model`] of the types in [`parts`].
+//! - `schema`: serde structures of the file; unknown keys are errors;
+//! - `locate`: key paths ↔ lines, from the spans of the parsed document;
+//! - `validate`, `shape` (with `names` and `matrix`): each part checked on its own;
+//! - `build`, `attach`: names resolved, section meshes generated or read
+//!   (`mesh_file`), stations placed on the beam, giving a [`Model`] of the types in
+//!   `parts`;
+//! - `properties`: a section's properties, analysed or derived from given matrices.
 //!
 //! Key paths in errors count array entries from 1 in file order: `section[2].layers[1].n` is
 //! `n` of the first layer of the second `[[section]]`.
@@ -17,12 +19,17 @@
 //! - `[[support]] name = "..."` (optional; reaction outputs need it), `axis = [x, y, z]` with
 //!   `fix = "hinge"`, and dof lists from `u1, u2, u3, theta1, theta2, theta3` (inertial);
 //! - `[[strain_point]] section = "..."` (default: the beam's section);
+//! - sections `tube = { inner_radius, circumferential, layers = [...] }` (layers from the
+//!   inner surface outwards), `circle = { radius, circumferential, radial, material }` and
+//!   `box = { width, height, along_width, along_height, walls = [...] }` (`top`, `bottom`,
+//!   `left`, `right` replace `walls` for one wall; layers from the hollow outwards), each
+//!   with `element`;
 //! - `[solver]` and `[beam]` are optional (the `section` command needs neither); `[solver]`
 //!   defaults: `analysis = "dynamic"`, `integrator = "radau2"`, `tolerance = 1e-8`, no `dt`.
 //!
-//! Not yet accepted: `tube = {...}` and `box = {...}` sections (their generators are being
-//! written), distributed loads.
+//! Not yet accepted: distributed loads.
 
+mod attach;
 mod build;
 mod error;
 mod locate;
@@ -30,7 +37,9 @@ mod matrix;
 mod mesh_file;
 mod names;
 mod parts;
+mod properties;
 mod schema;
+mod shape;
 mod validate;
 
 pub use error::ModelError;
@@ -38,6 +47,7 @@ pub use parts::{
     Analysis, Beam, Dof, Fixity, Integrator, Load, ReferenceLine, Section, SectionSource, Sensor,
     Solver, Station, StrainPoint, Support, Twist,
 };
+pub use properties::from_matrices;
 
 use crate::section::Material;
 use error::Fault;

@@ -1,5 +1,6 @@
-//! Names: the identifier rule, uniqueness within a kind, and the FMU's shared variable
-//! namespace, where every part adds variables `<name>.<quantity>[i]` (CONTRACT.md, "FMU").
+//! Names: the identifier rule, uniqueness within a kind, lookup by name, and the FMU's
+//! shared variable namespace, where every part adds variables `<name>.<quantity>[i]`
+//! (CONTRACT.md, "FMU").
 
 use super::error::{Checked, Fault};
 use super::schema::{Constants, ModelFile};
@@ -40,6 +41,28 @@ pub(crate) fn check_unique(table: &str, names: &[(usize, &str)]) -> Checked {
         }
     }
     Ok(())
+}
+
+/// The position of `name` among `items`, or a fault listing the names there are.
+pub(crate) fn find<T>(
+    key: &str,
+    what: &str,
+    name: &str,
+    items: &[T],
+    name_of: impl Fn(&T) -> &String,
+) -> Checked<usize> {
+    items
+        .iter()
+        .position(|t| name_of(t) == name)
+        .ok_or_else(|| {
+            let known: Vec<&str> = items.iter().map(|t| name_of(t).as_str()).collect();
+            let message = if known.is_empty() {
+                format!("unknown {what} `{name}`: the file defines no [[{what}]]")
+            } else {
+                format!("unknown {what} `{name}`; known: {}", known.join(", "))
+            };
+            Fault::new(key, message)
+        })
 }
 
 /// Quantities of each kind of part, as in `<name>.<quantity>[i]`.

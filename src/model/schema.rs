@@ -79,7 +79,8 @@ pub(crate) enum Constants {
     Three([f64; 3]),
 }
 
-/// `[[section]]`: exactly one of `rectangle`, `mesh`, `stiffness` + `mass`.
+/// `[[section]]`: exactly one of `rectangle`, `tube`, `circle`, `box`, `mesh`,
+/// `stiffness` + `mass`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct SectionEntry {
@@ -92,6 +93,13 @@ pub(crate) struct SectionEntry {
     pub rectangle: Option<RectangleEntry>,
     /// Layers of a layered rectangle, bottom (−x3) to top (+x3).
     pub layers: Option<Vec<LayerEntry>>,
+    /// A generated circular tube.
+    pub tube: Option<TubeEntry>,
+    /// A generated solid circle.
+    pub circle: Option<CircleEntry>,
+    /// A generated thin-walled rectangular box.
+    #[serde(rename = "box")]
+    pub boxed: Option<BoxEntry>,
     /// A Gmsh `.msh` file, relative to the model file.
     pub mesh: Option<String>,
     /// Timoshenko stiffness 6×6, given directly (row by row).
@@ -127,6 +135,59 @@ pub(crate) struct RectangleEntry {
     pub ny: Option<usize>,
     /// Material, homogeneous rectangles only.
     pub material: Option<String>,
+}
+
+/// `tube = { inner_radius, circumferential, layers = [...] }`: layers from the inner surface
+/// outwards.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TubeEntry {
+    /// Inner radius (m).
+    pub inner_radius: f64,
+    /// Elements around.
+    pub circumferential: usize,
+    /// The wall's layers, inner surface first.
+    pub layers: Vec<LayerEntry>,
+}
+
+/// `circle = { radius, circumferential, radial, material }`: a homogeneous solid disk.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct CircleEntry {
+    /// Radius (m).
+    pub radius: f64,
+    /// Elements around (rounded up to a multiple of 4).
+    pub circumferential: usize,
+    /// Elements across the ring around the square core.
+    pub radial: usize,
+    /// Material name.
+    pub material: String,
+}
+
+/// `box = { width, height, along_width, along_height, walls = [...] }`, where `top`,
+/// `bottom`, `left`, `right` may replace `walls` for a single wall; each wall's layers are
+/// listed from the hollow outwards.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct BoxEntry {
+    /// Outer width along x2 (m).
+    pub width: f64,
+    /// Outer height along x3 (m).
+    pub height: f64,
+    /// Elements along the top and bottom walls between the corners.
+    pub along_width: usize,
+    /// Elements along the left and right walls between the corners.
+    pub along_height: usize,
+    /// Layup of every wall not given on its own.
+    pub walls: Option<Vec<LayerEntry>>,
+    /// Top wall (+x3).
+    pub top: Option<Vec<LayerEntry>>,
+    /// Bottom wall (−x3).
+    pub bottom: Option<Vec<LayerEntry>>,
+    /// Left wall (−x2).
+    pub left: Option<Vec<LayerEntry>>,
+    /// Right wall (+x2).
+    pub right: Option<Vec<LayerEntry>>,
 }
 
 /// One entry of `layers = [...]`.

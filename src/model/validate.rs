@@ -1,19 +1,14 @@
-//! Checks of each part on its own — names, counts, lengths, the shape of each section, the
-//! reference line, supports, solver settings — turning schema entries into checked values.
-//! Checks that relate parts to each other (references by name, stations within the beam,
-//! strain points within their section) are made where the parts are put together, in
-//! [`build`](super::build).
+//! Checks of each part on its own — names, counts, lengths, the reference line, supports,
+//! solver settings (sections: [`shape`](super::shape)) — turning schema entries into
+//! checked values. Checks that relate parts to each other (references by name, stations
+//! within the beam, strain points within their section) are made where the parts are put
+//! together, in [`build`](super::build).
 
 use super::error::{Checked, Fault};
-use super::matrix;
 use super::names::{check_fmu_variables, check_identifier, check_unique};
 use super::parts::{Fixity, ReferenceLine, Solver};
-use super::schema::{
-    BeamEntry, ElementName, FixEntry, FixKind, LayerEntry, ModelFile, RectangleEntry, SectionEntry,
-    SolverEntry, SupportEntry,
-};
-use crate::section::ElementKind;
-use nalgebra::{Matrix6, Vector3};
+use super::schema::{BeamEntry, FixEntry, FixKind, ModelFile, SolverEntry, SupportEntry};
+use nalgebra::Vector3;
 
 /// The checks that concern the file as a whole: the model name, the names of all parts
 /// (identifiers, no repeats) and the FMU variables they make.
@@ -70,7 +65,7 @@ fn indexed<'a>(names: impl Iterator<Item = Option<&'a str>>) -> Vec<(usize, &'a 
 }
 
 /// `value > 0`.
-fn positive(key: String, value: f64) -> Checked {
+pub(crate) fn positive(key: String, value: f64) -> Checked {
     if value > 0.0 {
         Ok(())
     } else {
@@ -79,7 +74,7 @@ fn positive(key: String, value: f64) -> Checked {
 }
 
 /// `count >= 1`.
-fn at_least_one(key: String, count: usize) -> Checked {
+pub(crate) fn at_least_one(key: String, count: usize) -> Checked {
     if count >= 1 {
         Ok(())
     } else {
@@ -87,185 +82,17 @@ fn at_least_one(key: String, count: usize) -> Checked {
     }
 }
 
-/// A section as checked, before its materials are looked up.
-// Short-lived, one at a time: the inline matrices of `Direct` need no box.
-#[allow(clippy::large_enum_variant)]
-pub(crate) enum Shape<'a> {
-    /// `rectangle = { width, nx }` with `layers`.
-    Layered {
-        /// Width along x2 (m), > 0.
-        width: f64,
-        /// Elements along x2, ≥ 1.
-        nx: usize,
-        /// Layers, at least one, thickness > 0, n ≥ 1.
-        layers: &'a [LayerEntry],
-        /// Element family.
-        kind: ElementKind,
-    },
-    /// `rectangle = { width, height, nx, ny, material }`.
-    Homogeneous {
-        /// Width along x2 (m), > 0.
-        width: f64,
-        /// Height along x3 (m), > 0.
-        height: f64,
-        /// Elements along x2, ≥ 1.
-        nx: usize,
-        /// Elements along x3, ≥ 1.
-        ny: usize,
-        /// Material name.
-        material: &'a str,
-        /// Element family.
-        kind: ElementKind,
-    },
-    /// `mesh = "file.msh"`.
-    Gmsh(&'a str),
-    /// `stiffness` and `mass`, checked and symmetrized.
-    Direct {
-        /// Symmetric positive definite.
-        stiffness: Matrix6<f64>,
-        /// Symmetric positive semi-definite.
-        mass: Matrix6<f64>,
-    },
-}
-
-/// Exactly one way of giving the section, and sensible numbers for it.
-pub(crate) fn section_shape<'a>(key: &str, s: &'a SectionEntry) -> Checked<Shape<'a>> {
-    let given: Vec<&str> = [
-        ("rectangle", s.rectangle.is_some()),
-        ("mesh", s.mesh.is_some()),
-        ("stiffness", s.stiffness.is_some() || s.mass.is_some()),
-    ]
-    .into_iter()
-    .filter_map(|(name, present)| present.then_some(name))
-    .collect();
-    if given.len() > 1 {
-        return Err(Fault::new(
-            format!("{key}.{}", given[1]),
-            format!(
-                "a section is given one way only, but this one has {}",
-                given.join(" and ")
-            ),
-        ));
-    }
-    if s.layers.is_some() && s.rectangle.is_none() {
-        return Err(Fault::new(
-            format!("{key}.layers"),
-            "`layers` go with `rectangle = { width, nx }`",
-        ));
-    }
-    if s.element.is_some() && s.rectangle.is_none() {
-        let why = if s.mesh.is_some() {
-            "the element types of a Gmsh section come from its .msh file"
-        } else {
-            "a section given by its matrices has no elements"
-        };
-        return Err(Fault::new(format!("{key}.element"), why));
-    }
-    let kind = match s.element.unwrap_or(ElementName::Q8) {
-        ElementName::Q4 => ElementKind::Q4,
-        ElementName::Q8 => ElementKind::Q8,
-        ElementName::T3 => ElementKind::T3,
-        ElementName::T6 => ElementKind::T6,
-    };
-    match (&s.rectangle, &s.mesh, &s.stiffness, &s.mass) {
-        (Some(r), _, _, _) => rectangle_shape(key, r, s.layers.as_deref(), kind),
-        (_, Some(mesh), _, _) if mesh.trim().is_empty() => {
-            Err(Fault::new(format!("{key}.mesh"), "needs a file name"))
-        }
-        (_, Some(mesh), _, _) => Ok(Shape::Gmsh(mesh)),
-        (_, _, Some(stiffness), Some(mass)) => Ok(Shape::Direct {
-            stiffness: matrix::positive_definite(&format!("{key}.stiffness"), stiffness)?,
-            mass: matrix::positive_semidefinite(&format!("{key}.mass"), mass)?,
-        }),
-        (_, _, None, Some(_)) | (_, _, Some(_), None) => {
-            let missing = if s.stiffness.is_none() {
-                "stiffness"
-            } else {
-                "mass"
-            };
-            Err(Fault::new(
-                format!("{key}.{missing}"),
-                "a section given directly needs both `stiffness` and `mass` (6×6 each)",
-            ))
-        }
-        (None, None, None, None) => Err(Fault::new(
-            key,
-            "give the section as one of: `rectangle` (with `layers`, or with `height`, `ny` \
-             and `material`), `mesh = \"file.msh\"`, or `stiffness` and `mass`",
-        )),
-    }
-}
-
-/// A layered rectangle (`width`, `nx`, `layers`) or a homogeneous one (`width`, `height`,
-/// `nx`, `ny`, `material`).
-fn rectangle_shape<'a>(
-    key: &str,
-    r: &'a RectangleEntry,
-    layers: Option<&'a [LayerEntry]>,
-    kind: ElementKind,
-) -> Checked<Shape<'a>> {
-    let rk = format!("{key}.rectangle");
-    positive(format!("{rk}.width"), r.width)?;
-    at_least_one(format!("{rk}.nx"), r.nx)?;
-    if let Some(layers) = layers {
-        for (field, present) in [
-            ("height", r.height.is_some()),
-            ("ny", r.ny.is_some()),
-            ("material", r.material.is_some()),
-        ] {
-            if present {
-                return Err(Fault::new(
-                    format!("{rk}.{field}"),
-                    "a layered rectangle takes its height and materials from `layers`; give \
-                     `rectangle = { width, nx }` only",
-                ));
-            }
-        }
-        if layers.is_empty() {
-            return Err(Fault::new(
-                format!("{key}.layers"),
-                "needs at least one layer",
-            ));
-        }
-        for (j, layer) in layers.iter().enumerate() {
-            let lk = format!("{key}.layers[{}]", j + 1);
-            positive(format!("{lk}.thickness"), layer.thickness)?;
-            at_least_one(format!("{lk}.n"), layer.n)?;
-        }
-        return Ok(Shape::Layered {
-            width: r.width,
-            nx: r.nx,
-            layers,
-            kind,
-        });
-    }
-    let needs = "a homogeneous rectangle needs `width`, `height`, `nx`, `ny` and `material` \
-                 (or give `layers` for a layered one)";
-    let (Some(height), Some(ny), Some(material)) = (r.height, r.ny, &r.material) else {
-        let missing = if r.height.is_none() {
-            "height"
-        } else if r.ny.is_none() {
-            "ny"
-        } else {
-            "material"
-        };
-        return Err(Fault::new(format!("{rk}.{missing}"), needs));
-    };
-    positive(format!("{rk}.height"), height)?;
-    at_least_one(format!("{rk}.ny"), ny)?;
-    Ok(Shape::Homogeneous {
-        width: r.width,
-        height,
-        nx: r.nx,
-        ny,
-        material,
-        kind,
-    })
-}
+/// Most elements a beam may have.
+const MAX_BEAM_ELEMENTS: usize = 100_000;
 
 /// The reference line of `[beam]`, and its discretization and twist, each on its own.
 pub(crate) fn beam_line(b: &BeamEntry) -> Checked<ReferenceLine> {
-    at_least_one("beam.elements".to_string(), b.elements)?;
+    if !(1..=MAX_BEAM_ELEMENTS).contains(&b.elements) {
+        return Err(Fault::new(
+            "beam.elements",
+            format!("must be in 1..={MAX_BEAM_ELEMENTS}, got {}", b.elements),
+        ));
+    }
     if !(1..=8).contains(&b.order) {
         return Err(Fault::new(
             "beam.order",
