@@ -1,1 +1,246 @@
-fn main() {}
+//! The `beamfmu` command line (CONTRACT.md, "Command line"). Errors go to stderr as
+//! `error: FILE:LINE: KEY: message`, with exit status 1.
+
+use beamfmu::model::{self, Model, ModelError};
+use beamfmu::section::SectionProperties;
+use clap::{Parser, Subcommand};
+use nalgebra::{Dim, Matrix, RawStorage};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Geometrically exact beams with VAM cross-sections, as FMI 2.0 Co-Simulation FMUs.
+#[derive(Parser)]
+#[command(name = "beamfmu", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Cross-section analysis: stiffness, mass, centres.
+    Section {
+        /// The model file.
+        model: PathBuf,
+        /// Analyse only this section (default: every section).
+        #[arg(long)]
+        section: Option<String>,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Static equilibrium path under the model's loads.
+    Static {
+        /// The model file.
+        model: PathBuf,
+        /// Load steps from 0 to the model's loads.
+        #[arg(long)]
+        steps: Option<usize>,
+        /// Follow the equilibrium path past limit points.
+        #[arg(long)]
+        arc_length: bool,
+        /// CSV output file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Time simulation with the same solver as the FMU.
+    Simulate {
+        /// The model file.
+        model: PathBuf,
+        /// End time (s).
+        #[arg(long)]
+        t_end: Option<f64>,
+        /// Internal step (s).
+        #[arg(long)]
+        dt: Option<f64>,
+        /// CSV output file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Build the FMU for the model.
+    Export {
+        /// The model file.
+        model: PathBuf,
+        /// The .fmu file to write.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let result = match Cli::parse().command {
+        Command::Section {
+            model,
+            section,
+            json,
+        } => section_command(&model, section.as_deref(), json),
+        Command::Static { model, .. } => not_yet("static", &model),
+        Command::Simulate { model, .. } => not_yet("simulate", &model),
+        Command::Export { model, .. } => not_yet("export", &model),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Checks the model file, then reports that `command` is not available yet.
+fn not_yet(command: &str, path: &Path) -> Result<(), String> {
+    model::load(path).map_err(|e| e.to_string())?;
+    Err(format!(
+        "`beamfmu {command}` is not available yet in this build (the model file {} was read \
+         and is valid)",
+        path.display()
+    ))
+}
+
+/// `beamfmu section MODEL [--section NAME] [--json]`.
+fn section_command(path: &Path, only: Option<&str>, json: bool) -> Result<(), String> {
+    let model = model::load(path).map_err(|e| e.to_string())?;
+    let chosen = chosen_sections(&model, path, only).map_err(|e| e.to_string())?;
+    let mut reports = Vec::with_capacity(chosen.len());
+    for index in chosen {
+        let section = &model.sections[index];
+        let properties = section.properties().map_err(|e| {
+            model
+                .error(
+                    &format!("section[{}]", index + 1),
+                    format!("section `{}`: {e}", section.name),
+                )
+                .to_string()
+        })?;
+        reports.push(Report::new(&section.name, &properties));
+    }
+    if json {
+        let text = match reports.as_slice() {
+            [one] => serde_json::to_string_pretty(one),
+            several => serde_json::to_string_pretty(several),
+        }
+        .map_err(|e| format!("cannot write JSON: {e}"))?;
+        println!("{text}");
+    } else {
+        for report in &reports {
+            print!("{}", report.table());
+        }
+    }
+    Ok(())
+}
+
+/// The index of the section named `only`, or of every section.
+fn chosen_sections(
+    model: &Model,
+    path: &Path,
+    only: Option<&str>,
+) -> Result<Vec<usize>, ModelError> {
+    let at_fault = |message: String| ModelError {
+        file: path.display().to_string(),
+        line: None,
+        key: "section".to_string(),
+        message,
+    };
+    if model.sections.is_empty() {
+        return Err(at_fault(
+            "the model file has no [[section]] to analyse".to_string(),
+        ));
+    }
+    match only {
+        None => Ok((0..model.sections.len()).collect()),
+        Some(name) => model.section(name).map(|(i, _)| vec![i]).ok_or_else(|| {
+            let known: Vec<&str> = model.sections.iter().map(|s| s.name.as_str()).collect();
+            at_fault(format!(
+                "--section {name}: no section of that name; known: {}",
+                known.join(", ")
+            ))
+        }),
+    }
+}
+
+/// One section's properties as `section --json` prints them (CONTRACT.md).
+#[derive(Serialize)]
+struct Report {
+    name: String,
+    stiffness: Vec<Vec<f64>>,
+    classical: Vec<Vec<f64>>,
+    mass: Vec<Vec<f64>>,
+    mass_per_length: f64,
+    /// `null` for a section given by its matrices.
+    area: Option<f64>,
+    mass_center: [f64; 2],
+    tension_center: [f64; 2],
+    shear_center: [f64; 2],
+}
+
+impl Report {
+    fn new(name: &str, p: &SectionProperties) -> Self {
+        Report {
+            name: name.to_string(),
+            stiffness: rows(&p.stiffness),
+            classical: rows(&p.classical),
+            mass: rows(&p.mass),
+            mass_per_length: p.mass_per_length,
+            area: p.area.is_finite().then_some(p.area),
+            mass_center: p.mass_center,
+            tension_center: p.tension_center,
+            shear_center: p.shear_center,
+        }
+    }
+
+    /// The readable form.
+    fn table(&self) -> String {
+        let point = |p: [f64; 2]| format!("({:.6e}, {:.6e}) m", p[0], p[1]);
+        let area = self.area.map_or_else(
+            || "not known (matrices given)".to_string(),
+            |a| format!("{a:.6e} m²"),
+        );
+        let mut out = format!("section `{}`\n", self.name);
+        out += &format!("  mass per length  {:.6e} kg/m\n", self.mass_per_length);
+        out += &format!("  area             {area}\n");
+        out += &format!("  mass centre      {}\n", point(self.mass_center));
+        out += &format!("  tension centre   {}\n", point(self.tension_center));
+        out += &format!("  shear centre     {}\n", point(self.shear_center));
+        out += &matrix_table(
+            "Timoshenko stiffness C*",
+            &["γ11", "2γ12", "2γ13", "κ1", "κ2", "κ3"],
+            &self.stiffness,
+        );
+        out += &matrix_table(
+            "classical stiffness",
+            &["γ11", "κ1", "κ2", "κ3"],
+            &self.classical,
+        );
+        out += &matrix_table(
+            "mass matrix M*",
+            &["v1", "v2", "v3", "ω1", "ω2", "ω3"],
+            &self.mass,
+        );
+        out + "\n"
+    }
+}
+
+/// A matrix as a list of rows.
+fn rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: &Matrix<f64, R, C, S>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+/// A titled matrix with its row and column labels.
+fn matrix_table(title: &str, labels: &[&str], rows: &[Vec<f64>]) -> String {
+    let mut out = format!("  {title}:\n        ");
+    for label in labels {
+        out += &format!("{label:>14}");
+    }
+    out += "\n";
+    for (label, row) in labels.iter().zip(rows) {
+        out += &format!("  {label:>6}");
+        for v in row {
+            out += &format!("{v:>14.5e}");
+        }
+        out += "\n";
+    }
+    out
+}

@@ -1,0 +1,180 @@
+//! The `beamfmu` command line: `section` output (JSON of the contract, table) and errors.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+const HEADER: &str = r#"
+[model]
+name = "Cli"
+
+[[material]]
+name = "steel"
+E = 2.0e11
+nu = 0.3
+rho = 7850.0
+"#;
+
+const RECTANGLE: &str = r#"
+[[section]]
+name = "plate"
+element = "Q8"
+rectangle = { width = 0.04, height = 0.01, nx = 8, ny = 2, material = "steel" }
+"#;
+
+const GIVEN: &str = r#"
+[[section]]
+name = "given"
+stiffness = [
+  [1.0e9, 0.0,   0.0,   0.0,   2.0e5, 0.0],
+  [0.0,   3.0e8, 0.0,   0.0,   0.0,   0.0],
+  [0.0,   0.0,   3.0e8, 0.0,   0.0,   0.0],
+  [0.0,   0.0,   0.0,   50.0,  0.0,   0.0],
+  [2.0e5, 0.0,   0.0,   0.0,   80.0,  0.0],
+  [0.0,   0.0,   0.0,   0.0,   0.0,   2.0e3],
+]
+mass = [
+  [2.0,  0.0,  0.0,  0.0,  0.02, 0.0],
+  [0.0,  2.0,  0.0, -0.02, 0.0,  0.0],
+  [0.0,  0.0,  2.0,  0.0,  0.0,  0.0],
+  [0.0, -0.02, 0.0,  1e-3, 0.0,  0.0],
+  [0.02, 0.0,  0.0,  0.0,  4e-4, 0.0],
+  [0.0,  0.0,  0.0,  0.0,  0.0,  6e-4],
+]
+"#;
+
+/// Writes `text` to a model file of its own in the temp directory.
+fn model_file(name: &str, text: &str) -> PathBuf {
+    let path = std::env::temp_dir().join(format!("beamfmu-cli-{}-{name}.toml", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn beamfmu(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_beamfmu"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn json_of(output: &Output) -> Value {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice(&output.stdout).unwrap()
+}
+
+fn number(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("{v} is not a number"))
+}
+
+#[test]
+fn section_json_has_the_contract_keys_and_values() {
+    let path = model_file("rect", &format!("{HEADER}{RECTANGLE}"));
+    let v = json_of(&beamfmu(&["section", path.to_str().unwrap(), "--json"]));
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    let mut expected = [
+        "name",
+        "stiffness",
+        "classical",
+        "mass",
+        "mass_per_length",
+        "area",
+        "mass_center",
+        "tension_center",
+        "shear_center",
+    ];
+    let mut sorted = keys.clone();
+    sorted.sort_unstable();
+    expected.sort_unstable();
+    assert_eq!(sorted, expected);
+    assert_eq!(v["name"], "plate");
+    let (w, h, e) = (0.04, 0.01, 2.0e11);
+    assert!((number(&v["area"]) - w * h).abs() < 1e-15);
+    assert!((number(&v["mass_per_length"]) / (7850.0 * w * h) - 1.0).abs() < 1e-12);
+    // a homogeneous isotropic section: EA and EI exact
+    assert!((number(&v["stiffness"][0][0]) / (e * w * h) - 1.0).abs() < 1e-9);
+    assert!((number(&v["classical"][2][2]) / (e * w * h.powi(3) / 12.0) - 1.0).abs() < 1e-9);
+    assert_eq!(v["stiffness"].as_array().unwrap().len(), 6);
+    assert_eq!(v["classical"][3].as_array().unwrap().len(), 4);
+    assert_eq!(v["mass"][5].as_array().unwrap().len(), 6);
+    for centre in ["mass_center", "tension_center", "shear_center"] {
+        assert!(number(&v[centre][0]).abs() < 1e-12 && number(&v[centre][1]).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn several_sections_give_an_array_unless_one_is_chosen() {
+    let path = model_file("two", &format!("{HEADER}{RECTANGLE}{GIVEN}"));
+    let file = path.to_str().unwrap();
+    let all = json_of(&beamfmu(&["section", file, "--json"]));
+    let names: Vec<&str> = all
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["plate", "given"]);
+
+    let given = json_of(&beamfmu(&["section", file, "--section", "given", "--json"]));
+    assert!(given["area"].is_null());
+    assert_eq!(number(&given["mass_per_length"]), 2.0);
+    // mass centre from M*[0][4] = m x3
+    assert!((number(&given["mass_center"][1]) - 0.01).abs() < 1e-15);
+    // classical: EA and EI2 coupled by 2e5 → the inverse of the compliance block is the block
+    assert!((number(&given["classical"][0][2]) - 2.0e5).abs() < 1e-6);
+    // tension centre: an axial force at x3 = K[0][4] / K[0][0] bends nothing
+    assert!((number(&given["tension_center"][1]) - 2.0e5 / 1.0e9).abs() < 1e-12);
+
+    let table = beamfmu(&["section", file]);
+    assert!(table.status.success());
+    let text = String::from_utf8(table.stdout).unwrap();
+    assert!(
+        text.contains("section `plate`") && text.contains("section `given`"),
+        "{text}"
+    );
+    assert!(text.contains("Timoshenko stiffness C*"), "{text}");
+}
+
+#[test]
+fn errors_name_file_line_and_key_with_status_1() {
+    let bad = RECTANGLE.replace("height = 0.01", "height = -0.01");
+    let text = format!("{HEADER}{bad}");
+    let line = text[..text.find("height = -").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
+    let path = model_file("bad", &text);
+    let file = path.to_str().unwrap();
+    let out = beamfmu(&["section", file]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.contains(&format!(
+            "{file}:{line}: section[1].rectangle.height: must be > 0"
+        )),
+        "{stderr}"
+    );
+
+    let path = model_file("ok", &format!("{HEADER}{RECTANGLE}"));
+    let file = path.to_str().unwrap();
+    let out = beamfmu(&["section", file, "--section", "nope"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("known: plate"));
+
+    for command in [
+        vec!["static", file],
+        vec!["simulate", file],
+        vec!["export", file, "-o", "x.fmu"],
+    ] {
+        let out = beamfmu(&command);
+        assert_eq!(out.status.code(), Some(1), "{command:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("not available yet"));
+    }
+
+    let out = beamfmu(&["section", "/nonexistent/model.toml"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/model.toml"));
+}
