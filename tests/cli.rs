@@ -43,11 +43,26 @@ mass = [
 ]
 "#;
 
-/// Writes `text` to a model file of its own in the temp directory.
-fn model_file(name: &str, text: &str) -> PathBuf {
-    let path = std::env::temp_dir().join(format!("beamfmu-cli-{}-{name}.toml", std::process::id()));
-    std::fs::write(&path, text).unwrap();
-    path
+/// A model file of its own in the temp directory, removed when dropped.
+struct TempModel(PathBuf);
+
+impl TempModel {
+    fn new(name: &str, text: &str) -> Self {
+        let path =
+            std::env::temp_dir().join(format!("beamfmu-cli-{}-{name}.toml", std::process::id()));
+        std::fs::write(&path, text).unwrap();
+        TempModel(path)
+    }
+
+    fn path(&self) -> &str {
+        self.0.to_str().unwrap()
+    }
+}
+
+impl Drop for TempModel {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
 }
 
 fn beamfmu(args: &[&str]) -> Output {
@@ -72,8 +87,8 @@ fn number(v: &Value) -> f64 {
 
 #[test]
 fn section_json_has_the_contract_keys_and_values() {
-    let path = model_file("rect", &format!("{HEADER}{RECTANGLE}"));
-    let v = json_of(&beamfmu(&["section", path.to_str().unwrap(), "--json"]));
+    let model = TempModel::new("rect", &format!("{HEADER}{RECTANGLE}"));
+    let v = json_of(&beamfmu(&["section", model.path(), "--json"]));
     let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
     let mut expected = [
         "name",
@@ -107,8 +122,8 @@ fn section_json_has_the_contract_keys_and_values() {
 
 #[test]
 fn several_sections_give_an_array_unless_one_is_chosen() {
-    let path = model_file("two", &format!("{HEADER}{RECTANGLE}{GIVEN}"));
-    let file = path.to_str().unwrap();
+    let model = TempModel::new("two", &format!("{HEADER}{RECTANGLE}{GIVEN}"));
+    let file = model.path();
     let all = json_of(&beamfmu(&["section", file, "--json"]));
     let names: Vec<&str> = all
         .as_array()
@@ -146,8 +161,8 @@ fn errors_name_file_line_and_key_with_status_1() {
         .matches('\n')
         .count()
         + 1;
-    let path = model_file("bad", &text);
-    let file = path.to_str().unwrap();
+    let model = TempModel::new("bad", &text);
+    let file = model.path();
     let out = beamfmu(&["section", file]);
     assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8(out.stderr).unwrap();
@@ -158,8 +173,8 @@ fn errors_name_file_line_and_key_with_status_1() {
         "{stderr}"
     );
 
-    let path = model_file("ok", &format!("{HEADER}{RECTANGLE}"));
-    let file = path.to_str().unwrap();
+    let model = TempModel::new("ok", &format!("{HEADER}{RECTANGLE}"));
+    let file = model.path();
     let out = beamfmu(&["section", file, "--section", "nope"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("known: plate"));
