@@ -4,5 +4,6 @@
 //! Data flow: model file → section properties → beam model → solver → FMU instance.
 
 pub mod beam;
+pub mod model;
 pub mod rotation;
 pub mod section;

@@ -1,0 +1,237 @@
+//! Checks of each part on its own — names, counts, lengths, the reference line, supports,
+//! solver settings (sections: [`shape`](super::shape)) — turning schema entries into
+//! checked values. Checks that relate parts to each other (references by name, stations
+//! within the beam, strain points within their section) are made where the parts are put
+//! together, in [`build`](super::build).
+
+use super::error::{Checked, Fault};
+use super::names::{check_fmu_variables, check_identifier, check_unique};
+use super::parts::{Fixity, ReferenceLine, Solver};
+use super::schema::{BeamEntry, FixEntry, FixKind, ModelFile, SolverEntry, SupportEntry};
+use nalgebra::Vector3;
+
+/// The checks that concern the file as a whole: the model name, the names of all parts
+/// (identifiers, no repeats) and the FMU variables they make.
+pub(crate) fn check_names(file: &ModelFile) -> Checked {
+    check_identifier("model.name", &file.model.name)?;
+    names(file)?;
+    check_fmu_variables(file)
+}
+
+/// Identifier rule and uniqueness of the names of every kind of part; section names (not
+/// FMU names) need only be non-empty and unique.
+fn names(file: &ModelFile) -> Checked {
+    let tables = [
+        (
+            "material",
+            indexed(file.material.iter().map(|m| Some(&*m.name))),
+        ),
+        ("load", indexed(file.load.iter().map(|l| Some(&*l.name)))),
+        (
+            "sensor",
+            indexed(file.sensor.iter().map(|s| Some(&*s.name))),
+        ),
+        (
+            "strain_point",
+            indexed(file.strain_point.iter().map(|p| Some(&*p.name))),
+        ),
+        (
+            "support",
+            indexed(file.support.iter().map(|s| s.name.as_deref())),
+        ),
+    ];
+    for (table, names) in &tables {
+        for &(i, name) in names {
+            check_identifier(&format!("{table}[{}].name", i + 1), name)?;
+        }
+        check_unique(table, names)?;
+    }
+    let sections = indexed(file.section.iter().map(|s| Some(&*s.name)));
+    if let Some(&(i, _)) = sections.iter().find(|(_, name)| name.trim().is_empty()) {
+        return Err(Fault::new(
+            format!("section[{}].name", i + 1),
+            "a section needs a non-empty name",
+        ));
+    }
+    check_unique("section", &sections)
+}
+
+/// The given names with their 0-based positions in the table.
+fn indexed<'a>(names: impl Iterator<Item = Option<&'a str>>) -> Vec<(usize, &'a str)> {
+    names
+        .enumerate()
+        .filter_map(|(i, name)| name.map(|name| (i, name)))
+        .collect()
+}
+
+/// `value > 0`.
+pub(crate) fn positive(key: String, value: f64) -> Checked {
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(Fault::new(key, format!("must be > 0, got {value}")))
+    }
+}
+
+/// `count >= 1`.
+pub(crate) fn at_least_one(key: String, count: usize) -> Checked {
+    if count >= 1 {
+        Ok(())
+    } else {
+        Err(Fault::new(key, "must be >= 1, got 0"))
+    }
+}
+
+/// Most elements a beam may have.
+const MAX_BEAM_ELEMENTS: usize = 100_000;
+
+/// The reference line of `[beam]`, and its discretization and twist, each on its own.
+pub(crate) fn beam_line(b: &BeamEntry) -> Checked<ReferenceLine> {
+    if !(1..=MAX_BEAM_ELEMENTS).contains(&b.elements) {
+        return Err(Fault::new(
+            "beam.elements",
+            format!("must be in 1..={MAX_BEAM_ELEMENTS}, got {}", b.elements),
+        ));
+    }
+    if !(1..=8).contains(&b.order) {
+        return Err(Fault::new(
+            "beam.order",
+            format!("must be in 1..=8, got {}", b.order),
+        ));
+    }
+    if let Some(twist) = &b.twist {
+        if twist.s.is_empty() || twist.s.len() != twist.angle_deg.len() {
+            return Err(Fault::new(
+                "beam.twist.angle_deg",
+                format!(
+                    "needs one angle per station, and at least one station: got {} stations \
+                     and {} angles",
+                    twist.s.len(),
+                    twist.angle_deg.len()
+                ),
+            ));
+        }
+        if let Some(i) = (1..twist.s.len()).find(|&i| twist.s[i] <= twist.s[i - 1]) {
+            return Err(Fault::new(
+                format!("beam.twist.s[{}]", i + 1),
+                format!(
+                    "stations must increase, got {} after {}",
+                    twist.s[i],
+                    twist.s[i - 1]
+                ),
+            ));
+        }
+    }
+    match (&b.points, &b.arc) {
+        (None, None) => Err(Fault::new(
+            "beam",
+            "give the reference line as `points = [[x, y, z], ...]` or `arc = { start, center, \
+             sweep_deg, normal }`",
+        )),
+        (Some(_), Some(_)) => Err(Fault::new(
+            "beam.arc",
+            "give the reference line as `points` or as `arc`, not both",
+        )),
+        (Some(points), None) => {
+            if points.len() < 2 {
+                return Err(Fault::new(
+                    "beam.points",
+                    format!("needs at least 2 points, got {}", points.len()),
+                ));
+            }
+            if let Some(i) = (1..points.len()).find(|&i| points[i] == points[i - 1]) {
+                return Err(Fault::new(
+                    format!("beam.points[{}]", i + 1),
+                    format!("repeats point {i}: segments must have a length > 0"),
+                ));
+            }
+            Ok(ReferenceLine::Polyline(points.clone()))
+        }
+        (None, Some(arc)) => {
+            let normal = Vector3::from(arc.normal);
+            if normal.norm() == 0.0 {
+                return Err(Fault::new("beam.arc.normal", "must not be the zero vector"));
+            }
+            let normal = normal.normalize().into();
+            if super::parts::arc_radius(arc.start, arc.center, normal) == 0.0 {
+                return Err(Fault::new(
+                    "beam.arc.start",
+                    "lies on the axis through `center` along `normal`: the radius is 0",
+                ));
+            }
+            if !(arc.sweep_deg != 0.0 && arc.sweep_deg.abs() <= 360.0) {
+                return Err(Fault::new(
+                    "beam.arc.sweep_deg",
+                    format!("must be in [-360, 360] and not 0, got {}", arc.sweep_deg),
+                ));
+            }
+            Ok(ReferenceLine::Arc {
+                start: arc.start,
+                center: arc.center,
+                sweep: arc.sweep_deg.to_radians(),
+                normal,
+            })
+        }
+    }
+}
+
+/// What a support holds: `axis` with hinges only, a dof list that is not empty and has no
+/// repeats.
+pub(crate) fn fixity(key: &str, s: &SupportEntry) -> Checked<Fixity> {
+    let hinge = matches!(s.fix, FixEntry::Kind(FixKind::Hinge));
+    if hinge != s.axis.is_some() {
+        let why = if hinge {
+            "a hinge needs `axis = [x, y, z]`, the direction it turns about"
+        } else {
+            "`axis` is only for `fix = \"hinge\"`"
+        };
+        return Err(Fault::new(format!("{key}.axis"), why));
+    }
+    match &s.fix {
+        FixEntry::Kind(FixKind::Clamp) => Ok(Fixity::Clamp),
+        FixEntry::Kind(FixKind::Pin) => Ok(Fixity::Pin),
+        FixEntry::Kind(FixKind::Hinge) => {
+            let axis = Vector3::from(s.axis.unwrap_or_default());
+            if axis.norm() == 0.0 {
+                return Err(Fault::new(
+                    format!("{key}.axis"),
+                    "must not be the zero vector",
+                ));
+            }
+            Ok(Fixity::Hinge {
+                axis: axis.normalize().into(),
+            })
+        }
+        FixEntry::Dofs(dofs) => {
+            if dofs.is_empty() {
+                return Err(Fault::new(
+                    format!("{key}.fix"),
+                    "lists no dof: give at least one of u1, u2, u3, theta1, theta2, theta3",
+                ));
+            }
+            if let Some(i) = (1..dofs.len()).find(|&i| dofs[..i].contains(&dofs[i])) {
+                return Err(Fault::new(format!("{key}.fix[{}]", i + 1), "repeats a dof"));
+            }
+            Ok(Fixity::Dofs(dofs.clone()))
+        }
+    }
+}
+
+/// `dt > 0`, `0 < tolerance < 1`.
+pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
+    if let Some(dt) = s.dt {
+        positive("solver.dt".to_string(), dt)?;
+    }
+    if !(s.tolerance > 0.0 && s.tolerance < 1.0) {
+        return Err(Fault::new(
+            "solver.tolerance",
+            format!("must be in (0, 1), got {}", s.tolerance),
+        ));
+    }
+    Ok(Solver {
+        analysis: s.analysis,
+        integrator: s.integrator,
+        dt: s.dt,
+        tolerance: s.tolerance,
+    })
+}
