@@ -2,3 +2,4 @@
 //! assembled model and its static solution.
 
 pub mod element;
+pub mod geometry;
