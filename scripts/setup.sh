@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# One-time set-up on a fresh machine: the release build of the beamfmu binary and library,
+# and a local Python virtual environment (.venv) with the FMU tools used by the demos and
+# the FMU compliance tests. Safe to run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "== cargo build --release"
+cargo build --release --quiet
+
+if [ ! -x .venv/bin/python ]; then
+  echo "== python virtual environment (.venv)"
+  python3 -m venv .venv
+fi
+if ! .venv/bin/python -c "import fmpy, numpy, matplotlib" 2>/dev/null; then
+  echo "== pip install fmpy fmu-manipulation-toolbox numpy matplotlib"
+  .venv/bin/pip install --quiet --disable-pip-version-check \
+    fmpy fmu-manipulation-toolbox numpy matplotlib
+fi
