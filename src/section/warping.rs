@@ -12,9 +12,14 @@
 //! The pinned E is symmetric positive definite and factored once by faer's sparse Cholesky.
 
 use super::operators::MAX_DOFS;
-use faer::linalg::solvers::Solve;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, Side};
+use faer::{Conj, Mat, Par, Side};
 use nalgebra::{DMatrix, Matrix4};
 
 /// Why the warping system could not be solved.
@@ -26,7 +31,9 @@ pub struct WarpingSolver {
     /// Free-dof number of each dof, or `usize::MAX` for the four pinned ones.
     free: Vec<usize>,
     n_free: usize,
-    llt: faer::sparse::linalg::solvers::Llt<usize, f64>,
+    symbolic: SymbolicCholesky<usize>,
+    /// Numeric values of the Cholesky factor.
+    factor: Vec<f64>,
     /// Nodal values of the rigid modes Ψ (dofs × 4).
     psi: DMatrix<f64>,
     /// HΨ (dofs × 4).
@@ -116,13 +123,37 @@ impl EnergyAssembly {
             &self.triplets,
         )
         .map_err(|e| WarpingError(format!("sparse assembly failed: {e:?}")))?;
-        let llt = e.sp_cholesky(Side::Lower).map_err(|e| {
-            WarpingError(format!(
-                "the section energy matrix is not positive definite once the rigid modes are \
-                 removed ({e}); check for materials with zero shear stiffness or elements \
-                 joined at a single node"
-            ))
-        })?;
+        // The supernodal factorization is 3× faster than the simplicial one that faer's
+        // automatic choice takes for small sections (measured: 192 Q8, 1.3 vs 3.6 ms), and as
+        // fast for large ones.
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        };
+        let symbolic =
+            factorize_symbolic_cholesky(e.symbolic(), Side::Lower, SymmetricOrdering::Amd, params)
+                .map_err(|e| WarpingError(format!("symbolic factorization failed: {e:?}")))?;
+        let mut factor = vec![0.0; symbolic.len_val()];
+        let mut scratch = MemBuffer::new(
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+        );
+        symbolic
+            .factorize_numeric_llt(
+                &mut factor,
+                e.as_ref(),
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut scratch),
+                Default::default(),
+            )
+            .map_err(|e| {
+                WarpingError(format!(
+                    "the section energy matrix is not positive definite once the rigid modes \
+                     are removed ({e:?}); check for materials with zero shear stiffness or \
+                     elements joined at a single node"
+                ))
+            })?;
         let gram = psi.transpose() * &h_psi;
         let gram = Matrix4::from_fn(|i, j| gram[(i, j)]);
         let gram_inv = gram
@@ -131,7 +162,8 @@ impl EnergyAssembly {
         Ok(WarpingSolver {
             free: self.free,
             n_free: self.n_free,
-            llt,
+            symbolic,
+            factor,
             psi,
             h_psi,
             gram_inv,
@@ -153,7 +185,13 @@ impl WarpingSolver {
                 }
             }
         }
-        self.llt.solve_in_place(rhs.as_mut());
+        let mut scratch = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, Par::Seq));
+        LltRef::<'_, usize, f64>::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            rhs.as_mut(),
+            Par::Seq,
+            MemStack::new(&mut scratch),
+        );
         let mut v = DMatrix::zeros(f.nrows(), k);
         for (g, &fr) in self.free.iter().enumerate() {
             if fr != usize::MAX {
