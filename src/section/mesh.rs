@@ -290,3 +290,81 @@ impl Mesh {
             .sum()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::section::generate::rectangle;
+
+    #[test]
+    fn inverted_element_is_named() {
+        let mut m = rectangle(2.0, 1.0, 2, 1, ElementKind::Q4, 0);
+        m.elements[1].nodes.reverse(); // clockwise
+        match m.validate(1) {
+            Err(MeshError::Inverted {
+                element,
+                relative_jacobian,
+            }) => {
+                assert_eq!(element, 1);
+                assert!(relative_jacobian < 0.0);
+            }
+            other => panic!("{other:?}"),
+        }
+        let msg = m.validate(1).unwrap_err().to_string();
+        assert!(
+            msg.contains("element 1") && msg.contains("inverted"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn degenerate_element_is_named() {
+        let mut m = rectangle(2.0, 1.0, 2, 1, ElementKind::Q4, 0);
+        // collapse element 0 onto a line: move its top nodes onto the bottom edge
+        let top: Vec<usize> = m.elements[0].nodes[2..].to_vec();
+        for n in top {
+            m.nodes[n][1] = -0.5;
+        }
+        let msg = m.validate(1).unwrap_err().to_string();
+        assert!(msg.contains("element 0"), "{msg}");
+    }
+
+    #[test]
+    fn disconnected_parts_are_reported() {
+        let mut a = rectangle(1.0, 1.0, 1, 1, ElementKind::Q4, 0);
+        let b = rectangle(1.0, 1.0, 1, 1, ElementKind::Q4, 0);
+        let offset = a.nodes.len();
+        a.nodes.extend(b.nodes.iter().map(|p| [p[0] + 3.0, p[1]]));
+        a.elements.extend(b.elements.iter().map(|e| Element {
+            nodes: e.nodes.iter().map(|n| n + offset).collect(),
+            ..e.clone()
+        }));
+        assert_eq!(
+            a.validate(1),
+            Err(MeshError::Disconnected {
+                parts: 2,
+                examples: vec![1]
+            })
+        );
+    }
+
+    #[test]
+    fn bad_connectivity_and_materials_are_reported() {
+        let mut m = rectangle(1.0, 1.0, 1, 1, ElementKind::Q4, 0);
+        assert!(matches!(
+            m.validate(0),
+            Err(MeshError::UnknownMaterial {
+                element: 0,
+                material: 0
+            })
+        ));
+        m.elements[0].nodes[2] = 99;
+        assert!(matches!(
+            m.validate(1),
+            Err(MeshError::BadConnectivity { element: 0, .. })
+        ));
+        m.nodes[0][0] = f64::NAN;
+        assert_eq!(m.validate(1), Err(MeshError::BadNode { node: 0 }));
+        assert_eq!(Mesh::default().validate(1), Err(MeshError::Empty));
+    }
+}
