@@ -133,15 +133,10 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
     let n = 3 * mesh.nodes.len();
 
     // --- pass 1: E, Dhε, Dεε, mass integrals, HΨ
-    let entries: usize = mesh
-        .elements
-        .iter()
-        .map(|e| {
-            let k = 3 * e.kind.node_count();
-            k * (k + 1) / 2
-        })
-        .sum();
-    let mut assembly = EnergyAssembly::new(&mesh.nodes, entries);
+    let mut assembly = EnergyAssembly::new(
+        &mesh.nodes,
+        mesh.elements.iter().map(|e| e.nodes.as_slice()),
+    );
     let mut d_he = DMatrix::<f64>::zeros(n, 4);
     let mut d_ee = Matrix4::<f64>::zeros();
     let mut h_psi = DMatrix::<f64>::zeros(n, 4);

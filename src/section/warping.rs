@@ -18,7 +18,7 @@ use faer::sparse::linalg::cholesky::{
     SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::{Conj, Mat, Par, Side};
 use nalgebra::{DMatrix, Matrix4};
 
@@ -42,11 +42,14 @@ pub struct WarpingSolver {
     gram_inv: Matrix4<f64>,
 }
 
-/// Collects the lower triangle of E over the free dofs.
+/// Assembles the lower triangle of E over the free dofs directly into its compressed-column
+/// pattern (computed once from the mesh's node adjacency).
 pub struct EnergyAssembly {
     free: Vec<usize>,
     n_free: usize,
-    triplets: Vec<Triplet<usize, usize, f64>>,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    values: Vec<f64>,
 }
 
 /// The four dofs pinned to remove the rigid modes: all of node `a`, and at node `b` (the
@@ -70,8 +73,8 @@ fn pinned_dofs(nodes: &[[f64; 2]]) -> [usize; 4] {
 }
 
 impl EnergyAssembly {
-    /// Prepares the assembly for a mesh with these node coordinates.
-    pub fn new(nodes: &[[f64; 2]], expected_entries: usize) -> Self {
+    /// Prepares the assembly for a mesh with these node coordinates and element node lists.
+    pub fn new<'a>(nodes: &[[f64; 2]], elements: impl Iterator<Item = &'a [usize]>) -> Self {
         let n = 3 * nodes.len();
         let pinned = pinned_dofs(nodes);
         let mut free = vec![0; n];
@@ -84,10 +87,43 @@ impl EnergyAssembly {
                 next += 1;
             }
         }
+        // node adjacency (including the node itself), sorted
+        let mut adjacency: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+        for el in elements {
+            for &a in el {
+                adjacency[a].extend_from_slice(el);
+            }
+        }
+        for list in &mut adjacency {
+            list.sort_unstable();
+            list.dedup();
+        }
+        // column fc = free(3a + i) holds the free rows ≥ fc among the neighbours' dofs; the
+        // free numbering is increasing in the global dof, so the rows come out sorted
+        let mut col_ptr = Vec::with_capacity(next + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for (g, &fc) in free.iter().enumerate() {
+            if fc == usize::MAX {
+                continue;
+            }
+            for &m in &adjacency[g / 3] {
+                for b in 0..3 {
+                    let fr = free[3 * m + b];
+                    if fr != usize::MAX && fr >= fc {
+                        row_idx.push(fr);
+                    }
+                }
+            }
+            col_ptr.push(row_idx.len());
+        }
+        let values = vec![0.0; row_idx.len()];
         EnergyAssembly {
             free,
             n_free: next,
-            triplets: Vec::with_capacity(expected_entries),
+            col_ptr,
+            row_idx,
+            values,
         }
     }
 
@@ -106,7 +142,10 @@ impl EnergyAssembly {
                 }
                 // lower triangle of the global matrix: row ≥ column
                 let (r, c) = if fi >= fj { (fi, fj) } else { (fj, fi) };
-                self.triplets.push(Triplet::new(r, c, ke[i][j]));
+                let col = &self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]];
+                if let Ok(k) = col.binary_search(&r) {
+                    self.values[self.col_ptr[c] + k] += ke[i][j];
+                }
             }
         }
     }
@@ -117,12 +156,14 @@ impl EnergyAssembly {
         psi: DMatrix<f64>,
         h_psi: DMatrix<f64>,
     ) -> Result<WarpingSolver, WarpingError> {
-        let e = SparseColMat::<usize, f64>::try_new_from_triplets(
+        let pattern = SymbolicSparseColMat::new_checked(
             self.n_free,
             self.n_free,
-            &self.triplets,
-        )
-        .map_err(|e| WarpingError(format!("sparse assembly failed: {e:?}")))?;
+            self.col_ptr,
+            None,
+            self.row_idx,
+        );
+        let e = SparseColMat::<usize, f64>::new(pattern, self.values);
         // The supernodal factorization is 3× faster than the simplicial one that faer's
         // automatic choice takes for small sections (measured: 192 Q8, 1.3 vs 3.6 ms), and as
         // fast for large ones.
