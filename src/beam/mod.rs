@@ -1,5 +1,8 @@
-//! The one-dimensional geometrically exact beam: reference geometry, the element, the
-//! assembled model and its static solution.
+//! The one-dimensional geometrically exact beam: reference geometry, the element, supports
+//! and loads, and the assembled model.
 
+pub mod assembly;
+pub mod build;
 pub mod element;
 pub mod geometry;
+pub mod parts;

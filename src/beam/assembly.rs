@@ -1,0 +1,283 @@
+//! The assembled beam: elements on shared nodes, the nodal state (positions and rotations),
+//! supports and point loads; residual r(x, λ) = f_int(x) − λ f_ext(x) over the free dofs, its
+//! tangent, and the update of the state by an increment.
+//!
+//! Dofs per node: displacement increments (inertial) and spatial rotation increments δθ
+//! (R ← exp(δθ̃) R), in the node's constraint basis; held components are removed.
+
+use super::element::{BeamElement, NodalState, SectionState};
+use super::geometry::BeamGeometry;
+use super::parts::{NodeConstraint, PointLoad};
+use crate::rotation::{compose, from_rotation_vector, rotation_matrix, skew};
+use faer::sparse::{SparseColMat, Triplet};
+use nalgebra::{Matrix3, Vector3};
+
+/// The nodal state: positions and rotations (WM parameters of R from the undeformed frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BeamState {
+    /// Node positions x_i.
+    pub x: Vec<Vector3<f64>>,
+    /// Node rotations R_i (|c| ≤ 4).
+    pub c: Vec<Vector3<f64>>,
+}
+
+/// The assembled beam.
+#[derive(Clone, Debug)]
+pub struct BeamModel {
+    geometry: BeamGeometry,
+    elements: Vec<BeamElement>,
+    /// Per node: the free-dof index of each of its 6 components (usize::MAX if held).
+    free: Vec<[usize; 6]>,
+    /// Per node: the rotation-dof basis.
+    basis: Vec<Matrix3<f64>>,
+    n_free: usize,
+    loads: Vec<PointLoad>,
+    state: BeamState,
+}
+
+/// Residual, tangent and reference load over the free dofs.
+pub struct Linearization {
+    /// r = f_int − λ f_ext.
+    pub residual: Vec<f64>,
+    /// ∂r/∂x.
+    pub tangent: SparseColMat<usize, f64>,
+    /// f_ext at λ = 1 (∂r/∂λ = −f_ext).
+    pub load: Vec<f64>,
+}
+
+const HELD: usize = usize::MAX;
+
+impl BeamModel {
+    /// Assembles `elements` (one per geometry element) with the supports and loads. A node
+    /// may appear in several constraints: the held components are united (the last basis wins).
+    pub fn new(
+        geometry: BeamGeometry,
+        elements: Vec<BeamElement>,
+        constraints: &[NodeConstraint],
+        loads: Vec<PointLoad>,
+    ) -> Self {
+        let n = geometry.nodes.len();
+        let mut held = vec![[false; 6]; n];
+        let mut basis = vec![Matrix3::identity(); n];
+        for c in constraints {
+            for (h, &v) in held[c.node].iter_mut().zip(&c.held) {
+                *h |= v;
+            }
+            basis[c.node] = c.rotation_basis;
+        }
+        let mut free = vec![[HELD; 6]; n];
+        let mut next = 0;
+        for (f, h) in free.iter_mut().zip(&held) {
+            for a in 0..6 {
+                if !h[a] {
+                    f[a] = next;
+                    next += 1;
+                }
+            }
+        }
+        let state = BeamState {
+            x: geometry.nodes.clone(),
+            c: vec![Vector3::zeros(); n],
+        };
+        BeamModel {
+            geometry,
+            elements,
+            free,
+            basis,
+            n_free: next,
+            loads,
+            state,
+        }
+    }
+
+    /// Number of free dofs.
+    pub fn dofs(&self) -> usize {
+        self.n_free
+    }
+
+    /// The reference geometry.
+    pub fn geometry(&self) -> &BeamGeometry {
+        &self.geometry
+    }
+
+    /// The current nodal state.
+    pub fn state(&self) -> &BeamState {
+        &self.state
+    }
+
+    /// Replaces the nodal state.
+    pub fn set_state(&mut self, s: BeamState) {
+        self.state = s;
+    }
+
+    /// The point loads (their values may be changed between evaluations).
+    pub fn loads_mut(&mut self) -> &mut [PointLoad] {
+        &mut self.loads
+    }
+
+    fn element_state(&self, e: usize) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
+        let nodes = &self.geometry.elements[e].nodes;
+        (
+            nodes.iter().map(|&i| self.state.x[i]).collect(),
+            nodes.iter().map(|&i| self.state.c[i]).collect(),
+        )
+    }
+
+    /// The section state at element `e`, ξ.
+    pub fn section_at(&self, e: usize, xi: f64) -> SectionState<f64> {
+        let (x, c) = self.element_state(e);
+        self.elements[e].section_at(NodalState { x: &x, c: &c }, xi)
+    }
+
+    /// Maps a node's 6-vector (inertial force, spatial moment) to its free dofs.
+    fn scatter(&self, node: usize, v6: &[f64; 6], out: &mut [f64]) {
+        let b = &self.basis[node];
+        let m = b.transpose() * Vector3::new(v6[3], v6[4], v6[5]);
+        let local = [v6[0], v6[1], v6[2], m[0], m[1], m[2]];
+        for a in 0..6 {
+            let f = self.free[node][a];
+            if f != HELD {
+                out[f] += local[a];
+            }
+        }
+    }
+
+    /// External nodal loads at λ = 1 (6 per node), and for follower loads their derivative
+    /// blocks ∂f/∂θ_node (3×3 for the force and the moment rows).
+    fn external(&self) -> (Vec<[f64; 6]>, Vec<(usize, Matrix3<f64>, Matrix3<f64>)>) {
+        let mut f = vec![[0.0; 6]; self.state.x.len()];
+        let mut d = Vec::new();
+        for load in &self.loads {
+            for &(node, w) in &load.nodes {
+                let (force, moment) = if load.follower {
+                    let r = rotation_matrix(&self.state.c[node]);
+                    let (fr, mr) = (r * load.force * w, r * load.moment * w);
+                    // δ(R F0) = δθ × R F0 = −(R F0)~ δθ
+                    d.push((node, -skew(&fr), -skew(&mr)));
+                    (fr, mr)
+                } else {
+                    (load.force * w, load.moment * w)
+                };
+                for a in 0..3 {
+                    f[node][a] += force[a];
+                    f[node][3 + a] += moment[a];
+                }
+            }
+        }
+        (f, d)
+    }
+
+    /// r = f_int − λ f_ext over the free dofs.
+    pub fn residual(&self, lambda: f64) -> Vec<f64> {
+        let mut r = vec![0.0; self.n_free];
+        for (e, el) in self.elements.iter().enumerate() {
+            let (x, c) = self.element_state(e);
+            let f = el.internal_forces(NodalState { x: &x, c: &c });
+            for (k, &node) in self.geometry.elements[e].nodes.iter().enumerate() {
+                let v: [f64; 6] = std::array::from_fn(|a| f[6 * k + a]);
+                self.scatter(node, &v, &mut r);
+            }
+        }
+        let (fext, _) = self.external();
+        for (node, v) in fext.iter().enumerate() {
+            let neg: [f64; 6] = std::array::from_fn(|a| -lambda * v[a]);
+            self.scatter(node, &neg, &mut r);
+        }
+        r
+    }
+
+    /// Residual, tangent and reference load at λ.
+    pub fn linearize(&self, lambda: f64) -> Linearization {
+        let mut r = vec![0.0; self.n_free];
+        let mut triplets = Vec::new();
+        for (e, el) in self.elements.iter().enumerate() {
+            let (x, c) = self.element_state(e);
+            let (f, kt) = el.internal_forces_and_tangent(NodalState { x: &x, c: &c });
+            let nodes = &self.geometry.elements[e].nodes;
+            for (k, &node) in nodes.iter().enumerate() {
+                let v: [f64; 6] = std::array::from_fn(|a| f[6 * k + a]);
+                self.scatter(node, &v, &mut r);
+            }
+            for (kr, &nr) in nodes.iter().enumerate() {
+                for (kc, &nc) in nodes.iter().enumerate() {
+                    let block = nalgebra::Matrix6::from_fn(|i, j| kt[(6 * kr + i, 6 * kc + j)]);
+                    self.push_block(nr, nc, &block, &mut triplets);
+                }
+            }
+        }
+        let (fext, dfollow) = self.external();
+        let mut load = vec![0.0; self.n_free];
+        for (node, v) in fext.iter().enumerate() {
+            self.scatter(node, v, &mut load);
+        }
+        for (ri, li) in r.iter_mut().zip(&load) {
+            *ri -= lambda * li;
+        }
+        for (node, df, dm) in dfollow {
+            // ∂r/∂θ = −λ ∂f_ext/∂θ
+            let mut block = nalgebra::Matrix6::zeros();
+            block
+                .fixed_view_mut::<3, 3>(0, 3)
+                .copy_from(&(-lambda * df));
+            block
+                .fixed_view_mut::<3, 3>(3, 3)
+                .copy_from(&(-lambda * dm));
+            self.push_block(node, node, &block, &mut triplets);
+        }
+        let tangent = SparseColMat::try_new_from_triplets(self.n_free, self.n_free, &triplets)
+            .expect("free-dof indices are below n_free by construction");
+        Linearization {
+            residual: r,
+            tangent,
+            load,
+        }
+    }
+
+    /// Adds the 6×6 block ∂(node nr)/∂(node nc) in global components, transformed to the
+    /// nodes' dof bases, to the free-dof triplets.
+    fn push_block(
+        &self,
+        nr: usize,
+        nc: usize,
+        block: &nalgebra::Matrix6<f64>,
+        out: &mut Vec<Triplet<usize, usize, f64>>,
+    ) {
+        let t = |n: usize| {
+            let mut t = nalgebra::Matrix6::identity();
+            t.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.basis[n]);
+            t
+        };
+        let b = t(nr).transpose() * block * t(nc);
+        for i in 0..6 {
+            let fr = self.free[nr][i];
+            if fr == HELD {
+                continue;
+            }
+            for j in 0..6 {
+                let fc = self.free[nc][j];
+                if fc != HELD && b[(i, j)] != 0.0 {
+                    out.push(Triplet::new(fr, fc, b[(i, j)]));
+                }
+            }
+        }
+    }
+
+    /// state ← state ⊕ dx: x_i += Δu_i, R_i ← exp(Δθ̃_i) R_i.
+    pub fn apply(&mut self, dx: &[f64]) {
+        for node in 0..self.state.x.len() {
+            let mut local = [0.0; 6];
+            for (a, l) in local.iter_mut().enumerate() {
+                let f = self.free[node][a];
+                if f != HELD {
+                    *l = dx[f];
+                }
+            }
+            let du = Vector3::new(local[0], local[1], local[2]);
+            let dth = self.basis[node] * Vector3::new(local[3], local[4], local[5]);
+            self.state.x[node] += du;
+            if dth != Vector3::zeros() {
+                self.state.c[node] = compose(&from_rotation_vector(&dth), &self.state.c[node]);
+            }
+        }
+    }
+}

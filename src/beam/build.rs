@@ -1,0 +1,244 @@
+//! From a checked model file to the assembled beam: reference geometry, section properties
+//! (VAM analysis or given matrices), supports, loads, sensor stations and strain points.
+//! Errors name the model file's line and key.
+
+use super::assembly::BeamModel;
+use super::element::{lagrange, BeamElement, Quadrature};
+use super::geometry::{self, BeamGeometry, ReferenceLine, Twist};
+use super::parts::{NodeConstraint, PointLoad};
+use crate::model::{self, Dof, Fixity, Model, ModelError, SectionSource};
+use crate::section::{analyze, RecoveryPoint, SectionAnalysis, SectionProperties};
+use nalgebra::Vector3;
+
+/// A place on the beam: an element and the element coordinate ξ ∈ [−1, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Place {
+    /// Element index.
+    pub element: usize,
+    /// Element coordinate.
+    pub xi: f64,
+    /// Arc length.
+    pub s: f64,
+}
+
+/// A strain point ready for recovery.
+#[derive(Clone, Debug)]
+pub struct StrainProbe {
+    /// Its name.
+    pub name: String,
+    /// Where along the beam.
+    pub place: Place,
+    /// The section-level recovery at (x2, x3).
+    pub recovery: RecoveryPoint,
+}
+
+/// The beam of a model file, assembled.
+pub struct Beam {
+    /// The assembled model (state at the reference configuration).
+    pub model: BeamModel,
+    /// Properties of the beam's section.
+    pub section: SectionProperties,
+    /// Sensors: name and place.
+    pub sensors: Vec<(String, Place)>,
+    /// Strain points.
+    pub strain_points: Vec<StrainProbe>,
+    /// For each model load (file order), its index in the model's point loads.
+    pub loads: Vec<(String, usize)>,
+}
+
+/// Relative tolerance for a station to coincide with a node.
+const AT_NODE: f64 = 1e-9;
+
+/// Builds the beam of `model` (which must have a `[beam]`).
+pub fn build(model: &Model, quadrature: Quadrature) -> Result<Beam, ModelError> {
+    let spec = model
+        .beam
+        .as_ref()
+        .ok_or_else(|| model.error("beam", "the model has no [beam] table"))?;
+    let geometry = geometry::discretize(
+        &reference_line(&spec.line),
+        spec.elements,
+        spec.order,
+        &Vector3::from(spec.x2),
+        &twist(spec.twist.as_ref()),
+    )
+    .map_err(|e| model.error(&format!("beam.{}", e.key()), e.to_string()))?;
+    let length = geometry.length;
+
+    let (properties, analysis) = section_properties(model, spec.section)?;
+    let elements = geometry
+        .elements
+        .iter()
+        .map(|eg| {
+            let x0: Vec<Vector3<f64>> = eg.nodes.iter().map(|&n| geometry.nodes[n]).collect();
+            BeamElement::new(&x0, &eg.frames, eg.length, properties.stiffness, quadrature)
+        })
+        .collect();
+
+    let mut constraints = Vec::new();
+    for (i, sup) in model.supports.iter().enumerate() {
+        let key = format!("support[{}].at", i + 1);
+        let node = node_at(model, &geometry, sup.at.arc_length(length), &key)?;
+        constraints.push(match &sup.fix {
+            Fixity::Clamp => NodeConstraint::clamp(node),
+            Fixity::Pin => NodeConstraint::pin(node),
+            Fixity::Hinge { axis } => NodeConstraint::hinge(node, &Vector3::from(*axis)),
+            Fixity::Dofs(list) => {
+                let mut held = [false; 6];
+                for d in list {
+                    held[dof_index(*d)] = true;
+                }
+                NodeConstraint::components(node, held)
+            }
+        });
+    }
+
+    let mut loads = Vec::new();
+    let mut named = Vec::new();
+    for (i, l) in model.loads.iter().enumerate() {
+        let key = format!("load[{}].at", i + 1);
+        let place = place_at(model, &geometry, l.at.arc_length(length), &key)?;
+        named.push((l.name.clone(), loads.len()));
+        loads.push(PointLoad {
+            nodes: shared_by_nodes(&geometry, place),
+            force: Vector3::from(l.force),
+            moment: Vector3::from(l.moment),
+            follower: l.follower,
+        });
+    }
+
+    let mut sensors = Vec::new();
+    for (i, s) in model.sensors.iter().enumerate() {
+        let key = format!("sensor[{}].at", i + 1);
+        sensors.push((
+            s.name.clone(),
+            place_at(model, &geometry, s.at.arc_length(length), &key)?,
+        ));
+    }
+
+    let mut strain_points = Vec::new();
+    for (i, p) in model.strain_points.iter().enumerate() {
+        let key = format!("strain_point[{}]", i + 1);
+        if p.section != spec.section {
+            return Err(model.error(
+                &format!("{key}.section"),
+                "the strain point's section must be the beam's section (one section per beam)",
+            ));
+        }
+        let an = analysis.as_ref().ok_or_else(|| {
+            model.error(
+                &key,
+                "strain recovery needs a meshed section, not given matrices",
+            )
+        })?;
+        let recovery = an
+            .recovery_point([p.x2, p.x3])
+            .map_err(|e| model.error(&format!("{key}.x2"), e.to_string()))?;
+        strain_points.push(StrainProbe {
+            name: p.name.clone(),
+            place: place_at(model, &geometry, p.s, &format!("{key}.s"))?,
+            recovery,
+        });
+    }
+
+    Ok(Beam {
+        model: BeamModel::new(geometry, elements, &constraints, loads),
+        section: properties,
+        sensors,
+        strain_points,
+        loads: named,
+    })
+}
+
+fn reference_line(line: &model::ReferenceLine) -> ReferenceLine {
+    match line {
+        model::ReferenceLine::Polyline(p) => {
+            ReferenceLine::Polyline(p.iter().map(|q| Vector3::from(*q)).collect())
+        }
+        model::ReferenceLine::Arc {
+            start,
+            center,
+            sweep,
+            normal,
+        } => ReferenceLine::Arc {
+            start: Vector3::from(*start),
+            center: Vector3::from(*center),
+            sweep: *sweep,
+            normal: Vector3::from(*normal),
+        },
+    }
+}
+
+fn twist(t: Option<&model::Twist>) -> Twist {
+    match t {
+        None => Twist::None,
+        Some(t) => Twist::Table(t.s.iter().copied().zip(t.angle.iter().copied()).collect()),
+    }
+}
+
+fn dof_index(d: Dof) -> usize {
+    match d {
+        Dof::U1 => 0,
+        Dof::U2 => 1,
+        Dof::U3 => 2,
+        Dof::Theta1 => 3,
+        Dof::Theta2 => 4,
+        Dof::Theta3 => 5,
+    }
+}
+
+/// The section's properties, analysed from its mesh (keeping the analysis for recovery) or
+/// derived from the given matrices.
+fn section_properties(
+    model: &Model,
+    index: usize,
+) -> Result<(SectionProperties, Option<SectionAnalysis>), ModelError> {
+    let key = format!("section[{}]", index + 1);
+    match &model.sections[index].source {
+        SectionSource::Mesh { mesh, materials } => {
+            let an = analyze(mesh, materials).map_err(|e| model.error(&key, e.to_string()))?;
+            Ok((an.properties().clone(), Some(an)))
+        }
+        SectionSource::Direct { stiffness, mass } => Ok((
+            model::from_matrices(stiffness, mass).map_err(|e| model.error(&key, e.to_string()))?,
+            None,
+        )),
+    }
+}
+
+fn place_at(model: &Model, g: &BeamGeometry, s: f64, key: &str) -> Result<Place, ModelError> {
+    g.locate(s)
+        .map(|(element, xi)| Place { element, xi, s })
+        .ok_or_else(|| {
+            model.error(
+                key,
+                format!("s = {s} lies outside the beam [0, {}]", g.length),
+            )
+        })
+}
+
+fn node_at(model: &Model, g: &BeamGeometry, s: f64, key: &str) -> Result<usize, ModelError> {
+    g.node_at(s, AT_NODE * g.length).ok_or_else(|| {
+        model.error(
+            key,
+            format!(
+                "supports must sit on a node; s = {s} is not a node (nodes are at {:?})",
+                g.node_s()
+            ),
+        )
+    })
+}
+
+/// The nodes of the element at `place` with the weights N_i(ξ) (consistent nodal loads);
+/// a station on a node gives that node alone.
+fn shared_by_nodes(g: &BeamGeometry, place: Place) -> Vec<(usize, f64)> {
+    let nodes = &g.elements[place.element].nodes;
+    let (n, _) = lagrange(nodes.len() - 1, place.xi);
+    let out: Vec<(usize, f64)> = nodes
+        .iter()
+        .zip(n)
+        .filter(|(_, w)| w.abs() > 1e-14)
+        .map(|(&i, w)| (i, w))
+        .collect();
+    out
+}
