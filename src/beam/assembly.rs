@@ -47,6 +47,9 @@ pub struct Linearization {
 
 const HELD: usize = usize::MAX;
 
+/// A follower load's derivative at a node: (node, ∂force/∂θ, ∂moment/∂θ).
+type FollowerBlock = (usize, Matrix3<f64>, Matrix3<f64>);
+
 impl BeamModel {
     /// Assembles `elements` (one per geometry element) with the supports and loads. A node
     /// may appear in several constraints: the held components are united (the last basis wins).
@@ -134,17 +137,16 @@ impl BeamModel {
         let b = &self.basis[node];
         let m = b.transpose() * Vector3::new(v6[3], v6[4], v6[5]);
         let local = [v6[0], v6[1], v6[2], m[0], m[1], m[2]];
-        for a in 0..6 {
-            let f = self.free[node][a];
+        for (&f, v) in self.free[node].iter().zip(local) {
             if f != HELD {
-                out[f] += local[a];
+                out[f] += v;
             }
         }
     }
 
     /// External nodal loads at λ = 1 (6 per node), and for follower loads their derivative
     /// blocks ∂f/∂θ_node (3×3 for the force and the moment rows).
-    fn external(&self) -> (Vec<[f64; 6]>, Vec<(usize, Matrix3<f64>, Matrix3<f64>)>) {
+    fn external(&self) -> (Vec<[f64; 6]>, Vec<FollowerBlock>) {
         let mut f = vec![[0.0; 6]; self.state.x.len()];
         let mut d = Vec::new();
         for load in &self.loads {
