@@ -132,6 +132,11 @@ impl BeamModel {
         self.elements[e].section_at(NodalState { x: &x, c: &c }, xi)
     }
 
+    /// The undeformed section frame at element `e`, ξ.
+    pub fn reference_frame_at(&self, e: usize, xi: f64) -> Matrix3<f64> {
+        self.elements[e].reference_frame_at(xi)
+    }
+
     /// Maps a node's 6-vector (inertial force, spatial moment) to its free dofs.
     fn scatter(&self, node: usize, v6: &[f64; 6], out: &mut [f64]) {
         let b = &self.basis[node];

@@ -71,7 +71,13 @@ pub fn build(model: &Model, quadrature: Quadrature) -> Result<Beam, ModelError> 
         .iter()
         .map(|eg| {
             let x0: Vec<Vector3<f64>> = eg.nodes.iter().map(|&n| geometry.nodes[n]).collect();
-            BeamElement::new(&x0, &eg.frames, eg.length, properties.stiffness, quadrature)
+            BeamElement::new(
+                &x0,
+                &eg.frames,
+                eg.length,
+                (properties.stiffness, properties.mass),
+                quadrature,
+            )
         })
         .collect();
 

@@ -161,6 +161,8 @@ pub struct BeamElement {
     /// Reference strains at the Gauss points.
     eps0: Vec<Vector6<f64>>,
     stiffness: Matrix6<f64>,
+    /// Sectional mass M* = [[m I, η̃*ᵀ], [η̃*, ι*]] (eq. 24), section frame.
+    mass: Matrix6<f64>,
 }
 
 fn k<T: RealField + Copy>(x: f64) -> T {
@@ -173,14 +175,16 @@ fn lift(v: &Vector3<f64>) -> Vector3<Dual64> {
 
 impl BeamElement {
     /// An element of Lagrange `order` with reference node positions `x0`, reference frames
-    /// `frames` (columns b1, b2, b3), arc length `length` and section stiffness C*.
+    /// `frames` (columns b1, b2, b3), arc length `length`, section stiffness C* and sectional
+    /// mass M*.
     pub fn new(
         x0: &[Vector3<f64>],
         frames: &[Matrix3<f64>],
         length: f64,
-        stiffness: Matrix6<f64>,
+        section: (Matrix6<f64>, Matrix6<f64>),
         quadrature: Quadrature,
     ) -> Self {
+        let (stiffness, mass) = section;
         let order = x0.len() - 1;
         let ref_params: Vec<Vector3<f64>> =
             frames.iter().map(crate::rotation::from_matrix).collect();
@@ -204,6 +208,7 @@ impl BeamElement {
             gauss,
             eps0: Vec::new(),
             stiffness,
+            mass,
         };
         let zero = vec![Vector3::zeros(); x0.len()];
         let eps0 = (0..el.gauss.len())
@@ -350,6 +355,106 @@ impl BeamElement {
         (f, kt)
     }
 
+    /// Inertial forces ∫ N_i [f_I; m_I] ds (6 per node) for nodal accelerations `acc` (ẍ_i),
+    /// angular velocities `omega` and angular accelerations `alpha` (spatial), with
+    /// (from ḣ and ġ + ẋ × h of eq. 31, h = m ẋ + ω × η, g = η × ẋ + ι ω):
+    ///   f_I = m ẍ − η̃ ω̇ + ω̃ ω̃ η,   m_I = η̃ ẍ + ι ω̇ + ω̃ ι ω,
+    /// η = Λ η*, ι = Λ ι* Λᵀ (eq. 38). Accelerations and angular velocities are interpolated
+    /// with the shape functions (eq. 33, 37).
+    fn inertia_generic<T: RealField + Copy>(
+        &self,
+        x: &[Vector3<T>],
+        c: &[Vector3<T>],
+        omega: &[Vector3<T>],
+        acc: &[Vector3<T>],
+        alpha: &[Vector3<T>],
+    ) -> Vec<T> {
+        let params = self.local_params(c);
+        let m = k::<T>(self.mass[(0, 0)]);
+        let eta_star =
+            crate::rotation::axial(&self.mass.fixed_view::<3, 3>(3, 0).into_owned()).map(k::<T>);
+        let iota_star = self.mass.fixed_view::<3, 3>(3, 3).into_owned().map(k::<T>);
+        let mut f = vec![T::zero(); 6 * x.len()];
+        for gp in &self.gauss {
+            let s = self.raw_state(x, &params, &gp.n, &gp.dn);
+            let (mut w, mut a, mut al) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+            for i in 0..x.len() {
+                let ni = k::<T>(gp.n[i]);
+                w += omega[i] * ni;
+                a += acc[i] * ni;
+                al += alpha[i] * ni;
+            }
+            let eta = s.frame * eta_star;
+            let iota = s.frame * iota_star * s.frame.transpose();
+            // −η̃ ω̇ = −η × ω̇ = ω̇ × η
+            let fi = a * m + al.cross(&eta) + w.cross(&w.cross(&eta));
+            let mi = eta.cross(&a) + iota * al + w.cross(&(iota * w));
+            let wt = k::<T>(gp.weight);
+            for i in 0..x.len() {
+                let ni = k::<T>(gp.n[i]) * wt;
+                for d in 0..3 {
+                    f[6 * i + d] += fi[d] * ni;
+                    f[6 * i + 3 + d] += mi[d] * ni;
+                }
+            }
+        }
+        f
+    }
+
+    /// Inertial forces at a state with nodal angular velocities `omega`, accelerations `acc`
+    /// and angular accelerations `alpha` (see `inertia_generic`).
+    pub fn inertial_forces(
+        &self,
+        s: NodalState<'_>,
+        omega: &[Vector3<f64>],
+        acc: &[Vector3<f64>],
+        alpha: &[Vector3<f64>],
+    ) -> Vec<f64> {
+        self.inertia_generic(s.x, s.c, omega, acc, alpha)
+    }
+
+    /// The consistent mass matrix ∂f_I/∂[ẍ_j; ω̇_j] = ∫ N_i N_j [[m I, η̃ᵀ], [η̃, ι]] ds
+    /// (eq. 37), spatial.
+    pub fn mass_matrix(&self, s: NodalState<'_>) -> DMatrix<f64> {
+        let n = s.x.len();
+        let params = self.local_params(s.c);
+        let eta_star = crate::rotation::axial(&self.mass.fixed_view::<3, 3>(3, 0).into_owned());
+        let iota_star = self.mass.fixed_view::<3, 3>(3, 3).into_owned();
+        let mut out = DMatrix::zeros(6 * n, 6 * n);
+        for gp in &self.gauss {
+            let st = self.raw_state(s.x, &params, &gp.n, &gp.dn);
+            let et = crate::rotation::skew(&(st.frame * eta_star));
+            let mut ms = Matrix6::zeros();
+            ms.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(Matrix3::identity() * self.mass[(0, 0)]));
+            ms.fixed_view_mut::<3, 3>(0, 3).copy_from(&et.transpose());
+            ms.fixed_view_mut::<3, 3>(3, 0).copy_from(&et);
+            ms.fixed_view_mut::<3, 3>(3, 3)
+                .copy_from(&(st.frame * iota_star * st.frame.transpose()));
+            for i in 0..n {
+                for j in 0..n {
+                    let w = gp.weight * gp.n[i] * gp.n[j];
+                    let mut block = out.view_mut((6 * i, 6 * j), (6, 6));
+                    block += ms * w;
+                }
+            }
+        }
+        out
+    }
+
+    /// The undeformed section frame Λ0(ξ) (the interpolated reference frames).
+    pub fn reference_frame_at(&self, xi: f64) -> Matrix3<f64> {
+        let zero = vec![Vector3::zeros(); self.x0.len()];
+        self.section_at(
+            NodalState {
+                x: &self.x0,
+                c: &zero,
+            },
+            xi,
+        )
+        .frame
+    }
+
     /// The section state at ξ ∈ [−1, 1] (position, frame, strains and loads).
     pub fn section_at(&self, s: NodalState<'_>, xi: f64) -> SectionState<f64> {
         let (n, d) = lagrange(self.order, xi);
@@ -389,6 +494,23 @@ mod tests {
             + Matrix6::from_diagonal(&Vector6::new(1e3, 4e2, 5e2, 80.0, 120.0, 90.0))
     }
 
+    /// Sectional mass of a section with its mass centre off the reference line.
+    fn test_mass() -> Matrix6<f64> {
+        let (m, d2, d3) = (3.0, 0.05, -0.02);
+        let eta = Vector3::new(0.0, m * d2, m * d3);
+        let mut mm = Matrix6::zeros();
+        mm.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * m));
+        mm.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&crate::rotation::skew(&eta));
+        mm.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&crate::rotation::skew(&eta).transpose());
+        mm.fixed_view_mut::<3, 3>(3, 3).copy_from(&Matrix3::new(
+            0.02, 0.0, 0.0, 0.0, 0.012, 0.001, 0.0, 0.001, 0.008,
+        ));
+        mm
+    }
+
     /// A cubic element on an arc of radius 2 in the x1–x2 plane, 0.8 rad long, twisted frames.
     fn curved_element(q: Quadrature) -> (BeamElement, Vec<Vector3<f64>>) {
         let (r, sweep) = (2.0, 0.8);
@@ -404,7 +526,13 @@ mod tests {
             frames.push(Matrix3::from_columns(&[t, b2, t.cross(&b2)]));
         }
         (
-            BeamElement::new(&x0, &frames, r * sweep, anisotropic_stiffness(), q),
+            BeamElement::new(
+                &x0,
+                &frames,
+                r * sweep,
+                (anisotropic_stiffness(), test_mass()),
+                q,
+            ),
             x0,
         )
     }
@@ -485,6 +613,68 @@ mod tests {
     }
 
     #[test]
+    fn inertial_forces_are_linear_in_the_accelerations_through_the_mass_matrix() {
+        let (el, x0) = curved_element(Quadrature::Full);
+        let mut rng = Rng(7);
+        let x: Vec<Vector3<f64>> = x0.iter().map(|p| p + rng.vec(0.1)).collect();
+        let c: Vec<Vector3<f64>> = (0..4)
+            .map(|_| from_rotation_vector(&rng.vec(0.6)))
+            .collect();
+        let st = NodalState { x: &x, c: &c };
+        let zero = vec![Vector3::zeros(); 4];
+        let acc: Vec<Vector3<f64>> = (0..4).map(|_| rng.vec(2.0)).collect();
+        let alpha: Vec<Vector3<f64>> = (0..4).map(|_| rng.vec(3.0)).collect();
+        let f = el.inertial_forces(st, &zero, &acc, &alpha);
+        let m = el.mass_matrix(st);
+        let mut q = nalgebra::DVector::zeros(24);
+        for i in 0..4 {
+            for d in 0..3 {
+                q[6 * i + d] = acc[i][d];
+                q[6 * i + 3 + d] = alpha[i][d];
+            }
+        }
+        let mq = &m * q;
+        for r in 0..24 {
+            assert!((mq[r] - f[r]).abs() < 1e-12 * (1.0 + f[r].abs()), "row {r}");
+        }
+        assert!((&m - m.transpose()).norm() < 1e-12 * m.norm());
+        assert!(m.clone().cholesky().is_some());
+        // a uniform translational acceleration a of the whole element: Σ forces = m L a
+        let a = Vector3::new(0.3, -1.2, 0.7);
+        let f = el.inertial_forces(st, &zero, &vec![a; 4], &zero);
+        let total: Vector3<f64> = (0..4)
+            .map(|i| Vector3::new(f[6 * i], f[6 * i + 1], f[6 * i + 2]))
+            .sum();
+        assert!((total - a * (3.0 * 1.6)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn gyroscopic_moment_of_a_spinning_element() {
+        // straight element spinning about its axis at ω with the mass centre on the axis:
+        // the gyroscopic terms ω̃ιω vanish for a principal axis and f_I = 0; off-axis mass
+        // centre gives the centripetal force m ω² d towards the axis, Σ = m L ω̃ω̃η.
+        let x0: Vec<Vector3<f64>> = (0..4)
+            .map(|i| Vector3::new(i as f64 / 3.0, 0.0, 0.0))
+            .collect();
+        let frames = vec![Matrix3::identity(); 4];
+        let el = BeamElement::new(
+            &x0,
+            &frames,
+            1.0,
+            (anisotropic_stiffness(), test_mass()),
+            Quadrature::Full,
+        );
+        let zero = vec![Vector3::zeros(); 4];
+        let w = Vector3::new(5.0, 0.0, 0.0);
+        let f = el.inertial_forces(NodalState { x: &x0, c: &zero }, &vec![w; 4], &zero, &zero);
+        let total: Vector3<f64> = (0..4)
+            .map(|i| Vector3::new(f[6 * i], f[6 * i + 1], f[6 * i + 2]))
+            .sum();
+        let eta = Vector3::new(0.0, 3.0 * 0.05, 3.0 * -0.02);
+        assert!((total - w.cross(&w.cross(&eta))).norm() < 1e-12);
+    }
+
+    #[test]
     fn strains_are_objective_under_rigid_motion() {
         let (el, x0) = curved_element(Quadrature::Reduced);
         let mut rng = Rng(42);
@@ -525,7 +715,13 @@ mod tests {
             .collect();
         let frames = vec![Matrix3::identity(); 4];
         let c_star = Matrix6::from_diagonal(&Vector6::new(100.0, 50.0, 50.0, 3.0, 2.0, 1.0));
-        let el = BeamElement::new(&x0, &frames, 1.0, c_star, Quadrature::Reduced);
+        let el = BeamElement::new(
+            &x0,
+            &frames,
+            1.0,
+            (c_star, test_mass()),
+            Quadrature::Reduced,
+        );
         let zero = vec![Vector3::zeros(); 4];
         let stretched: Vec<Vector3<f64>> = x0.iter().map(|p| p * 1.01).collect();
         let s = el.section_at(

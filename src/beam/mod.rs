@@ -5,4 +5,5 @@ pub mod assembly;
 pub mod build;
 pub mod element;
 pub mod geometry;
+pub mod output;
 pub mod parts;

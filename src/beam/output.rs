@@ -1,0 +1,124 @@
+//! Outputs of the beam at its sensors and strain points, named as the FMU's output variables
+//! (CONTRACT.md, PRECISIONS.md):
+//! - `<sensor>.u[1..3]`: displacement of the reference line (inertial);
+//! - `<sensor>.theta[1..3]`: rotation vector φ·n of R (undeformed → deformed section frame),
+//!   inertial components, continuous along the path (unwrapped by composition: may exceed π);
+//! - `<sensor>.q[1..4]`: unit quaternion (q0 ≥ 0) of the deformed section frame Λ = R R0;
+//! - `<sensor>.x[1..3]`: absolute position;
+//! - `<point>.eps11 … <point>.gamma12`: 3D strain at a section point (engineering shears,
+//!   deformed section frame).
+
+use super::assembly::BeamModel;
+use super::build::{Place, StrainProbe};
+use super::element::lagrange;
+use crate::rotation::{from_matrix, to_quaternion, RotationVectorUnwrapper};
+use crate::section::recovery::to_output_order;
+use nalgebra::{Matrix3, Vector3};
+
+/// Kinematic outputs at a place.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pose {
+    /// Displacement u = x − x0.
+    pub u: Vector3<f64>,
+    /// Rotation R = Λ Λ0ᵀ from the undeformed to the deformed section frame.
+    pub rotation: Matrix3<f64>,
+    /// Deformed section frame Λ.
+    pub frame: Matrix3<f64>,
+    /// Absolute position x.
+    pub x: Vector3<f64>,
+}
+
+/// The pose of the beam at `place`.
+pub fn pose(model: &BeamModel, place: &Place) -> Pose {
+    let s = model.section_at(place.element, place.xi);
+    let g = model.geometry();
+    let nodes = &g.elements[place.element].nodes;
+    let (n, _) = lagrange(nodes.len() - 1, place.xi);
+    let x0: Vector3<f64> = nodes.iter().zip(&n).map(|(&i, w)| g.nodes[i] * *w).sum();
+    let frame0 = model.reference_frame_at(place.element, place.xi);
+    Pose {
+        u: s.x - x0,
+        rotation: s.frame * frame0.transpose(),
+        frame: s.frame,
+        x: s.x,
+    }
+}
+
+/// The 3D strain [eps11, eps22, eps33, gamma23, gamma13, gamma12] at a strain point.
+pub fn strain(model: &BeamModel, probe: &StrainProbe) -> [f64; 6] {
+    let s = model.section_at(probe.place.element, probe.place.xi);
+    to_output_order(&probe.recovery.strain_of(&s.strain))
+}
+
+/// Output names of a sensor for statics (u, theta, q, x).
+pub fn sensor_names(name: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for (q, n) in [("u", 3), ("theta", 3), ("q", 4), ("x", 3)] {
+        for i in 1..=n {
+            out.push(format!("{name}.{q}[{i}]"));
+        }
+    }
+    out
+}
+
+/// Output names of a strain point.
+pub fn strain_names(name: &str) -> Vec<String> {
+    ["eps11", "eps22", "eps33", "gamma23", "gamma13", "gamma12"]
+        .iter()
+        .map(|c| format!("{name}.{c}"))
+        .collect()
+}
+
+/// Tracks the outputs along a path (load or time), keeping the rotation vectors continuous.
+#[derive(Clone, Debug)]
+pub struct OutputTracker {
+    sensors: Vec<(String, Place)>,
+    strain_points: Vec<StrainProbe>,
+    unwrap: Vec<RotationVectorUnwrapper>,
+}
+
+impl OutputTracker {
+    /// Starts at the reference configuration (all rotation vectors zero).
+    pub fn new(sensors: Vec<(String, Place)>, strain_points: Vec<StrainProbe>) -> Self {
+        let unwrap = sensors
+            .iter()
+            .map(|_| RotationVectorUnwrapper::default())
+            .collect();
+        OutputTracker {
+            sensors,
+            strain_points,
+            unwrap,
+        }
+    }
+
+    /// Names of all outputs, in the order of [`OutputTracker::record`].
+    pub fn names(&self) -> Vec<String> {
+        let mut names = Vec::new();
+        for (s, _) in &self.sensors {
+            names.extend(sensor_names(s));
+        }
+        for p in &self.strain_points {
+            names.extend(strain_names(&p.name));
+        }
+        names
+    }
+
+    /// The outputs at the model's current state; advances the rotation-vector unwrapping,
+    /// so call it at every point of the path, in order.
+    pub fn record(&mut self, model: &BeamModel) -> Vec<f64> {
+        let mut out = Vec::new();
+        for ((_, place), unwrap) in self.sensors.iter().zip(&mut self.unwrap) {
+            let p = pose(model, place);
+            let theta = unwrap.update(&from_matrix(&p.rotation));
+            let q = to_quaternion(&from_matrix(&p.frame));
+            out.extend(p.u.iter());
+            out.extend(theta.iter());
+            out.extend(q.iter());
+            out.extend(p.x.iter());
+        }
+        for probe in &self.strain_points {
+            out.extend(strain(model, probe));
+        }
+        out
+    }
+}
