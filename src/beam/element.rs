@@ -641,7 +641,7 @@ mod tests {
         assert!(m.clone().cholesky().is_some());
         // a uniform translational acceleration a of the whole element: Σ forces = m L a
         let a = Vector3::new(0.3, -1.2, 0.7);
-        let f = el.inertial_forces(st, &zero, &vec![a; 4], &zero);
+        let f = el.inertial_forces(st, &zero, &[a; 4], &zero);
         let total: Vector3<f64> = (0..4)
             .map(|i| Vector3::new(f[6 * i], f[6 * i + 1], f[6 * i + 2]))
             .sum();
@@ -666,7 +666,7 @@ mod tests {
         );
         let zero = vec![Vector3::zeros(); 4];
         let w = Vector3::new(5.0, 0.0, 0.0);
-        let f = el.inertial_forces(NodalState { x: &x0, c: &zero }, &vec![w; 4], &zero, &zero);
+        let f = el.inertial_forces(NodalState { x: &x0, c: &zero }, &[w; 4], &zero, &zero);
         let total: Vector3<f64> = (0..4)
             .map(|i| Vector3::new(f[6 * i], f[6 * i + 1], f[6 * i + 2]))
             .sum();
