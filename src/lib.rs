@@ -3,5 +3,6 @@
 //!
 //! Data flow: model file → section properties → beam model → solver → FMU instance.
 
+pub mod radau;
 pub mod rotation;
 pub mod section;
