@@ -60,9 +60,17 @@
 //! Norms are RMS norms weighted by `atol' + rtol' |y|`. `J` and `M` are reused across
 //! iterations and across steps: after an accepted step a new Jacobian is evaluated only if the
 //! last contraction rate `θ` exceeded [`Options::jacobian_reuse_theta`]; the factorisations are
-//! redone only when `h` or the Jacobian changes (the step size is kept when the controller
-//! proposes a ratio within [`Options::keep_step_band`]). Newton starting values extrapolate the
-//! collocation polynomial of the last accepted step (first step: `Zᵢ = cᵢ h ẏ₀`).
+//! redone only when `h` (beyond a relative `10⁻⁸`, so that `span/count` roundoff does not
+//! count) or the Jacobian changes. The step size is kept when the controller proposes a ratio
+//! within [`Options::keep_step_band`], and the interval to `t_end` is covered by equal steps, so
+//! that landing on a communication point costs at most one refactorisation. Newton starting
+//! values extrapolate the collocation polynomial of the last accepted step (first step:
+//! `Zᵢ = cᵢ h ẏ₀`); after a chart change by `accept` the increments are reused as they are
+//! (exact for translations of the state, first-order for `Δc → 0` re-basing; only the number of
+//! iterations depends on it).
+//!
+//! No heap allocation happens in the step loop (work vectors, LU factors and the faer
+//! workspace are kept), except inside the system's own Jacobian evaluation.
 //!
 //! # Error estimate and step-size control (adaptive mode)
 //!
@@ -206,7 +214,8 @@ pub enum StepMode {
         /// Nominal step size.
         h: f64,
     },
-    /// Error-controlled steps under `rtol`/`atol`, the last one clipped to land on `t_end`.
+    /// Error-controlled steps under `rtol`/`atol`; the remaining interval is split into equal
+    /// steps no larger than the controller's proposal, landing exactly on `t_end`.
     Adaptive,
 }
 
@@ -373,6 +382,8 @@ struct History {
     jac_current: bool,
     /// Step size of the stored stage increments (extrapolation), 0 = none.
     h_prev: f64,
+    /// Step size in the Newton matrices `λ/h M + J` of the cached Jacobian, 0 = none.
+    h_factor: f64,
 }
 
 impl History {
@@ -389,10 +400,11 @@ impl History {
             need_jac: true,
             jac_current: false,
             h_prev: 0.0,
+            h_factor: 0.0,
         }
     }
 
-    const LEN: usize = 11;
+    const LEN: usize = 12;
 
     fn to_slice(self) -> [f64; Self::LEN] {
         let b = |x: bool| if x { 1.0 } else { 0.0 };
@@ -408,6 +420,7 @@ impl History {
             b(self.need_jac),
             b(self.jac_current),
             self.h_prev,
+            self.h_factor,
         ]
     }
 
@@ -425,6 +438,7 @@ impl History {
             need_jac: b(v[8]),
             jac_current: b(v[9]),
             h_prev: v[10],
+            h_factor: v[11],
         }
     }
 }
@@ -441,6 +455,10 @@ pub struct Snapshot {
     chart: Vec<f64>,
     jacobian: Option<(SparseColMat<usize, f64>, SparseColMat<usize, f64>)>,
 }
+
+/// Step sizes within this relative distance share the Newton matrices (the matrices are an
+/// approximation of the exact Newton Jacobian anyway).
+const FACTOR_REUSE_REL: f64 = 1e-8;
 
 /// Tag of the serialised snapshot format.
 const SNAPSHOT_TAG: f64 = 5.0e7 + 1.0;
@@ -598,8 +616,8 @@ pub struct Integrator<S: ImplicitSystem> {
     jy: SparseColMat<usize, f64>,
     jyd: SparseColMat<usize, f64>,
     lin: Option<NewtonMatrices>,
-    /// Step size of the current factorisations.
-    factors_h: Option<f64>,
+    /// The numeric factorisations match the cached Jacobian and `hist.h_factor`.
+    factors_valid: bool,
     work: Work,
     counters: Counters,
 }
@@ -643,8 +661,14 @@ fn wrms(v: &[f64], w: &[f64]) -> f64 {
 /// of blocks is `out.len()/n`, at most 3).
 fn combine(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
     for (ci, oi) in c.iter().zip(out.chunks_exact_mut(n)) {
-        oi.fill(0.0);
-        for (&cij, sj) in ci.iter().zip(src.chunks_exact(n)) {
+        let mut blocks = ci.iter().zip(src.chunks_exact(n));
+        if let Some((&c0, s0)) = blocks.next() {
+            let w = f * c0;
+            for (o, x) in oi.iter_mut().zip(s0) {
+                *o = w * x;
+            }
+        }
+        for (&cij, sj) in blocks {
             let w = f * cij;
             for (o, x) in oi.iter_mut().zip(sj) {
                 *o += w * x;
@@ -714,7 +738,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             jy: empty_matrix(n),
             jyd: empty_matrix(n),
             lin: None,
-            factors_h: None,
+            factors_valid: false,
             work: Work::new(n, s),
             counters: Counters::default(),
             opts,
@@ -787,7 +811,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         self.t = t;
         self.y.copy_from_slice(y);
         self.hist = History::initial();
-        self.factors_h = None;
+        self.factors_valid = false;
         match ydot {
             Some(v) => {
                 self.ydot.copy_from_slice(v);
@@ -832,7 +856,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         self.ydot.copy_from_slice(&snap.ydot);
         self.z_prev.copy_from_slice(&snap.z_prev);
         self.hist = snap.hist;
-        self.factors_h = None;
+        self.factors_valid = false;
         match &snap.jacobian {
             Some((jy, jyd)) => {
                 self.jy = jy.clone();
@@ -961,13 +985,8 @@ impl<S: ImplicitSystem> Integrator<S> {
             if attempts > self.opts.max_steps {
                 return Err(Error::TooManySteps { t: self.t });
             }
-            let remaining = t_end - self.t;
             let h_plan = self.hist.h.min(self.opts.h_max);
-            let (h, t_to, clipped) = if h_plan * 1.0001 >= remaining {
-                (remaining, t_end, true)
-            } else {
-                (h_plan, self.t + h_plan, false)
-            };
+            let (h, t_to) = self.distribute(h_plan, t_end);
             let outcome = match self.newton(h) {
                 Ok(conv) => self.error_test(h, t_to, &conv),
                 Err(Failure::Hard(e)) => return Err(e),
@@ -983,7 +1002,8 @@ impl<S: ImplicitSystem> Integrator<S> {
             };
             match outcome {
                 Ok(()) => {
-                    if clipped {
+                    // A step shortened to fit the interval says nothing against the plan.
+                    if h < h_plan && self.hist.h >= h {
                         self.hist.h = self.hist.h.max(h_plan);
                     }
                 }
@@ -999,6 +1019,23 @@ impl<S: ImplicitSystem> Integrator<S> {
             }
         }
         Ok(())
+    }
+
+    /// Step size and end point of the next step towards `t_end`: the remaining interval is
+    /// split into `m = ⌈remaining/h_plan − 10⁻⁴⌉` equal steps (a step may be stretched by at
+    /// most 10⁻⁴ of itself in total, as RADAU5 stretches its last step; equal steps keep the
+    /// factorisations valid across the interval, where a clipped last step would cost two
+    /// refactorisations per interval). With `h_plan` equal to the previous step, `m` drops by
+    /// one and `h` is unchanged.
+    fn distribute(&self, h_plan: f64, t_end: f64) -> (f64, f64) {
+        let remaining = t_end - self.t;
+        let m = (remaining / h_plan - 1e-4).ceil();
+        if m <= 1.0 {
+            (remaining, t_end)
+        } else {
+            let h = remaining / m;
+            (h, self.t + h)
+        }
     }
 
     /// Automatic initial step `0.01 ‖y₀‖/‖ẏ₀‖` (weighted RMS norms), `10⁻⁶` if either is tiny.
@@ -1105,8 +1142,15 @@ impl<S: ImplicitSystem> Integrator<S> {
         if self.hist.need_jac {
             self.evaluate_jacobian()?;
         }
-        if self.factors_h != Some(h) {
-            self.factor(h)?;
+        // Reuse the factorisations for step sizes equal up to roundoff (e.g. `span/count`).
+        let hf = self.hist.h_factor;
+        let h_mat = if hf > 0.0 && (h - hf).abs() <= FACTOR_REUSE_REL * h {
+            hf
+        } else {
+            h
+        };
+        if !self.factors_valid || h_mat != hf {
+            self.factor(h_mat)?;
         }
         self.starting_values(h);
         for (w, y) in self.work.scale.iter_mut().zip(&self.y) {
@@ -1251,7 +1295,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             .jacobians(self.t, &self.y, &self.ydot, &mut self.jy, &mut self.jyd)
             .map_err(|e| Failure::Hard(Error::System(e)))?;
         self.update_pattern()?;
-        self.factors_h = None;
+        self.factors_valid = false;
         self.hist.need_jac = false;
         self.hist.jac_current = true;
         Ok(())
@@ -1286,7 +1330,7 @@ impl<S: ImplicitSystem> Integrator<S> {
 
     /// Factorise the Newton matrices (and the `s = 2` estimator filter) for step `h`.
     fn factor(&mut self, h: f64) -> Result<(), Failure> {
-        self.factors_h = None;
+        self.factors_valid = false;
         let lin = self
             .lin
             .as_mut()
@@ -1310,7 +1354,8 @@ impl<S: ImplicitSystem> Integrator<S> {
         self.counters.lu_complex += 1;
         lin.factor_complex(c64::new(tab.alpha / h, tab.beta / h), &self.jy, &self.jyd)
             .map_err(lu_failure)?;
-        self.factors_h = Some(h);
+        self.hist.h_factor = h;
+        self.factors_valid = true;
         Ok(())
     }
 
@@ -1403,7 +1448,7 @@ impl<S: ImplicitSystem> Integrator<S> {
                 "singular mass matrix: no consistent ẏ₀".into(),
             ));
         }
-        self.factors_h = None;
+        self.factors_valid = false;
         self.hist.need_jac = true;
         self.hist.jac_current = false;
         Ok(())

@@ -754,24 +754,31 @@ fn radau_save_restore_bit_identical() -> Res {
                 first, second,
                 "{stages:?} {mode:?} refactor {refactor}: in-memory replay"
             );
-            // Replay from the serialised snapshot into a new integrator: bit-identical when the
-            // results depend only on serialised state (refactor_on_advance).
+            // Replay into a new integrator: from the in-memory snapshot (which carries the
+            // cached Jacobian unless refactor_on_advance), and from the serialised snapshot
+            // (no Jacobian; bit-identical when results depend only on serialised state, i.e.
+            // with refactor_on_advance).
+            let mut copies = vec![snap.clone()];
             if refactor {
-                let data = snap.to_vec();
-                let back = Snapshot::from_slice(&data)?;
+                copies.push(Snapshot::from_slice(&snap.to_vec())?);
+            }
+            for copy in copies {
                 let mut other = Integrator::new(
                     Pendulum::new(Chart::Conformal),
                     0.0,
                     &[0.0, 0.0],
                     int.options().clone(),
                 )?;
-                other.restore(&back)?;
+                other.restore(&copy)?;
                 let mut third = Vec::new();
                 for k in 1..=5 {
                     other.advance_to(1.0 + 0.37 * k as f64)?;
                     third.push(bits(&other));
                 }
-                assert_eq!(first, third, "{stages:?} {mode:?}: serialised replay");
+                assert_eq!(
+                    first, third,
+                    "{stages:?} {mode:?} refactor {refactor}: replay in a new integrator"
+                );
             }
         }
     }
@@ -961,4 +968,73 @@ fn radau_rejects_invalid_input() {
         assert!(int.advance_to(0.5).is_err());
         assert!(int.step(-1.0).is_err());
     }
+}
+
+/// The oscillator with a Jacobian pattern that changes at every evaluation (dense, then with
+/// the structural zeros dropped): a new symbolic analysis each time, same results.
+struct ChangingPattern {
+    inner: Oscillator,
+    calls: usize,
+}
+
+impl ImplicitSystem for ChangingPattern {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn residual(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        yd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SystemError> {
+        self.inner.residual(t, y, yd, out)
+    }
+    fn jacobians(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        yd: &[f64],
+        jy: &mut SparseColMat<usize, f64>,
+        jyd: &mut SparseColMat<usize, f64>,
+    ) -> Result<(), SystemError> {
+        self.inner.jacobians(t, y, yd, jy, jyd)?;
+        self.calls += 1;
+        if self.calls % 2 == 0 {
+            let (k, m) = (self.inner.k, self.inner.m);
+            let sym = |rows: Vec<usize>, ptr: Vec<usize>| {
+                SymbolicSparseColMat::new_checked(2, 2, ptr, None, rows)
+            };
+            *jy = SparseColMat::new(sym(vec![1, 0], vec![0, 1, 2]), vec![k, -1.0]);
+            *jyd = SparseColMat::new(sym(vec![0, 1], vec![0, 1, 2]), vec![1.0, m]);
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn radau_jacobian_pattern_change() -> Res {
+    let o = Options {
+        jacobian_reuse_theta: 0.0,
+        ..opts(Stages::Three, StepMode::Fixed { h: 0.05 }, 1e-10, 1e-10)
+    };
+    let mut a = Integrator::new(Oscillator { m: 2.0, k: 8.0 }, 0.0, &[1.0, 0.0], o.clone())?;
+    let sys = ChangingPattern {
+        inner: Oscillator { m: 2.0, k: 8.0 },
+        calls: 0,
+    };
+    let mut b = Integrator::new(sys, 0.0, &[1.0, 0.0], o)?;
+    a.invalidate_jacobian();
+    b.invalidate_jacobian();
+    for k in 1..=4 {
+        a.step(0.05)?;
+        b.invalidate_jacobian();
+        b.step(0.05)?;
+        assert!(
+            close(a.y()[0], b.y()[0], 1e-13) && close(a.y()[1], b.y()[1], 1e-13),
+            "step {k}"
+        );
+    }
+    assert!(b.counters().symbolic >= 4, "{:?}", b.counters());
+    Ok(())
 }
