@@ -94,7 +94,9 @@
 //! `‖err‖` is the RMS norm weighted by `atol' + rtol' max(|y₀|, |y₁|)`. The estimate is
 //! `O(h^{s+1})` while the local error is `O(h^{2s})`; following RADAU5 the user tolerances are
 //! calibrated as `rtol' = 0.1 rtol^{(s+1)/(2s)}` (`rtol^{2/3}` for 3 stages, `rtol^{3/4}` for 2),
-//! `atol' = rtol' atol/rtol`, so that the global error is of the order of the requested tolerance.
+//! `atol' = rtol' atol/rtol`, which makes the local error per step of the order of the requested
+//! tolerance (RADAU5's calibration; measured global errors in the tests: ≲ rtol for 3 stages,
+//! 1–10 rtol for 2 stages).
 //! The step-size controller is RADAU5's: `h_new = h · fac · ‖err‖^{−1/(s+1)}` with
 //! `fac = min(safety, safety (2k_max + 1)/(2k_max + k))` (`k` Newton iterations), the factor
 //! limited to `[1/5, 8]` ([`Options::min_factor`], [`Options::max_factor`]), and Gustafsson's
@@ -909,8 +911,8 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
     }
 
-    /// One step of size `h` (fixed-step semantics: on Newton failure the step is covered by
-    /// halved sub-steps).
+    /// One step of size `h` without error control, in either mode (on Newton failure the step
+    /// is covered by halved sub-steps).
     pub fn step(&mut self, h: f64) -> Result<(), Error> {
         if !gt(h, 0.0) || !h.is_finite() {
             return Err(Error::Invalid(format!("step size {h}")));
