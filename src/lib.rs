@@ -5,5 +5,6 @@
 
 pub mod beam;
 pub mod model;
+pub mod radau;
 pub mod rotation;
 pub mod section;
