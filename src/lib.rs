@@ -5,3 +5,4 @@
 
 pub mod rotation;
 pub mod section;
+pub mod statics;
