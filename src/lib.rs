@@ -8,3 +8,4 @@ pub mod model;
 pub mod radau;
 pub mod rotation;
 pub mod section;
+pub mod statics;
