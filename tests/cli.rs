@@ -179,11 +179,11 @@ fn errors_name_file_line_and_key_with_status_1() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("known: plate"));
 
-    for command in [
-        vec!["static", file],
-        vec!["simulate", file],
-        vec!["export", file, "-o", "x.fmu"],
-    ] {
+    let out = beamfmu(&["static", file]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("has no [beam] table"));
+
+    for command in [vec!["simulate", file], vec!["export", file, "-o", "x.fmu"]] {
         let out = beamfmu(&command);
         assert_eq!(out.status.code(), Some(1), "{command:?}");
         assert!(String::from_utf8_lossy(&out.stderr).contains("not available yet"));
@@ -192,4 +192,43 @@ fn errors_name_file_line_and_key_with_status_1() {
     let out = beamfmu(&["section", "/nonexistent/model.toml"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/model.toml"));
+}
+
+#[test]
+fn static_command_writes_the_load_path_as_csv() {
+    // roll-up (tests/models/rollup.toml, λ = 1): the tip returns to the root, θ3 reads 2π
+    let out = std::env::temp_dir().join(format!("beamfmu-rollup-{}.csv", std::process::id()));
+    let status = beamfmu(&[
+        "static",
+        "tests/models/rollup.toml",
+        "--steps",
+        "20",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let text = std::fs::read_to_string(&out).expect("csv written");
+    let _ = std::fs::remove_file(&out);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert_eq!(header[0], "load_factor");
+    assert_eq!(&header[1..4], ["tip.u[1]", "tip.u[2]", "tip.u[3]"]);
+    assert!(
+        header.contains(&"tip.theta[3]")
+            && header.contains(&"tip.q[4]")
+            && header.contains(&"tip.x[1]")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+        .collect();
+    assert_eq!(rows.len(), 21);
+    let last = rows.last().expect("rows");
+    let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
+    assert!((last[0] - 1.0).abs() < 1e-12);
+    assert!((last[col("tip.u[1]")] + 10.0).abs() < 1e-5);
+    assert!((last[col("tip.theta[3]")] - 2.0 * std::f64::consts::PI).abs() < 1e-6);
 }

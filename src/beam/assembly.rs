@@ -98,6 +98,28 @@ impl BeamModel {
         self.n_free
     }
 
+    /// The round-off level of the residual norm: strains carry a round-off of about
+    /// ε · p² / ℓ_e · |x| (x′ = Σ N_i′ x_i with |N_i′| ~ p/ℓ_e), times the stiffest section
+    /// term, summed over the dofs (×√n), with a safety factor of 10.
+    pub fn residual_floor(&self) -> f64 {
+        let c_max = self
+            .elements
+            .iter()
+            .map(|e| e.stiffness().diagonal().max())
+            .fold(0.0, f64::max);
+        let x_max =
+            self.state.x.iter().map(|x| x.norm()).fold(0.0, f64::max) + self.geometry.length;
+        let (order, shortest) = self
+            .geometry
+            .elements
+            .iter()
+            .fold((1, f64::INFINITY), |acc, e| {
+                (acc.0.max(e.nodes.len() - 1), acc.1.min(e.length))
+            });
+        10.0 * f64::EPSILON * c_max * x_max * (order * order) as f64 / shortest
+            * (self.n_free as f64).sqrt()
+    }
+
     /// The reference geometry.
     pub fn geometry(&self) -> &BeamGeometry {
         &self.geometry

@@ -4,6 +4,7 @@
 pub mod assembly;
 pub mod build;
 pub mod element;
+pub mod equilibrium;
 pub mod geometry;
 pub mod output;
 pub mod parts;

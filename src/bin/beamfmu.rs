@@ -75,7 +75,12 @@ fn main() -> ExitCode {
             section,
             json,
         } => section_command(&model, section.as_deref(), json),
-        Command::Static { model, .. } => not_yet("static", &model),
+        Command::Static {
+            model,
+            steps,
+            arc_length,
+            out,
+        } => static_command(&model, steps, arc_length, out.as_deref()),
         Command::Simulate { model, .. } => not_yet("simulate", &model),
         Command::Export { model, .. } => not_yet("export", &model),
     };
@@ -96,6 +101,68 @@ fn not_yet(command: &str, path: &Path) -> Result<(), String> {
          and is valid)",
         path.display()
     ))
+}
+
+/// `beamfmu static MODEL [--steps N] [--arc-length] [--out FILE.csv]`: the equilibrium path
+/// from the unloaded state to the model's loads (load factor 0 → 1), one CSV row per
+/// converged point, columns named as the FMU outputs.
+fn static_command(
+    path: &Path,
+    steps: Option<usize>,
+    arc_length: bool,
+    out: Option<&Path>,
+) -> Result<(), String> {
+    use beamfmu::beam::{build, element::Quadrature, equilibrium, output::OutputTracker};
+    let model = model::load(path).map_err(|e| e.to_string())?;
+    let mut beam = build::build(&model, Quadrature::Reduced).map_err(|e| e.to_string())?;
+    let tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
+    let mut problem = equilibrium::StaticBeam::new(&mut beam.model, tracker, 0.0);
+    let tolerance = model.solver.tolerance;
+    let report = if arc_length {
+        let path_result =
+            equilibrium::arc_length_path(&mut problem, steps.unwrap_or(100), tolerance)
+                .map_err(|e| e.to_string())?;
+        path_result
+            .limit_points
+            .iter()
+            .map(|l| {
+                format!(
+                    "limit point ({:?}) at load factor {:.9}",
+                    l.kind,
+                    l.lambda()
+                )
+            })
+            .collect::<Vec<_>>()
+    } else {
+        equilibrium::load_path(&mut problem, steps.unwrap_or(10), tolerance)
+            .map_err(|e| e.to_string())?;
+        Vec::new()
+    };
+    for line in &report {
+        eprintln!("{line}");
+    }
+    let mut csv = String::from("load_factor");
+    for name in problem.names() {
+        csv.push(',');
+        csv.push_str(&name);
+    }
+    csv.push('\n');
+    for (lambda, row) in &problem.rows {
+        csv.push_str(&format!("{lambda:.17e}"));
+        for v in row {
+            csv.push_str(&format!(",{v:.17e}"));
+        }
+        csv.push('\n');
+    }
+    match out {
+        Some(file) => {
+            std::fs::write(file, csv).map_err(|e| format!("{}: cannot write: {e}", file.display()))
+        }
+        None => {
+            print!("{csv}");
+            Ok(())
+        }
+    }
 }
 
 /// `beamfmu section MODEL [--section NAME] [--json]`.

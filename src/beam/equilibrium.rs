@@ -1,0 +1,117 @@
+//! Static equilibrium of the assembled beam: the beam as a [`StaticProblem`] of the generic
+//! path followers (load stepping, arc length), recording the outputs at every converged point.
+
+use super::assembly::{BeamModel, BeamState};
+use super::output::OutputTracker;
+use crate::statics::{
+    ArcLength, ArcLengthPath, Evaluation, LoadPath, LoadStepping, ProblemError, StaticProblem,
+    StaticsError,
+};
+
+/// The beam under its loads scaled by λ, recording outputs along the path.
+pub struct StaticBeam<'a> {
+    model: &'a mut BeamModel,
+    tracker: OutputTracker,
+    /// (λ, outputs) at every converged point, starting with the reference state at λ = 0.
+    pub rows: Vec<(f64, Vec<f64>)>,
+}
+
+impl<'a> StaticBeam<'a> {
+    /// Starts at the model's current state, recorded as λ = `lambda0`.
+    pub fn new(model: &'a mut BeamModel, mut tracker: OutputTracker, lambda0: f64) -> Self {
+        let first = tracker.record(model);
+        StaticBeam {
+            model,
+            tracker,
+            rows: vec![(lambda0, first)],
+        }
+    }
+
+    /// The output names (columns of `rows`).
+    pub fn names(&self) -> Vec<String> {
+        self.tracker.names()
+    }
+
+    /// The output tracker (continuous rotation vectors so far).
+    pub fn tracker(&self) -> &OutputTracker {
+        &self.tracker
+    }
+}
+
+impl StaticProblem for StaticBeam<'_> {
+    type Snapshot = BeamState;
+
+    fn dofs(&self) -> usize {
+        self.model.dofs()
+    }
+
+    fn evaluate(&mut self, lambda: f64) -> Result<Evaluation, ProblemError> {
+        let lin = self.model.linearize(lambda);
+        if lin.residual.iter().any(|v| !v.is_finite()) {
+            return Err(ProblemError::new("non-finite residual"));
+        }
+        Ok(Evaluation {
+            residual: lin.residual,
+            tangent: lin.tangent,
+            load: lin.load,
+        })
+    }
+
+    fn apply(&mut self, dx: &[f64]) {
+        self.model.apply(dx);
+    }
+
+    fn save(&self) -> BeamState {
+        self.model.state().clone()
+    }
+
+    fn restore(&mut self, s: &BeamState) {
+        self.model.set_state(s.clone());
+    }
+
+    fn converged(&mut self, lambda: f64) {
+        let row = self.tracker.record(self.model);
+        self.rows.push((lambda, row));
+    }
+}
+
+/// Newton tolerances for the beam: residual relative to the load, `tolerance`, with an
+/// absolute floor at the round-off level of the internal forces
+/// ([`BeamModel::residual_floor`]); the increment criterion keeps the solution accurate.
+fn newton(model: &BeamModel, tolerance: f64) -> crate::statics::Newton {
+    crate::statics::Newton {
+        residual_rel_tol: tolerance,
+        residual_abs_tol: model.residual_floor(),
+        ..Default::default()
+    }
+}
+
+/// Load stepping from λ = 0 to 1 in `steps` steps (with automatic cutting).
+pub fn load_path(
+    beam: &mut StaticBeam<'_>,
+    steps: usize,
+    tolerance: f64,
+) -> Result<LoadPath, StaticsError> {
+    LoadStepping {
+        steps,
+        newton: newton(beam.model, tolerance),
+        ..Default::default()
+    }
+    .run(beam)
+}
+
+/// Arc-length continuation for `steps` steps or until λ reaches 1, refining limit points.
+pub fn arc_length_path(
+    beam: &mut StaticBeam<'_>,
+    steps: usize,
+    tolerance: f64,
+) -> Result<ArcLengthPath, StaticsError> {
+    ArcLength {
+        max_steps: steps,
+        newton: newton(beam.model, tolerance),
+        lambda_max: Some(1.0),
+        refine_limit_points: true,
+        ..Default::default()
+    }
+    .run(beam)
+}
