@@ -561,6 +561,10 @@ pub struct Newton {
     pub increment_abs_tol: f64,
     /// Maximum number of corrections.
     pub max_iterations: usize,
+    /// Minimum number of corrections before convergence is accepted (0: a start point that
+    /// already satisfies the residual test is accepted; 1 makes every solve take a Newton
+    /// correction, for problems whose residual floor may exceed a small load).
+    pub min_iterations: usize,
     /// Diverged when `‖r‖` grew in this many consecutive iterations.
     pub max_growing_iterations: usize,
     /// Diverged when `‖r‖ > max_residual_growth · ‖r₀‖` (`r₀` the first residual of the step).
@@ -575,6 +579,7 @@ impl Default for Newton {
             increment_rel_tol: 1e-6,
             increment_abs_tol: 1e-14,
             max_iterations: 25,
+            min_iterations: 0,
             max_growing_iterations: 3,
             max_residual_growth: 1e8,
         }
@@ -693,7 +698,10 @@ impl Newton {
             let ev = evaluate_checked(problem, lambda, n)
                 .map_err(|r| fail(r, iterations, residual_norm))?;
             residual_norm = norm(&ev.residual);
-            if increment_ok && self.residual_converged(residual_norm, lambda, norm(&ev.load)) {
+            if increment_ok
+                && iterations >= self.min_iterations
+                && self.residual_converged(residual_norm, lambda, norm(&ev.load))
+            {
                 let solution = NewtonSolution {
                     iterations,
                     residual_norm,

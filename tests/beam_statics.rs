@@ -1,7 +1,6 @@
 //! Static beam tests against exact and published solutions (issue 3).
 
 use beamfmu::beam::build::{build, Beam};
-use beamfmu::beam::element::Quadrature;
 use beamfmu::beam::equilibrium::{arc_length_path, load_path, StaticBeam};
 use beamfmu::beam::output::{pose, OutputTracker};
 use beamfmu::model;
@@ -11,7 +10,7 @@ use std::path::Path;
 
 fn beam_from(text: &str) -> Beam {
     let m = model::parse(text, "test.toml", Path::new(".")).expect("valid model");
-    build(&m, Quadrature::Reduced).expect("beam")
+    build(&m).expect("beam")
 }
 
 /// A cantilever along i1 of length `l` with a diagonal section (EA = GA = `ea`, EI = `ei`
@@ -220,7 +219,7 @@ fn paper_arch_limit_load_and_post_buckling_path() {
     // load is 897.0–897.3 (PRECISIONS.md; DaDeppo & Schmidt 1975, Ibrahimbegović 1995); the
     // path continues past it (load decreasing, crown rotating).
     let m = model::load(Path::new("fmu/CircularArch/model.toml")).expect("model");
-    let mut beam = build(&m, Quadrature::Reduced).expect("beam");
+    let mut beam = build(&m).expect("beam");
     let tracker = OutputTracker::new(beam.sensors.clone(), vec![]);
     let mut problem = StaticBeam::new(&mut beam.model, tracker, 0.0);
     let path = arc_length_path(&mut problem, 80, 1e-9).expect("path");
@@ -308,4 +307,39 @@ at = "tip"
     let ra = to_rotation_vector(&from_matrix(&pose(&a.model, &a.sensors[0].1).rotation));
     let rb = to_rotation_vector(&from_matrix(&pose(&b.model, &b.sensors[0].1).rotation));
     assert!((ra - rb).norm() < 1e-9 * (1.0 + ra.norm()));
+}
+
+#[test]
+fn uniform_distributed_load_small_deflection() {
+    // Euler–Bernoulli cantilever under q per length (small load, q L³/EI = 1e-4; shear
+    // flexibility negligible, GA L²/EI = 4e8): tip deflection q L⁴/(8 EI), tip rotation
+    // q L³/(6 EI); load on [a, L] only: the full-span deflection minus that of the load on
+    // [0, a], q a⁴/(8 EI) + q a³ (L − a)/(6 EI) (superposition).
+    let base = cantilever(2.0, 1e9, 10.0, 4, 3, [0.0; 3], [0.0; 3]);
+    let with = |span: &str| {
+        format!("{base}\n[[distributed_load]]\nname = \"q\"\n{span}force = [0.0, 0.0, -1.25e-4]\n")
+    };
+    let (l, ei, q): (f64, f64, f64) = (2.0, 10.0, 1.25e-4);
+    let mut full = beam_from(&with(""));
+    let (u, out) = solve(&mut full, 1);
+    let w_tip = q * l.powi(4) / (8.0 * ei);
+    assert!(
+        (u[2] + w_tip).abs() < 1e-4 * w_tip,
+        "tip {} vs {}",
+        -u[2],
+        w_tip
+    );
+    // rotation about i2: positive (tip bends down along −i3 for a beam along i1)
+    assert!((out[4] - q * l.powi(3) / (6.0 * ei)).abs() < 1e-4 * q * l.powi(3) / (6.0 * ei));
+    // load on the outer half only
+    let mut half = beam_from(&with("from = { s = 1.0 }\n"));
+    let (u, _) = solve(&mut half, 1);
+    let a = l / 2.0;
+    let w_half = w_tip - q * a.powi(4) / (8.0 * ei) - q * a.powi(3) * (l - a) / (6.0 * ei);
+    assert!(
+        (u[2] + w_half).abs() < 1e-4 * w_half,
+        "tip {} vs {}",
+        -u[2],
+        w_half
+    );
 }

@@ -98,9 +98,10 @@ impl BeamModel {
         self.n_free
     }
 
-    /// The round-off level of the residual norm: strains carry a round-off of about
-    /// ε · p² / ℓ_e · |x| (x′ = Σ N_i′ x_i with |N_i′| ~ p/ℓ_e), times the stiffest section
-    /// term, summed over the dofs (×√n), with a safety factor of 10.
+    /// The round-off level of the residual norm: x′ = Σ N_i′ x_i carries a round-off of about
+    /// ε p |x| / ℓ_e (|N_i′| ~ p/ℓ_e), the stiffest section term turns it into a force, summed
+    /// over the dofs (×√n), with a safety factor of 2 (measured floors: 2.8e-7 for the
+    /// roll-up model, 5.3e-6 for 40 quartic elements with EA = 1e7).
     pub fn residual_floor(&self) -> f64 {
         let c_max = self
             .elements
@@ -116,8 +117,7 @@ impl BeamModel {
             .fold((1, f64::INFINITY), |acc, e| {
                 (acc.0.max(e.nodes.len() - 1), acc.1.min(e.length))
             });
-        10.0 * f64::EPSILON * c_max * x_max * (order * order) as f64 / shortest
-            * (self.n_free as f64).sqrt()
+        2.0 * f64::EPSILON * c_max * x_max * order as f64 / shortest * (self.n_free as f64).sqrt()
     }
 
     /// The reference geometry.

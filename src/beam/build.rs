@@ -3,7 +3,7 @@
 //! Errors name the model file's line and key.
 
 use super::assembly::BeamModel;
-use super::element::{lagrange, BeamElement, Quadrature};
+use super::element::{gauss_legendre, lagrange, BeamElement, Quadrature};
 use super::geometry::{self, BeamGeometry, ReferenceLine, Twist};
 use super::parts::{NodeConstraint, PointLoad};
 use crate::model::{self, Dof, Fixity, Model, ModelError, SectionSource};
@@ -42,19 +42,25 @@ pub struct Beam {
     pub sensors: Vec<(String, Place)>,
     /// Strain points.
     pub strain_points: Vec<StrainProbe>,
-    /// For each model load (file order), its index in the model's point loads.
+    /// For each model load and then each distributed load (file order), its index in the
+    /// model's point loads.
     pub loads: Vec<(String, usize)>,
 }
 
 /// Relative tolerance for a station to coincide with a node.
 const AT_NODE: f64 = 1e-9;
 
-/// Builds the beam of `model` (which must have a `[beam]`).
-pub fn build(model: &Model, quadrature: Quadrature) -> Result<Beam, ModelError> {
+/// Builds the beam of `model` (which must have a `[beam]`), with its `quadrature` setting.
+pub fn build(model: &Model) -> Result<Beam, ModelError> {
     let spec = model
         .beam
         .as_ref()
         .ok_or_else(|| model.error("beam", "the model has no [beam] table"))?;
+    let quadrature = if spec.full_quadrature {
+        Quadrature::Full
+    } else {
+        Quadrature::Reduced
+    };
     let geometry = geometry::discretize(
         &reference_line(&spec.line),
         spec.elements,
@@ -107,6 +113,20 @@ pub fn build(model: &Model, quadrature: Quadrature) -> Result<Beam, ModelError> 
         named.push((l.name.clone(), loads.len()));
         loads.push(PointLoad {
             nodes: shared_by_nodes(&geometry, place),
+            force: Vector3::from(l.force),
+            moment: Vector3::from(l.moment),
+            follower: l.follower,
+        });
+    }
+
+    for l in &model.distributed_loads {
+        named.push((l.name.clone(), loads.len()));
+        loads.push(PointLoad {
+            nodes: span_weights(
+                &geometry,
+                l.from.arc_length(length),
+                l.to.arc_length(length),
+            ),
             force: Vector3::from(l.force),
             moment: Vector3::from(l.moment),
             follower: l.follower,
@@ -247,4 +267,30 @@ fn shared_by_nodes(g: &BeamGeometry, place: Place) -> Vec<(usize, f64)> {
         .map(|(&i, w)| (i, w))
         .collect();
     out
+}
+
+/// Consistent nodal weights ∫ N_i ds of a uniform load per length over [a, b]: each element's
+/// overlap with the span integrated by Gauss–Legendre (exact for the polynomial N_i).
+fn span_weights(g: &BeamGeometry, a: f64, b: f64) -> Vec<(usize, f64)> {
+    let mut weights: Vec<(usize, f64)> = Vec::new();
+    for el in &g.elements {
+        let (lo, hi) = (a.max(el.s_start), b.min(el.s_start + el.length));
+        if hi <= lo {
+            continue;
+        }
+        let order = el.nodes.len() - 1;
+        for (t, w) in gauss_legendre(order + 1) {
+            let s = 0.5 * (lo + hi) + 0.5 * (hi - lo) * t;
+            let xi = 2.0 * (s - el.s_start) / el.length - 1.0;
+            let (n, _) = lagrange(order, xi);
+            for (&node, ni) in el.nodes.iter().zip(n) {
+                let v = ni * w * 0.5 * (hi - lo);
+                match weights.iter_mut().find(|(k, _)| *k == node) {
+                    Some(entry) => entry.1 += v,
+                    None => weights.push((node, v)),
+                }
+            }
+        }
+    }
+    weights
 }

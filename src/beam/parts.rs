@@ -65,11 +65,12 @@ impl NodeConstraint {
     }
 }
 
-/// A point force and moment acting at a station, shared by the nodes of its element with the
-/// weights N_i(ξ) (the consistent nodal loads of the test functions of eq. 33).
+/// A force and moment shared by nodes with weights: a point load at a station with the
+/// weights N_i(ξ) of its element (summing to 1), or a load per unit length with the weights
+/// ∫ N_i ds over its span (the consistent nodal loads of the test functions of eq. 33).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointLoad {
-    /// (node, weight) pairs; weights sum to 1.
+    /// (node, weight) pairs.
     pub nodes: Vec<(usize, f64)>,
     /// Force (N): inertial components if dead, components in the undeformed section frame
     /// rotated with the nodes if follower.

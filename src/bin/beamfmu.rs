@@ -112,9 +112,9 @@ fn static_command(
     arc_length: bool,
     out: Option<&Path>,
 ) -> Result<(), String> {
-    use beamfmu::beam::{build, element::Quadrature, equilibrium, output::OutputTracker};
+    use beamfmu::beam::{build, equilibrium, output::OutputTracker};
     let model = model::load(path).map_err(|e| e.to_string())?;
-    let mut beam = build::build(&model, Quadrature::Reduced).map_err(|e| e.to_string())?;
+    let mut beam = build::build(&model).map_err(|e| e.to_string())?;
     let tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
     let mut problem = equilibrium::StaticBeam::new(&mut beam.model, tracker, 0.0);
     let tolerance = model.solver.tolerance;

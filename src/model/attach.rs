@@ -4,9 +4,12 @@
 use super::error::{Checked, Fault};
 use super::names::find;
 use super::parts::{
-    Beam, Load, Section, SectionSource, Sensor, Station, StrainPoint, Support, Twist,
+    Beam, DistributedLoad, Load, Section, SectionSource, Sensor, Station, StrainPoint, Support,
+    Twist,
 };
-use super::schema::{BeamEnd, BeamEntry, ModelFile, StationEntry, StrainPointEntry};
+use super::schema::{
+    BeamEnd, BeamEntry, ModelFile, QuadratureEntry, StationEntry, StrainPointEntry,
+};
 use super::validate::{beam_line, fixity};
 use nalgebra::Vector3;
 
@@ -18,6 +21,8 @@ pub(crate) struct OnBeam {
     pub supports: Vec<Support>,
     /// `[[load]]`s.
     pub loads: Vec<Load>,
+    /// `[[distributed_load]]`s.
+    pub distributed_loads: Vec<DistributedLoad>,
     /// `[[sensor]]`s.
     pub sensors: Vec<Sensor>,
     /// `[[strain_point]]`s.
@@ -30,6 +35,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         let placed = [
             ("support", file.support.len()),
             ("load", file.load.len()),
+            ("distributed_load", file.distributed_load.len()),
             ("sensor", file.sensor.len()),
             ("strain_point", file.strain_point.len()),
         ];
@@ -43,6 +49,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
             beam: None,
             supports: Vec::new(),
             loads: Vec::new(),
+            distributed_loads: Vec::new(),
             sensors: Vec::new(),
             strain_points: Vec::new(),
         });
@@ -76,6 +83,41 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
             })
         })
         .collect::<Checked<Vec<_>>>()?;
+    let distributed_loads = file
+        .distributed_load
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            let key = format!("distributed_load[{}]", i + 1);
+            let from = match l.from {
+                Some(e) => station(&format!("{key}.from"), e, length)?,
+                None => Station::Root,
+            };
+            let to = match l.to {
+                Some(e) => station(&format!("{key}.to"), e, length)?,
+                None => Station::Tip,
+            };
+            if to.arc_length(length) <= from.arc_length(length) {
+                return Err(Fault::new(
+                    format!("{key}.to"),
+                    format!(
+                        "the loaded span must have a positive length: to (s = {}) must lie \
+                         after from (s = {})",
+                        to.arc_length(length),
+                        from.arc_length(length)
+                    ),
+                ));
+            }
+            Ok(DistributedLoad {
+                name: l.name.clone(),
+                from,
+                to,
+                force: l.force,
+                moment: l.moment,
+                follower: l.follower,
+            })
+        })
+        .collect::<Checked<Vec<_>>>()?;
     let sensors = file
         .sensor
         .iter()
@@ -97,6 +139,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         beam: Some(beam),
         supports,
         loads,
+        distributed_loads,
         sensors,
         strain_points,
     })
@@ -127,6 +170,7 @@ fn beam(b: &BeamEntry, sections: &[Section]) -> Checked<Beam> {
         section,
         x2,
         twist,
+        full_quadrature: b.quadrature == QuadratureEntry::Full,
     })
 }
 

@@ -48,6 +48,7 @@ pub(crate) fn build(file: &ModelFile, base_dir: &Path, locator: Locator) -> Chec
         beam: parts.beam,
         supports: parts.supports,
         loads: parts.loads,
+        distributed_loads: parts.distributed_loads,
         sensors: parts.sensors,
         strain_points: parts.strain_points,
         solver,

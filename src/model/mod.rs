@@ -27,7 +27,9 @@
 //! - `[solver]` and `[beam]` are optional (the `section` command needs neither); `[solver]`
 //!   defaults: `analysis = "dynamic"`, `integrator = "radau2"`, `tolerance = 1e-8`, no `dt`.
 //!
-//! Not yet accepted: distributed loads.
+//! - `[[distributed_load]]` (name, `from`/`to` stations defaulting to root/tip, `force` and
+//!   `moment` per length, `follower`): FMU inputs `<name>.f[i]`, `<name>.m[i]`;
+//! - `[beam] quadrature = "reduced" | "full"` (p or p + 1 Gauss points; default reduced).
 
 mod attach;
 mod build;
@@ -44,8 +46,8 @@ mod validate;
 
 pub use error::ModelError;
 pub use parts::{
-    Analysis, Beam, Dof, Fixity, Integrator, Load, ReferenceLine, Section, SectionSource, Sensor,
-    Solver, Station, StrainPoint, Support, Twist,
+    Analysis, Beam, DistributedLoad, Dof, Fixity, Integrator, Load, ReferenceLine, Section,
+    SectionSource, Sensor, Solver, Station, StrainPoint, Support, Twist,
 };
 pub use properties::from_matrices;
 
@@ -72,6 +74,8 @@ pub struct Model {
     pub supports: Vec<Support>,
     /// The `[[load]]`s.
     pub loads: Vec<Load>,
+    /// The `[[distributed_load]]`s.
+    pub distributed_loads: Vec<DistributedLoad>,
     /// The `[[sensor]]`s.
     pub sensors: Vec<Sensor>,
     /// The `[[strain_point]]`s.

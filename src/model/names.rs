@@ -70,6 +70,7 @@ const LOAD: &[&str] = &["F", "M"];
 const SENSOR: &[&str] = &["u", "theta", "v", "omega", "q", "x", "a"];
 const STRAIN_POINT: &[&str] = &["eps11", "eps22", "eps33", "gamma23", "gamma13", "gamma12"];
 const SUPPORT: &[&str] = &["F", "M"];
+const DISTRIBUTED_LOAD: &[&str] = &["f", "m"];
 const ISOTROPIC: &[&str] = &["E", "nu", "rho"];
 const ORTHOTROPIC: &[&str] = &["E", "G", "nu", "rho"];
 
@@ -87,6 +88,13 @@ pub(crate) fn check_fmu_variables(file: &ModelFile) -> Checked {
     }
     for (i, l) in file.load.iter().enumerate() {
         parts.push((format!("load[{}]", i + 1), &l.name, LOAD));
+    }
+    for (i, l) in file.distributed_load.iter().enumerate() {
+        parts.push((
+            format!("distributed_load[{}]", i + 1),
+            &l.name,
+            DISTRIBUTED_LOAD,
+        ));
     }
     for (i, s) in file.support.iter().enumerate() {
         if let Some(name) = &s.name {

@@ -52,6 +52,8 @@ pub struct Beam {
     pub x2: [f64; 3],
     /// Pretwist, if any.
     pub twist: Option<Twist>,
+    /// Full (p + 1 points) instead of reduced (p points) Gauss quadrature.
+    pub full_quadrature: bool,
 }
 
 /// The beam's reference line.
@@ -214,6 +216,23 @@ pub struct Load {
     /// Moment start values (N·m).
     pub moment: [f64; 3],
     /// Turns with the section when true, else fixed in the inertial frame.
+    pub follower: bool,
+}
+
+/// A `[[distributed_load]]`: force and moment per unit length, each an FMU input port.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DistributedLoad {
+    /// Name.
+    pub name: String,
+    /// Start of the span.
+    pub from: Station,
+    /// End of the span (after `from`).
+    pub to: Station,
+    /// Force per length start values (N/m).
+    pub force: [f64; 3],
+    /// Moment per length start values (N·m/m).
+    pub moment: [f64; 3],
+    /// Turns with the section when true.
     pub follower: bool,
 }
 

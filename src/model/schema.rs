@@ -25,6 +25,9 @@ pub(crate) struct ModelFile {
     /// `[[load]]`.
     #[serde(default)]
     pub load: Vec<LoadEntry>,
+    /// `[[distributed_load]]`.
+    #[serde(default)]
+    pub distributed_load: Vec<DistributedLoadEntry>,
     /// `[[sensor]]`.
     #[serde(default)]
     pub sensor: Vec<SensorEntry>,
@@ -224,6 +227,20 @@ pub(crate) struct BeamEntry {
     pub x2: [f64; 3],
     /// Pretwist law.
     pub twist: Option<TwistEntry>,
+    /// Gauss quadrature along the elements: "reduced" (p points, default) or "full" (p + 1).
+    #[serde(default)]
+    pub quadrature: QuadratureEntry,
+}
+
+/// `quadrature = "reduced" | "full"`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum QuadratureEntry {
+    /// p Gauss points for order p.
+    #[default]
+    Reduced,
+    /// p + 1 Gauss points.
+    Full,
 }
 
 fn default_order() -> usize {
@@ -335,6 +352,27 @@ pub(crate) struct LoadEntry {
     #[serde(default)]
     pub force: [f64; 3],
     /// Start values of the moment inputs (N·m), default 0.
+    #[serde(default)]
+    pub moment: [f64; 3],
+    /// Follows the section's rotation when true.
+    #[serde(default)]
+    pub follower: bool,
+}
+
+/// `[[distributed_load]]`: force and moment per unit length over `[from, to]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct DistributedLoadEntry {
+    /// Name: the FMU inputs `<name>.f[i]`, `<name>.m[i]`.
+    pub name: String,
+    /// Start of the loaded span (default: the root).
+    pub from: Option<StationEntry>,
+    /// End of the loaded span (default: the tip).
+    pub to: Option<StationEntry>,
+    /// Start values of the force per length (N/m), default 0.
+    #[serde(default)]
+    pub force: [f64; 3],
+    /// Start values of the moment per length (N·m/m), default 0.
     #[serde(default)]
     pub moment: [f64; 3],
     /// Follows the section's rotation when true.

@@ -28,6 +28,10 @@ fn names(file: &ModelFile) -> Checked {
         ),
         ("load", indexed(file.load.iter().map(|l| Some(&*l.name)))),
         (
+            "distributed_load",
+            indexed(file.distributed_load.iter().map(|l| Some(&*l.name))),
+        ),
+        (
             "sensor",
             indexed(file.sensor.iter().map(|s| Some(&*s.name))),
         ),
