@@ -8,4 +8,5 @@ pub mod model;
 pub mod radau;
 pub mod rotation;
 pub mod section;
+pub mod simulation;
 pub mod statics;

@@ -196,6 +196,16 @@ impl BeamModel {
         (f, d)
     }
 
+    /// The external load vector f_ext over the free dofs at the current state.
+    pub fn external_vector(&self) -> Vec<f64> {
+        let (fext, _) = self.external();
+        let mut out = vec![0.0; self.n_free];
+        for (node, v) in fext.iter().enumerate() {
+            self.scatter(node, v, &mut out);
+        }
+        out
+    }
+
     /// r = f_int − λ f_ext over the free dofs.
     pub fn residual(&self, lambda: f64) -> Vec<f64> {
         let mut r = vec![0.0; self.n_free];

@@ -91,6 +91,18 @@ impl OutputTracker {
         }
     }
 
+    /// The current continuous rotation vectors, one per sensor.
+    pub fn thetas(&self) -> Vec<Vector3<f64>> {
+        self.unwrap.iter().map(|u| u.theta()).collect()
+    }
+
+    /// Sets the continuous rotation vectors (from [`OutputTracker::thetas`]).
+    pub fn set_thetas(&mut self, thetas: &[Vector3<f64>]) {
+        for (u, t) in self.unwrap.iter_mut().zip(thetas) {
+            *u = RotationVectorUnwrapper::new(*t);
+        }
+    }
+
     /// Names of all outputs, in the order of [`OutputTracker::record`].
     pub fn names(&self) -> Vec<String> {
         let mut names = Vec::new();

@@ -1,0 +1,350 @@
+//! A model file's beam and solver advancing in communication steps: the object the FMU
+//! instance drives and `beamfmu simulate` runs. Inputs are the loads (`<load>.F[i]`,
+//! `<load>.M[i]`, `<dload>.f[i]`, `<dload>.m[i]`), held over a step; outputs refer to the end
+//! of the step (see [`crate::beam::output`]).
+//!
+//! `analysis = "static"`: each step solves the equilibrium under the current inputs, starting
+//! from the previous equilibrium (load continued from the previous inputs to the new ones,
+//! with automatic step cutting). On failure the state is left at the previous point.
+
+use crate::beam::assembly::{BeamModel, BeamState};
+use crate::beam::build::{build, Beam};
+use crate::beam::output::OutputTracker;
+use crate::model::{Analysis, Model, ModelError};
+use crate::statics::{Evaluation, LoadStepping, Newton, ProblemError, StaticProblem};
+use nalgebra::Vector3;
+use std::fmt;
+
+/// Why a step failed; the simulation state is unchanged.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulationError(pub String);
+
+impl fmt::Display for SimulationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for SimulationError {}
+
+/// Everything that evolves: the beam state, the inputs, the time and the outputs.
+#[derive(Clone, Debug)]
+pub struct SimulationState {
+    beam: BeamState,
+    tracker: OutputTracker,
+    inputs: Vec<f64>,
+    outputs: Vec<f64>,
+    time: f64,
+    /// Inputs at the last equilibrium (the start of the next load continuation).
+    solved_inputs: Vec<f64>,
+}
+
+/// A beam with its solver, stepping in time.
+pub struct Simulation {
+    beam: Beam,
+    analysis: Analysis,
+    tolerance: f64,
+    dt: f64,
+    input_names: Vec<String>,
+    state: SimulationState,
+}
+
+/// Format of the serialized state, version 1: magic, version, then little-endian f64 arrays.
+const MAGIC: &[u8; 8] = b"BEAMFMU\x01";
+
+impl Simulation {
+    /// Builds the simulation of a checked model (the beam, its section analysis, the loads
+    /// at their start values). The initial outputs are those of the unloaded reference
+    /// state; call [`Simulation::advance`] with h = 0 to apply the start loads in statics.
+    pub fn from_model(model: &Model) -> Result<Simulation, ModelError> {
+        let beam = build(model)?;
+        let mut input_names = Vec::new();
+        let mut inputs = Vec::new();
+        for l in &model.loads {
+            for (q, v) in [("F", l.force), ("M", l.moment)] {
+                for (i, x) in v.iter().enumerate() {
+                    input_names.push(format!("{}.{q}[{}]", l.name, i + 1));
+                    inputs.push(*x);
+                }
+            }
+        }
+        for l in &model.distributed_loads {
+            for (q, v) in [("f", l.force), ("m", l.moment)] {
+                for (i, x) in v.iter().enumerate() {
+                    input_names.push(format!("{}.{q}[{}]", l.name, i + 1));
+                    inputs.push(*x);
+                }
+            }
+        }
+        let mut tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
+        let outputs = tracker.record(&beam.model);
+        let zero = vec![0.0; inputs.len()];
+        Ok(Simulation {
+            analysis: model.solver.analysis,
+            tolerance: model.solver.tolerance,
+            dt: model.solver.dt.unwrap_or(f64::INFINITY),
+            input_names,
+            state: SimulationState {
+                beam: beam.model.state().clone(),
+                tracker,
+                inputs,
+                outputs,
+                time: 0.0,
+                solved_inputs: zero,
+            },
+            beam,
+        })
+    }
+
+    /// Names of the inputs, in the order of [`Simulation::inputs`].
+    pub fn input_names(&self) -> Vec<String> {
+        self.input_names.clone()
+    }
+
+    /// Names of the outputs, in the order of [`Simulation::outputs`].
+    pub fn output_names(&self) -> Vec<String> {
+        self.state.tracker.names()
+    }
+
+    /// Current input values.
+    pub fn inputs(&self) -> &[f64] {
+        &self.state.inputs
+    }
+
+    /// Sets input `i` (held over the next step).
+    pub fn set_input(&mut self, i: usize, v: f64) {
+        if let Some(x) = self.state.inputs.get_mut(i) {
+            *x = v;
+        }
+    }
+
+    /// Outputs at the current time.
+    pub fn outputs(&self) -> &[f64] {
+        &self.state.outputs
+    }
+
+    /// Current time.
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+
+    /// Internal step (∞ for a static model without `dt`).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The kind of analysis each step performs.
+    pub fn analysis(&self) -> Analysis {
+        self.analysis
+    }
+
+    /// Advances by `h` ≥ 0. On error the state is unchanged.
+    pub fn advance(&mut self, h: f64) -> Result<(), SimulationError> {
+        if !(h.is_finite() && h >= 0.0) {
+            return Err(SimulationError(format!(
+                "step size must be finite and ≥ 0, got {h}"
+            )));
+        }
+        if let Some(i) = self.state.inputs.iter().position(|v| !v.is_finite()) {
+            return Err(SimulationError(format!(
+                "input {} is not finite ({})",
+                self.input_names[i], self.state.inputs[i]
+            )));
+        }
+        match self.analysis {
+            Analysis::Static => self.static_step()?,
+            Analysis::Dynamic => {
+                return Err(SimulationError(
+                    "dynamic analysis is not available yet in this build".into(),
+                ))
+            }
+        }
+        self.state.time += h;
+        Ok(())
+    }
+
+    /// Equilibrium under the current inputs, continued from the last solved inputs.
+    fn static_step(&mut self) -> Result<(), SimulationError> {
+        let before = self.state.beam.clone();
+        let mut problem = Continuation {
+            model: &mut self.beam.model,
+            loads: &self.beam.loads,
+            from: &self.state.solved_inputs,
+            to: &self.state.inputs,
+        };
+        problem.model.set_state(before.clone());
+        let stepping = LoadStepping {
+            steps: 1,
+            newton: Newton {
+                residual_rel_tol: self.tolerance,
+                residual_abs_tol: problem.model.residual_floor(),
+                min_iterations: 1,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        match stepping.run(&mut problem) {
+            Ok(_) => {
+                self.state.beam = self.beam.model.state().clone();
+                self.state.outputs = self.state.tracker.record(&self.beam.model);
+                self.state.solved_inputs = self.state.inputs.clone();
+                Ok(())
+            }
+            Err(e) => {
+                self.beam.model.set_state(before);
+                Err(SimulationError(format!(
+                    "static equilibrium not found: {e}"
+                )))
+            }
+        }
+    }
+
+    /// A copy of the evolving state.
+    pub fn snapshot(&self) -> SimulationState {
+        self.state.clone()
+    }
+
+    /// Returns to a state from [`Simulation::snapshot`].
+    pub fn restore(&mut self, s: &SimulationState) {
+        self.state = s.clone();
+        self.beam.model.set_state(self.state.beam.clone());
+    }
+
+    /// The evolving state as bytes (versioned, checked on reading).
+    pub fn state_to_bytes(&self) -> Vec<u8> {
+        let mut v: Vec<f64> = vec![self.state.time];
+        for x in self.state.beam.x.iter().chain(&self.state.beam.c) {
+            v.extend(x.iter());
+        }
+        v.extend(
+            self.state
+                .tracker
+                .thetas()
+                .iter()
+                .flat_map(|t| t.iter().copied()),
+        );
+        v.extend(&self.state.inputs);
+        v.extend(&self.state.outputs);
+        v.extend(&self.state.solved_inputs);
+        let mut out = MAGIC.to_vec();
+        out.extend((v.len() as u64).to_le_bytes());
+        for x in &v {
+            out.extend(x.to_le_bytes());
+        }
+        out
+    }
+
+    /// Restores a state written by [`Simulation::state_to_bytes`] of the same model.
+    pub fn state_from_bytes(&mut self, b: &[u8]) -> Result<(), SimulationError> {
+        let bad = |why: &str| SimulationError(format!("not a state of this model: {why}"));
+        if b.len() < 16 || &b[..8] != MAGIC {
+            return Err(bad("wrong header"));
+        }
+        let mut len = [0u8; 8];
+        len.copy_from_slice(&b[8..16]);
+        let n = u64::from_le_bytes(len) as usize;
+        let nodes = self.state.beam.x.len();
+        let sensors = self.state.tracker.thetas().len();
+        let (ni, no) = (self.state.inputs.len(), self.state.outputs.len());
+        let expect = 1 + 6 * nodes + 3 * sensors + 2 * ni + no;
+        if n != expect || b.len() != 16 + 8 * n {
+            return Err(bad("wrong size"));
+        }
+        let v: Vec<f64> = b[16..]
+            .chunks_exact(8)
+            .map(|c| {
+                let mut a = [0u8; 8];
+                a.copy_from_slice(c);
+                f64::from_le_bytes(a)
+            })
+            .collect();
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(bad("non-finite value"));
+        }
+        let mut it = v.into_iter();
+        let mut take = |k: usize| -> Vec<f64> { (&mut it).take(k).collect() };
+        let time = take(1)[0];
+        let vec3 = |d: Vec<f64>| -> Vec<Vector3<f64>> {
+            d.chunks_exact(3)
+                .map(|c| Vector3::new(c[0], c[1], c[2]))
+                .collect()
+        };
+        let x = vec3(take(3 * nodes));
+        let c = vec3(take(3 * nodes));
+        let thetas = vec3(take(3 * sensors));
+        let inputs = take(ni);
+        let outputs = take(no);
+        let solved = take(ni);
+        self.state.time = time;
+        self.state.beam = BeamState { x, c };
+        self.state.tracker.set_thetas(&thetas);
+        self.state.inputs = inputs;
+        self.state.outputs = outputs;
+        self.state.solved_inputs = solved;
+        self.beam.model.set_state(self.state.beam.clone());
+        Ok(())
+    }
+}
+
+/// The loads continued linearly from the inputs `from` (λ = 0) to `to` (λ = 1):
+/// r(x, λ) = f_int(x) − f_ext(x; from + λ (to − from)).
+struct Continuation<'a> {
+    model: &'a mut BeamModel,
+    loads: &'a [(String, usize)],
+    from: &'a [f64],
+    to: &'a [f64],
+}
+
+impl Continuation<'_> {
+    /// Sets the model's load values from an input vector (6 per load, file order).
+    fn set_loads(&mut self, values: &[f64]) {
+        let loads = self.model.loads_mut();
+        for (k, (_, index)) in self.loads.iter().enumerate() {
+            let v = &values[6 * k..6 * k + 6];
+            loads[*index].force = Vector3::new(v[0], v[1], v[2]);
+            loads[*index].moment = Vector3::new(v[3], v[4], v[5]);
+        }
+    }
+}
+
+impl StaticProblem for Continuation<'_> {
+    type Snapshot = BeamState;
+
+    fn dofs(&self) -> usize {
+        self.model.dofs()
+    }
+
+    fn evaluate(&mut self, lambda: f64) -> Result<Evaluation, ProblemError> {
+        let delta: Vec<f64> = self.to.iter().zip(self.from).map(|(b, a)| b - a).collect();
+        self.set_loads(&delta);
+        let load = self.model.external_vector();
+        let current: Vec<f64> = self
+            .from
+            .iter()
+            .zip(&delta)
+            .map(|(a, d)| a + lambda * d)
+            .collect();
+        self.set_loads(&current);
+        let lin = self.model.linearize(1.0);
+        if lin.residual.iter().any(|v| !v.is_finite()) {
+            return Err(ProblemError::new("non-finite residual"));
+        }
+        Ok(Evaluation {
+            residual: lin.residual,
+            tangent: lin.tangent,
+            load,
+        })
+    }
+
+    fn apply(&mut self, dx: &[f64]) {
+        self.model.apply(dx);
+    }
+
+    fn save(&self) -> BeamState {
+        self.model.state().clone()
+    }
+
+    fn restore(&mut self, s: &BeamState) {
+        self.model.set_state(s.clone());
+    }
+}
