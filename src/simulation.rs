@@ -5,12 +5,17 @@
 //!
 //! `analysis = "static"`: each step solves the equilibrium under the current inputs, starting
 //! from the previous equilibrium (load continued from the previous inputs to the new ones,
-//! with automatic step cutting). On failure the state is left at the previous point.
+//! with automatic step cutting). `analysis = "dynamic"`: Radau IIA (2 or 3 stages) with the
+//! fixed internal step dt: a step of h takes ⌈h/dt⌉ equal sub-steps, starting at rest with
+//! the loads at their input values (applied suddenly at t = 0). On failure the state is left
+//! at the previous point.
 
 use crate::beam::assembly::{BeamModel, BeamState};
-use crate::beam::build::{build, Beam};
+use crate::beam::build::build;
+use crate::beam::dynamics::BeamDynamics;
 use crate::beam::output::OutputTracker;
-use crate::model::{Analysis, Model, ModelError};
+use crate::model::{Analysis, Integrator as Scheme, Model, ModelError};
+use crate::radau::{Integrator, Options, Snapshot, Stages, StepMode};
 use crate::statics::{Evaluation, LoadStepping, Newton, ProblemError, StaticProblem};
 use nalgebra::Vector3;
 use std::fmt;
@@ -31,6 +36,8 @@ impl std::error::Error for SimulationError {}
 #[derive(Clone, Debug)]
 pub struct SimulationState {
     beam: BeamState,
+    /// The integrator's state (dynamic analysis).
+    integrator: Option<Snapshot>,
     tracker: OutputTracker,
     inputs: Vec<f64>,
     outputs: Vec<f64>,
@@ -39,9 +46,19 @@ pub struct SimulationState {
     solved_inputs: Vec<f64>,
 }
 
+/// What advances the beam.
+enum Engine {
+    /// Equilibrium per step.
+    Static(BeamModel),
+    /// Time integration.
+    Dynamic(Box<Integrator<BeamDynamics>>),
+}
+
 /// A beam with its solver, stepping in time.
 pub struct Simulation {
-    beam: Beam,
+    engine: Engine,
+    /// For each model load (then distributed load), its index in the beam's point loads.
+    loads: Vec<(String, usize)>,
     analysis: Analysis,
     tolerance: f64,
     dt: f64,
@@ -76,24 +93,62 @@ impl Simulation {
                 }
             }
         }
+        let analysis = model.solver.analysis;
+        let dt = model.solver.dt.unwrap_or(f64::INFINITY);
         let mut tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
+        let beam_state = beam.model.state().clone();
         let outputs = tracker.record(&beam.model);
+        let (engine, integrator) = match analysis {
+            Analysis::Static => (Engine::Static(beam.model), None),
+            Analysis::Dynamic => {
+                if !dt.is_finite() {
+                    return Err(model.error(
+                        "solver.dt",
+                        "a dynamic analysis needs the internal step dt > 0",
+                    ));
+                }
+                tracker = tracker.dynamic();
+                let mut system = BeamDynamics::new(beam.model);
+                set_loads(system.model_mut(), &beam.loads, &inputs);
+                let y0 = system.rest_state();
+                let options = Options {
+                    stages: match model.solver.integrator {
+                        Scheme::Radau2 => Stages::Two,
+                        Scheme::Radau3 => Stages::Three,
+                    },
+                    mode: StepMode::Fixed { h: dt },
+                    rtol: model.solver.tolerance,
+                    atol: model.solver.tolerance,
+                    refactor_on_advance: true,
+                    ..Default::default()
+                };
+                let integ = Integrator::new(system, 0.0, &y0, options).map_err(|e| {
+                    model.error("solver", format!("cannot start the integration: {e}"))
+                })?;
+                let snap = integ.save();
+                (Engine::Dynamic(Box::new(integ)), Some(snap))
+            }
+        };
         let zero = vec![0.0; inputs.len()];
-        Ok(Simulation {
-            analysis: model.solver.analysis,
+        let mut sim = Simulation {
+            engine,
+            loads: beam.loads,
+            analysis,
             tolerance: model.solver.tolerance,
-            dt: model.solver.dt.unwrap_or(f64::INFINITY),
+            dt,
             input_names,
             state: SimulationState {
-                beam: beam.model.state().clone(),
+                beam: beam_state,
+                integrator,
                 tracker,
                 inputs,
                 outputs,
                 time: 0.0,
                 solved_inputs: zero,
             },
-            beam,
-        })
+        };
+        sim.record();
+        Ok(sim)
     }
 
     /// Names of the inputs, in the order of [`Simulation::inputs`].
@@ -153,22 +208,67 @@ impl Simulation {
         }
         match self.analysis {
             Analysis::Static => self.static_step()?,
-            Analysis::Dynamic => {
-                return Err(SimulationError(
-                    "dynamic analysis is not available yet in this build".into(),
-                ))
-            }
+            Analysis::Dynamic => self.dynamic_step(h)?,
         }
         self.state.time += h;
         Ok(())
     }
 
+    /// Integrates over [t, t + h] with the inputs held.
+    fn dynamic_step(&mut self, h: f64) -> Result<(), SimulationError> {
+        let Engine::Dynamic(integ) = &mut self.engine else {
+            return Err(SimulationError("not a dynamic simulation".into()));
+        };
+        set_loads(
+            integ.system_mut().model_mut(),
+            &self.loads,
+            &self.state.inputs,
+        );
+        let t_end = self.state.time + h;
+        if h > 0.0 {
+            if let Err(e) = integ.advance_to(t_end) {
+                if let Some(snap) = &self.state.integrator {
+                    let _ = integ.restore(snap);
+                }
+                return Err(SimulationError(format!(
+                    "time integration failed in [{}, {t_end}]: {e}",
+                    self.state.time
+                )));
+            }
+        }
+        self.state.integrator = Some(integ.save());
+        self.record();
+        Ok(())
+    }
+
+    /// Outputs of the dynamic state (positions from y, rates from y and ẏ).
+    fn record(&mut self) {
+        if let Engine::Dynamic(integ) = &mut self.engine {
+            let y = integ.y().to_vec();
+            let ydot = integ.ydot().to_vec();
+            let system = integ.system_mut();
+            system.sync(&y);
+            let vel = system.velocities(&y);
+            let acc = system.accelerations(&ydot);
+            let rates: Vec<_> = vel
+                .iter()
+                .zip(&acc)
+                .map(|(&(v, w), &a)| (v, w, a))
+                .collect();
+            self.state.beam = system.model().state().clone();
+            self.state.outputs = self.state.tracker.record_with(system.model(), Some(&rates));
+        }
+    }
+
     /// Equilibrium under the current inputs, continued from the last solved inputs.
     fn static_step(&mut self) -> Result<(), SimulationError> {
         let before = self.state.beam.clone();
+        let Engine::Static(model) = &mut self.engine else {
+            return Err(SimulationError("not a static simulation".into()));
+        };
         let mut problem = Continuation {
-            model: &mut self.beam.model,
-            loads: &self.beam.loads,
+            model,
+            loads: &self.loads,
             from: &self.state.solved_inputs,
             to: &self.state.inputs,
         };
@@ -183,15 +283,16 @@ impl Simulation {
             },
             ..Default::default()
         };
-        match stepping.run(&mut problem) {
+        let result = stepping.run(&mut problem);
+        match result {
             Ok(_) => {
-                self.state.beam = self.beam.model.state().clone();
-                self.state.outputs = self.state.tracker.record(&self.beam.model);
+                self.state.beam = model.state().clone();
+                self.state.outputs = self.state.tracker.record(model);
                 self.state.solved_inputs = self.state.inputs.clone();
                 Ok(())
             }
             Err(e) => {
-                self.beam.model.set_state(before);
+                model.set_state(before);
                 Err(SimulationError(format!(
                     "static equilibrium not found: {e}"
                 )))
@@ -207,7 +308,19 @@ impl Simulation {
     /// Returns to a state from [`Simulation::snapshot`].
     pub fn restore(&mut self, s: &SimulationState) {
         self.state = s.clone();
-        self.beam.model.set_state(self.state.beam.clone());
+        self.apply_state();
+    }
+
+    /// Makes the engine's state that of `self.state`.
+    fn apply_state(&mut self) {
+        match &mut self.engine {
+            Engine::Static(model) => model.set_state(self.state.beam.clone()),
+            Engine::Dynamic(integ) => {
+                if let Some(snap) = &self.state.integrator {
+                    let _ = integ.restore(snap);
+                }
+            }
+        }
     }
 
     /// The evolving state as bytes (versioned, checked on reading).
@@ -226,6 +339,9 @@ impl Simulation {
         v.extend(&self.state.inputs);
         v.extend(&self.state.outputs);
         v.extend(&self.state.solved_inputs);
+        if let Some(snap) = &self.state.integrator {
+            v.extend(snap.to_vec());
+        }
         let mut out = MAGIC.to_vec();
         out.extend((v.len() as u64).to_le_bytes());
         for x in &v {
@@ -246,8 +362,9 @@ impl Simulation {
         let nodes = self.state.beam.x.len();
         let sensors = self.state.tracker.thetas().len();
         let (ni, no) = (self.state.inputs.len(), self.state.outputs.len());
-        let expect = 1 + 6 * nodes + 3 * sensors + 2 * ni + no;
-        if n != expect || b.len() != 16 + 8 * n {
+        let fixed = 1 + 6 * nodes + 3 * sensors + 2 * ni + no;
+        let dynamic = self.state.integrator.is_some();
+        if (if dynamic { n <= fixed } else { n != fixed }) || b.len() != 16 + 8 * n {
             return Err(bad("wrong size"));
         }
         let v: Vec<f64> = b[16..]
@@ -275,14 +392,37 @@ impl Simulation {
         let inputs = take(ni);
         let outputs = take(no);
         let solved = take(ni);
+        let integrator = if dynamic {
+            let rest: Vec<f64> = it.collect();
+            Some(Snapshot::from_slice(&rest).map_err(|e| bad(&e.to_string()))?)
+        } else {
+            None
+        };
+        if let (Engine::Dynamic(integ), Some(snap)) = (&mut self.engine, &integrator) {
+            // checks that the snapshot fits this model before anything is changed
+            let current = integ.save();
+            integ.restore(snap).map_err(|e| bad(&e.to_string()))?;
+            let _ = integ.restore(&current);
+        }
+        self.state.integrator = integrator;
         self.state.time = time;
         self.state.beam = BeamState { x, c };
         self.state.tracker.set_thetas(&thetas);
         self.state.inputs = inputs;
         self.state.outputs = outputs;
         self.state.solved_inputs = solved;
-        self.beam.model.set_state(self.state.beam.clone());
+        self.apply_state();
         Ok(())
+    }
+}
+
+/// Sets the model's load values from an input vector (6 per load, file order).
+fn set_loads(model: &mut BeamModel, loads: &[(String, usize)], values: &[f64]) {
+    let point = model.loads_mut();
+    for (k, (_, index)) in loads.iter().enumerate() {
+        let v = &values[6 * k..6 * k + 6];
+        point[*index].force = Vector3::new(v[0], v[1], v[2]);
+        point[*index].moment = Vector3::new(v[3], v[4], v[5]);
     }
 }
 
@@ -295,18 +435,6 @@ struct Continuation<'a> {
     to: &'a [f64],
 }
 
-impl Continuation<'_> {
-    /// Sets the model's load values from an input vector (6 per load, file order).
-    fn set_loads(&mut self, values: &[f64]) {
-        let loads = self.model.loads_mut();
-        for (k, (_, index)) in self.loads.iter().enumerate() {
-            let v = &values[6 * k..6 * k + 6];
-            loads[*index].force = Vector3::new(v[0], v[1], v[2]);
-            loads[*index].moment = Vector3::new(v[3], v[4], v[5]);
-        }
-    }
-}
-
 impl StaticProblem for Continuation<'_> {
     type Snapshot = BeamState;
 
@@ -316,7 +444,7 @@ impl StaticProblem for Continuation<'_> {
 
     fn evaluate(&mut self, lambda: f64) -> Result<Evaluation, ProblemError> {
         let delta: Vec<f64> = self.to.iter().zip(self.from).map(|(b, a)| b - a).collect();
-        self.set_loads(&delta);
+        set_loads(self.model, self.loads, &delta);
         let load = self.model.external_vector();
         let current: Vec<f64> = self
             .from
@@ -324,7 +452,7 @@ impl StaticProblem for Continuation<'_> {
             .zip(&delta)
             .map(|(a, d)| a + lambda * d)
             .collect();
-        self.set_loads(&current);
+        set_loads(self.model, self.loads, &current);
         let lin = self.model.linearize(1.0);
         if lin.residual.iter().any(|v| !v.is_finite()) {
             return Err(ProblemError::new("non-finite residual"));

@@ -24,13 +24,13 @@ pub struct BeamState {
 /// The assembled beam.
 #[derive(Clone, Debug)]
 pub struct BeamModel {
-    geometry: BeamGeometry,
-    elements: Vec<BeamElement>,
-    /// Per node: the free-dof index of each of its 6 components (usize::MAX if held).
-    free: Vec<[usize; 6]>,
+    pub(crate) geometry: BeamGeometry,
+    pub(crate) elements: Vec<BeamElement>,
+    /// Per node: the free-dof index of each of its 6 components (`HELD` if held).
+    pub(crate) free: Vec<[usize; 6]>,
     /// Per node: the rotation-dof basis.
-    basis: Vec<Matrix3<f64>>,
-    n_free: usize,
+    pub(crate) basis: Vec<Matrix3<f64>>,
+    pub(crate) n_free: usize,
     loads: Vec<PointLoad>,
     state: BeamState,
 }
@@ -45,10 +45,11 @@ pub struct Linearization {
     pub load: Vec<f64>,
 }
 
-const HELD: usize = usize::MAX;
+/// Marks a held component in `BeamModel::free`.
+pub(crate) const HELD: usize = usize::MAX;
 
 /// A follower load's derivative at a node: (node, ∂force/∂θ, ∂moment/∂θ).
-type FollowerBlock = (usize, Matrix3<f64>, Matrix3<f64>);
+pub(crate) type FollowerBlock = (usize, Matrix3<f64>, Matrix3<f64>);
 
 impl BeamModel {
     /// Assembles `elements` (one per geometry element) with the supports and loads. A node
@@ -140,7 +141,7 @@ impl BeamModel {
         &mut self.loads
     }
 
-    fn element_state(&self, e: usize) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
+    pub(crate) fn element_state(&self, e: usize) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
         let nodes = &self.geometry.elements[e].nodes;
         (
             nodes.iter().map(|&i| self.state.x[i]).collect(),
@@ -160,7 +161,7 @@ impl BeamModel {
     }
 
     /// Maps a node's 6-vector (inertial force, spatial moment) to its free dofs.
-    fn scatter(&self, node: usize, v6: &[f64; 6], out: &mut [f64]) {
+    pub(crate) fn scatter(&self, node: usize, v6: &[f64; 6], out: &mut [f64]) {
         let b = &self.basis[node];
         let m = b.transpose() * Vector3::new(v6[3], v6[4], v6[5]);
         let local = [v6[0], v6[1], v6[2], m[0], m[1], m[2]];
@@ -173,7 +174,7 @@ impl BeamModel {
 
     /// External nodal loads at λ = 1 (6 per node), and for follower loads their derivative
     /// blocks ∂f/∂θ_node (3×3 for the force and the moment rows).
-    fn external(&self) -> (Vec<[f64; 6]>, Vec<FollowerBlock>) {
+    pub(crate) fn external(&self) -> (Vec<[f64; 6]>, Vec<FollowerBlock>) {
         let mut f = vec![[0.0; 6]; self.state.x.len()];
         let mut d = Vec::new();
         for load in &self.loads {
@@ -274,7 +275,7 @@ impl BeamModel {
 
     /// Adds the 6×6 block ∂(node nr)/∂(node nc) in global components, transformed to the
     /// nodes' dof bases, to the free-dof triplets.
-    fn push_block(
+    pub(crate) fn push_block(
         &self,
         nr: usize,
         nc: usize,

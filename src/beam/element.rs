@@ -413,6 +413,49 @@ impl BeamElement {
         self.inertia_generic(s.x, s.c, omega, acc, alpha)
     }
 
+    /// Derivatives of the inertial forces with respect to the nodal spatial rotation
+    /// increments δθ_j (R_j ← exp(δθ̃_j) R_j: η and ι turn with the section) and to the nodal
+    /// angular velocities ω_j, both 6n × 3n, by forward-mode differentiation of
+    /// `inertia_generic`.
+    pub fn inertia_tangent(
+        &self,
+        s: NodalState<'_>,
+        omega: &[Vector3<f64>],
+        acc: &[Vector3<f64>],
+        alpha: &[Vector3<f64>],
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = s.x.len();
+        let lift_all = |v: &[Vector3<f64>]| v.iter().map(lift).collect::<Vec<_>>();
+        let (xs, cs, ws, accs, als) = (
+            lift_all(s.x),
+            lift_all(s.c),
+            lift_all(omega),
+            lift_all(acc),
+            lift_all(alpha),
+        );
+        let mut d_theta = DMatrix::zeros(6 * n, 3 * n);
+        let mut d_omega = DMatrix::zeros(6 * n, 3 * n);
+        for j in 0..n {
+            for a in 0..3 {
+                let mut d = Vector3::<Dual64>::zeros();
+                d[a].eps = 1.0;
+                let mut cd = cs.clone();
+                cd[j] = compose(&d, &cd[j]);
+                let col = self.inertia_generic(&xs, &cd, &ws, &accs, &als);
+                for (r, v) in col.iter().enumerate() {
+                    d_theta[(r, 3 * j + a)] = v.eps;
+                }
+                let mut wd = ws.clone();
+                wd[j][a].eps = 1.0;
+                let col = self.inertia_generic(&xs, &cs, &wd, &accs, &als);
+                for (r, v) in col.iter().enumerate() {
+                    d_omega[(r, 3 * j + a)] = v.eps;
+                }
+            }
+        }
+        (d_theta, d_omega)
+    }
+
     /// The consistent mass matrix ∂f_I/∂[ẍ_j; ω̇_j] = ∫ N_i N_j [[m I, η̃ᵀ], [η̃, ι]] ds
     /// (eq. 37), spatial.
     pub fn mass_matrix(&self, s: NodalState<'_>) -> DMatrix<f64> {

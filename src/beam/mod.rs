@@ -3,6 +3,7 @@
 
 pub mod assembly;
 pub mod build;
+pub mod dynamics;
 pub mod element;
 pub mod equilibrium;
 pub mod geometry;

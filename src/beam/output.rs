@@ -50,10 +50,17 @@ pub fn strain(model: &BeamModel, probe: &StrainProbe) -> [f64; 6] {
     to_output_order(&probe.recovery.strain_of(&s.strain))
 }
 
-/// Output names of a sensor for statics (u, theta, q, x).
-pub fn sensor_names(name: &str) -> Vec<String> {
+/// Nodal rates for the dynamic outputs: per node (ẋ, ω, ẍ), global components.
+pub type NodalRates = [(Vector3<f64>, Vector3<f64>, Vector3<f64>)];
+
+/// Output names of a sensor: u, theta, q, x, and for dynamics v, omega, a.
+pub fn sensor_names(name: &str, dynamic: bool) -> Vec<String> {
     let mut out = Vec::new();
-    for (q, n) in [("u", 3), ("theta", 3), ("q", 4), ("x", 3)] {
+    let mut quantities = vec![("u", 3), ("theta", 3), ("q", 4), ("x", 3)];
+    if dynamic {
+        quantities.extend([("v", 3), ("omega", 3), ("a", 3)]);
+    }
+    for (q, n) in quantities {
         for i in 1..=n {
             out.push(format!("{name}.{q}[{i}]"));
         }
@@ -72,6 +79,7 @@ pub fn strain_names(name: &str) -> Vec<String> {
 /// Tracks the outputs along a path (load or time), keeping the rotation vectors continuous.
 #[derive(Clone, Debug)]
 pub struct OutputTracker {
+    dynamic: bool,
     sensors: Vec<(String, Place)>,
     strain_points: Vec<StrainProbe>,
     unwrap: Vec<RotationVectorUnwrapper>,
@@ -85,10 +93,17 @@ impl OutputTracker {
             .map(|_| RotationVectorUnwrapper::default())
             .collect();
         OutputTracker {
+            dynamic: false,
             sensors,
             strain_points,
             unwrap,
         }
+    }
+
+    /// The same, with the dynamic outputs (v, omega, a) of every sensor.
+    pub fn dynamic(mut self) -> Self {
+        self.dynamic = true;
+        self
     }
 
     /// The current continuous rotation vectors, one per sensor.
@@ -107,7 +122,7 @@ impl OutputTracker {
     pub fn names(&self) -> Vec<String> {
         let mut names = Vec::new();
         for (s, _) in &self.sensors {
-            names.extend(sensor_names(s));
+            names.extend(sensor_names(s, self.dynamic));
         }
         for p in &self.strain_points {
             names.extend(strain_names(&p.name));
@@ -118,6 +133,12 @@ impl OutputTracker {
     /// The outputs at the model's current state; advances the rotation-vector unwrapping,
     /// so call it at every point of the path, in order.
     pub fn record(&mut self, model: &BeamModel) -> Vec<f64> {
+        self.record_with(model, None)
+    }
+
+    /// [`OutputTracker::record`] with the nodal rates for the dynamic outputs (interpolated
+    /// with the shape functions at the sensor's place, as the velocities of eq. 33).
+    pub fn record_with(&mut self, model: &BeamModel, rates: Option<&NodalRates>) -> Vec<f64> {
         let mut out = Vec::new();
         for ((_, place), unwrap) in self.sensors.iter().zip(&mut self.unwrap) {
             let p = pose(model, place);
@@ -127,6 +148,21 @@ impl OutputTracker {
             out.extend(theta.iter());
             out.extend(q.iter());
             out.extend(p.x.iter());
+            if self.dynamic {
+                let nodes = &model.geometry().elements[place.element].nodes;
+                let (n, _) = lagrange(nodes.len() - 1, place.xi);
+                let (mut v, mut w, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+                if let Some(r) = rates {
+                    for (&i, ni) in nodes.iter().zip(&n) {
+                        v += r[i].0 * *ni;
+                        w += r[i].1 * *ni;
+                        a += r[i].2 * *ni;
+                    }
+                }
+                out.extend(v.iter());
+                out.extend(w.iter());
+                out.extend(a.iter());
+            }
         }
         for probe in &self.strain_points {
             out.extend(strain(model, probe));

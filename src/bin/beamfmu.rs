@@ -54,6 +54,10 @@ enum Command {
         /// Internal step (s).
         #[arg(long)]
         dt: Option<f64>,
+        /// Output interval (s): one CSV row every interval (a multiple of dt; default dt).
+        /// Each interval is one communication step of the FMU.
+        #[arg(long)]
+        interval: Option<f64>,
         /// CSV output file.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -81,7 +85,13 @@ fn main() -> ExitCode {
             arc_length,
             out,
         } => static_command(&model, steps, arc_length, out.as_deref()),
-        Command::Simulate { model, .. } => not_yet("simulate", &model),
+        Command::Simulate {
+            model,
+            t_end,
+            dt,
+            interval,
+            out,
+        } => simulate_command(&model, t_end, dt, interval, out.as_deref()),
         Command::Export { model, .. } => not_yet("export", &model),
     };
     match result {
@@ -153,6 +163,73 @@ fn static_command(
             csv.push_str(&format!(",{v:.17e}"));
         }
         csv.push('\n');
+    }
+    match out {
+        Some(file) => {
+            std::fs::write(file, csv).map_err(|e| format!("{}: cannot write: {e}", file.display()))
+        }
+        None => {
+            print!("{csv}");
+            Ok(())
+        }
+    }
+}
+
+/// `beamfmu simulate MODEL [--t-end T] [--dt H] [--interval I] [--out FILE.csv]`: a time
+/// simulation from rest with the loads at the model's values from t = 0, one CSV row per
+/// interval (the FMU's communication step), columns named as the FMU outputs.
+fn simulate_command(
+    path: &Path,
+    t_end: Option<f64>,
+    dt: Option<f64>,
+    interval: Option<f64>,
+    out: Option<&Path>,
+) -> Result<(), String> {
+    use beamfmu::simulation::Simulation;
+    let mut model = model::load(path).map_err(|e| e.to_string())?;
+    if let Some(h) = dt {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!(
+                "--dt must be a positive number of seconds, got {h}"
+            ));
+        }
+        model.solver.dt = Some(h);
+    }
+    model.solver.analysis = model::Analysis::Dynamic;
+    let mut sim = Simulation::from_model(&model).map_err(|e| e.to_string())?;
+    let t_end = t_end.unwrap_or(1.0);
+    let step = interval.unwrap_or(sim.dt());
+    if !(step.is_finite() && step > 0.0 && t_end.is_finite() && t_end >= 0.0) {
+        return Err(format!(
+            "--interval must be > 0 and --t-end ≥ 0 (got {step} and {t_end})"
+        ));
+    }
+    let n = (t_end / step).round() as usize;
+    let mut csv = String::from("time");
+    for name in sim.output_names() {
+        csv.push(',');
+        csv.push_str(&name);
+    }
+    csv.push('\n');
+    let row = |csv: &mut String, t: f64, values: &[f64]| {
+        csv.push_str(&format!("{t:.17e}"));
+        for v in values {
+            csv.push_str(&format!(",{v:.17e}"));
+        }
+        csv.push('\n');
+    };
+    row(&mut csv, 0.0, sim.outputs());
+    let progress = n >= 200 && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    for k in 1..=n {
+        sim.advance(step)
+            .map_err(|e| format!("at t = {}: {e}", sim.time()))?;
+        row(&mut csv, k as f64 * step, sim.outputs());
+        if progress && k % (n / 100).max(1) == 0 {
+            eprint!("\rsimulating: {:3}% (t = {:.4} s)", 100 * k / n, sim.time());
+        }
+    }
+    if progress {
+        eprintln!();
     }
     match out {
         Some(file) => {

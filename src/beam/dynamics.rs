@@ -1,0 +1,411 @@
+//! The semi-discrete equations of motion of the beam (Wang 2015 eq. 35–38) as an implicit
+//! system M(y) ẏ = f(y) for the Radau IIA integrator.
+//!
+//! Unknowns per free dof, in the node's dof basis: the total translation u (x = x0 + u) and
+//! the incremental conformal rotation vector Δc since the last accepted step (Λ = R(Δc) Λ_n:
+//! the paper's mixed total/incremental variables), then the velocities v = ẋ and the spatial
+//! angular velocities ω. The residual g(y, ẏ) has two blocks:
+//!   kinematics:  u̇ − v = 0,   H(Δc) Δċ − ω = 0                      (eq. 34),
+//!   dynamics:    M(Λ) [v̇; ω̇] + [ω̃ω̃η; ω̃ιω] + f_int(x, Λ) − f_ext = 0   (eq. 37–38).
+//! After every accepted step the increments are folded into the rotations, R_n+1 = R(Δc) R_n,
+//! and Δc restarts from 0 (with Δċ = ω, as H(0) = I): rotations of any size, no singularity.
+
+use super::assembly::{BeamModel, BeamState, HELD};
+use super::element::NodalState;
+use crate::radau::{ImplicitSystem, SystemError};
+use crate::rotation::{compose, h_derivative, h_matrix};
+use faer::sparse::{SparseColMat, Triplet};
+use nalgebra::{DMatrix, Matrix3, Vector3};
+
+/// The beam as an implicit system; its model's state holds the rotations R_n of the chart.
+pub struct BeamDynamics {
+    model: BeamModel,
+    /// Node rotations at the last accepted step (the chart).
+    chart: Vec<Vector3<f64>>,
+    /// Reference positions x0.
+    x0: Vec<Vector3<f64>>,
+}
+
+/// Per-node kinematic quantities decoded from (y, ẏ), global components.
+struct Decoded {
+    state: BeamState,
+    dc: Vec<Vector3<f64>>,
+    dc_dot: Vec<Vector3<f64>>,
+    v: Vec<Vector3<f64>>,
+    omega: Vec<Vector3<f64>>,
+    acc: Vec<Vector3<f64>>,
+    alpha: Vec<Vector3<f64>>,
+}
+
+impl BeamDynamics {
+    /// Starts from the model's current state (at rest unless velocities are set in y0).
+    pub fn new(model: BeamModel) -> Self {
+        let chart = model.state().c.clone();
+        let x0 = model.geometry().nodes.clone();
+        BeamDynamics { model, chart, x0 }
+    }
+
+    /// The model (its state is that of the last decoded y).
+    pub fn model(&self) -> &BeamModel {
+        &self.model
+    }
+
+    /// The model, for changing its loads.
+    pub fn model_mut(&mut self) -> &mut BeamModel {
+        &mut self.model
+    }
+
+    /// Number of free dofs (half the dimension).
+    fn n(&self) -> usize {
+        self.model.n_free
+    }
+
+    /// The initial y for the model's current state at rest.
+    pub fn rest_state(&self) -> Vec<f64> {
+        let mut y = vec![0.0; 2 * self.n()];
+        for (node, x) in self.model.state().x.iter().enumerate() {
+            let u = x - self.x0[node];
+            for a in 0..3 {
+                let f = self.model.free[node][a];
+                if f != HELD {
+                    y[f] = u[a];
+                }
+            }
+        }
+        y
+    }
+
+    /// Sets the model state from y (positions and rotations) and returns all nodal
+    /// kinematic quantities.
+    fn decode(&mut self, y: &[f64], ydot: &[f64]) -> Decoded {
+        let n = self.n();
+        let nodes = self.x0.len();
+        let get = |v: &[f64], node: usize, off: usize, base: usize| -> Vector3<f64> {
+            let mut out = Vector3::zeros();
+            for a in 0..3 {
+                let f = self.model.free[node][off + a];
+                if f != HELD {
+                    out[a] = v[base + f];
+                }
+            }
+            out
+        };
+        let mut d = Decoded {
+            state: BeamState {
+                x: Vec::with_capacity(nodes),
+                c: Vec::with_capacity(nodes),
+            },
+            dc: Vec::with_capacity(nodes),
+            dc_dot: Vec::with_capacity(nodes),
+            v: Vec::with_capacity(nodes),
+            omega: Vec::with_capacity(nodes),
+            acc: Vec::with_capacity(nodes),
+            alpha: Vec::with_capacity(nodes),
+        };
+        for node in 0..nodes {
+            let b = self.model.basis[node];
+            let dc = b * get(y, node, 3, 0);
+            d.state.x.push(self.x0[node] + get(y, node, 0, 0));
+            d.state.c.push(compose(&dc, &self.chart[node]));
+            d.dc.push(dc);
+            d.dc_dot.push(b * get(ydot, node, 3, 0));
+            d.v.push(get(y, node, 0, n));
+            d.omega.push(b * get(y, node, 3, n));
+            d.acc.push(get(ydot, node, 0, n));
+            d.alpha.push(b * get(ydot, node, 3, n));
+        }
+        self.model.set_state(d.state.clone());
+        d
+    }
+
+    /// Node-wise dynamic forces M a + gyroscopic + f_int − f_ext (global components).
+    fn dynamic_forces(&self, d: &Decoded) -> Vec<[f64; 6]> {
+        let nodes = self.x0.len();
+        let mut out = vec![[0.0; 6]; nodes];
+        for (e, el) in self.model.elements.iter().enumerate() {
+            let idx = &self.model.geometry.elements[e].nodes;
+            let (x, c) = self.model.element_state(e);
+            let st = NodalState { x: &x, c: &c };
+            let pick = |v: &[Vector3<f64>]| idx.iter().map(|&i| v[i]).collect::<Vec<_>>();
+            let fi = el.inertial_forces(st, &pick(&d.omega), &pick(&d.acc), &pick(&d.alpha));
+            let fs = el.internal_forces(st);
+            for (k, &node) in idx.iter().enumerate() {
+                for a in 0..6 {
+                    out[node][a] += fi[6 * k + a] + fs[6 * k + a];
+                }
+            }
+        }
+        let (fext, _) = self.model.external();
+        for (o, f) in out.iter_mut().zip(&fext) {
+            for a in 0..6 {
+                o[a] -= f[a];
+            }
+        }
+        out
+    }
+}
+
+/// Pushes `m` (3×3) at (row dof block, column dof block) of the free-dof numbering, with row
+/// and column offsets into the 2n system; `rb`, `cb`: the bases mapping local to global
+/// components of rows and columns (the block is `rbᵀ m cb`).
+#[allow(clippy::too_many_arguments)]
+fn push3(
+    out: &mut Vec<Triplet<usize, usize, f64>>,
+    free: &[[usize; 6]],
+    (nr, ar, row_off): (usize, usize, usize),
+    (nc, ac, col_off): (usize, usize, usize),
+    rb: &Matrix3<f64>,
+    cb: &Matrix3<f64>,
+    m: &Matrix3<f64>,
+) {
+    let t = rb.transpose() * m * cb;
+    for i in 0..3 {
+        let fr = free[nr][ar + i];
+        if fr == HELD {
+            continue;
+        }
+        for j in 0..3 {
+            let fc = free[nc][ac + j];
+            if fc != HELD && t[(i, j)] != 0.0 {
+                out.push(Triplet::new(row_off + fr, col_off + fc, t[(i, j)]));
+            }
+        }
+    }
+}
+
+impl ImplicitSystem for BeamDynamics {
+    fn dim(&self) -> usize {
+        2 * self.n()
+    }
+
+    fn residual(
+        &mut self,
+        _t: f64,
+        y: &[f64],
+        ydot: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SystemError> {
+        let n = self.n();
+        let d = self.decode(y, ydot);
+        out.fill(0.0);
+        for node in 0..self.x0.len() {
+            let b = self.model.basis[node];
+            // kinematics: u̇ − v and H(Δc) Δċ − ω, in the node's dof basis
+            let udot = {
+                let mut u = Vector3::zeros();
+                for a in 0..3 {
+                    let f = self.model.free[node][a];
+                    if f != HELD {
+                        u[a] = ydot[f];
+                    }
+                }
+                u
+            };
+            let kin_t = udot - d.v[node];
+            let kin_r = b.transpose() * (h_matrix(&d.dc[node]) * d.dc_dot[node] - d.omega[node]);
+            for a in 0..3 {
+                for (f, v) in [
+                    (self.model.free[node][a], kin_t[a]),
+                    (self.model.free[node][3 + a], kin_r[a]),
+                ] {
+                    if f != HELD {
+                        out[f] = v;
+                    }
+                }
+            }
+        }
+        let forces = self.dynamic_forces(&d);
+        for (node, f) in forces.iter().enumerate() {
+            self.model.scatter(node, f, &mut out[n..]);
+        }
+        if out.iter().any(|v| !v.is_finite()) {
+            return Err(SystemError::new("non-finite residual"));
+        }
+        Ok(())
+    }
+
+    fn jacobians(
+        &mut self,
+        _t: f64,
+        y: &[f64],
+        ydot: &[f64],
+        dg_dy: &mut SparseColMat<usize, f64>,
+        dg_dydot: &mut SparseColMat<usize, f64>,
+    ) -> Result<(), SystemError> {
+        let n = self.n();
+        let d = self.decode(y, ydot);
+        let free = self.model.free.clone();
+        let basis = self.model.basis.clone();
+        let id = Matrix3::identity();
+        let (mut jy, mut jyd) = (Vec::new(), Vec::new());
+        for (node, &b) in basis.iter().enumerate() {
+            let h = h_matrix(&d.dc[node]);
+            // kinematics, translations: ∂/∂u̇ = I, ∂/∂v = −I
+            push3(&mut jyd, &free, (node, 0, 0), (node, 0, 0), &id, &id, &id);
+            push3(&mut jy, &free, (node, 0, 0), (node, 0, n), &id, &id, &(-id));
+            // rotations: ∂/∂Δċ = H, ∂/∂Δc = ∂(H Δċ)/∂Δc, ∂/∂ω = −I
+            push3(&mut jyd, &free, (node, 3, 0), (node, 3, 0), &b, &b, &h);
+            let dh = h_derivative(&d.dc[node], &d.dc_dot[node]);
+            push3(&mut jy, &free, (node, 3, 0), (node, 3, 0), &b, &b, &dh);
+            push3(&mut jy, &free, (node, 3, 0), (node, 3, n), &b, &b, &(-id));
+        }
+        // dynamics: mass (∂/∂[v̇, ω̇]), stiffness and inertia derivatives (∂/∂u, ∂/∂Δc via
+        // the spatial increments δθ = H(Δc) δΔc), gyroscopic ∂/∂ω
+        for (e, el) in self.model.elements.iter().enumerate() {
+            let idx = &self.model.geometry.elements[e].nodes;
+            let (x, c) = self.model.element_state(e);
+            let st = NodalState { x: &x, c: &c };
+            let pick = |v: &[Vector3<f64>]| idx.iter().map(|&i| v[i]).collect::<Vec<_>>();
+            let (w, a, al) = (pick(&d.omega), pick(&d.acc), pick(&d.alpha));
+            let mass = el.mass_matrix(st);
+            let (_, kt) = el.internal_forces_and_tangent(st);
+            let (i_theta, i_omega) = el.inertia_tangent(st, &w, &a, &al);
+            let blk = |m: &DMatrix<f64>, r: usize, c: usize| -> Matrix3<f64> {
+                Matrix3::from_fn(|i, j| m[(r + i, c + j)])
+            };
+            for (kr, &nr) in idx.iter().enumerate() {
+                for (kc, &nc) in idx.iter().enumerate() {
+                    let (br, bc) = (basis[nr], basis[nc]);
+                    let hc = h_matrix(&d.dc[nc]);
+                    for (ro, rb) in [(0, id), (3, br)] {
+                        let r = 6 * kr + ro;
+                        // mass: columns v̇ (identity basis) and ω̇ (basis bc)
+                        push3(
+                            &mut jyd,
+                            &free,
+                            (nr, ro, n),
+                            (nc, 0, n),
+                            &rb,
+                            &id,
+                            &blk(&mass, r, 6 * kc),
+                        );
+                        push3(
+                            &mut jyd,
+                            &free,
+                            (nr, ro, n),
+                            (nc, 3, n),
+                            &rb,
+                            &bc,
+                            &blk(&mass, r, 6 * kc + 3),
+                        );
+                        // stiffness: ∂/∂u and ∂/∂θ · H(Δc)
+                        push3(
+                            &mut jy,
+                            &free,
+                            (nr, ro, n),
+                            (nc, 0, 0),
+                            &rb,
+                            &id,
+                            &blk(&kt, r, 6 * kc),
+                        );
+                        let k_theta = blk(&kt, r, 6 * kc + 3) + blk(&i_theta, r, 3 * kc);
+                        push3(
+                            &mut jy,
+                            &free,
+                            (nr, ro, n),
+                            (nc, 3, 0),
+                            &rb,
+                            &bc,
+                            &(k_theta * hc),
+                        );
+                        push3(
+                            &mut jy,
+                            &free,
+                            (nr, ro, n),
+                            (nc, 3, n),
+                            &rb,
+                            &bc,
+                            &blk(&i_omega, r, 3 * kc),
+                        );
+                    }
+                }
+            }
+        }
+        let dim = 2 * n;
+        *dg_dy = SparseColMat::try_new_from_triplets(dim, dim, &jy)
+            .map_err(|e| SystemError::new(format!("Jacobian assembly: {e:?}")))?;
+        *dg_dydot = SparseColMat::try_new_from_triplets(dim, dim, &jyd)
+            .map_err(|e| SystemError::new(format!("mass assembly: {e:?}")))?;
+        Ok(())
+    }
+
+    fn accept(&mut self, _t: f64, y: &mut [f64], ydot: &mut [f64]) {
+        let n = self.n();
+        let d = self.decode(y, ydot);
+        self.chart = d.state.c.clone();
+        for node in 0..self.x0.len() {
+            for a in 3..6 {
+                let f = self.model.free[node][a];
+                if f != HELD {
+                    y[f] = 0.0;
+                    // Δċ = H(0)⁻¹ ω = ω
+                    ydot[f] = y[n + f];
+                }
+            }
+        }
+        self.model.set_state(d.state);
+    }
+
+    fn save_chart(&self, out: &mut Vec<f64>) {
+        for c in &self.chart {
+            out.extend(c.iter());
+        }
+    }
+
+    fn restore_chart(&mut self, data: &[f64]) -> Result<(), SystemError> {
+        if data.len() != 3 * self.chart.len() {
+            return Err(SystemError::new("chart of another model"));
+        }
+        for (c, v) in self.chart.iter_mut().zip(data.chunks_exact(3)) {
+            *c = Vector3::new(v[0], v[1], v[2]);
+        }
+        Ok(())
+    }
+}
+
+impl BeamDynamics {
+    /// Velocities (ẋ, ω) of every node from y (global components).
+    pub fn velocities(&self, y: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+        let n = self.n();
+        (0..self.x0.len())
+            .map(|node| {
+                let mut v = Vector3::zeros();
+                let mut w = Vector3::zeros();
+                for a in 0..3 {
+                    let f = self.model.free[node][a];
+                    if f != HELD {
+                        v[a] = y[n + f];
+                    }
+                    let f = self.model.free[node][3 + a];
+                    if f != HELD {
+                        w[a] = y[n + f];
+                    }
+                }
+                (v, self.model.basis[node] * w)
+            })
+            .collect()
+    }
+
+    /// Translational accelerations ẍ of every node from ẏ (global components).
+    pub fn accelerations(&self, ydot: &[f64]) -> Vec<Vector3<f64>> {
+        let n = self.n();
+        (0..self.x0.len())
+            .map(|node| {
+                let mut a = Vector3::zeros();
+                for k in 0..3 {
+                    let f = self.model.free[node][k];
+                    if f != HELD {
+                        a[k] = ydot[n + f];
+                    }
+                }
+                a
+            })
+            .collect()
+    }
+
+    /// Sets the model state from y (for outputs).
+    pub fn sync(&mut self, y: &[f64]) {
+        let zeros = vec![0.0; y.len()];
+        self.decode(y, &zeros);
+    }
+}
