@@ -7,5 +7,6 @@ pub mod dynamics;
 pub mod element;
 pub mod equilibrium;
 pub mod geometry;
+pub mod modes;
 pub mod output;
 pub mod parts;
