@@ -54,8 +54,9 @@ enum Command {
         /// Internal step (s).
         #[arg(long)]
         dt: Option<f64>,
-        /// Output interval (s): one CSV row every interval (a multiple of dt; default dt).
-        /// Each interval is one communication step of the FMU.
+        /// Output interval (s): one CSV row every interval, a multiple of dt (default: dt times
+        /// ⌈t_end/(1000 dt)⌉, at most about 1000 rows). Each interval is one communication
+        /// step, as an FMU master would take it.
         #[arg(long)]
         interval: Option<f64>,
         /// CSV output file.
@@ -198,7 +199,7 @@ fn simulate_command(
     model.solver.analysis = model::Analysis::Dynamic;
     let mut sim = Simulation::from_model(&model).map_err(|e| e.to_string())?;
     let t_end = t_end.unwrap_or(1.0);
-    let step = interval.unwrap_or(sim.dt());
+    let step = interval.unwrap_or_else(|| sim.dt() * (t_end / (1000.0 * sim.dt())).ceil().max(1.0));
     if !(step.is_finite() && step > 0.0 && t_end.is_finite() && t_end >= 0.0) {
         return Err(format!(
             "--interval must be > 0 and --t-end ≥ 0 (got {step} and {t_end})"
