@@ -152,28 +152,11 @@ fn static_command(
     for line in &report {
         eprintln!("{line}");
     }
-    let mut csv = String::from("load_factor");
-    for name in problem.names() {
-        csv.push(',');
-        csv.push_str(&name);
-    }
-    csv.push('\n');
+    let mut csv = csv_header("load_factor", &problem.names());
     for (lambda, row) in &problem.rows {
-        csv.push_str(&format!("{lambda:.17e}"));
-        for v in row {
-            csv.push_str(&format!(",{v:.17e}"));
-        }
-        csv.push('\n');
+        csv_row(&mut csv, *lambda, row);
     }
-    match out {
-        Some(file) => {
-            std::fs::write(file, csv).map_err(|e| format!("{}: cannot write: {e}", file.display()))
-        }
-        None => {
-            print!("{csv}");
-            Ok(())
-        }
-    }
+    write_out(out, &csv)
 }
 
 /// `beamfmu simulate MODEL [--t-end T] [--dt H] [--interval I] [--out FILE.csv]`: a time
@@ -206,25 +189,13 @@ fn simulate_command(
         ));
     }
     let n = (t_end / step).round() as usize;
-    let mut csv = String::from("time");
-    for name in sim.output_names() {
-        csv.push(',');
-        csv.push_str(&name);
-    }
-    csv.push('\n');
-    let row = |csv: &mut String, t: f64, values: &[f64]| {
-        csv.push_str(&format!("{t:.17e}"));
-        for v in values {
-            csv.push_str(&format!(",{v:.17e}"));
-        }
-        csv.push('\n');
-    };
-    row(&mut csv, 0.0, sim.outputs());
+    let mut csv = csv_header("time", &sim.output_names());
+    csv_row(&mut csv, 0.0, sim.outputs());
     let progress = n >= 200 && std::io::IsTerminal::is_terminal(&std::io::stderr());
     for k in 1..=n {
         sim.advance(step)
             .map_err(|e| format!("at t = {}: {e}", sim.time()))?;
-        row(&mut csv, k as f64 * step, sim.outputs());
+        csv_row(&mut csv, k as f64 * step, sim.outputs());
         if progress && k % (n / 100).max(1) == 0 {
             eprint!("\rsimulating: {:3}% (t = {:.4} s)", 100 * k / n, sim.time());
         }
@@ -232,12 +203,37 @@ fn simulate_command(
     if progress {
         eprintln!();
     }
+    write_out(out, &csv)
+}
+
+/// The CSV header: the first column, then the output names.
+fn csv_header(first: &str, names: &[String]) -> String {
+    let mut csv = String::from(first);
+    for name in names {
+        csv.push(',');
+        csv.push_str(name);
+    }
+    csv.push('\n');
+    csv
+}
+
+/// One CSV row, every number with 17 significant digits (round-trips exactly).
+fn csv_row(csv: &mut String, first: f64, values: &[f64]) {
+    csv.push_str(&format!("{first:.17e}"));
+    for v in values {
+        csv.push_str(&format!(",{v:.17e}"));
+    }
+    csv.push('\n');
+}
+
+/// Writes `text` to `out`, or to stdout without a file.
+fn write_out(out: Option<&Path>, text: &str) -> Result<(), String> {
     match out {
         Some(file) => {
-            std::fs::write(file, csv).map_err(|e| format!("{}: cannot write: {e}", file.display()))
+            std::fs::write(file, text).map_err(|e| format!("{}: cannot write: {e}", file.display()))
         }
         None => {
-            print!("{csv}");
+            print!("{text}");
             Ok(())
         }
     }
