@@ -179,15 +179,14 @@ fn errors_name_file_line_and_key_with_status_1() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("known: plate"));
 
-    let out = beamfmu(&["static", file]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("has no [beam] table"));
-
-    for command in [vec!["simulate", file], vec!["export", file, "-o", "x.fmu"]] {
-        let out = beamfmu(&command);
-        assert_eq!(out.status.code(), Some(1), "{command:?}");
-        assert!(String::from_utf8_lossy(&out.stderr).contains("not available yet"));
+    for command in ["static", "simulate"] {
+        let out = beamfmu(&[command, file]);
+        assert_eq!(out.status.code(), Some(1));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("has no [beam] table"));
     }
+    let out = beamfmu(&["export", file, "-o", "x.fmu"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not available yet"));
 
     let out = beamfmu(&["section", "/nonexistent/model.toml"]);
     assert_eq!(out.status.code(), Some(1));
