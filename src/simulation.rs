@@ -49,7 +49,7 @@ pub struct SimulationState {
 /// What advances the beam.
 enum Engine {
     /// Equilibrium per step.
-    Static(BeamModel),
+    Static(Box<BeamModel>),
     /// Time integration.
     Dynamic(Box<Integrator<BeamDynamics>>),
 }
@@ -99,7 +99,7 @@ impl Simulation {
         let beam_state = beam.model.state().clone();
         let outputs = tracker.record(&beam.model);
         let (engine, integrator) = match analysis {
-            Analysis::Static => (Engine::Static(beam.model), None),
+            Analysis::Static => (Engine::Static(Box::new(beam.model)), None),
             Analysis::Dynamic => {
                 if !dt.is_finite() {
                     return Err(model.error(

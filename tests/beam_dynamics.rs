@@ -149,3 +149,71 @@ fn dynamic_rollback_and_serialization_are_bit_identical() {
     assert_eq!(other.outputs(), &first[..]);
     assert!(other.state_from_bytes(&bytes[..bytes.len() - 16]).is_err());
 }
+
+/// A cantilever along i1 (EI = 100, m = `m` per length, L = 1, 8 cubic elements) with extra
+/// model text.
+fn light_cantilever(m: f64, extra: &str) -> String {
+    format!(
+        r#"
+[model]
+name = "Light"
+[[section]]
+name = "s"
+stiffness = [[1e8, 0, 0, 0, 0, 0], [0, 1e8, 0, 0, 0, 0], [0, 0, 1e8, 0, 0, 0],
+             [0, 0, 0, 100, 0, 0], [0, 0, 0, 0, 100, 0], [0, 0, 0, 0, 0, 100]]
+mass = [[{m}, 0, 0, 0, 0, 0], [0, {m}, 0, 0, 0, 0], [0, 0, {m}, 0, 0, 0],
+        [0, 0, 0, 1e-9, 0, 0], [0, 0, 0, 0, 1e-9, 0], [0, 0, 0, 0, 0, 1e-9]]
+[beam]
+points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+elements = 8
+section = "s"
+x2 = [0.0, 1.0, 0.0]
+[[sensor]]
+name = "tip"
+at = "tip"
+{extra}
+[solver]
+dt = 1.0e-3
+"#
+    )
+}
+
+#[test]
+fn tip_mass_frequency_matches_rayleigh() {
+    // a cantilever carrying a tip mass M: f = √(3EI / ((M + 33/140 m L) L³)) / 2π
+    // (Rayleigh, static deflection shape); m L = M/100
+    let extra = "[[support]]\nat = \"root\"\nfix = \"clamp\"\n[[rigid_body]]\nname = \"tip_mass\"\nat = \"tip\"\nmass = 5.0\n";
+    let f = frequencies(&light_cantilever(0.05, extra));
+    let expect = (3.0f64 * 100.0 / (5.0 + 33.0 / 140.0 * 0.05)).sqrt() / (2.0 * PI);
+    assert!((f[0] / expect - 1.0).abs() < 1e-3, "{} vs {expect}", f[0]);
+}
+
+#[test]
+fn a_free_beam_with_a_body_falls_at_g() {
+    // no support: under gravity the beam and an offset rigid body translate rigidly,
+    // u3 = −g t²/2 (Radau IIA integrates the quadratic exactly); no rotation
+    let extra = "[[rigid_body]]\nname = \"b\"\nat = \"tip\"\nmass = 2.0\ninertia = [0.1, 0.2, 0.3]\noffset = [0.1, 0.05, 0.0]\n";
+    let text = light_cantilever(1.0, extra)
+        .replace("dt = 1.0e-3", "dt = 1.0e-3\ngravity = [0.0, 0.0, -9.81]");
+    let m = model::parse(&text, "test.toml", Path::new(".")).expect("model");
+    let mut sim = Simulation::from_model(&m).expect("simulation");
+    sim.advance(0.1).expect("steps");
+    let out = |name: &str| {
+        sim.outputs()[sim
+            .output_names()
+            .iter()
+            .position(|n| n == name)
+            .expect(name)]
+    };
+    let t: f64 = 0.1;
+    assert!(
+        (out("tip.u[3]") + 9.81 * t * t / 2.0).abs() < 1e-9,
+        "{}",
+        out("tip.u[3]")
+    );
+    assert!((out("tip.v[3]") + 9.81 * t).abs() < 1e-9);
+    assert!((out("tip.a[3]") + 9.81).abs() < 1e-8);
+    assert!(
+        out("tip.theta[1]").abs() + out("tip.theta[2]").abs() + out("tip.theta[3]").abs() < 1e-9
+    );
+}

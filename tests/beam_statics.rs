@@ -343,3 +343,20 @@ fn uniform_distributed_load_small_deflection() {
         w_half
     );
 }
+
+#[test]
+fn self_weight_of_a_cantilever() {
+    // gravity on the beam's own mass m per length: tip deflection m g L⁴ / (8 EI) (small)
+    let text = cantilever(2.0, 1e9, 10.0, 4, 3, [0.0; 3], [0.0; 3]).replace(
+        "[[sensor]]",
+        "[solver]\ngravity = [0.0, 0.0, -1.0e-4]\n[[sensor]]",
+    );
+    // the section's mass is 1 kg/m (unit mass matrix of `cantilever`)
+    let mut beam = beam_from(&text.replace(
+        "[solver]\ngravity",
+        "[solver]\nanalysis = \"static\"\ngravity",
+    ));
+    let (u, _) = solve(&mut beam, 1);
+    let w = 1.0e-4 * 2.0f64.powi(4) / (8.0 * 10.0);
+    assert!((u[2] + w).abs() < 1e-4 * w, "{} vs {w}", -u[2]);
+}

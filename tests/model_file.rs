@@ -639,3 +639,27 @@ fn absurd_element_counts_are_refused_before_meshing() {
         "must be in 1..=100000",
     );
 }
+
+#[test]
+fn rigid_bodies_and_distributed_loads_are_checked() {
+    let body = "[[rigid_body]]\nname = \"b\"\nat = \"tip\"\nmass = -1.0\n";
+    let text = edited("[solver]", &format!("{body}\n[solver]"));
+    assert_error(&text, "mass = -1.0", "rigid_body[1].mass", "≥ 0");
+    let body =
+        "[[rigid_body]]\nname = \"b\"\nat = \"tip\"\nmass = 1.0\ninertia = [1.0, -2.0, 1.0]\n";
+    let text = edited("[solver]", &format!("{body}\n[solver]"));
+    assert_error(
+        &text,
+        "inertia = [1.0, -2.0",
+        "rigid_body[1].inertia",
+        "positive semi-definite",
+    );
+    let body = "[[distributed_load]]\nname = \"q\"\nfrom = { s = 0.3 }\nto = { s = 0.1 }\n";
+    let text = edited("[solver]", &format!("{body}\n[solver]"));
+    assert_error(
+        &text,
+        "to = { s = 0.1 }",
+        "distributed_load[1].to",
+        "positive length",
+    );
+}

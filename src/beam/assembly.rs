@@ -7,7 +7,7 @@
 
 use super::element::{BeamElement, NodalState, SectionState};
 use super::geometry::BeamGeometry;
-use super::parts::{NodeConstraint, PointLoad};
+use super::parts::{NodeConstraint, PointLoad, RigidBodyPart};
 use crate::rotation::{compose, from_rotation_vector, rotation_matrix, skew};
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{Matrix3, Vector3};
@@ -32,6 +32,9 @@ pub struct BeamModel {
     pub(crate) basis: Vec<Matrix3<f64>>,
     pub(crate) n_free: usize,
     loads: Vec<PointLoad>,
+    pub(crate) bodies: Vec<RigidBodyPart>,
+    /// Gravitational acceleration (inertial).
+    pub(crate) gravity: Vector3<f64>,
     state: BeamState,
 }
 
@@ -47,6 +50,9 @@ pub struct Linearization {
 
 /// Marks a held component in `BeamModel::free`.
 pub(crate) const HELD: usize = usize::MAX;
+
+/// An entry of a free-dof sparse matrix.
+pub(crate) type FreeTriplet = Triplet<usize, usize, f64>;
 
 /// A follower load's derivative at a node: (node, ∂force/∂θ, ∂moment/∂θ).
 pub(crate) type FollowerBlock = (usize, Matrix3<f64>, Matrix3<f64>);
@@ -90,8 +96,70 @@ impl BeamModel {
             basis,
             n_free: next,
             loads,
+            bodies: Vec::new(),
+            gravity: Vector3::zeros(),
             state,
         }
+    }
+
+    /// Adds rigid bodies and gravity (acting on the beam and the bodies).
+    pub fn set_inertia_parts(&mut self, bodies: Vec<RigidBodyPart>, gravity: Vector3<f64>) {
+        self.bodies = bodies;
+        self.gravity = gravity;
+    }
+
+    /// Inertial forces of the static gravity field, f_I with ẍ = −g (gravity load = −f_I),
+    /// node-wise, and with `tangent` their rotation derivatives as free-dof triplets.
+    fn gravity_terms(&self, tangent: bool) -> (Vec<[f64; 6]>, Vec<FreeTriplet>) {
+        let nodes = self.state.x.len();
+        let mut f = vec![[0.0; 6]; nodes];
+        let mut triplets = Vec::new();
+        if self.gravity == Vector3::zeros() {
+            return (f, triplets);
+        }
+        let g = -self.gravity;
+        for (e, el) in self.elements.iter().enumerate() {
+            let idx = &self.geometry.elements[e].nodes;
+            let (x, c) = self.element_state(e);
+            let st = NodalState { x: &x, c: &c };
+            let zero = vec![Vector3::zeros(); idx.len()];
+            let acc = vec![g; idx.len()];
+            let fi = el.inertial_forces(st, &zero, &acc, &zero);
+            for (k, &node) in idx.iter().enumerate() {
+                for a in 0..6 {
+                    f[node][a] += fi[6 * k + a];
+                }
+            }
+            if tangent {
+                let (dt, _) = el.inertia_tangent(st, &zero, &acc, &zero);
+                for (kr, &nr) in idx.iter().enumerate() {
+                    for (kc, &nc) in idx.iter().enumerate() {
+                        let mut block = nalgebra::Matrix6::zeros();
+                        for i in 0..6 {
+                            for j in 0..3 {
+                                block[(i, 3 + j)] = dt[(6 * kr + i, 3 * kc + j)];
+                            }
+                        }
+                        self.push_block(nr, nc, &block, &mut triplets);
+                    }
+                }
+            }
+        }
+        let zero = Vector3::zeros();
+        for b in &self.bodies {
+            let c = self.state.c[b.node];
+            let fb = b.forces(&c, &zero, &g, &zero);
+            for a in 0..6 {
+                f[b.node][a] += fb[a];
+            }
+            if tangent {
+                let (dt, _) = b.tangents(&c, &zero, &g, &zero);
+                let mut block = nalgebra::Matrix6::zeros();
+                block.fixed_view_mut::<6, 3>(0, 3).copy_from(&dt);
+                self.push_block(b.node, b.node, &block, &mut triplets);
+            }
+        }
+        (f, triplets)
     }
 
     /// Number of free dofs.
@@ -219,9 +287,10 @@ impl BeamModel {
             }
         }
         let (fext, _) = self.external();
-        for (node, v) in fext.iter().enumerate() {
-            let neg: [f64; 6] = std::array::from_fn(|a| -lambda * v[a]);
-            self.scatter(node, &neg, &mut r);
+        let (fg, _) = self.gravity_terms(false);
+        for (node, (v, w)) in fext.iter().zip(&fg).enumerate() {
+            let net: [f64; 6] = std::array::from_fn(|a| lambda * (w[a] - v[a]));
+            self.scatter(node, &net, &mut r);
         }
         r
     }
@@ -246,10 +315,19 @@ impl BeamModel {
             }
         }
         let (fext, dfollow) = self.external();
+        let (fg, dgrav) = self.gravity_terms(true);
         let mut load = vec![0.0; self.n_free];
-        for (node, v) in fext.iter().enumerate() {
-            self.scatter(node, v, &mut load);
+        for (node, (v, w)) in fext.iter().zip(&fg).enumerate() {
+            // f_ref = f_ext + gravity load, the gravity load being −f_I(ẍ = −g)
+            let total: [f64; 6] = std::array::from_fn(|a| v[a] - w[a]);
+            self.scatter(node, &total, &mut load);
         }
+        // ∂r/∂θ = −λ ∂(gravity load)/∂θ = λ ∂f_I/∂θ
+        triplets.extend(
+            dgrav
+                .into_iter()
+                .map(|t| Triplet::new(t.row, t.col, lambda * t.val)),
+        );
         for (ri, li) in r.iter_mut().zip(&load) {
             *ri -= lambda * li;
         }

@@ -5,7 +5,7 @@
 use super::assembly::BeamModel;
 use super::element::{gauss_legendre, lagrange, BeamElement, Quadrature};
 use super::geometry::{self, BeamGeometry, ReferenceLine, Twist};
-use super::parts::{NodeConstraint, PointLoad};
+use super::parts::{NodeConstraint, PointLoad, RigidBodyPart};
 use crate::model::{self, Dof, Fixity, Model, ModelError, SectionSource};
 use crate::section::{analyze, RecoveryPoint, SectionAnalysis, SectionProperties};
 use nalgebra::Vector3;
@@ -167,8 +167,23 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
         });
     }
 
+    let mut bodies = Vec::new();
+    for (i, b) in model.rigid_bodies.iter().enumerate() {
+        let key = format!("rigid_body[{}].at", i + 1);
+        let node = node_at(model, &geometry, b.at.arc_length(length), &key)?;
+        bodies.push(RigidBodyPart::new(
+            node,
+            b.mass,
+            nalgebra::Matrix3::from_fn(|r, c| b.inertia[r][c]),
+            Vector3::from(b.offset),
+            node_frame(&geometry, node),
+        ));
+    }
+    let mut beam_model = BeamModel::new(geometry, elements, &constraints, loads);
+    beam_model.set_inertia_parts(bodies, Vector3::from(model.solver.gravity));
+
     Ok(Beam {
-        model: BeamModel::new(geometry, elements, &constraints, loads),
+        model: beam_model,
         section: properties,
         sensors,
         strain_points,
@@ -293,4 +308,13 @@ fn span_weights(g: &BeamGeometry, a: f64, b: f64) -> Vec<(usize, f64)> {
         }
     }
     weights
+}
+
+/// The undeformed section frame of a node (of the first element holding it; at a polyline
+/// corner, the frame before the corner).
+fn node_frame(g: &BeamGeometry, node: usize) -> nalgebra::Matrix3<f64> {
+    g.elements
+        .iter()
+        .find_map(|e| e.nodes.iter().position(|&n| n == node).map(|k| e.frames[k]))
+        .unwrap_or_else(nalgebra::Matrix3::identity)
 }

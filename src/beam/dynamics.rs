@@ -127,12 +127,25 @@ impl BeamDynamics {
             let (x, c) = self.model.element_state(e);
             let st = NodalState { x: &x, c: &c };
             let pick = |v: &[Vector3<f64>]| idx.iter().map(|&i| v[i]).collect::<Vec<_>>();
-            let fi = el.inertial_forces(st, &pick(&d.omega), &pick(&d.acc), &pick(&d.alpha));
+            let acc: Vec<_> = idx.iter().map(|&i| d.acc[i] - self.model.gravity).collect();
+            let fi = el.inertial_forces(st, &pick(&d.omega), &acc, &pick(&d.alpha));
             let fs = el.internal_forces(st);
             for (k, &node) in idx.iter().enumerate() {
                 for a in 0..6 {
                     out[node][a] += fi[6 * k + a] + fs[6 * k + a];
                 }
+            }
+        }
+        for b in &self.model.bodies {
+            let n = b.node;
+            let f = b.forces(
+                &d.state.c[n],
+                &d.omega[n],
+                &(d.acc[n] - self.model.gravity),
+                &d.alpha[n],
+            );
+            for a in 0..6 {
+                out[n][a] += f[a];
             }
         }
         let (fext, _) = self.model.external();
@@ -256,7 +269,8 @@ impl ImplicitSystem for BeamDynamics {
             let (x, c) = self.model.element_state(e);
             let st = NodalState { x: &x, c: &c };
             let pick = |v: &[Vector3<f64>]| idx.iter().map(|&i| v[i]).collect::<Vec<_>>();
-            let (w, a, al) = (pick(&d.omega), pick(&d.acc), pick(&d.alpha));
+            let a: Vec<_> = idx.iter().map(|&i| d.acc[i] - self.model.gravity).collect();
+            let (w, al) = (pick(&d.omega), pick(&d.alpha));
             let mass = el.mass_matrix(st);
             let (_, kt) = el.internal_forces_and_tangent(st);
             let (i_theta, i_omega) = el.inertia_tangent(st, &w, &a, &al);
@@ -319,6 +333,48 @@ impl ImplicitSystem for BeamDynamics {
                         );
                     }
                 }
+            }
+        }
+        for b in &self.model.bodies {
+            let nd = b.node;
+            let (bb, hc) = (basis[nd], h_matrix(&d.dc[nd]));
+            let c = d.state.c[nd];
+            let mass = b.mass_block(&c);
+            let acc = d.acc[nd] - self.model.gravity;
+            let (dt, dw) = b.tangents(&c, &d.omega[nd], &acc, &d.alpha[nd]);
+            for (ro, rb) in [(0, id), (3, bb)] {
+                let m3 = |m: &nalgebra::Matrix6<f64>, c0: usize| {
+                    Matrix3::from_fn(|i, j| m[(ro + i, c0 + j)])
+                };
+                push3(
+                    &mut jyd,
+                    &free,
+                    (nd, ro, n),
+                    (nd, 0, n),
+                    &rb,
+                    &id,
+                    &m3(&mass, 0),
+                );
+                push3(
+                    &mut jyd,
+                    &free,
+                    (nd, ro, n),
+                    (nd, 3, n),
+                    &rb,
+                    &bb,
+                    &m3(&mass, 3),
+                );
+                let t3 = |m: &nalgebra::SMatrix<f64, 6, 3>| Matrix3::from_fn(|i, j| m[(ro + i, j)]);
+                push3(
+                    &mut jy,
+                    &free,
+                    (nd, ro, n),
+                    (nd, 3, 0),
+                    &rb,
+                    &bb,
+                    &(t3(&dt) * hc),
+                );
+                push3(&mut jy, &free, (nd, ro, n), (nd, 3, n), &rb, &bb, &t3(&dw));
             }
         }
         let dim = 2 * n;

@@ -1,7 +1,8 @@
 //! Natural frequencies of the beam linearized about its current state: the generalized
 //! eigenproblem K φ = ω² M φ over the free dofs, with K the static tangent (∂f_int/∂x) and M
 //! the consistent mass matrix (eq. 37), solved densely (Cholesky M = L Lᵀ, then the symmetric
-//! eigenproblem of L⁻¹ K L⁻ᵀ). Meant for models of up to a few thousand dofs.
+//! eigenproblem of L⁻¹ K L⁻ᵀ), rigid bodies included. Meant for models of up to a few
+//! thousand dofs.
 
 use super::assembly::BeamModel;
 use super::element::NodalState;
@@ -51,6 +52,19 @@ pub fn natural_frequencies(model: &BeamModel) -> Result<Vec<f64>, ModesError> {
         let (x, c) = model.element_state(e);
         model.elements[e].mass_matrix(NodalState { x: &x, c: &c })
     });
+    let mut m = m;
+    let mut triplets = Vec::new();
+    for b in &model.bodies {
+        model.push_block(
+            b.node,
+            b.node,
+            &b.mass_block(&model.state().c[b.node]),
+            &mut triplets,
+        );
+    }
+    for t in triplets {
+        m[(t.row, t.col)] += t.val;
+    }
     let k = 0.5 * (&k + k.transpose());
     let l = m
         .clone()

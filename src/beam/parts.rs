@@ -80,3 +80,103 @@ pub struct PointLoad {
     /// Whether the load turns with the section (F = R F0).
     pub follower: bool,
 }
+
+/// A rigid body attached to a node: its mass, the first moment η* = m d and the inertia ι*
+/// about the node (ι* = J + m (|d|² I − d dᵀ), Huygens–Steiner), in the node's undeformed
+/// section frame R0; the same inertial forces as a section (eq. 38), concentrated:
+///   f = m a + α × η + ω × (ω × η),   m = η × a + ι α + ω × (ι ω),
+/// with η = Λ η*, ι = Λ ι* Λᵀ, Λ = R R0, a the node's acceleration minus gravity.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigidBodyPart {
+    /// Global node.
+    pub node: usize,
+    /// Mass.
+    pub mass: f64,
+    /// η* = m d.
+    pub eta: Vector3<f64>,
+    /// ι* about the node.
+    pub iota: Matrix3<f64>,
+    /// The node's undeformed section frame.
+    pub frame0: Matrix3<f64>,
+}
+
+impl RigidBodyPart {
+    /// A body of `mass`, inertia `j` about its mass centre and mass-centre offset `d` (both in
+    /// the section frame `frame0` of `node`).
+    pub fn new(
+        node: usize,
+        mass: f64,
+        j: Matrix3<f64>,
+        d: Vector3<f64>,
+        frame0: Matrix3<f64>,
+    ) -> Self {
+        let iota = j + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * mass;
+        RigidBodyPart {
+            node,
+            mass,
+            eta: d * mass,
+            iota,
+            frame0,
+        }
+    }
+
+    /// Inertial force and moment [f; m] for the node rotation `c` (R), angular velocity
+    /// `omega`, acceleration minus gravity `acc` and angular acceleration `alpha`.
+    pub fn forces<T: nalgebra::RealField + Copy>(
+        &self,
+        c: &Vector3<T>,
+        omega: &Vector3<T>,
+        acc: &Vector3<T>,
+        alpha: &Vector3<T>,
+    ) -> [T; 6] {
+        let k = |x: f64| -> T { nalgebra::convert(x) };
+        let frame = crate::rotation::rotation_matrix(c) * self.frame0.map(k);
+        let eta = frame * self.eta.map(k);
+        let iota = frame * self.iota.map(k) * frame.transpose();
+        let f = acc * k(self.mass) + alpha.cross(&eta) + omega.cross(&omega.cross(&eta));
+        let m = eta.cross(acc) + iota * alpha + omega.cross(&(iota * omega));
+        [f[0], f[1], f[2], m[0], m[1], m[2]]
+    }
+
+    /// The 6×6 mass block [[m I, η̃ᵀ], [η̃, ι]] at the node rotation `c`.
+    pub fn mass_block(&self, c: &Vector3<f64>) -> nalgebra::Matrix6<f64> {
+        let frame = crate::rotation::rotation_matrix(c) * self.frame0;
+        let et = crate::rotation::skew(&(frame * self.eta));
+        let mut m = nalgebra::Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * self.mass));
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&et.transpose());
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&et);
+        m.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(frame * self.iota * frame.transpose()));
+        m
+    }
+
+    /// ∂[f; m]/∂θ (spatial rotation increment) and ∂[f; m]/∂ω, each 6×3, by dual numbers.
+    pub fn tangents(
+        &self,
+        c: &Vector3<f64>,
+        omega: &Vector3<f64>,
+        acc: &Vector3<f64>,
+        alpha: &Vector3<f64>,
+    ) -> (nalgebra::SMatrix<f64, 6, 3>, nalgebra::SMatrix<f64, 6, 3>) {
+        use num_dual::Dual64;
+        let lift = |v: &Vector3<f64>| v.map(Dual64::from_re);
+        let (cd, wd, ad, ald) = (lift(c), lift(omega), lift(acc), lift(alpha));
+        let mut d_theta = nalgebra::SMatrix::<f64, 6, 3>::zeros();
+        let mut d_omega = nalgebra::SMatrix::<f64, 6, 3>::zeros();
+        for a in 0..3 {
+            let mut d = Vector3::<Dual64>::zeros();
+            d[a].eps = 1.0;
+            let f = self.forces(&crate::rotation::compose(&d, &cd), &wd, &ad, &ald);
+            let mut w = wd;
+            w[a].eps = 1.0;
+            let g = self.forces(&cd, &w, &ad, &ald);
+            for r in 0..6 {
+                d_theta[(r, a)] = f[r].eps;
+                d_omega[(r, a)] = g[r].eps;
+            }
+        }
+        (d_theta, d_omega)
+    }
+}

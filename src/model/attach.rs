@@ -4,11 +4,12 @@
 use super::error::{Checked, Fault};
 use super::names::find;
 use super::parts::{
-    Beam, DistributedLoad, Load, Section, SectionSource, Sensor, Station, StrainPoint, Support,
-    Twist,
+    Beam, DistributedLoad, Load, RigidBody, Section, SectionSource, Sensor, Station, StrainPoint,
+    Support, Twist,
 };
 use super::schema::{
-    BeamEnd, BeamEntry, ModelFile, QuadratureEntry, StationEntry, StrainPointEntry,
+    BeamEnd, BeamEntry, Inertia, ModelFile, QuadratureEntry, RigidBodyEntry, StationEntry,
+    StrainPointEntry,
 };
 use super::validate::{beam_line, fixity};
 use nalgebra::Vector3;
@@ -23,6 +24,8 @@ pub(crate) struct OnBeam {
     pub loads: Vec<Load>,
     /// `[[distributed_load]]`s.
     pub distributed_loads: Vec<DistributedLoad>,
+    /// `[[rigid_body]]`s.
+    pub rigid_bodies: Vec<RigidBody>,
     /// `[[sensor]]`s.
     pub sensors: Vec<Sensor>,
     /// `[[strain_point]]`s.
@@ -36,6 +39,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
             ("support", file.support.len()),
             ("load", file.load.len()),
             ("distributed_load", file.distributed_load.len()),
+            ("rigid_body", file.rigid_body.len()),
             ("sensor", file.sensor.len()),
             ("strain_point", file.strain_point.len()),
         ];
@@ -50,6 +54,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
             supports: Vec::new(),
             loads: Vec::new(),
             distributed_loads: Vec::new(),
+            rigid_bodies: Vec::new(),
             sensors: Vec::new(),
             strain_points: Vec::new(),
         });
@@ -118,6 +123,12 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
             })
         })
         .collect::<Checked<Vec<_>>>()?;
+    let rigid_bodies = file
+        .rigid_body
+        .iter()
+        .enumerate()
+        .map(|(i, b)| rigid_body(&format!("rigid_body[{}]", i + 1), b, length))
+        .collect::<Checked<Vec<_>>>()?;
     let sensors = file
         .sensor
         .iter()
@@ -140,6 +151,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         supports,
         loads,
         distributed_loads,
+        rigid_bodies,
         sensors,
         strain_points,
     })
@@ -272,4 +284,35 @@ fn inside_section(key: &str, x2: f64, x3: f64, section: &Section) -> Checked {
         }
     }
     Ok(())
+}
+
+/// A rigid body: mass ≥ 0, a symmetric positive semi-definite inertia, finite offset.
+fn rigid_body(key: &str, b: &RigidBodyEntry, length: f64) -> Checked<RigidBody> {
+    if !(b.mass.is_finite() && b.mass >= 0.0) {
+        return Err(Fault::new(
+            format!("{key}.mass"),
+            format!("must be ≥ 0, got {}", b.mass),
+        ));
+    }
+    let inertia = match &b.inertia {
+        None => [[0.0; 3]; 3],
+        Some(Inertia::Diagonal(d)) => [[d[0], 0.0, 0.0], [0.0, d[1], 0.0], [0.0, 0.0, d[2]]],
+        Some(Inertia::Full(m)) => *m,
+    };
+    let j = nalgebra::Matrix3::from_fn(|r, c| inertia[r][c]);
+    let symmetric = (j - j.transpose()).norm() <= 1e-12 * j.norm();
+    let eig = nalgebra::SymmetricEigen::new(0.5 * (j + j.transpose())).eigenvalues;
+    if !symmetric || eig.iter().any(|&v| v < -1e-12 * j.norm()) {
+        return Err(Fault::new(
+            format!("{key}.inertia"),
+            "must be symmetric positive semi-definite (principal moments ≥ 0)",
+        ));
+    }
+    Ok(RigidBody {
+        name: b.name.clone(),
+        at: station(&format!("{key}.at"), b.at, length)?,
+        mass: b.mass,
+        inertia,
+        offset: b.offset,
+    })
 }

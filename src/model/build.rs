@@ -49,6 +49,7 @@ pub(crate) fn build(file: &ModelFile, base_dir: &Path, locator: Locator) -> Chec
         supports: parts.supports,
         loads: parts.loads,
         distributed_loads: parts.distributed_loads,
+        rigid_bodies: parts.rigid_bodies,
         sensors: parts.sensors,
         strain_points: parts.strain_points,
         solver,

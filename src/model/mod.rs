@@ -29,7 +29,10 @@
 //!
 //! - `[[distributed_load]]` (name, `from`/`to` stations defaulting to root/tip, `force` and
 //!   `moment` per length, `follower`): FMU inputs `<name>.f[i]`, `<name>.m[i]`;
-//! - `[beam] quadrature = "reduced" | "full"` (p or p + 1 Gauss points; default reduced).
+//! - `[beam] quadrature = "reduced" | "full"` (p or p + 1 Gauss points; default reduced);
+//! - `[[rigid_body]]` (name, `at` a node, `mass`, `inertia` about the mass centre in the
+//!   node's section frame as `[I1, I2, I3]` or 3×3, `offset` of the mass centre);
+//! - `[solver] gravity = [g1, g2, g3]` (m/s², inertial; acts on the beam and rigid bodies).
 
 mod attach;
 mod build;
@@ -46,8 +49,8 @@ mod validate;
 
 pub use error::ModelError;
 pub use parts::{
-    Analysis, Beam, DistributedLoad, Dof, Fixity, Integrator, Load, ReferenceLine, Section,
-    SectionSource, Sensor, Solver, Station, StrainPoint, Support, Twist,
+    Analysis, Beam, DistributedLoad, Dof, Fixity, Integrator, Load, ReferenceLine, RigidBody,
+    Section, SectionSource, Sensor, Solver, Station, StrainPoint, Support, Twist,
 };
 pub use properties::from_matrices;
 
@@ -76,6 +79,8 @@ pub struct Model {
     pub loads: Vec<Load>,
     /// The `[[distributed_load]]`s.
     pub distributed_loads: Vec<DistributedLoad>,
+    /// The `[[rigid_body]]`s.
+    pub rigid_bodies: Vec<RigidBody>,
     /// The `[[sensor]]`s.
     pub sensors: Vec<Sensor>,
     /// The `[[strain_point]]`s.

@@ -236,6 +236,21 @@ pub struct DistributedLoad {
     pub follower: bool,
 }
 
+/// A `[[rigid_body]]`: mass and inertia attached to a node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigidBody {
+    /// Name.
+    pub name: String,
+    /// The node (a station on a node).
+    pub at: Station,
+    /// Mass (kg).
+    pub mass: f64,
+    /// Inertia about the mass centre (kg·m²), section frame of the node, symmetric PSD.
+    pub inertia: [[f64; 3]; 3],
+    /// Mass centre from the node, section frame (m).
+    pub offset: [f64; 3],
+}
+
 /// A `[[sensor]]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sensor {
@@ -293,4 +308,6 @@ pub struct Solver {
     pub dt: Option<f64>,
     /// Newton tolerance, in (0, 1).
     pub tolerance: f64,
+    /// Gravitational acceleration (m/s², inertial).
+    pub gravity: [f64; 3],
 }

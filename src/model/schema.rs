@@ -28,6 +28,9 @@ pub(crate) struct ModelFile {
     /// `[[distributed_load]]`.
     #[serde(default)]
     pub distributed_load: Vec<DistributedLoadEntry>,
+    /// `[[rigid_body]]`.
+    #[serde(default)]
+    pub rigid_body: Vec<RigidBodyEntry>,
     /// `[[sensor]]`.
     #[serde(default)]
     pub sensor: Vec<SensorEntry>,
@@ -359,6 +362,34 @@ pub(crate) struct LoadEntry {
     pub follower: bool,
 }
 
+/// `[[rigid_body]]`: a point mass or rigid body attached to a node.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RigidBodyEntry {
+    /// Name.
+    pub name: String,
+    /// The node it is attached to.
+    pub at: StationEntry,
+    /// Mass (kg), ≥ 0.
+    pub mass: f64,
+    /// Inertia about its mass centre (kg·m²) in the node's section frame: `[I1, I2, I3]` or a
+    /// symmetric 3×3; default 0 (a point mass).
+    pub inertia: Option<Inertia>,
+    /// Position of its mass centre from the node, section frame (m); default 0.
+    #[serde(default)]
+    pub offset: [f64; 3],
+}
+
+/// Principal moments or a full tensor.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(crate) enum Inertia {
+    /// `[I1, I2, I3]`.
+    Diagonal([f64; 3]),
+    /// 3×3, symmetric.
+    Full([[f64; 3]; 3]),
+}
+
 /// `[[distributed_load]]`: force and moment per unit length over `[from, to]`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -421,6 +452,9 @@ pub(crate) struct SolverEntry {
     /// Newton tolerance.
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+    /// Gravitational acceleration (m/s², inertial frame), default none.
+    #[serde(default)]
+    pub gravity: [f64; 3],
 }
 
 fn default_tolerance() -> f64 {
@@ -434,6 +468,7 @@ impl Default for SolverEntry {
             integrator: Integrator::default(),
             dt: None,
             tolerance: default_tolerance(),
+            gravity: [0.0; 3],
         }
     }
 }

@@ -28,6 +28,10 @@ fn names(file: &ModelFile) -> Checked {
         ),
         ("load", indexed(file.load.iter().map(|l| Some(&*l.name)))),
         (
+            "rigid_body",
+            indexed(file.rigid_body.iter().map(|b| Some(&*b.name))),
+        ),
+        (
             "distributed_load",
             indexed(file.distributed_load.iter().map(|l| Some(&*l.name))),
         ),
@@ -237,5 +241,6 @@ pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
         integrator: s.integrator,
         dt: s.dt,
         tolerance: s.tolerance,
+        gravity: s.gravity,
     })
 }
