@@ -217,3 +217,44 @@ fn a_free_beam_with_a_body_falls_at_g() {
         out("tip.theta[1]").abs() + out("tip.theta[2]").abs() + out("tip.theta[3]").abs() < 1e-9
     );
 }
+
+#[test]
+fn a_ground_spring_adds_to_the_tip_stiffness() {
+    // tip mass M on a cantilever (3EI/L³) and a ground spring k at the tip in parallel:
+    // f = √((3EI/L³ + k) / (M + 33/140 m L)) / 2π; the static deflection under P is
+    // P / (3EI/L³ + k)
+    let extra = "[[support]]\nat = \"root\"\nfix = \"clamp\"\n[[rigid_body]]\nname = \"tip_mass\"\nat = \"tip\"\nmass = 5.0\n[[spring]]\nname = \"k\"\nat = \"tip\"\nstiffness = [0.0, 0.0, 600.0, 0.0, 0.0, 0.0]\n";
+    let f = frequencies(&light_cantilever(0.05, extra));
+    // bending in the i1–i3 plane feels the spring; the i1–i2 mode does not
+    let stiff = (3.0f64 * 100.0 + 600.0) / (5.0 + 33.0 / 140.0 * 0.05);
+    let soft = (3.0f64 * 100.0) / (5.0 + 33.0 / 140.0 * 0.05);
+    assert!(
+        (f[0] / (soft.sqrt() / (2.0 * PI)) - 1.0).abs() < 1e-3,
+        "{}",
+        f[0]
+    );
+    assert!(
+        (f[1] / (stiff.sqrt() / (2.0 * PI)) - 1.0).abs() < 1e-3,
+        "{}",
+        f[1]
+    );
+    let text = light_cantilever(
+        0.05,
+        &format!("{extra}[[load]]\nname = \"p\"\nat = \"tip\"\nforce = [0.0, 0.0, 0.9]\n"),
+    )
+    .replace("dt = 1.0e-3", "analysis = \"static\"");
+    let m = model::parse(&text, "test.toml", Path::new(".")).expect("model");
+    let mut sim = Simulation::from_model(&m).expect("simulation");
+    sim.advance(0.0).expect("equilibrium");
+    let i = sim
+        .output_names()
+        .iter()
+        .position(|n| n == "tip.u[3]")
+        .expect("output");
+    let expect = 0.9 / (300.0 + 600.0);
+    assert!(
+        (sim.outputs()[i] / expect - 1.0).abs() < 1e-3,
+        "{}",
+        sim.outputs()[i]
+    );
+}

@@ -7,7 +7,7 @@
 
 use super::element::{BeamElement, NodalState, SectionState};
 use super::geometry::BeamGeometry;
-use super::parts::{NodeConstraint, PointLoad, RigidBodyPart};
+use super::parts::{NodeConstraint, PointLoad, RigidBodyPart, SpringPart};
 use crate::rotation::{compose, from_rotation_vector, rotation_matrix, skew};
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{Matrix3, Vector3};
@@ -33,6 +33,7 @@ pub struct BeamModel {
     pub(crate) n_free: usize,
     loads: Vec<PointLoad>,
     pub(crate) bodies: Vec<RigidBodyPart>,
+    pub(crate) springs: Vec<SpringPart>,
     /// Gravitational acceleration (inertial).
     pub(crate) gravity: Vector3<f64>,
     state: BeamState,
@@ -97,6 +98,7 @@ impl BeamModel {
             n_free: next,
             loads,
             bodies: Vec::new(),
+            springs: Vec::new(),
             gravity: Vector3::zeros(),
             state,
         }
@@ -106,6 +108,28 @@ impl BeamModel {
     pub fn set_inertia_parts(&mut self, bodies: Vec<RigidBodyPart>, gravity: Vector3<f64>) {
         self.bodies = bodies;
         self.gravity = gravity;
+    }
+
+    /// Adds springs to the ground.
+    pub fn set_springs(&mut self, springs: Vec<SpringPart>) {
+        self.springs = springs;
+    }
+
+    /// Spring forces (static: no velocity) added to `r`, and with `tangent` their stiffness.
+    fn add_springs(&self, r: &mut [f64], triplets: Option<&mut Vec<FreeTriplet>>) {
+        let zero = Vector3::zeros();
+        for sp in &self.springs {
+            let n = sp.node;
+            let u = self.state.x[n] - self.geometry.nodes[n];
+            let f = sp.forces(&u, &self.state.c[n], &zero, &zero);
+            self.scatter(n, &f, r);
+        }
+        if let Some(t) = triplets {
+            for sp in &self.springs {
+                let k = nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::from(sp.stiffness));
+                self.push_block(sp.node, sp.node, &k, t);
+            }
+        }
     }
 
     /// Inertial forces of the static gravity field, f_I with ẍ = −g (gravity load = −f_I),
@@ -286,6 +310,7 @@ impl BeamModel {
                 self.scatter(node, &v, &mut r);
             }
         }
+        self.add_springs(&mut r, None);
         let (fext, _) = self.external();
         let (fg, _) = self.gravity_terms(false);
         for (node, (v, w)) in fext.iter().zip(&fg).enumerate() {
@@ -314,6 +339,7 @@ impl BeamModel {
                 }
             }
         }
+        self.add_springs(&mut r, Some(&mut triplets));
         let (fext, dfollow) = self.external();
         let (fg, dgrav) = self.gravity_terms(true);
         let mut load = vec![0.0; self.n_free];

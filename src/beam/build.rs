@@ -5,7 +5,7 @@
 use super::assembly::BeamModel;
 use super::element::{gauss_legendre, lagrange, BeamElement, Quadrature};
 use super::geometry::{self, BeamGeometry, ReferenceLine, Twist};
-use super::parts::{NodeConstraint, PointLoad, RigidBodyPart};
+use super::parts::{NodeConstraint, PointLoad, RigidBodyPart, SpringPart};
 use crate::model::{self, Dof, Fixity, Model, ModelError, SectionSource};
 use crate::section::{analyze, RecoveryPoint, SectionAnalysis, SectionProperties};
 use nalgebra::Vector3;
@@ -179,8 +179,18 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
             node_frame(&geometry, node),
         ));
     }
+    let mut springs = Vec::new();
+    for (i, sp) in model.springs.iter().enumerate() {
+        let key = format!("spring[{}].at", i + 1);
+        springs.push(SpringPart {
+            node: node_at(model, &geometry, sp.at.arc_length(length), &key)?,
+            stiffness: sp.stiffness,
+            damping: sp.damping,
+        });
+    }
     let mut beam_model = BeamModel::new(geometry, elements, &constraints, loads);
     beam_model.set_inertia_parts(bodies, Vector3::from(model.solver.gravity));
+    beam_model.set_springs(springs);
 
     Ok(Beam {
         model: beam_model,

@@ -148,6 +148,14 @@ impl BeamDynamics {
                 out[n][a] += f[a];
             }
         }
+        for sp in &self.model.springs {
+            let n = sp.node;
+            let u = d.state.x[n] - self.x0[n];
+            let f = sp.forces(&u, &d.state.c[n], &d.v[n], &d.omega[n]);
+            for a in 0..6 {
+                out[n][a] += f[a];
+            }
+        }
         let (fext, _) = self.model.external();
         for (o, f) in out.iter_mut().zip(&fext) {
             for a in 0..6 {
@@ -376,6 +384,48 @@ impl ImplicitSystem for BeamDynamics {
                 );
                 push3(&mut jy, &free, (nd, ro, n), (nd, 3, n), &rb, &bb, &t3(&dw));
             }
+        }
+        for sp in &self.model.springs {
+            let nd = sp.node;
+            let (bb, hc) = (basis[nd], h_matrix(&d.dc[nd]));
+            let diag = |v: &[f64]| Matrix3::from_diagonal(&Vector3::new(v[0], v[1], v[2]));
+            let (k, c) = (&sp.stiffness, &sp.damping);
+            push3(
+                &mut jy,
+                &free,
+                (nd, 0, n),
+                (nd, 0, 0),
+                &id,
+                &id,
+                &diag(&k[..3]),
+            );
+            push3(
+                &mut jy,
+                &free,
+                (nd, 0, n),
+                (nd, 0, n),
+                &id,
+                &id,
+                &diag(&c[..3]),
+            );
+            push3(
+                &mut jy,
+                &free,
+                (nd, 3, n),
+                (nd, 3, 0),
+                &bb,
+                &bb,
+                &(diag(&k[3..]) * hc),
+            );
+            push3(
+                &mut jy,
+                &free,
+                (nd, 3, n),
+                (nd, 3, n),
+                &bb,
+                &bb,
+                &diag(&c[3..]),
+            );
         }
         let dim = 2 * n;
         *dg_dy = SparseColMat::try_new_from_triplets(dim, dim, &jy)

@@ -65,6 +65,15 @@ pub fn natural_frequencies(model: &BeamModel) -> Result<Vec<f64>, ModesError> {
     for t in triplets {
         m[(t.row, t.col)] += t.val;
     }
+    let mut k = k;
+    let mut springs = Vec::new();
+    for sp in &model.springs {
+        let ks = Matrix6::from_diagonal(&nalgebra::Vector6::from(sp.stiffness));
+        model.push_block(sp.node, sp.node, &ks, &mut springs);
+    }
+    for t in springs {
+        k[(t.row, t.col)] += t.val;
+    }
     let k = 0.5 * (&k + k.transpose());
     let l = m
         .clone()

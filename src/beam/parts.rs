@@ -180,3 +180,38 @@ impl RigidBodyPart {
         (d_theta, d_omega)
     }
 }
+
+/// A node held to the ground by diagonal springs and dampers, inertial components: the
+/// resisting force k_u (x − x0) + c_u ẋ and moment k_θ θ + c_θ ω, θ the rotation vector of R
+/// (the node's rotation from its reference). The rotational stiffness is linear in θ, meant
+/// for rotations well below π; its tangent is taken as diag(k_θ), exact at θ = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpringPart {
+    /// Global node.
+    pub node: usize,
+    /// Stiffnesses of u1, u2, u3, θ1, θ2, θ3.
+    pub stiffness: [f64; 6],
+    /// Damping coefficients.
+    pub damping: [f64; 6],
+}
+
+impl SpringPart {
+    /// The resisting force and moment at displacement `u`, rotation `c`, velocities `v`, `w`.
+    pub fn forces(
+        &self,
+        u: &Vector3<f64>,
+        c: &Vector3<f64>,
+        v: &Vector3<f64>,
+        w: &Vector3<f64>,
+    ) -> [f64; 6] {
+        let theta = crate::rotation::to_rotation_vector(c);
+        let (k, d) = (&self.stiffness, &self.damping);
+        std::array::from_fn(|a| {
+            if a < 3 {
+                k[a] * u[a] + d[a] * v[a]
+            } else {
+                k[a] * theta[a - 3] + d[a] * w[a - 3]
+            }
+        })
+    }
+}

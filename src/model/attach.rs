@@ -4,8 +4,8 @@
 use super::error::{Checked, Fault};
 use super::names::find;
 use super::parts::{
-    Beam, DistributedLoad, Load, RigidBody, Section, SectionSource, Sensor, Station, StrainPoint,
-    Support, Twist,
+    Beam, DistributedLoad, Load, RigidBody, Section, SectionSource, Sensor, Spring, Station,
+    StrainPoint, Support, Twist,
 };
 use super::schema::{
     BeamEnd, BeamEntry, Inertia, ModelFile, QuadratureEntry, RigidBodyEntry, StationEntry,
@@ -26,6 +26,8 @@ pub(crate) struct OnBeam {
     pub distributed_loads: Vec<DistributedLoad>,
     /// `[[rigid_body]]`s.
     pub rigid_bodies: Vec<RigidBody>,
+    /// `[[spring]]`s.
+    pub springs: Vec<Spring>,
     /// `[[sensor]]`s.
     pub sensors: Vec<Sensor>,
     /// `[[strain_point]]`s.
@@ -40,6 +42,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
             ("load", file.load.len()),
             ("distributed_load", file.distributed_load.len()),
             ("rigid_body", file.rigid_body.len()),
+            ("spring", file.spring.len()),
             ("sensor", file.sensor.len()),
             ("strain_point", file.strain_point.len()),
         ];
@@ -55,6 +58,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
             loads: Vec::new(),
             distributed_loads: Vec::new(),
             rigid_bodies: Vec::new(),
+            springs: Vec::new(),
             sensors: Vec::new(),
             strain_points: Vec::new(),
         });
@@ -129,6 +133,28 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         .enumerate()
         .map(|(i, b)| rigid_body(&format!("rigid_body[{}]", i + 1), b, length))
         .collect::<Checked<Vec<_>>>()?;
+    let springs = file
+        .spring
+        .iter()
+        .enumerate()
+        .map(|(i, sp)| {
+            let key = format!("spring[{}]", i + 1);
+            for (what, values) in [("stiffness", sp.stiffness), ("damping", sp.damping)] {
+                if let Some(j) = values.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+                    return Err(Fault::new(
+                        format!("{key}.{what}"),
+                        format!("entry {} must be ≥ 0, got {}", j + 1, values[j]),
+                    ));
+                }
+            }
+            Ok(Spring {
+                name: sp.name.clone(),
+                at: station(&format!("{key}.at"), sp.at, length)?,
+                stiffness: sp.stiffness,
+                damping: sp.damping,
+            })
+        })
+        .collect::<Checked<Vec<_>>>()?;
     let sensors = file
         .sensor
         .iter()
@@ -152,6 +178,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         loads,
         distributed_loads,
         rigid_bodies,
+        springs,
         sensors,
         strain_points,
     })

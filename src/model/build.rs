@@ -50,6 +50,7 @@ pub(crate) fn build(file: &ModelFile, base_dir: &Path, locator: Locator) -> Chec
         loads: parts.loads,
         distributed_loads: parts.distributed_loads,
         rigid_bodies: parts.rigid_bodies,
+        springs: parts.springs,
         sensors: parts.sensors,
         strain_points: parts.strain_points,
         solver,

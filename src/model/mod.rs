@@ -32,6 +32,8 @@
 //! - `[beam] quadrature = "reduced" | "full"` (p or p + 1 Gauss points; default reduced);
 //! - `[[rigid_body]]` (name, `at` a node, `mass`, `inertia` about the mass centre in the
 //!   node's section frame as `[I1, I2, I3]` or 3×3, `offset` of the mass centre);
+//! - `[[spring]]` (name, `at` a node, `stiffness` and `damping` of u1, u2, u3, θ1, θ2, θ3 to
+//!   the ground, inertial components);
 //! - `[solver] gravity = [g1, g2, g3]` (m/s², inertial; acts on the beam and rigid bodies).
 
 mod attach;
@@ -50,7 +52,7 @@ mod validate;
 pub use error::ModelError;
 pub use parts::{
     Analysis, Beam, DistributedLoad, Dof, Fixity, Integrator, Load, ReferenceLine, RigidBody,
-    Section, SectionSource, Sensor, Solver, Station, StrainPoint, Support, Twist,
+    Section, SectionSource, Sensor, Solver, Spring, Station, StrainPoint, Support, Twist,
 };
 pub use properties::from_matrices;
 
@@ -81,6 +83,8 @@ pub struct Model {
     pub distributed_loads: Vec<DistributedLoad>,
     /// The `[[rigid_body]]`s.
     pub rigid_bodies: Vec<RigidBody>,
+    /// The `[[spring]]`s.
+    pub springs: Vec<Spring>,
     /// The `[[sensor]]`s.
     pub sensors: Vec<Sensor>,
     /// The `[[strain_point]]`s.

@@ -236,6 +236,19 @@ pub struct DistributedLoad {
     pub follower: bool,
 }
 
+/// A `[[spring]]`: a node held to the ground by diagonal springs and dampers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spring {
+    /// Name.
+    pub name: String,
+    /// The node.
+    pub at: Station,
+    /// Stiffnesses of u1, u2, u3, θ1, θ2, θ3 (inertial), ≥ 0.
+    pub stiffness: [f64; 6],
+    /// Damping coefficients, ≥ 0.
+    pub damping: [f64; 6],
+}
+
 /// A `[[rigid_body]]`: mass and inertia attached to a node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigidBody {

@@ -31,6 +31,9 @@ pub(crate) struct ModelFile {
     /// `[[rigid_body]]`.
     #[serde(default)]
     pub rigid_body: Vec<RigidBodyEntry>,
+    /// `[[spring]]`.
+    #[serde(default)]
+    pub spring: Vec<SpringEntry>,
     /// `[[sensor]]`.
     #[serde(default)]
     pub sensor: Vec<SensorEntry>,
@@ -360,6 +363,21 @@ pub(crate) struct LoadEntry {
     /// Follows the section's rotation when true.
     #[serde(default)]
     pub follower: bool,
+}
+
+/// `[[spring]]`: a 6-dof spring and damper from a node to the ground.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SpringEntry {
+    /// Name.
+    pub name: String,
+    /// The node.
+    pub at: StationEntry,
+    /// `[k_u1, k_u2, k_u3, k_θ1, k_θ2, k_θ3]` (N/m, N·m/rad), inertial components.
+    pub stiffness: [f64; 6],
+    /// `[c_u1, …, c_θ3]` (N·s/m, N·m·s/rad), default 0.
+    #[serde(default)]
+    pub damping: [f64; 6],
 }
 
 /// `[[rigid_body]]`: a point mass or rigid body attached to a node.

@@ -32,6 +32,10 @@ fn names(file: &ModelFile) -> Checked {
             indexed(file.rigid_body.iter().map(|b| Some(&*b.name))),
         ),
         (
+            "spring",
+            indexed(file.spring.iter().map(|b| Some(&*b.name))),
+        ),
+        (
             "distributed_load",
             indexed(file.distributed_load.iter().map(|l| Some(&*l.name))),
         ),
