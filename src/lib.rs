@@ -4,7 +4,10 @@
 //! Data flow: model file → section properties → beam model → solver → FMU instance.
 
 pub mod beam;
+pub mod export;
+pub mod fmi2;
 pub mod model;
 pub mod radau;
 pub mod rotation;
 pub mod section;
+pub mod variables;

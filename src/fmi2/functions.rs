@@ -1,0 +1,738 @@
+//! The 34 functions of FMI 2.0 Co-Simulation (25 common, 9 co-simulation), exported
+//! unprefixed from the cdylib. Each checks its pointers, converts its arguments and calls
+//! the [`Instance`] method of the same name; panics are caught there (and, as a last
+//! resort, here), so that no unwinding crosses the C boundary.
+//!
+//! FMU state handles (`fmi2FMUstate`) are small integers owned by the instance, never
+//! pointers into memory: a stale or foreign handle is refused, not dereferenced.
+//!
+//! # Safety (all functions)
+//! The caller follows the FMI 2.0 standard: `c` is NULL or a component returned by
+//! `fmi2Instantiate` and not yet freed, used from one thread at a time; arrays have the
+//! announced lengths; strings are NUL-terminated.
+
+#![allow(non_snake_case)]
+
+use super::ffi::*;
+use super::instance::{Func, Instance, LogSink, Logger, ModelSource};
+use super::uri::resource_path;
+use std::ffi::{c_char, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// The platform types string.
+static TYPES_PLATFORM: &[u8] = b"default\0";
+/// The FMI version string.
+static VERSION: &[u8] = b"2.0\0";
+
+/// A sink that forwards to the importer's C logger, passing the instance name and
+/// `componentEnvironment` and the message as the argument of a `"%s"` format.
+fn c_sink(logger: Fmi2CallbackLogger, env: Fmi2ComponentEnvironment, name: &str) -> LogSink {
+    let name = CString::new(name.replace('\0', " ")).unwrap_or_default();
+    Box::new(move |status, category, message| {
+        let category = CString::new(category.replace('\0', " ")).unwrap_or_default();
+        let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        // SAFETY: the importer's logger, called as fmi2CallbackLogger with valid strings.
+        unsafe {
+            logger(
+                env,
+                name.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    })
+}
+
+/// Runs `f` on the instance behind `c`; NULL gives fmi2Error (there is nowhere to log).
+unsafe fn with_instance(c: Fmi2Component, f: impl FnOnce(&mut Instance) -> Fmi2Status) -> Fmi2Status {
+    if c.is_null() {
+        return Fmi2Status::Error;
+    }
+    // SAFETY: a live component from fmi2Instantiate, by the caller's contract.
+    let instance = unsafe { &mut *(c as *mut Instance) };
+    catch_unwind(AssertUnwindSafe(|| f(instance))).unwrap_or(Fmi2Status::Fatal)
+}
+
+/// Refuses a call for an argument problem (after the state-machine check).
+fn reject(i: &mut Instance, func: Func, message: String) -> Fmi2Status {
+    i.guarded(func, |_| Err(super::instance::Fault::Rejected(message)))
+}
+
+macro_rules! arg {
+    ($inst:ident, $func:expr, $e:expr) => {
+        match $e {
+            Ok(v) => v,
+            Err(m) => return reject($inst, $func, m),
+        }
+    };
+}
+
+/// `fmi2GetTypesPlatform`: `"default"`.
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    TYPES_PLATFORM.as_ptr().cast()
+}
+
+/// `fmi2GetVersion`: `"2.0"`.
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    VERSION.as_ptr().cast()
+}
+
+/// `fmi2Instantiate`: checks the name, type and GUID, decodes the resource location, reads
+/// `resources/model.toml` and runs the section analysis. NULL (with a logged reason) on
+/// any failure.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: Fmi2String,
+    fmuType: std::ffi::c_int,
+    fmuGUID: Fmi2String,
+    fmuResourceLocation: Fmi2String,
+    functions: *const Fmi2CallbackFunctions,
+    _visible: Fmi2Boolean,
+    loggingOn: Fmi2Boolean,
+) -> Fmi2Component {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: non-null; copied so the importer may free its struct.
+        let callbacks = unsafe { *functions };
+        let name_for_log = unsafe { str_arg(instanceName, "instanceName") }.unwrap_or("?");
+        let sink = callbacks
+            .logger
+            .map(|l| c_sink(l, callbacks.component_environment, name_for_log));
+        let logger = Logger::new(sink, loggingOn != FMI2_FALSE);
+        let fail = |logger: &Logger, m: String| {
+            logger.log(
+                Fmi2Status::Error,
+                "logStatusError",
+                &format!("fmi2Instantiate: {m}"),
+            );
+            std::ptr::null_mut()
+        };
+        let name = match unsafe { str_arg(instanceName, "instanceName") } {
+            Ok(n) if !n.is_empty() => n,
+            Ok(_) => return fail(&logger, "instanceName is empty".into()),
+            Err(m) => return fail(&logger, m),
+        };
+        if fmuType != FMI2_CO_SIMULATION {
+            return fail(
+                &logger,
+                format!(
+                    "fmuType {fmuType} is not fmi2CoSimulation ({FMI2_CO_SIMULATION}): this FMU \
+                     supports co-simulation only"
+                ),
+            );
+        }
+        let guid = match unsafe { str_arg(fmuGUID, "fmuGUID") } {
+            Ok(g) => g,
+            Err(m) => return fail(&logger, m),
+        };
+        let location = match unsafe { str_arg(fmuResourceLocation, "fmuResourceLocation") } {
+            Ok(l) => l,
+            Err(m) => return fail(&logger, m),
+        };
+        let dir = match resource_path(location) {
+            Ok(d) => d,
+            Err(m) => return fail(&logger, format!("fmuResourceLocation {m}")),
+        };
+        let source = match ModelSource::from_resources(&dir) {
+            Ok(s) => s,
+            Err(m) => return fail(&logger, m),
+        };
+        match Instance::new(
+            name,
+            Some(guid),
+            source,
+            super::builder(),
+            logger,
+            loggingOn != FMI2_FALSE,
+        ) {
+            Ok(instance) => Box::into_raw(Box::new(instance)).cast(),
+            Err(_) => std::ptr::null_mut(), // Instance::new logged the reason
+        }
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi2FreeInstance`: frees the instance and its FMU states. NULL is ignored.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    // SAFETY: a component from fmi2Instantiate, freed once, by the caller's contract.
+    let instance = unsafe { Box::from_raw(c as *mut Instance) };
+    let _ = catch_unwind(AssertUnwindSafe(move || drop(instance)));
+}
+
+/// `fmi2SetDebugLogging`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: Fmi2Component,
+    loggingOn: Fmi2Boolean,
+    nCategories: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::SetDebugLogging;
+        let list = arg!(i, f, unsafe { slice_arg(categories, nCategories, "categories") });
+        let mut names = Vec::with_capacity(list.len());
+        for &s in list {
+            names.push(arg!(i, f, unsafe { str_arg(s, "a category") }));
+        }
+        i.set_debug_logging(loggingOn != FMI2_FALSE, &names)
+    })
+}
+
+/// `fmi2SetupExperiment`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: Fmi2Component,
+    toleranceDefined: Fmi2Boolean,
+    tolerance: Fmi2Real,
+    startTime: Fmi2Real,
+    stopTimeDefined: Fmi2Boolean,
+    stopTime: Fmi2Real,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        i.setup_experiment(
+            (toleranceDefined != FMI2_FALSE).then_some(tolerance),
+            startTime,
+            (stopTimeDefined != FMI2_FALSE).then_some(stopTime),
+        )
+    })
+}
+
+/// `fmi2EnterInitializationMode`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
+    with_instance(c, |i| i.enter_initialization_mode())
+}
+
+/// `fmi2ExitInitializationMode`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
+    with_instance(c, |i| i.exit_initialization_mode())
+}
+
+/// `fmi2Terminate`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
+    with_instance(c, |i| i.terminate())
+}
+
+/// `fmi2Reset`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
+    with_instance(c, |i| i.reset())
+}
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::Get("fmi2GetReal");
+        let vr = arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        let value = arg!(i, f, unsafe { slice_mut_arg(value, nvr, "value") });
+        i.get_real(vr, value)
+    })
+}
+
+/// `fmi2GetInteger`: no Integer variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Integer,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::Get("fmi2GetInteger");
+        arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        arg!(i, f, unsafe { slice_mut_arg(value, nvr, "value") });
+        i.get_other("fmi2GetInteger", "Integer", nvr)
+    })
+}
+
+/// `fmi2GetBoolean`: no Boolean variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::Get("fmi2GetBoolean");
+        arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        arg!(i, f, unsafe { slice_mut_arg(value, nvr, "value") });
+        i.get_other("fmi2GetBoolean", "Boolean", nvr)
+    })
+}
+
+/// `fmi2GetString`: no String variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::Get("fmi2GetString");
+        arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        arg!(i, f, unsafe { slice_mut_arg(value, nvr, "value") });
+        i.get_other("fmi2GetString", "String", nvr)
+    })
+}
+
+/// `fmi2SetReal`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Real,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::Set("fmi2SetReal");
+        let vr = arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        let value = arg!(i, f, unsafe { slice_arg(value, nvr, "value") });
+        i.set_real(vr, value)
+    })
+}
+
+/// `fmi2SetInteger`: no Integer variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Integer,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::Set("fmi2SetInteger");
+        arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        arg!(i, f, unsafe { slice_arg(value, nvr, "value") });
+        i.set_other("fmi2SetInteger", "Integer", nvr)
+    })
+}
+
+/// `fmi2SetBoolean`: no Boolean variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Boolean,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::Set("fmi2SetBoolean");
+        arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        arg!(i, f, unsafe { slice_arg(value, nvr, "value") });
+        i.set_other("fmi2SetBoolean", "Boolean", nvr)
+    })
+}
+
+/// `fmi2SetString`: no String variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::Set("fmi2SetString");
+        arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        arg!(i, f, unsafe { slice_arg(value, nvr, "value") });
+        i.set_other("fmi2SetString", "String", nvr)
+    })
+}
+
+fn handle(state: Fmi2FmuState) -> u64 {
+    state as usize as u64
+}
+
+fn to_state(id: u64) -> Fmi2FmuState {
+    id as usize as Fmi2FmuState
+}
+
+/// `fmi2GetFMUstate`: `*FMUstate` NULL makes a new state, else that state is overwritten.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, FMUstate: *mut Fmi2FmuState) -> Fmi2Status {
+    with_instance(c, |i| {
+        if FMUstate.is_null() {
+            return reject(i, Func::FmuState("fmi2GetFMUstate"), "FMUstate is NULL".into());
+        }
+        // SAFETY: non-null, by the caller's contract a valid fmi2FMUstate slot.
+        let slot = unsafe { &mut *FMUstate };
+        let mut id = handle(*slot);
+        let status = i.get_fmu_state(&mut id);
+        if status == Fmi2Status::Ok {
+            *slot = to_state(id);
+        }
+        status
+    })
+}
+
+/// `fmi2SetFMUstate`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, FMUstate: Fmi2FmuState) -> Fmi2Status {
+    with_instance(c, |i| i.set_fmu_state(handle(FMUstate)))
+}
+
+/// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL; NULL is ignored.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, FMUstate: *mut Fmi2FmuState) -> Fmi2Status {
+    with_instance(c, |i| {
+        if FMUstate.is_null() {
+            return reject(i, Func::FmuState("fmi2FreeFMUstate"), "FMUstate is NULL".into());
+        }
+        // SAFETY: non-null, a valid slot by the caller's contract.
+        let slot = unsafe { &mut *FMUstate };
+        if slot.is_null() {
+            return Fmi2Status::Ok;
+        }
+        let status = i.free_fmu_state(handle(*slot));
+        if status == Fmi2Status::Ok {
+            *slot = std::ptr::null_mut();
+        }
+        status
+    })
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: Fmi2Component,
+    FMUstate: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        if size.is_null() {
+            return reject(i, Func::FmuState("fmi2SerializedFMUstateSize"), "size is NULL".into());
+        }
+        let mut n = 0;
+        let status = i.serialized_size(handle(FMUstate), &mut n);
+        // SAFETY: non-null, writable by the caller's contract.
+        unsafe { *size = n };
+        status
+    })
+}
+
+/// `fmi2SerializeFMUstate`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: Fmi2Component,
+    FMUstate: Fmi2FmuState,
+    serializedState: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::FmuState("fmi2SerializeFMUstate");
+        let out = arg!(i, f, unsafe {
+            slice_mut_arg(serializedState.cast::<u8>(), size, "serializedState")
+        });
+        i.serialize(handle(FMUstate), out)
+    })
+}
+
+/// `fmi2DeSerializeFMUstate`: checks the bytes (format, version, checksum, GUID) and makes a
+/// new state of them.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: Fmi2Component,
+    serializedState: *const Fmi2Byte,
+    size: usize,
+    FMUstate: *mut Fmi2FmuState,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::FmuState("fmi2DeSerializeFMUstate");
+        let bytes = arg!(i, f, unsafe {
+            slice_arg(serializedState.cast::<u8>(), size, "serializedState")
+        });
+        if FMUstate.is_null() {
+            return reject(i, f, "FMUstate is NULL".into());
+        }
+        let mut id = 0;
+        let status = i.deserialize(bytes, &mut id);
+        if status == Fmi2Status::Ok {
+            // SAFETY: non-null, writable by the caller's contract.
+            unsafe { *FMUstate = to_state(id) };
+        }
+        status
+    })
+}
+
+/// `fmi2GetDirectionalDerivative`: ∂outputs/∂inputs times a seed.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: Fmi2Component,
+    vUnknown_ref: *const Fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const Fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const Fmi2Real,
+    dvUnknown: *mut Fmi2Real,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::GetDirectionalDerivative;
+        let unknowns = arg!(i, f, unsafe { slice_arg(vUnknown_ref, nUnknown, "vUnknown_ref") });
+        let knowns = arg!(i, f, unsafe { slice_arg(vKnown_ref, nKnown, "vKnown_ref") });
+        let dv_known = arg!(i, f, unsafe { slice_arg(dvKnown, nKnown, "dvKnown") });
+        let dv_unknown = arg!(i, f, unsafe { slice_mut_arg(dvUnknown, nUnknown, "dvUnknown") });
+        i.get_directional_derivative(unknowns, knowns, dv_known, dv_unknown)
+    })
+}
+
+/// `fmi2SetRealInputDerivatives`: not supported (canInterpolateInputs = false).
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: Fmi2Component,
+    _vr: *const Fmi2ValueReference,
+    _nvr: usize,
+    _order: *const Fmi2Integer,
+    _value: *const Fmi2Real,
+) -> Fmi2Status {
+    with_instance(c, |i| i.unsupported(Func::SetRealInputDerivatives))
+}
+
+/// `fmi2GetRealOutputDerivatives`: not supported (maxOutputDerivativeOrder = 0).
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: Fmi2Component,
+    _vr: *const Fmi2ValueReference,
+    _nvr: usize,
+    _order: *const Fmi2Integer,
+    _value: *mut Fmi2Real,
+) -> Fmi2Status {
+    with_instance(c, |i| i.unsupported(Func::GetRealOutputDerivatives))
+}
+
+/// `fmi2DoStep`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: Fmi2Component,
+    currentCommunicationPoint: Fmi2Real,
+    communicationStepSize: Fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: Fmi2Boolean,
+) -> Fmi2Status {
+    with_instance(c, |i| i.do_step(currentCommunicationPoint, communicationStepSize))
+}
+
+/// `fmi2CancelStep`: steps are synchronous; always an illegal call.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
+    with_instance(c, |i| i.cancel_step())
+}
+
+/// `fmi2GetStatus`: `fmi2DoStepStatus` gives the last step's status; other kinds
+/// fmi2Discard.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: Fmi2Component,
+    s: std::ffi::c_int,
+    value: *mut Fmi2Status,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::GetStatus("fmi2GetStatus");
+        if value.is_null() {
+            return reject(i, f, "value is NULL".into());
+        }
+        if s != FMI2_DO_STEP_STATUS {
+            return i.status_not_available("fmi2GetStatus", &format!("status kind {s}"));
+        }
+        let mut v = Fmi2Status::Ok;
+        let status = i.do_step_status(&mut v);
+        // SAFETY: non-null, writable.
+        unsafe { *value = v };
+        status
+    })
+}
+
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: Fmi2Component,
+    s: std::ffi::c_int,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::GetStatus("fmi2GetRealStatus");
+        if value.is_null() {
+            return reject(i, f, "value is NULL".into());
+        }
+        if s != FMI2_LAST_SUCCESSFUL_TIME {
+            return i.status_not_available("fmi2GetRealStatus", &format!("Real status kind {s}"));
+        }
+        let mut v = 0.0;
+        let status = i.last_successful_time(&mut v);
+        // SAFETY: non-null, writable.
+        unsafe { *value = v };
+        status
+    })
+}
+
+/// `fmi2GetIntegerStatus`: no Integer status kinds (fmi2Discard).
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: Fmi2Component,
+    s: std::ffi::c_int,
+    value: *mut Fmi2Integer,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        if value.is_null() {
+            return reject(i, Func::GetStatus("fmi2GetIntegerStatus"), "value is NULL".into());
+        }
+        i.status_not_available("fmi2GetIntegerStatus", &format!("Integer status kind {s}"))
+    })
+}
+
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: Fmi2Component,
+    s: std::ffi::c_int,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        let f = Func::GetStatus("fmi2GetBooleanStatus");
+        if value.is_null() {
+            return reject(i, f, "value is NULL".into());
+        }
+        if s != FMI2_TERMINATED {
+            return i.status_not_available("fmi2GetBooleanStatus", &format!("Boolean status kind {s}"));
+        }
+        let mut v = false;
+        let status = i.terminated_status(&mut v);
+        // SAFETY: non-null, writable.
+        unsafe { *value = if v { FMI2_TRUE } else { FMI2_FALSE } };
+        status
+    })
+}
+
+/// `fmi2GetStringStatus`: no pending steps, so `fmi2PendingStatus` is not available.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: Fmi2Component,
+    s: std::ffi::c_int,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
+    with_instance(c, |i| {
+        if value.is_null() {
+            return reject(i, Func::GetStatus("fmi2GetStringStatus"), "value is NULL".into());
+        }
+        let what = if s == FMI2_PENDING_STATUS {
+            "fmi2PendingStatus (no asynchronous step)".to_string()
+        } else {
+            format!("String status kind {s}")
+        };
+        i.status_not_available("fmi2GetStringStatus", &what)
+    })
+}

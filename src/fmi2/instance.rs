@@ -1,0 +1,1165 @@
+//! One FMU instance: the simulation, the variable table, the FMI 2.0 co-simulation state
+//! machine and the logger. Every public method is one FMI function, called by the C
+//! wrappers in `functions.rs` (or directly by tests), and goes through
+//! [`Instance::guarded`]:
+//! - a call the state machine does not allow (FMI 2.0.x §4.2.4) logs "illegal call sequence"
+//!   and returns `fmi2Error`, leaving the instance as it was;
+//! - a call refused for its arguments (unknown value reference, h ≤ 0, a wrong communication
+//!   point, a step past stopTime, …) returns `fmi2Error` and changes nothing;
+//! - a computation that fails where the standard gives no way back (a model rebuild with bad
+//!   parameters) returns `fmi2Error` and puts the instance into the *error* state (left by
+//!   fmi2SetFMUstate or fmi2Reset);
+//! - a step that cannot be computed (no convergence, non-finite inputs) returns
+//!   `fmi2Discard`: the instance is in *stepFailed* with the state of the step's start;
+//! - a panic is caught: `fmi2Fatal`, and the instance is poisoned (every later call but
+//!   fmi2FreeInstance returns `fmi2Fatal`); the host process survives.
+
+use super::ffi::Fmi2Status;
+use super::model::{Builder, CoSimModel};
+use super::state::{self, Snapshot};
+use crate::model::{self, Model};
+use crate::variables::{self, Causality, Role, Variability, VariableTable};
+use nalgebra::DMatrix;
+use std::collections::HashMap;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+
+/// Log categories: the standard's names, then the solver's own. `(name, description)`.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "initialization, termination, reset, FMU states, parameter changes",
+    ),
+    (
+        "logSingularLinearSystems",
+        "singular linear systems in the solver",
+    ),
+    ("logNonlinearSystems", "Newton iterations of the solver"),
+    (
+        "logDynamicStateSelection",
+        "dynamic state selection (not used by this FMU)",
+    ),
+    ("logStatusWarning", "calls that return fmi2Warning"),
+    (
+        "logStatusDiscard",
+        "calls that return fmi2Discard (steps that could not be computed)",
+    ),
+    (
+        "logStatusError",
+        "calls that return fmi2Error (always logged)",
+    ),
+    (
+        "logStatusFatal",
+        "calls that return fmi2Fatal (always logged)",
+    ),
+    (
+        "logStatusPending",
+        "asynchronous steps (not used: steps are synchronous)",
+    ),
+    ("logAll", "all categories"),
+    ("logCalls", "every FMI function call with its arguments"),
+    (
+        "logSolver",
+        "communication steps: sub-steps and the time they took",
+    ),
+];
+
+/// Receives `(status, category, message)`; the C layer forwards to the importer's logger.
+pub type LogSink = Box<dyn Fn(Fmi2Status, &str, &str)>;
+
+/// Message filter and sink.
+pub struct Logger {
+    sink: Option<LogSink>,
+    enabled: Vec<bool>,
+}
+
+impl Logger {
+    /// A logger with every category on (`logging_on`) or off.
+    pub fn new(sink: Option<LogSink>, logging_on: bool) -> Self {
+        Logger {
+            sink,
+            enabled: vec![logging_on; LOG_CATEGORIES.len()],
+        }
+    }
+
+    fn index(category: &str) -> Option<usize> {
+        LOG_CATEGORIES.iter().position(|(c, _)| *c == category)
+    }
+
+    /// Whether messages of `category` are delivered.
+    pub fn is_enabled(&self, category: &str) -> bool {
+        Self::index(category).is_some_and(|i| self.enabled[i])
+    }
+
+    /// Delivers the message if its category is on; errors and fatal errors always.
+    pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
+        if status >= Fmi2Status::Error || self.is_enabled(category) {
+            if let Some(sink) = &self.sink {
+                sink(status, category, message);
+            }
+        }
+    }
+}
+
+/// States of the co-simulation state machine (no asynchronous steps: no stepInProgress or
+/// stepCanceled).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// After fmi2Instantiate or fmi2Reset.
+    Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    Initialization,
+    /// Ready for fmi2DoStep.
+    StepComplete,
+    /// fmi2DoStep returned fmi2Discard.
+    StepFailed,
+    /// After fmi2Terminate.
+    Terminated,
+    /// A call failed with fmi2Error.
+    Error,
+    /// A call failed with fmi2Fatal (poisoned).
+    Fatal,
+}
+
+impl Phase {
+    /// The standard's state name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Instantiated => "instantiated",
+            Phase::Initialization => "initializationMode",
+            Phase::StepComplete => "stepComplete",
+            Phase::StepFailed => "stepFailed",
+            Phase::Terminated => "terminated",
+            Phase::Error => "error",
+            Phase::Fatal => "fatal",
+        }
+    }
+
+    /// Code in serialized states.
+    pub fn code(self) -> u8 {
+        match self {
+            Phase::Instantiated => 1,
+            Phase::Initialization => 2,
+            Phase::StepComplete => 3,
+            Phase::StepFailed => 4,
+            Phase::Terminated => 5,
+            Phase::Error => 6,
+            Phase::Fatal => 7,
+        }
+    }
+
+    fn from_code(c: u8) -> Option<Phase> {
+        [
+            Phase::Instantiated,
+            Phase::Initialization,
+            Phase::StepComplete,
+            Phase::StepFailed,
+            Phase::Terminated,
+        ]
+        .into_iter()
+        .find(|p| p.code() == c)
+    }
+}
+
+/// The instance-bound FMI functions, for the table of allowed calls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Func {
+    /// fmi2SetDebugLogging.
+    SetDebugLogging,
+    /// fmi2SetupExperiment.
+    SetupExperiment,
+    /// fmi2EnterInitializationMode.
+    EnterInitializationMode,
+    /// fmi2ExitInitializationMode.
+    ExitInitializationMode,
+    /// fmi2Terminate.
+    Terminate,
+    /// fmi2Reset.
+    Reset,
+    /// fmi2GetReal/Integer/Boolean/String (the name says which).
+    Get(&'static str),
+    /// fmi2SetReal/Integer/Boolean/String.
+    Set(&'static str),
+    /// fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate and the serialization functions.
+    FmuState(&'static str),
+    /// fmi2GetDirectionalDerivative.
+    GetDirectionalDerivative,
+    /// fmi2SetRealInputDerivatives.
+    SetRealInputDerivatives,
+    /// fmi2GetRealOutputDerivatives.
+    GetRealOutputDerivatives,
+    /// fmi2DoStep.
+    DoStep,
+    /// fmi2CancelStep.
+    CancelStep,
+    /// fmi2GetStatus and friends.
+    GetStatus(&'static str),
+}
+
+impl Func {
+    /// The C function's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::SetDebugLogging => "fmi2SetDebugLogging",
+            Func::SetupExperiment => "fmi2SetupExperiment",
+            Func::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Func::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Func::Terminate => "fmi2Terminate",
+            Func::Reset => "fmi2Reset",
+            Func::Get(n) | Func::Set(n) | Func::FmuState(n) | Func::GetStatus(n) => n,
+            Func::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            Func::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            Func::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Func::DoStep => "fmi2DoStep",
+            Func::CancelStep => "fmi2CancelStep",
+        }
+    }
+
+    /// Whether the standard allows the call in `phase` (FMI 2.0.x §4.2.4, co-simulation).
+    pub fn allowed(self, phase: Phase) -> bool {
+        use Phase::*;
+        let ok: &[Phase] = match self {
+            Func::SetDebugLogging => &[
+                Instantiated,
+                Initialization,
+                StepComplete,
+                StepFailed,
+                Terminated,
+                Error,
+            ],
+            Func::SetupExperiment | Func::EnterInitializationMode => &[Instantiated],
+            Func::ExitInitializationMode => &[Initialization],
+            Func::Terminate => &[StepComplete, StepFailed],
+            Func::Reset | Func::FmuState(_) => &[
+                Instantiated,
+                Initialization,
+                StepComplete,
+                StepFailed,
+                Terminated,
+                Error,
+            ],
+            Func::Get(_) | Func::GetDirectionalDerivative => {
+                &[Initialization, StepComplete, StepFailed, Terminated, Error]
+            }
+            Func::Set(_) | Func::SetRealInputDerivatives => {
+                &[Instantiated, Initialization, StepComplete]
+            }
+            Func::GetRealOutputDerivatives => &[StepComplete, StepFailed, Terminated, Error],
+            Func::DoStep => &[StepComplete],
+            Func::CancelStep => &[],
+            Func::GetStatus(_) => &[StepComplete, StepFailed, Terminated],
+        };
+        ok.contains(&phase)
+    }
+}
+
+/// Why a call did not return fmi2OK.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Fault {
+    /// Refused before anything changed: fmi2Error, instance unchanged.
+    Rejected(String),
+    /// Failed in a way that leaves the instance unusable: fmi2Error, *error* state.
+    Failed(String),
+    /// The step could not be computed: fmi2Discard, *stepFailed* state.
+    Discard(String),
+}
+
+type Outcome<T = ()> = Result<T, Fault>;
+
+/// The model file an instance reads (resources/model.toml) and where its meshes are.
+#[derive(Clone, Debug)]
+pub struct ModelSource {
+    /// The TOML text.
+    pub text: String,
+    /// The name errors quote.
+    pub file_name: String,
+    /// Directory relative paths in the file start from.
+    pub base_dir: PathBuf,
+}
+
+/// The file name of the model inside an FMU's resources/ folder.
+pub const RESOURCE_MODEL_FILE: &str = "model.toml";
+
+impl ModelSource {
+    /// Reads `path`.
+    pub fn from_file(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read the model file {}: {e}", path.display()))?;
+        Ok(ModelSource {
+            text,
+            file_name: path.display().to_string(),
+            base_dir: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        })
+    }
+
+    /// Reads `resources/model.toml` of an unpacked FMU.
+    pub fn from_resources(dir: &Path) -> Result<Self, String> {
+        Self::from_file(&dir.join(RESOURCE_MODEL_FILE))
+    }
+}
+
+/// A model file opened for an FMU: the checked model, its simulation and variable table.
+pub struct Opened {
+    /// The checked model.
+    pub model: Model,
+    /// Its simulation, at the start.
+    pub simulation: Box<dyn CoSimModel>,
+    /// The variables.
+    pub table: VariableTable,
+}
+
+/// Checks the model file, builds its simulation (running the section analysis) and its
+/// variable table.
+pub fn open(source: &ModelSource, builder: Builder) -> Result<Opened, String> {
+    let model = model::parse(&source.text, &source.file_name, &source.base_dir)
+        .map_err(|e| e.to_string())?;
+    let simulation = builder(&model)?;
+    let parameters = variables::parameters(&source.text, &model)?;
+    let inputs: Vec<(String, f64)> = simulation
+        .input_names()
+        .into_iter()
+        .zip(simulation.inputs().iter().copied())
+        .collect();
+    let table = VariableTable::new(
+        &model,
+        &inputs,
+        &simulation.output_names(),
+        &simulation.feedthrough(),
+        simulation.is_static(),
+        parameters,
+    )
+    .map_err(|e| e.to_string())?;
+    if inputs.len() != table.inputs || simulation.outputs().len() != table.outputs {
+        return Err("the simulation's inputs or outputs do not match its names".into());
+    }
+    Ok(Opened {
+        model,
+        simulation,
+        table,
+    })
+}
+
+fn bits_equal(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+/// An FMU instance.
+pub struct Instance {
+    name: String,
+    source: ModelSource,
+    builder: Builder,
+    table: VariableTable,
+    guid: String,
+    sim: Box<dyn CoSimModel>,
+    /// Simulation state right after building with the start parameters (for fmi2Reset).
+    pristine: Vec<u8>,
+    params: Vec<f64>,
+    built_params: Vec<f64>,
+    inputs: Vec<f64>,
+    phase: Phase,
+    start_time: f64,
+    stop_time: Option<f64>,
+    time: f64,
+    last_successful_time: f64,
+    last_step: Fmi2Status,
+    jacobian: Option<DMatrix<f64>>,
+    logger: Logger,
+    logging_on_at_start: bool,
+    states: HashMap<u64, Vec<u8>>,
+    next_state: u64,
+}
+
+impl Instance {
+    /// Opens the model and builds the instance; `guid`, when given, must be the table's.
+    /// On failure the reason is also logged.
+    pub fn new(
+        name: &str,
+        guid: Option<&str>,
+        source: ModelSource,
+        builder: Builder,
+        logger: Logger,
+        logging_on: bool,
+    ) -> Result<Instance, String> {
+        let fail = |m: String| {
+            logger.log(
+                Fmi2Status::Error,
+                "logStatusError",
+                &format!("fmi2Instantiate: {m}"),
+            );
+            m
+        };
+        if name.is_empty() {
+            return Err(fail("the instance name is empty".into()));
+        }
+        let opened = open(&source, builder).map_err(fail)?;
+        let table_guid = opened.table.guid();
+        if let Some(g) = guid {
+            if g != table_guid {
+                return Err(fail(format!(
+                    "GUID {g} does not match this FMU's {table_guid} (modelDescription.xml and \
+                     resources/ are from different exports?)"
+                )));
+            }
+        }
+        let params: Vec<f64> = opened.table.parameters.iter().map(|p| p.start).collect();
+        let inputs = opened.simulation.inputs().to_vec();
+        let pristine = opened.simulation.state_to_bytes();
+        let instance = Instance {
+            name: name.to_string(),
+            source,
+            builder,
+            guid: table_guid,
+            table: opened.table,
+            sim: opened.simulation,
+            pristine,
+            built_params: params.clone(),
+            params,
+            inputs,
+            phase: Phase::Instantiated,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            last_successful_time: 0.0,
+            last_step: Fmi2Status::Ok,
+            jacobian: None,
+            logger,
+            logging_on_at_start: logging_on,
+            states: HashMap::new(),
+            next_state: 1,
+        };
+        instance.log(
+            Fmi2Status::Ok,
+            "logEvents",
+            &format!(
+                "instantiated {} ({} inputs, {} outputs, {} parameters)",
+                instance.table.model_name,
+                instance.table.inputs,
+                instance.table.outputs,
+                instance.table.parameters.len()
+            ),
+        );
+        Ok(instance)
+    }
+
+    /// The instance name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The variable table.
+    pub fn table(&self) -> &VariableTable {
+        &self.table
+    }
+
+    /// The state-machine state.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The current communication time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Logs through the instance's logger.
+    pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
+        self.logger.log(status, category, message);
+    }
+
+    fn log_call(&self, message: impl FnOnce() -> String) {
+        if self.logger.is_enabled("logCalls") {
+            self.log(Fmi2Status::Ok, "logCalls", &message());
+        }
+    }
+
+    /// Runs one FMI function: state check, panic guard, status and logging.
+    pub fn guarded(
+        &mut self,
+        func: Func,
+        body: impl FnOnce(&mut Instance) -> Outcome<Fmi2Status>,
+    ) -> Fmi2Status {
+        let name = func.name();
+        if self.phase == Phase::Fatal {
+            self.log(
+                Fmi2Status::Fatal,
+                "logStatusFatal",
+                &format!("{name}: the instance is unusable after a fatal error; free it"),
+            );
+            return Fmi2Status::Fatal;
+        }
+        if !func.allowed(self.phase) {
+            self.log(
+                Fmi2Status::Error,
+                "logStatusError",
+                &format!(
+                    "{name}: illegal call sequence: not allowed in state {}",
+                    self.phase.name()
+                ),
+            );
+            return Fmi2Status::Error;
+        }
+        match catch_unwind(AssertUnwindSafe(|| body(self))) {
+            Ok(Ok(status)) => status,
+            Ok(Err(Fault::Rejected(m))) => {
+                self.log(Fmi2Status::Error, "logStatusError", &format!("{name}: {m}"));
+                Fmi2Status::Error
+            }
+            Ok(Err(Fault::Failed(m))) => {
+                self.phase = Phase::Error;
+                self.log(Fmi2Status::Error, "logStatusError", &format!("{name}: {m}"));
+                Fmi2Status::Error
+            }
+            Ok(Err(Fault::Discard(m))) => {
+                self.log(
+                    Fmi2Status::Discard,
+                    "logStatusDiscard",
+                    &format!("{name}: {m}"),
+                );
+                Fmi2Status::Discard
+            }
+            Err(payload) => {
+                self.phase = Phase::Fatal;
+                let what = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "unknown panic".to_string());
+                self.log(
+                    Fmi2Status::Fatal,
+                    "logStatusFatal",
+                    &format!("{name}: internal error (panic: {what}); the instance is unusable"),
+                );
+                Fmi2Status::Fatal
+            }
+        }
+    }
+
+    /// fmi2SetDebugLogging: `categories` empty means all.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Fmi2Status {
+        self.guarded(Func::SetDebugLogging, |s| {
+            for c in categories {
+                if Logger::index(c).is_none() {
+                    return Err(Fault::Rejected(format!(
+                        "unknown log category `{c}`; known: {}",
+                        LOG_CATEGORIES
+                            .iter()
+                            .map(|(n, _)| *n)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )));
+                }
+            }
+            if categories.is_empty() || categories.contains(&"logAll") {
+                s.logger.enabled.iter_mut().for_each(|e| *e = on);
+            } else {
+                for c in categories {
+                    if let Some(i) = Logger::index(c) {
+                        s.logger.enabled[i] = on;
+                    }
+                }
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Fmi2Status {
+        self.guarded(Func::SetupExperiment, |s| {
+            s.log_call(|| {
+                format!("fmi2SetupExperiment(tolerance={tolerance:?}, startTime={start_time}, stopTime={stop_time:?})")
+            });
+            if !start_time.is_finite() {
+                return Err(Fault::Rejected(format!(
+                    "startTime must be finite, got {start_time}"
+                )));
+            }
+            if let Some(stop) = stop_time {
+                if !(stop >= start_time) {
+                    return Err(Fault::Rejected(format!(
+                        "stopTime {stop} lies before startTime {start_time}"
+                    )));
+                }
+            }
+            if let Some(t) = tolerance {
+                s.log(
+                    Fmi2Status::Ok,
+                    "logEvents",
+                    &format!(
+                        "tolerance {t} of fmi2SetupExperiment not used: the solver's \
+                         tolerance is the parameter solver.tolerance"
+                    ),
+                );
+            }
+            s.start_time = start_time;
+            s.stop_time = stop_time;
+            s.time = start_time;
+            s.last_successful_time = start_time;
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Fmi2Status {
+        self.guarded(Func::EnterInitializationMode, |s| {
+            s.phase = Phase::Initialization;
+            s.log(Fmi2Status::Ok, "logEvents", "entered initialization mode");
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2ExitInitializationMode: rebuilds the model if a parameter changed.
+    pub fn exit_initialization_mode(&mut self) -> Fmi2Status {
+        self.guarded(Func::ExitInitializationMode, |s| {
+            s.ensure_built()?;
+            s.time = s.start_time;
+            s.last_successful_time = s.start_time;
+            s.phase = Phase::StepComplete;
+            s.log(
+                Fmi2Status::Ok,
+                "logEvents",
+                &format!("initialized at t = {}", s.time),
+            );
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Fmi2Status {
+        self.guarded(Func::Terminate, |s| {
+            s.phase = Phase::Terminated;
+            s.log(
+                Fmi2Status::Ok,
+                "logEvents",
+                &format!("terminated at t = {}", s.time),
+            );
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2Reset: the instance as fmi2Instantiate left it.
+    pub fn reset(&mut self) -> Fmi2Status {
+        self.guarded(Func::Reset, |s| {
+            let start: Vec<f64> = s.table.parameters.iter().map(|p| p.start).collect();
+            let start_inputs: Vec<f64> = s
+                .table
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Input)
+                .map(|v| v.start.unwrap_or(0.0))
+                .collect();
+            s.params = start.clone();
+            s.inputs = start_inputs;
+            if bits_equal(&s.built_params, &start) {
+                let pristine = s.pristine.clone();
+                s.sim.state_from_bytes(&pristine).map_err(Fault::Failed)?;
+                s.apply_inputs();
+            } else {
+                s.rebuild(&start).map_err(Fault::Failed)?;
+            }
+            s.phase = Phase::Instantiated;
+            s.start_time = 0.0;
+            s.stop_time = None;
+            s.time = 0.0;
+            s.last_successful_time = 0.0;
+            s.last_step = Fmi2Status::Ok;
+            s.jacobian = None;
+            let on = s.logging_on_at_start;
+            s.logger.enabled.iter_mut().for_each(|e| *e = on);
+            s.log(Fmi2Status::Ok, "logEvents", "reset");
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    fn apply_inputs(&mut self) {
+        for (i, &v) in self.inputs.iter().enumerate() {
+            self.sim.set_input(i, v);
+        }
+    }
+
+    /// Rebuilds the simulation from the model file with parameters `values`.
+    fn rebuild(&mut self, values: &[f64]) -> Result<(), String> {
+        let text = variables::with_parameters(&self.source.text, &self.table.parameters, values)?;
+        let model = model::parse(&text, &self.source.file_name, &self.source.base_dir)
+            .map_err(|e| format!("the model with the changed parameters is invalid: {e}"))?;
+        let sim = (self.builder)(&model)?;
+        if sim.input_names().len() != self.table.inputs
+            || sim.output_names().len() != self.table.outputs
+        {
+            return Err("the rebuilt model has other inputs or outputs".into());
+        }
+        self.sim = sim;
+        self.built_params = values.to_vec();
+        self.jacobian = None;
+        self.apply_inputs();
+        self.log(
+            Fmi2Status::Ok,
+            "logEvents",
+            "model rebuilt with the changed parameters",
+        );
+        Ok(())
+    }
+
+    /// Rebuilds if a parameter was set since the last build.
+    fn ensure_built(&mut self) -> Outcome {
+        if bits_equal(&self.params, &self.built_params) {
+            return Ok(());
+        }
+        let p = self.params.clone();
+        self.rebuild(&p).map_err(Fault::Failed)
+    }
+
+    fn variable(&self, vr: u32, kind: &str) -> Result<&variables::Variable, Fault> {
+        self.table.get(vr).ok_or_else(|| {
+            Fault::Rejected(format!(
+                "no {kind} variable has value reference {vr} (there are {})",
+                self.table.variables.len()
+            ))
+        })
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Fmi2Status {
+        self.guarded(Func::Get("fmi2GetReal"), |s| {
+            if vr.len() != values.len() {
+                return Err(Fault::Rejected("nvr does not match the value array".into()));
+            }
+            if vr
+                .iter()
+                .any(|&r| matches!(s.table.get(r).map(|v| v.role), Some(Role::Output(_))))
+                && s.phase == Phase::Initialization
+            {
+                s.ensure_built()?;
+            }
+            for (&r, out) in vr.iter().zip(values.iter_mut()) {
+                *out = match s.variable(r, "Real")?.role {
+                    Role::Input(i) => s.inputs[i],
+                    Role::Output(i) => s.sim.outputs()[i],
+                    Role::Parameter(i) => s.params[i],
+                };
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2SetReal: inputs at any allowed time; fixed parameters before the end of
+    /// initialization; tunable parameters also between steps; never outputs.
+    pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Fmi2Status {
+        self.guarded(Func::Set("fmi2SetReal"), |s| {
+            if vr.len() != values.len() {
+                return Err(Fault::Rejected("nvr does not match the value array".into()));
+            }
+            // check everything first: a refused call changes nothing
+            for (&r, &v) in vr.iter().zip(values) {
+                let var = s.variable(r, "Real")?;
+                match var.role {
+                    Role::Output(_) => {
+                        return Err(Fault::Rejected(format!(
+                            "`{}` is an output and cannot be set",
+                            var.name
+                        )))
+                    }
+                    Role::Parameter(_) => {
+                        if s.phase == Phase::StepComplete
+                            && var.variability != Variability::Tunable
+                        {
+                            return Err(Fault::Rejected(format!(
+                                "`{}` is a fixed parameter: set it before \
+                                 fmi2ExitInitializationMode",
+                                var.name
+                            )));
+                        }
+                        if !v.is_finite()
+                            || var.min.is_some_and(|m| v < m)
+                            || var.max.is_some_and(|m| v > m)
+                        {
+                            return Err(Fault::Rejected(format!(
+                                "`{}` = {v} is outside its range [{}, {}]",
+                                var.name,
+                                var.min.map_or("-inf".into(), |m| m.to_string()),
+                                var.max.map_or("inf".into(), |m| m.to_string())
+                            )));
+                        }
+                    }
+                    Role::Input(_) => {}
+                }
+            }
+            for (&r, &v) in vr.iter().zip(values) {
+                match s.table.variables[r as usize].role {
+                    Role::Input(i) => {
+                        s.inputs[i] = v;
+                        s.sim.set_input(i, v);
+                        s.jacobian = None;
+                    }
+                    Role::Parameter(i) => {
+                        s.params[i] = v;
+                        s.log(
+                            Fmi2Status::Ok,
+                            "logEvents",
+                            &format!("parameter {} = {v}", s.table.parameters[i].name),
+                        );
+                    }
+                    Role::Output(_) => {}
+                }
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2GetInteger, fmi2GetBoolean, fmi2GetString: this FMU has only Real variables, so
+    /// any value reference is refused.
+    pub fn get_other(&mut self, func: &'static str, kind: &'static str, nvr: usize) -> Fmi2Status {
+        self.guarded(Func::Get(func), |_| no_variables(kind, nvr))
+    }
+
+    /// fmi2SetInteger, fmi2SetBoolean, fmi2SetString (see [`Instance::get_other`]).
+    pub fn set_other(&mut self, func: &'static str, kind: &'static str, nvr: usize) -> Fmi2Status {
+        self.guarded(Func::Set(func), |_| no_variables(kind, nvr))
+    }
+
+    /// fmi2DoStep: from `tc` (the current time) to `tc + h`, inputs held.
+    pub fn do_step(&mut self, tc: f64, h: f64) -> Fmi2Status {
+        self.guarded(Func::DoStep, |s| {
+            s.log_call(|| format!("fmi2DoStep(currentCommunicationPoint={tc}, communicationStepSize={h})"));
+            if !(h > 0.0 && h.is_finite()) {
+                return Err(Fault::Rejected(format!(
+                    "communicationStepSize must be > 0 and finite, got {h}"
+                )));
+            }
+            let eps = 1e-9 * s.time.abs().max(1.0);
+            if !((tc - s.time).abs() <= eps) {
+                return Err(Fault::Rejected(format!(
+                    "currentCommunicationPoint {tc} is not the FMU's time {}",
+                    s.time
+                )));
+            }
+            if let Some(stop) = s.stop_time {
+                if tc + h > stop + 1e-9 * stop.abs().max(1.0) {
+                    return Err(Fault::Rejected(format!(
+                        "the step to {} goes past stopTime {stop}",
+                        tc + h
+                    )));
+                }
+            }
+            s.jacobian = None;
+            if let Some((i, v)) = s.inputs.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                s.phase = Phase::StepFailed;
+                s.last_step = Fmi2Status::Discard;
+                s.last_successful_time = s.time;
+                return Err(Fault::Discard(format!(
+                    "input `{}` is {v}: step not computed; state kept at t = {}",
+                    s.table.variables[i].name, s.time
+                )));
+            }
+            let clock = std::time::Instant::now();
+            match s.sim.advance(h) {
+                Ok(()) => {
+                    s.time = tc + h;
+                    s.last_successful_time = s.time;
+                    s.last_step = Fmi2Status::Ok;
+                    if s.logger.is_enabled("logSolver") {
+                        let n = (h / s.sim.dt()).ceil().max(1.0);
+                        s.log(
+                            Fmi2Status::Ok,
+                            "logSolver",
+                            &format!(
+                                "step to t = {} in {n} sub-steps, {:.3} ms",
+                                s.time,
+                                clock.elapsed().as_secs_f64() * 1e3
+                            ),
+                        );
+                    }
+                    Ok(Fmi2Status::Ok)
+                }
+                Err(e) => {
+                    s.phase = Phase::StepFailed;
+                    s.last_step = Fmi2Status::Discard;
+                    s.last_successful_time = s.time;
+                    Err(Fault::Discard(format!(
+                        "step from t = {tc} by {h} failed: {e}; state kept at t = {}",
+                        s.time
+                    )))
+                }
+            }
+        })
+    }
+
+    /// fmi2CancelStep: steps are synchronous, so there is never one to cancel.
+    pub fn cancel_step(&mut self) -> Fmi2Status {
+        self.guarded(Func::CancelStep, |_| {
+            Err(Fault::Rejected("no asynchronous step to cancel".into()))
+        })
+    }
+
+    /// fmi2SetRealInputDerivatives / fmi2GetRealOutputDerivatives: not supported
+    /// (canInterpolateInputs = false, maxOutputDerivativeOrder = 0).
+    pub fn unsupported(&mut self, func: Func) -> Fmi2Status {
+        self.guarded(func, |_| {
+            Err(Fault::Rejected(
+                "not supported by this FMU (canInterpolateInputs = false, \
+                 maxOutputDerivativeOrder = 0)"
+                    .into(),
+            ))
+        })
+    }
+
+    /// fmi2GetStatus(fmi2DoStepStatus): the status of the last fmi2DoStep.
+    pub fn do_step_status(&mut self, value: &mut Fmi2Status) -> Fmi2Status {
+        self.guarded(Func::GetStatus("fmi2GetStatus"), |s| {
+            *value = s.last_step;
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
+    pub fn last_successful_time(&mut self, value: &mut f64) -> Fmi2Status {
+        self.guarded(Func::GetStatus("fmi2GetRealStatus"), |s| {
+            *value = s.last_successful_time;
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2GetBooleanStatus(fmi2Terminated): the FMU never asks to end the simulation.
+    pub fn terminated_status(&mut self, value: &mut bool) -> Fmi2Status {
+        self.guarded(Func::GetStatus("fmi2GetBooleanStatus"), |_| {
+            *value = false;
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// A status query for a kind that carries no information here: fmi2Discard.
+    pub fn status_not_available(&mut self, func: &'static str, what: &str) -> Fmi2Status {
+        self.guarded(Func::GetStatus(func), |_| {
+            Err(Fault::Discard(format!("{what} is not available")))
+        })
+    }
+
+    /// fmi2GetDirectionalDerivative: `dv_unknown = J[unknowns, knowns] · dv_known` with J
+    /// = ∂outputs/∂inputs at the current communication point.
+    pub fn get_directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Fmi2Status {
+        self.guarded(Func::GetDirectionalDerivative, |s| {
+            if unknowns.len() != dv_unknown.len() || knowns.len() != dv_known.len() {
+                return Err(Fault::Rejected(
+                    "array lengths do not match nUnknown / nKnown".into(),
+                ));
+            }
+            let mut rows = Vec::with_capacity(unknowns.len());
+            for &r in unknowns {
+                match s.variable(r, "Real")?.role {
+                    Role::Output(i) => rows.push(i),
+                    _ => {
+                        return Err(Fault::Rejected(format!(
+                            "unknown `{}` is not an output",
+                            s.table.variables[r as usize].name
+                        )))
+                    }
+                }
+            }
+            let mut cols = Vec::with_capacity(knowns.len());
+            for &r in knowns {
+                match s.variable(r, "Real")?.role {
+                    Role::Input(j) => cols.push(j),
+                    _ => {
+                        return Err(Fault::Rejected(format!(
+                            "known `{}` is not an input (derivatives are with respect to \
+                             inputs only)",
+                            s.table.variables[r as usize].name
+                        )))
+                    }
+                }
+            }
+            s.ensure_built()?;
+            if s.jacobian.is_none() {
+                let j = s
+                    .sim
+                    .output_input_jacobian()
+                    .map_err(|e| Fault::Rejected(format!("cannot compute the derivative: {e}")))?;
+                if j.nrows() != s.table.outputs || j.ncols() != s.table.inputs {
+                    return Err(Fault::Failed(format!(
+                        "the simulation's Jacobian is {}×{}, expected {}×{}",
+                        j.nrows(),
+                        j.ncols(),
+                        s.table.outputs,
+                        s.table.inputs
+                    )));
+                }
+                s.jacobian = Some(j);
+            }
+            let j = s.jacobian.as_ref().expect("set above");
+            for (out, &i) in dv_unknown.iter_mut().zip(&rows) {
+                *out = cols
+                    .iter()
+                    .zip(dv_known)
+                    .map(|(&c, &d)| j[(i, c)] * d)
+                    .sum();
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    fn snapshot(&self) -> Vec<u8> {
+        state::encode(
+            &self.guid,
+            &Snapshot {
+                phase: match self.phase {
+                    // a state taken in the error state restores to the last good phase
+                    Phase::Error | Phase::Fatal => Phase::StepFailed.code(),
+                    p => p.code(),
+                },
+                time: self.time,
+                start_time: self.start_time,
+                stop_time: self.stop_time,
+                last_successful_time: self.last_successful_time,
+                last_step_status: self.last_step as u8,
+                inputs: self.inputs.clone(),
+                parameters: self.params.clone(),
+                built_parameters: self.built_params.clone(),
+                simulation: self.sim.state_to_bytes(),
+            },
+        )
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Outcome {
+        let s = state::decode(&self.guid, bytes).map_err(Fault::Rejected)?;
+        let phase = Phase::from_code(s.phase)
+            .ok_or_else(|| Fault::Rejected(format!("invalid phase code {}", s.phase)))?;
+        let n_params = self.table.parameters.len();
+        if s.inputs.len() != self.table.inputs
+            || s.parameters.len() != n_params
+            || s.built_parameters.len() != n_params
+        {
+            return Err(Fault::Rejected(
+                "the FMU state has other numbers of inputs or parameters".into(),
+            ));
+        }
+        let last_step = match s.last_step_status {
+            0 => Fmi2Status::Ok,
+            1 => Fmi2Status::Warning,
+            2 => Fmi2Status::Discard,
+            c => return Err(Fault::Rejected(format!("invalid step status code {c}"))),
+        };
+        if !bits_equal(&s.built_parameters, &self.built_params) {
+            self.rebuild(&s.built_parameters).map_err(Fault::Failed)?;
+        }
+        let before = self.sim.state_to_bytes();
+        if let Err(e) = self.sim.state_from_bytes(&s.simulation) {
+            // keep the instance consistent whatever the simulation did
+            let _ = self.sim.state_from_bytes(&before);
+            return Err(Fault::Rejected(format!(
+                "the FMU state's simulation part is invalid: {e}"
+            )));
+        }
+        self.inputs = s.inputs;
+        self.apply_inputs();
+        self.params = s.parameters;
+        self.phase = phase;
+        self.time = s.time;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.last_successful_time = s.last_successful_time;
+        self.last_step = last_step;
+        self.jacobian = None;
+        Ok(())
+    }
+
+    fn state_bytes(&self, id: u64) -> Result<&Vec<u8>, Fault> {
+        self.states
+            .get(&id)
+            .ok_or_else(|| Fault::Rejected(format!("FMU state {id:#x} is not one of this instance's")))
+    }
+
+    /// fmi2GetFMUstate: saves the state into `*id` (a new handle if `*id` is 0, else
+    /// overwrites that handle's state).
+    pub fn get_fmu_state(&mut self, id: &mut u64) -> Fmi2Status {
+        self.guarded(Func::FmuState("fmi2GetFMUstate"), |s| {
+            if *id != 0 {
+                s.state_bytes(*id)?;
+            }
+            let bytes = s.snapshot();
+            if *id == 0 {
+                *id = s.next_state;
+                s.next_state += 1;
+            }
+            s.states.insert(*id, bytes);
+            s.log(Fmi2Status::Ok, "logEvents", &format!("saved FMU state at t = {}", s.time));
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2SetFMUstate.
+    pub fn set_fmu_state(&mut self, id: u64) -> Fmi2Status {
+        self.guarded(Func::FmuState("fmi2SetFMUstate"), |s| {
+            let bytes = s.state_bytes(id)?.clone();
+            s.restore(&bytes)?;
+            s.log(Fmi2Status::Ok, "logEvents", &format!("restored FMU state of t = {}", s.time));
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2FreeFMUstate.
+    pub fn free_fmu_state(&mut self, id: u64) -> Fmi2Status {
+        self.guarded(Func::FmuState("fmi2FreeFMUstate"), |s| {
+            s.state_bytes(id)?;
+            s.states.remove(&id);
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2SerializedFMUstateSize.
+    pub fn serialized_size(&mut self, id: u64, size: &mut usize) -> Fmi2Status {
+        self.guarded(Func::FmuState("fmi2SerializedFMUstateSize"), |s| {
+            *size = s.state_bytes(id)?.len();
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2SerializeFMUstate into `out`, which must have the serialized size.
+    pub fn serialize(&mut self, id: u64, out: &mut [u8]) -> Fmi2Status {
+        self.guarded(Func::FmuState("fmi2SerializeFMUstate"), |s| {
+            let bytes = s.state_bytes(id)?;
+            if out.len() != bytes.len() {
+                return Err(Fault::Rejected(format!(
+                    "buffer of {} bytes given; the state needs {} (fmi2SerializedFMUstateSize)",
+                    out.len(),
+                    bytes.len()
+                )));
+            }
+            out.copy_from_slice(bytes);
+            Ok(Fmi2Status::Ok)
+        })
+    }
+
+    /// fmi2DeSerializeFMUstate: checks the bytes and stores them under a new handle `*id`.
+    pub fn deserialize(&mut self, bytes: &[u8], id: &mut u64) -> Fmi2Status {
+        self.guarded(Func::FmuState("fmi2DeSerializeFMUstate"), |s| {
+            let snap = state::decode(&s.guid, bytes).map_err(Fault::Rejected)?;
+            if Phase::from_code(snap.phase).is_none() {
+                return Err(Fault::Rejected("invalid phase code".into()));
+            }
+            *id = s.next_state;
+            s.next_state += 1;
+            s.states.insert(*id, bytes.to_vec());
+            Ok(Fmi2Status::Ok)
+        })
+    }
+}
+
+fn no_variables(kind: &str, nvr: usize) -> Outcome<Fmi2Status> {
+    if nvr == 0 {
+        Ok(Fmi2Status::Ok)
+    } else {
+        Err(Fault::Rejected(format!(
+            "this FMU has no {kind} variables (all are Real)"
+        )))
+    }
+}

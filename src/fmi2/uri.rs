@@ -1,0 +1,93 @@
+//! `fmuResourceLocation`: a `file` URI (RFC 8089) to a local path.
+//!
+//! Accepted: `file:///abs/path`, `file://localhost/abs/path`, `file:/abs/path`, with
+//! percent-encoded bytes (`%20` for a space, `%25` for `%`, UTF-8 sequences such as `%C3%A9`)
+//! decoded; also a bare absolute path (`/abs/path`, taken literally, as some importers
+//! pass). Refused: other schemes, other hosts, relative paths, malformed escapes, `%00`.
+
+use std::ffi::OsString;
+use std::os::unix::ffi::OsStringExt;
+use std::path::PathBuf;
+
+/// The local directory a resource location names.
+pub fn resource_path(location: &str) -> Result<PathBuf, String> {
+    if location.starts_with('/') {
+        return Ok(PathBuf::from(location));
+    }
+    let scheme_end = location
+        .find(':')
+        .ok_or_else(|| format!("`{location}` is neither a file URI nor an absolute path"))?;
+    if !location[..scheme_end].eq_ignore_ascii_case("file") {
+        return Err(format!(
+            "`{location}`: only file URIs are supported, not `{}:`",
+            &location[..scheme_end]
+        ));
+    }
+    let rest = &location[scheme_end + 1..];
+    let path = if let Some(after) = rest.strip_prefix("//") {
+        let slash = after.find('/').unwrap_or(after.len());
+        let host = &after[..slash];
+        if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
+            return Err(format!(
+                "`{location}`: the resources are on host `{host}`, not on this machine"
+            ));
+        }
+        &after[slash..]
+    } else {
+        rest
+    };
+    if !path.starts_with('/') {
+        return Err(format!("`{location}`: the path is not absolute"));
+    }
+    let bytes = percent_decode(path).map_err(|e| format!("`{location}`: {e}"))?;
+    Ok(PathBuf::from(OsString::from_vec(bytes)))
+}
+
+fn percent_decode(s: &str) -> Result<Vec<u8>, String> {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = b
+                .get(i + 1..i + 3)
+                .and_then(|h| std::str::from_utf8(h).ok())
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+                .ok_or_else(|| format!("malformed percent escape at byte {i}"))?;
+            if hex == 0 {
+                return Err("the path contains %00".into());
+            }
+            out.push(hex);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forms() {
+        let p = |s: &str| resource_path(s).map(|p| p.to_string_lossy().into_owned());
+        assert_eq!(p("file:///tmp/a/resources").unwrap(), "/tmp/a/resources");
+        assert_eq!(p("file:/tmp/a/resources/").unwrap(), "/tmp/a/resources/");
+        assert_eq!(p("file://localhost/tmp/x").unwrap(), "/tmp/x");
+        assert_eq!(p("FILE://LocalHost/tmp/x").unwrap(), "/tmp/x");
+        assert_eq!(p("file:///tmp/with%20space/100%25").unwrap(), "/tmp/with space/100%");
+        assert_eq!(p("file:///tmp/caf%C3%A9").unwrap(), "/tmp/café");
+        assert_eq!(p("file:///tmp/café").unwrap(), "/tmp/café");
+        assert_eq!(p("/plain/50%/x").unwrap(), "/plain/50%/x");
+        assert!(p("file://server/share").is_err());
+        assert!(p("http://x/y").is_err());
+        assert!(p("file:relative/path").is_err());
+        assert!(p("file:///bad%2").is_err());
+        assert!(p("file:///bad%zz").is_err());
+        assert!(p("file:///nul%00").is_err());
+        assert!(p("resources").is_err());
+    }
+}
