@@ -65,6 +65,12 @@ enum Command {
         /// The .fmu file to write.
         #[arg(short, long)]
         output: PathBuf,
+        /// The FMU's shared library (default: libbeamfmu.so beside this executable).
+        #[arg(long)]
+        binary: Option<PathBuf>,
+        /// Also write the generated modelDescription.xml to this file.
+        #[arg(long)]
+        xml: Option<PathBuf>,
     },
 }
 
@@ -77,7 +83,12 @@ fn main() -> ExitCode {
         } => section_command(&model, section.as_deref(), json),
         Command::Static { model, .. } => not_yet("static", &model),
         Command::Simulate { model, .. } => not_yet("simulate", &model),
-        Command::Export { model, .. } => not_yet("export", &model),
+        Command::Export {
+            model,
+            output,
+            binary,
+            xml,
+        } => export_command(&model, &output, binary, xml.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -96,6 +107,41 @@ fn not_yet(command: &str, path: &Path) -> Result<(), String> {
          and is valid)",
         path.display()
     ))
+}
+
+/// `beamfmu export MODEL -o NAME.fmu [--binary LIB.so] [--xml FILE]`.
+fn export_command(
+    model: &Path,
+    output: &Path,
+    binary: Option<PathBuf>,
+    xml: Option<&Path>,
+) -> Result<(), String> {
+    let binary = match binary {
+        Some(b) => b,
+        None => std::env::current_exe()
+            .map_err(|e| format!("cannot locate this executable: {e}"))?
+            .with_file_name("libbeamfmu.so"),
+    };
+    if !binary.is_file() {
+        return Err(format!(
+            "the FMU binary {} does not exist: build it (cargo build --release) or pass \
+             --binary",
+            binary.display()
+        ));
+    }
+    let report = beamfmu::export::export(model, &binary, output)?;
+    if let Some(path) = xml {
+        std::fs::write(path, &report.model_description)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    println!(
+        "wrote {} ({} {}, {} entries)",
+        output.display(),
+        report.model_name,
+        report.guid,
+        report.entries.len()
+    );
+    Ok(())
 }
 
 /// `beamfmu section MODEL [--section NAME] [--json]`.

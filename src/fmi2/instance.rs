@@ -91,9 +91,10 @@ impl Logger {
         Self::index(category).is_some_and(|i| self.enabled[i])
     }
 
-    /// Delivers the message if its category is on; errors and fatal errors always.
+    /// Delivers the message if its category is on; discards, errors and fatal errors always
+    /// (so that an importer with logging off still learns why a step or call failed).
     pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
-        if status >= Fmi2Status::Error || self.is_enabled(category) {
+        if status >= Fmi2Status::Discard || self.is_enabled(category) {
             if let Some(sink) = &self.sink {
                 sink(status, category, message);
             }

@@ -1,0 +1,147 @@
+//! The .fmu archive: a zip with deflated entries in sorted order, fixed timestamps
+//! (1980-01-01 00:00:00), '/' separators, no links:
+//! `modelDescription.xml`, `binaries/linux64/<Name>.so`, `resources/model.toml` (+ the
+//! section meshes the model file names, at the same relative paths) and
+//! `documentation/index.html`.
+
+use super::{documentation, model_description};
+use crate::fmi2::instance::{open, ModelSource, RESOURCE_MODEL_FILE};
+use std::io::Write as _;
+use std::path::{Component, Path};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+/// What an export wrote.
+#[derive(Clone, Debug)]
+pub struct ExportReport {
+    /// modelIdentifier.
+    pub model_name: String,
+    /// The GUID.
+    pub guid: String,
+    /// The generated modelDescription.xml.
+    pub model_description: String,
+    /// Archive entries, in order.
+    pub entries: Vec<String>,
+}
+
+/// The mesh files a model file names (`[[section]] mesh = "..."`), checked to be relative
+/// paths inside the model's folder.
+fn mesh_files(text: &str) -> Result<Vec<String>, String> {
+    let doc: toml::Table = text.parse().map_err(|e| format!("{e}"))?;
+    let mut out = Vec::new();
+    if let Some(sections) = doc.get("section").and_then(|s| s.as_array()) {
+        for s in sections {
+            if let Some(m) = s.get("mesh").and_then(|m| m.as_str()) {
+                let p = Path::new(m);
+                if !p
+                    .components()
+                    .all(|c| matches!(c, Component::Normal(_) | Component::CurDir))
+                {
+                    return Err(format!(
+                        "mesh `{m}`: to be packaged into resources/, meshes must be given by \
+                         relative paths inside the model file's folder"
+                    ));
+                }
+                let rel: Vec<String> = p
+                    .components()
+                    .filter_map(|c| match c {
+                        Component::Normal(n) => Some(n.to_string_lossy().into_owned()),
+                        _ => None,
+                    })
+                    .collect();
+                out.push(rel.join("/"));
+            }
+        }
+    }
+    out.sort();
+    out.dedup();
+    Ok(out)
+}
+
+/// The modelDescription.xml of the model file at `model_path` (runs the section analysis).
+pub fn model_description_of(model_path: &Path) -> Result<String, String> {
+    let source = ModelSource::from_file(model_path)?;
+    let opened = open(&source, crate::fmi2::builder())?;
+    Ok(model_description(&opened.table))
+}
+
+/// Builds `out` (a .fmu) for the model file at `model_path`, with the cdylib `binary`.
+pub fn export(model_path: &Path, binary: &Path, out: &Path) -> Result<ExportReport, String> {
+    let source = ModelSource::from_file(model_path)?;
+    let opened = open(&source, crate::fmi2::builder())?;
+    let table = &opened.table;
+    let xml = model_description(table);
+    let so = std::fs::read(binary)
+        .map_err(|e| format!("cannot read the FMU binary {}: {e}", binary.display()))?;
+    let mut files: Vec<(String, Vec<u8>, u32)> = vec![
+        ("modelDescription.xml".into(), xml.clone().into_bytes(), 0o644),
+        (
+            format!("binaries/linux64/{}.so", table.model_name),
+            so,
+            0o755,
+        ),
+        (
+            format!("resources/{RESOURCE_MODEL_FILE}"),
+            source.text.clone().into_bytes(),
+            0o644,
+        ),
+        (
+            "documentation/index.html".into(),
+            documentation::index_html(table).into_bytes(),
+            0o644,
+        ),
+    ];
+    for mesh in mesh_files(&source.text)? {
+        let path = source.base_dir.join(&mesh);
+        let data = std::fs::read(&path)
+            .map_err(|e| format!("cannot read the mesh {}: {e}", path.display()))?;
+        files.push((format!("resources/{mesh}"), data, 0o644));
+    }
+    let mut dirs: Vec<String> = Vec::new();
+    for (name, _, _) in &files {
+        let parts: Vec<&str> = name.split('/').collect();
+        for k in 1..parts.len() {
+            dirs.push(format!("{}/", parts[..k].join("/")));
+        }
+    }
+    dirs.sort();
+    dirs.dedup();
+    let mut entries: Vec<(String, Option<(Vec<u8>, u32)>)> = dirs
+        .into_iter()
+        .map(|d| (d, None))
+        .chain(files.into_iter().map(|(n, d, m)| (n, Some((d, m)))))
+        .collect();
+    entries.sort_by(|a, b| a.0.cmp(&b.0));
+
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
+    let file = std::fs::File::create(out)
+        .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut zip = ZipWriter::new(file);
+    let zerr = |e: zip::result::ZipError| format!("cannot write {}: {e}", out.display());
+    let base = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::default());
+    for (name, content) in &entries {
+        match content {
+            None => zip
+                .add_directory(name.as_str(), base.unix_permissions(0o755))
+                .map_err(zerr)?,
+            Some((data, mode)) => {
+                zip.start_file(name.as_str(), base.unix_permissions(*mode))
+                    .map_err(zerr)?;
+                zip.write_all(data)
+                    .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            }
+        }
+    }
+    zip.finish().map_err(zerr)?;
+    Ok(ExportReport {
+        model_name: table.model_name.clone(),
+        guid: table.guid(),
+        model_description: xml,
+        entries: entries.into_iter().map(|(n, _)| n).collect(),
+    })
+}
