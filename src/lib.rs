@@ -10,4 +10,6 @@ pub mod model;
 pub mod radau;
 pub mod rotation;
 pub mod section;
+pub mod simulation;
+pub mod statics;
 pub mod variables;

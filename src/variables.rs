@@ -630,6 +630,11 @@ impl VariableTable {
         (self.inputs + i) as u32
     }
 
+    /// Whether any output depends directly on the inputs.
+    pub fn has_feedthrough(&self) -> bool {
+        self.is_static || self.feedthrough.iter().any(|&f| f)
+    }
+
     /// The value references output `i` depends on directly (ModelStructure/Outputs).
     pub fn output_dependencies(&self, i: usize) -> Vec<u32> {
         if self.feedthrough[i] || self.is_static {

@@ -3,7 +3,10 @@
 
 pub mod assembly;
 pub mod build;
+pub mod dynamics;
 pub mod element;
+pub mod equilibrium;
 pub mod geometry;
+pub mod modes;
 pub mod output;
 pub mod parts;

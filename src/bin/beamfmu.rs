@@ -54,6 +54,11 @@ enum Command {
         /// Internal step (s).
         #[arg(long)]
         dt: Option<f64>,
+        /// Output interval (s): one CSV row every interval, a multiple of dt (default: dt times
+        /// ⌈t_end/(1000 dt)⌉, at most about 1000 rows). Each interval is one communication
+        /// step, as an FMU master would take it.
+        #[arg(long)]
+        interval: Option<f64>,
         /// CSV output file.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -81,8 +86,19 @@ fn main() -> ExitCode {
             section,
             json,
         } => section_command(&model, section.as_deref(), json),
-        Command::Static { model, .. } => not_yet("static", &model),
-        Command::Simulate { model, .. } => not_yet("simulate", &model),
+        Command::Static {
+            model,
+            steps,
+            arc_length,
+            out,
+        } => static_command(&model, steps, arc_length, out.as_deref()),
+        Command::Simulate {
+            model,
+            t_end,
+            dt,
+            interval,
+            out,
+        } => simulate_command(&model, t_end, dt, interval, out.as_deref()),
         Command::Export {
             model,
             output,
@@ -97,16 +113,6 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
-}
-
-/// Checks the model file, then reports that `command` is not available yet.
-fn not_yet(command: &str, path: &Path) -> Result<(), String> {
-    model::load(path).map_err(|e| e.to_string())?;
-    Err(format!(
-        "`beamfmu {command}` is not available yet in this build (the model file {} was read \
-         and is valid)",
-        path.display()
-    ))
 }
 
 /// `beamfmu export MODEL -o NAME.fmu [--binary LIB.so] [--xml FILE]`.
@@ -142,6 +148,135 @@ fn export_command(
         report.entries.len()
     );
     Ok(())
+}
+
+/// `beamfmu static MODEL [--steps N] [--arc-length] [--out FILE.csv]`: the equilibrium path
+/// from the unloaded state to the model's loads (load factor 0 → 1), one CSV row per
+/// converged point, columns named as the FMU outputs.
+fn static_command(
+    path: &Path,
+    steps: Option<usize>,
+    arc_length: bool,
+    out: Option<&Path>,
+) -> Result<(), String> {
+    use beamfmu::beam::{build, equilibrium, output::OutputTracker};
+    let model = model::load(path).map_err(|e| e.to_string())?;
+    let mut beam = build::build(&model).map_err(|e| e.to_string())?;
+    let tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
+    let mut problem = equilibrium::StaticBeam::new(&mut beam.model, tracker, 0.0);
+    let tolerance = model.solver.tolerance;
+    let report = if arc_length {
+        let path_result =
+            equilibrium::arc_length_path(&mut problem, steps.unwrap_or(100), tolerance)
+                .map_err(|e| e.to_string())?;
+        path_result
+            .limit_points
+            .iter()
+            .map(|l| {
+                format!(
+                    "limit point ({:?}) at load factor {:.9}",
+                    l.kind,
+                    l.lambda()
+                )
+            })
+            .collect::<Vec<_>>()
+    } else {
+        equilibrium::load_path(&mut problem, steps.unwrap_or(10), tolerance)
+            .map_err(|e| e.to_string())?;
+        Vec::new()
+    };
+    for line in &report {
+        eprintln!("{line}");
+    }
+    let mut csv = String::from("load_factor");
+    for name in problem.names() {
+        csv.push(',');
+        csv.push_str(&name);
+    }
+    csv.push('\n');
+    for (lambda, row) in &problem.rows {
+        csv.push_str(&format!("{lambda:.17e}"));
+        for v in row {
+            csv.push_str(&format!(",{v:.17e}"));
+        }
+        csv.push('\n');
+    }
+    match out {
+        Some(file) => {
+            std::fs::write(file, csv).map_err(|e| format!("{}: cannot write: {e}", file.display()))
+        }
+        None => {
+            print!("{csv}");
+            Ok(())
+        }
+    }
+}
+
+/// `beamfmu simulate MODEL [--t-end T] [--dt H] [--interval I] [--out FILE.csv]`: a time
+/// simulation from rest with the loads at the model's values from t = 0, one CSV row per
+/// interval (the FMU's communication step), columns named as the FMU outputs.
+fn simulate_command(
+    path: &Path,
+    t_end: Option<f64>,
+    dt: Option<f64>,
+    interval: Option<f64>,
+    out: Option<&Path>,
+) -> Result<(), String> {
+    use beamfmu::simulation::Simulation;
+    let mut model = model::load(path).map_err(|e| e.to_string())?;
+    if let Some(h) = dt {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!(
+                "--dt must be a positive number of seconds, got {h}"
+            ));
+        }
+        model.solver.dt = Some(h);
+    }
+    model.solver.analysis = model::Analysis::Dynamic;
+    let mut sim = Simulation::from_model(&model).map_err(|e| e.to_string())?;
+    let t_end = t_end.unwrap_or(1.0);
+    let step = interval.unwrap_or_else(|| sim.dt() * (t_end / (1000.0 * sim.dt())).ceil().max(1.0));
+    if !(step.is_finite() && step > 0.0 && t_end.is_finite() && t_end >= 0.0) {
+        return Err(format!(
+            "--interval must be > 0 and --t-end ≥ 0 (got {step} and {t_end})"
+        ));
+    }
+    let n = (t_end / step).round() as usize;
+    let mut csv = String::from("time");
+    for name in sim.output_names() {
+        csv.push(',');
+        csv.push_str(&name);
+    }
+    csv.push('\n');
+    let row = |csv: &mut String, t: f64, values: &[f64]| {
+        csv.push_str(&format!("{t:.17e}"));
+        for v in values {
+            csv.push_str(&format!(",{v:.17e}"));
+        }
+        csv.push('\n');
+    };
+    row(&mut csv, 0.0, sim.outputs());
+    let progress = n >= 200 && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    for k in 1..=n {
+        sim.advance(step)
+            .map_err(|e| format!("at t = {}: {e}", sim.time()))?;
+        row(&mut csv, k as f64 * step, sim.outputs());
+        if progress && k % (n / 100).max(1) == 0 {
+            eprint!("\rsimulating: {:3}% (t = {:.4} s)", 100 * k / n, sim.time());
+        }
+    }
+    if progress {
+        eprintln!();
+    }
+    match out {
+        Some(file) => {
+            std::fs::write(file, csv).map_err(|e| format!("{}: cannot write: {e}", file.display()))
+        }
+        None => {
+            print!("{csv}");
+            Ok(())
+        }
+    }
 }
 
 /// `beamfmu section MODEL [--section NAME] [--json]`.

@@ -364,6 +364,8 @@ pub struct Instance {
     last_successful_time: f64,
     last_step: Fmi2Status,
     jacobian: Option<DMatrix<f64>>,
+    /// Inputs changed since the outputs were computed (outputs with feedthrough only).
+    outputs_stale: bool,
     logger: Logger,
     logging_on_at_start: bool,
     states: HashMap<u64, Vec<u8>>,
@@ -405,6 +407,7 @@ impl Instance {
         let params: Vec<f64> = opened.table.parameters.iter().map(|p| p.start).collect();
         let inputs = opened.simulation.inputs().to_vec();
         let pristine = opened.simulation.state_to_bytes();
+        let outputs_stale = opened.table.has_feedthrough();
         let instance = Instance {
             name: name.to_string(),
             source,
@@ -423,6 +426,7 @@ impl Instance {
             last_successful_time: 0.0,
             last_step: Fmi2Status::Ok,
             jacobian: None,
+            outputs_stale,
             logger,
             logging_on_at_start: logging_on,
             states: HashMap::new(),
@@ -669,6 +673,7 @@ impl Instance {
             s.last_successful_time = 0.0;
             s.last_step = Fmi2Status::Ok;
             s.jacobian = None;
+            s.outputs_stale = s.table.has_feedthrough();
             let on = s.logging_on_at_start;
             s.logger.enabled.iter_mut().for_each(|e| *e = on);
             s.log(Fmi2Status::Ok, "logEvents", "reset");
@@ -697,11 +702,33 @@ impl Instance {
         self.built_params = values.to_vec();
         self.jacobian = None;
         self.apply_inputs();
+        self.outputs_stale = self.table.has_feedthrough();
         self.log(
             Fmi2Status::Ok,
             "logEvents",
             "model rebuilt with the changed parameters",
         );
+        Ok(())
+    }
+
+    /// Recomputes outputs with feedthrough after inputs changed (static analysis: the
+    /// equilibrium under the new inputs, at the same time).
+    fn update_outputs(&mut self) -> Outcome {
+        if !self.outputs_stale {
+            return Ok(());
+        }
+        if let Some((i, v)) = self.inputs.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Fault::Rejected(format!(
+                "input `{}` is {v}: the outputs cannot be computed",
+                self.table.variables[i].name
+            )));
+        }
+        self.sim.update_outputs().map_err(|e| {
+            Fault::Rejected(format!(
+                "the outputs under the current inputs cannot be computed: {e}"
+            ))
+        })?;
+        self.outputs_stale = false;
         Ok(())
     }
 
@@ -729,12 +756,12 @@ impl Instance {
             if vr.len() != values.len() {
                 return Err(Fault::Rejected("nvr does not match the value array".into()));
             }
-            if vr
+            let reads_outputs = vr
                 .iter()
-                .any(|&r| matches!(s.table.get(r).map(|v| v.role), Some(Role::Output(_))))
-                && s.phase == Phase::Initialization
-            {
+                .any(|&r| matches!(s.table.get(r).map(|v| v.role), Some(Role::Output(_))));
+            if reads_outputs && matches!(s.phase, Phase::Initialization | Phase::StepComplete) {
                 s.ensure_built()?;
+                s.update_outputs()?;
             }
             for (&r, out) in vr.iter().zip(values.iter_mut()) {
                 *out = match s.variable(r, "Real")?.role {
@@ -792,9 +819,12 @@ impl Instance {
             for (&r, &v) in vr.iter().zip(values) {
                 match s.table.variables[r as usize].role {
                     Role::Input(i) => {
-                        s.inputs[i] = v;
-                        s.sim.set_input(i, v);
-                        s.jacobian = None;
+                        if s.inputs[i].to_bits() != v.to_bits() {
+                            s.inputs[i] = v;
+                            s.sim.set_input(i, v);
+                            s.jacobian = None;
+                            s.outputs_stale |= s.table.has_feedthrough();
+                        }
                     }
                     Role::Parameter(i) => {
                         s.params[i] = v;
@@ -859,6 +889,7 @@ impl Instance {
             let clock = std::time::Instant::now();
             match s.sim.advance(h) {
                 Ok(()) => {
+                    s.outputs_stale = false;
                     s.time = tc + h;
                     s.last_successful_time = s.time;
                     s.last_step = Fmi2Status::Ok;
@@ -980,6 +1011,7 @@ impl Instance {
                 }
             }
             s.ensure_built()?;
+            s.update_outputs()?;
             if s.jacobian.is_none() {
                 let j = s
                     .sim
@@ -1025,6 +1057,7 @@ impl Instance {
                 inputs: self.inputs.clone(),
                 parameters: self.params.clone(),
                 built_parameters: self.built_params.clone(),
+                outputs_stale: self.outputs_stale,
                 simulation: self.sim.state_to_bytes(),
             },
         )
@@ -1070,6 +1103,7 @@ impl Instance {
         self.last_successful_time = s.last_successful_time;
         self.last_step = last_step;
         self.jacobian = None;
+        self.outputs_stale = s.outputs_stale;
         Ok(())
     }
 

@@ -9,7 +9,7 @@ pub mod ffi;
 pub mod functions;
 pub mod instance;
 pub mod model;
-pub mod provisional;
+pub mod simulation;
 pub mod state;
 pub mod uri;
 
@@ -18,5 +18,5 @@ pub use model::{Builder, CoSimModel};
 
 /// The simulation builder the exported functions (and `beamfmu export`) use.
 pub fn builder() -> Builder {
-    provisional::build
+    simulation::build
 }

@@ -28,6 +28,11 @@ pub trait CoSimModel {
     fn dt(&self) -> f64;
     /// Advances by `h` > 0 with the inputs held; on error the state is unchanged.
     fn advance(&mut self, h: f64) -> Result<(), String>;
+    /// Recomputes the outputs at the current time after inputs changed (outputs with
+    /// feedthrough); on error the state is unchanged. Nothing to do by default.
+    fn update_outputs(&mut self) -> Result<(), String> {
+        Ok(())
+    }
     /// The complete state (everything later steps depend on) as bytes.
     fn state_to_bytes(&self) -> Vec<u8>;
     /// Restores a state from [`CoSimModel::state_to_bytes`] of a model built from the same

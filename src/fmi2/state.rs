@@ -11,7 +11,8 @@
 //! body:     phase u8, time f64, start_time f64, stop flag u8 + stop_time f64,
 //!           last_successful_time f64, last_step_status u8,
 //!           inputs (u32 n + n f64), parameters (u32 n + n f64),
-//!           built parameters (u32 n + n f64), simulation state (u64 n + n bytes)
+//!           built parameters (u32 n + n f64), outputs-stale flag u8,
+//!           simulation state (u64 n + n bytes)
 //! ```
 //! Decoding checks every length against the bytes left before reading, so garbage or a
 //! truncated blob gives an error, never a crash or a huge allocation.
@@ -45,6 +46,8 @@ pub struct Snapshot {
     pub parameters: Vec<f64>,
     /// Parameter values the simulation was built with.
     pub built_parameters: Vec<f64>,
+    /// Inputs changed since the outputs were computed.
+    pub outputs_stale: bool,
     /// The simulation's own state bytes.
     pub simulation: Vec<u8>,
 }
@@ -65,6 +68,7 @@ pub fn encode(guid: &str, s: &Snapshot) -> Vec<u8> {
             body.extend(v.to_le_bytes());
         }
     }
+    body.push(u8::from(s.outputs_stale));
     body.extend((s.simulation.len() as u64).to_le_bytes());
     body.extend(&s.simulation);
 
@@ -126,6 +130,11 @@ pub fn decode(guid: &str, bytes: &[u8]) -> Result<Snapshot, String> {
     let inputs = r.f64s()?;
     let parameters = r.f64s()?;
     let built_parameters = r.f64s()?;
+    let outputs_stale = match r.u8()? {
+        0 => false,
+        1 => true,
+        _ => return Err("serialized FMU state has an invalid flag".into()),
+    };
     let n = r.u64()?;
     let simulation = r.take(usize::try_from(n).map_err(|_| "length overflow")?)?;
     if r.at != content.len() {
@@ -141,6 +150,7 @@ pub fn decode(guid: &str, bytes: &[u8]) -> Result<Snapshot, String> {
         inputs,
         parameters,
         built_parameters,
+        outputs_stale,
         simulation: simulation.to_vec(),
     })
 }
@@ -201,6 +211,7 @@ mod tests {
             inputs: vec![1.0, -2.0],
             parameters: vec![3.0],
             built_parameters: vec![3.0],
+            outputs_stale: true,
             simulation: vec![9, 8, 7],
         }
     }
