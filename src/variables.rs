@@ -298,7 +298,11 @@ pub fn describe_output(name: &str) -> (String, Option<&'static str>, Option<&'st
             format!(
                 "{object}: unit quaternion of the deformed section frame, component {} ({})",
                 index.unwrap_or(0),
-                if index == Some(1) { "scalar part" } else { "vector part" }
+                if index == Some(1) {
+                    "scalar part"
+                } else {
+                    "vector part"
+                }
             ),
             None,
             None,
@@ -322,9 +326,7 @@ pub fn describe_output(name: &str) -> (String, Option<&'static str>, Option<&'st
             None,
         ),
         "gamma23" | "gamma13" | "gamma12" => (
-            format!(
-                "{object}: engineering shear strain {quantity} (3D, deformed section frame)"
-            ),
+            format!("{object}: engineering shear strain {quantity} (3D, deformed section frame)"),
             None,
             None,
         ),
@@ -336,7 +338,10 @@ pub fn describe_output(name: &str) -> (String, Option<&'static str>, Option<&'st
 pub fn describe_input(name: &str, follower: bool) -> (String, Option<&'static str>) {
     let (object, quantity, index) = split_name(name);
     let frame = if follower {
-        format!("x{} axis of the section frame (follower)", index.unwrap_or(0))
+        format!(
+            "x{} axis of the section frame (follower)",
+            index.unwrap_or(0)
+        )
     } else {
         format!("i{} (inertial frame, dead load)", index.unwrap_or(0))
     };

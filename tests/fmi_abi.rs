@@ -10,8 +10,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 /// Messages received by [`logger`]: (environment, instance, status, category, format, text).
-static LOG: Mutex<Vec<(usize, String, Fmi2Status, String, String, String)>> =
-    Mutex::new(Vec::new());
+static LOG: Mutex<Vec<Message>> = Mutex::new(Vec::new());
+
+/// (environment, instance, status, category, format, text).
+type Message = (usize, String, Fmi2Status, String, String, String);
 
 /// A logger with the format's one `%s` argument spelled out. On x86-64 and AArch64 Linux a
 /// variadic call with these (pointer) arguments passes them exactly as this function
@@ -25,7 +27,14 @@ unsafe extern "C" fn logger_fixed(
     arg: *const c_char,
 ) {
     let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    LOG.lock().unwrap().push((env as usize, s(name), status, s(category), s(format), s(arg)));
+    LOG.lock().unwrap().push((
+        env as usize,
+        s(name),
+        status,
+        s(category),
+        s(format),
+        s(arg),
+    ));
 }
 
 fn callbacks(env: usize) -> Fmi2CallbackFunctions {
@@ -79,7 +88,10 @@ fn uri(path: &Path) -> String {
 
 fn guid(model_file: &Path) -> String {
     let source = ModelSource::from_file(model_file).unwrap();
-    open(&source, beamfmu::fmi2::builder()).unwrap().table.guid()
+    open(&source, beamfmu::fmi2::builder())
+        .unwrap()
+        .table
+        .guid()
 }
 
 struct Fmu {
@@ -101,7 +113,15 @@ fn instantiate_at(name: &str, location: &str, guid: &str, env: usize) -> Option<
         CString::new(location).unwrap(),
     );
     let c = unsafe {
-        fmi2Instantiate(n.as_ptr(), FMI2_CO_SIMULATION, g.as_ptr(), l.as_ptr(), &*cb, 0, 0)
+        fmi2Instantiate(
+            n.as_ptr(),
+            FMI2_CO_SIMULATION,
+            g.as_ptr(),
+            l.as_ptr(),
+            &*cb,
+            0,
+            0,
+        )
     };
     (!c.is_null()).then_some(Fmu { c, _cb: cb })
 }
@@ -129,7 +149,14 @@ fn static_fmu(name: &str) -> Fmu {
 fn init(f: &Fmu, start: f64, stop: Option<f64>) {
     unsafe {
         assert_eq!(
-            fmi2SetupExperiment(f.c, 0, 0.0, start, stop.is_some() as i32, stop.unwrap_or(0.0)),
+            fmi2SetupExperiment(
+                f.c,
+                0,
+                0.0,
+                start,
+                stop.is_some() as i32,
+                stop.unwrap_or(0.0)
+            ),
             Fmi2Status::Ok
         );
         assert_eq!(fmi2EnterInitializationMode(f.c), Fmi2Status::Ok);
@@ -163,7 +190,7 @@ fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
-fn log_for(env: usize) -> Vec<(usize, String, Fmi2Status, String, String, String)> {
+fn log_for(env: usize) -> Vec<Message> {
     LOG.lock()
         .unwrap()
         .iter()
@@ -179,12 +206,42 @@ fn instantiate_rejections_are_null_with_a_logged_reason() {
     let g = guid(&static_model());
     let cases: Vec<(usize, &str, String, String, i32)> = vec![
         (101, "", good_uri.clone(), g.clone(), FMI2_CO_SIMULATION),
-        (102, "x", good_uri.clone(), "{not-the-guid}".into(), FMI2_CO_SIMULATION),
+        (
+            102,
+            "x",
+            good_uri.clone(),
+            "{not-the-guid}".into(),
+            FMI2_CO_SIMULATION,
+        ),
         (103, "x", good_uri.clone(), g.clone(), FMI2_MODEL_EXCHANGE),
-        (104, "x", "http://example.org/r".into(), g.clone(), FMI2_CO_SIMULATION),
-        (105, "x", "file://otherhost/tmp".into(), g.clone(), FMI2_CO_SIMULATION),
-        (106, "x", "file:///no/such/dir".into(), g.clone(), FMI2_CO_SIMULATION),
-        (107, "x", format!("{good_uri}%zz"), g.clone(), FMI2_CO_SIMULATION),
+        (
+            104,
+            "x",
+            "http://example.org/r".into(),
+            g.clone(),
+            FMI2_CO_SIMULATION,
+        ),
+        (
+            105,
+            "x",
+            "file://otherhost/tmp".into(),
+            g.clone(),
+            FMI2_CO_SIMULATION,
+        ),
+        (
+            106,
+            "x",
+            "file:///no/such/dir".into(),
+            g.clone(),
+            FMI2_CO_SIMULATION,
+        ),
+        (
+            107,
+            "x",
+            format!("{good_uri}%zz"),
+            g.clone(),
+            FMI2_CO_SIMULATION,
+        ),
     ];
     for (env, name, location, guid, kind) in cases {
         let cb = callbacks(env);
@@ -209,9 +266,20 @@ fn instantiate_rejections_are_null_with_a_logged_reason() {
         assert!(fmi2Instantiate(std::ptr::null(), 1, g.as_ptr(), l.as_ptr(), &cb, 0, 0).is_null());
         assert!(fmi2Instantiate(n.as_ptr(), 1, std::ptr::null(), l.as_ptr(), &cb, 0, 0).is_null());
         assert!(fmi2Instantiate(n.as_ptr(), 1, g.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null());
-        assert!(fmi2Instantiate(n.as_ptr(), 1, g.as_ptr(), l.as_ptr(), std::ptr::null(), 0, 0).is_null());
+        assert!(fmi2Instantiate(
+            n.as_ptr(),
+            1,
+            g.as_ptr(),
+            l.as_ptr(),
+            std::ptr::null(),
+            0,
+            0
+        )
+        .is_null());
         let bad = [0xffu8, 0xfe, 0];
-        assert!(fmi2Instantiate(bad.as_ptr().cast(), 1, g.as_ptr(), l.as_ptr(), &cb, 0, 0).is_null());
+        assert!(
+            fmi2Instantiate(bad.as_ptr().cast(), 1, g.as_ptr(), l.as_ptr(), &cb, 0, 0).is_null()
+        );
     }
     assert_eq!(log_for(108).len(), 4);
 }
@@ -261,7 +329,10 @@ fn logger_gets_instance_name_environment_and_a_harmless_percent() {
     // categories by name; logAll
     let all = CString::new("logAll").unwrap();
     let cats = [all.as_ptr()];
-    assert_eq!(unsafe { fmi2SetDebugLogging(f.c, 1, 1, cats.as_ptr()) }, Fmi2Status::Ok);
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(f.c, 1, 1, cats.as_ptr()) },
+        Fmi2Status::Ok
+    );
     init(&f, 0.0, None);
     assert!(log_for(7)
         .iter()
@@ -280,7 +351,10 @@ fn a_static_run_matches_beam_theory_and_steps_split() {
     let m = beamfmu::model::parse(&source.text, "m", &source.base_dir).unwrap();
     let ei = m.sections[0].properties().unwrap().classical[(2, 2)];
     let linear = -20.0 / (3.0 * ei);
-    assert!((u3 / linear - 1.0).abs() < 2e-3, "u3 = {u3}, linear {linear}, EI = {ei}");
+    assert!(
+        (u3 / linear - 1.0).abs() < 2e-3,
+        "u3 = {u3}, linear {linear}, EI = {ei}"
+    );
     // h/2 + h/2 = h (to the solver's tolerance: each static step re-solves)
     let g = static_fmu("split");
     init(&g, 0.0, None);
@@ -299,7 +373,11 @@ fn a_static_run_matches_beam_theory_and_steps_split() {
     // feedthrough: after SetReal the outputs are the equilibrium under the new input
     assert_eq!(set(&f, &[2], &[-20.0]), Fmi2Status::Ok);
     let back = get(&f, &outputs());
-    assert!((back[2] - u3).abs() < 1e-6 * u3.abs(), "{} vs {u3}", back[2]);
+    assert!(
+        (back[2] - u3).abs() < 1e-6 * u3.abs(),
+        "{} vs {u3}",
+        back[2]
+    );
 }
 
 fn save(f: &Fmu) -> Fmi2FmuState {
@@ -310,7 +388,10 @@ fn save(f: &Fmu) -> Fmi2FmuState {
 
 fn serialize(f: &Fmu, s: Fmi2FmuState) -> Vec<u8> {
     let mut n = 0;
-    assert_eq!(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) }, Fmi2Status::Ok);
+    assert_eq!(
+        unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) },
+        Fmi2Status::Ok
+    );
     let mut b = vec![0u8; n];
     assert_eq!(
         unsafe { fmi2SerializeFMUstate(f.c, s, b.as_mut_ptr().cast(), n) },
@@ -338,7 +419,11 @@ fn rollback_and_serialization_into_a_second_instance_are_bit_identical() {
     let blob = serialize(&a, s);
     let first = load_sequence(&a, 0.1);
     assert_eq!(unsafe { fmi2SetFMUstate(a.c, s) }, Fmi2Status::Ok);
-    assert_eq!(load_sequence(&a, 0.1), first, "rollback replays bit for bit");
+    assert_eq!(
+        load_sequence(&a, 0.1),
+        first,
+        "rollback replays bit for bit"
+    );
 
     let b = static_fmu("b");
     let mut t: Fmi2FmuState = std::ptr::null_mut();
@@ -347,7 +432,11 @@ fn rollback_and_serialization_into_a_second_instance_are_bit_identical() {
         Fmi2Status::Ok
     );
     assert_eq!(unsafe { fmi2SetFMUstate(b.c, t) }, Fmi2Status::Ok);
-    assert_eq!(load_sequence(&b, 0.1), first, "second instance continues identically");
+    assert_eq!(
+        load_sequence(&b, 0.1),
+        first,
+        "second instance continues identically"
+    );
 
     // garbage and truncation: errors, never a crash; the instance goes on
     let mut u: Fmi2FmuState = std::ptr::null_mut();
@@ -363,7 +452,10 @@ fn rollback_and_serialization_into_a_second_instance_are_bit_identical() {
         unsafe { fmi2DeSerializeFMUstate(b.c, corrupt.as_ptr().cast(), corrupt.len(), &mut u) },
         Fmi2Status::Error
     );
-    assert_eq!(unsafe { fmi2SetFMUstate(b.c, 0xdead as Fmi2FmuState) }, Fmi2Status::Error);
+    assert_eq!(
+        unsafe { fmi2SetFMUstate(b.c, 0xdead as Fmi2FmuState) },
+        Fmi2Status::Error
+    );
     let mut s2 = s;
     assert_eq!(unsafe { fmi2FreeFMUstate(a.c, &mut s2) }, Fmi2Status::Ok);
     assert!(s2.is_null());
@@ -403,6 +495,7 @@ fn interleaved_instances_and_threads_equal_sequential_runs() {
     let (a, b) = (static_fmu("ia"), static_fmu("ib"));
     init(&a, 0.0, None);
     init(&b, 0.0, None);
+    #[allow(clippy::needless_range_loop)]
     for k in 0..4 {
         for (f, s) in [(&a, 10.0), (&b, 20.0)] {
             assert_eq!(set(f, &[2], &[-s * (k + 1) as f64]), Fmi2Status::Ok);
@@ -436,12 +529,26 @@ fn nan_input_discards_and_keeps_the_state() {
     );
     assert_eq!(t, 0.1);
     let mut st = Fmi2Status::Ok;
-    assert_eq!(unsafe { fmi2GetStatus(f.c, FMI2_DO_STEP_STATUS, &mut st) }, Fmi2Status::Ok);
+    assert_eq!(
+        unsafe { fmi2GetStatus(f.c, FMI2_DO_STEP_STATUS, &mut st) },
+        Fmi2Status::Ok
+    );
     assert_eq!(st, Fmi2Status::Discard);
-    assert_eq!(bits(&get(&f, &outputs())), before, "outputs of the step's start");
-    assert_eq!(step(&f, 0.1, 0.1), Fmi2Status::Error, "stepFailed: no DoStep");
+    assert_eq!(
+        bits(&get(&f, &outputs())),
+        before,
+        "outputs of the step's start"
+    );
+    assert_eq!(
+        step(&f, 0.1, 0.1),
+        Fmi2Status::Error,
+        "stepFailed: no DoStep"
+    );
     let mut term = 1;
-    assert_eq!(unsafe { fmi2GetBooleanStatus(f.c, FMI2_TERMINATED, &mut term) }, Fmi2Status::Ok);
+    assert_eq!(
+        unsafe { fmi2GetBooleanStatus(f.c, FMI2_TERMINATED, &mut term) },
+        Fmi2Status::Ok
+    );
     assert_eq!(term, 0);
     let mut sv: Fmi2String = std::ptr::null();
     assert_eq!(
@@ -460,19 +567,42 @@ fn illegal_sequences_null_pointers_and_stop_time() {
     let r = [6u32];
     unsafe {
         assert_eq!(fmi2DoStep(f.c, 0.0, 0.1, 0), Fmi2Status::Error);
-        assert_eq!(fmi2GetReal(f.c, r.as_ptr(), 1, v.as_mut_ptr()), Fmi2Status::Error);
+        assert_eq!(
+            fmi2GetReal(f.c, r.as_ptr(), 1, v.as_mut_ptr()),
+            Fmi2Status::Error
+        );
         assert_eq!(fmi2Terminate(f.c), Fmi2Status::Error);
         assert_eq!(fmi2CancelStep(f.c), Fmi2Status::Error);
-        assert_eq!(fmi2DoStep(std::ptr::null_mut(), 0.0, 0.1, 0), Fmi2Status::Error);
-        assert_eq!(fmi2SetRealInputDerivatives(f.c, r.as_ptr(), 1, [1].as_ptr(), v.as_ptr()), Fmi2Status::Error);
+        assert_eq!(
+            fmi2DoStep(std::ptr::null_mut(), 0.0, 0.1, 0),
+            Fmi2Status::Error
+        );
+        assert_eq!(
+            fmi2SetRealInputDerivatives(f.c, r.as_ptr(), 1, [1].as_ptr(), v.as_ptr()),
+            Fmi2Status::Error
+        );
     }
-    assert!(log_for(7).iter().any(|m| m.1 == "seq" && m.5.contains("illegal call sequence")));
+    assert!(log_for(7)
+        .iter()
+        .any(|m| m.1 == "seq" && m.5.contains("illegal call sequence")));
     init(&f, 1.0, Some(1.5));
     unsafe {
-        assert_eq!(fmi2GetReal(f.c, std::ptr::null(), 1, v.as_mut_ptr()), Fmi2Status::Error);
-        assert_eq!(fmi2GetReal(f.c, r.as_ptr(), 1, std::ptr::null_mut()), Fmi2Status::Error);
-        assert_eq!(fmi2GetReal(f.c, std::ptr::null(), 0, std::ptr::null_mut()), Fmi2Status::Ok);
-        assert_eq!(fmi2GetRealOutputDerivatives(f.c, r.as_ptr(), 1, [1].as_ptr(), v.as_mut_ptr()), Fmi2Status::Error);
+        assert_eq!(
+            fmi2GetReal(f.c, std::ptr::null(), 1, v.as_mut_ptr()),
+            Fmi2Status::Error
+        );
+        assert_eq!(
+            fmi2GetReal(f.c, r.as_ptr(), 1, std::ptr::null_mut()),
+            Fmi2Status::Error
+        );
+        assert_eq!(
+            fmi2GetReal(f.c, std::ptr::null(), 0, std::ptr::null_mut()),
+            Fmi2Status::Ok
+        );
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(f.c, r.as_ptr(), 1, [1].as_ptr(), v.as_mut_ptr()),
+            Fmi2Status::Error
+        );
     }
     assert_eq!(step(&f, 0.0, 0.1), Fmi2Status::Error, "starts at startTime");
     assert_eq!(step(&f, 1.0, 0.0), Fmi2Status::Error);
@@ -514,7 +644,11 @@ fn directional_derivatives_match_finite_differences_of_steps() {
     let eps = 1e-2;
     let run = |sign: f64| {
         assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, Fmi2Status::Ok);
-        let u: Vec<f64> = u0.iter().zip(&seed).map(|(u, s)| u + sign * eps * s).collect();
+        let u: Vec<f64> = u0
+            .iter()
+            .zip(&seed)
+            .map(|(u, s)| u + sign * eps * s)
+            .collect();
         assert_eq!(set(&f, &knowns, &u), Fmi2Status::Ok);
         assert_eq!(step(&f, 0.1, 0.1), Fmi2Status::Ok);
         get(&f, &unknowns)

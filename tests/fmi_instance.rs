@@ -58,10 +58,9 @@ fn illegal_call_sequences_return_error_and_change_nothing() {
     assert_eq!(i.terminate(), Error);
     assert_eq!(i.cancel_step(), Error);
     assert_eq!(i.phase(), Phase::Instantiated);
-    assert!(log
-        .borrow()
-        .iter()
-        .all(|(s, c, m)| *s == Error && c == "logStatusError" && m.contains("illegal call sequence")));
+    assert!(log.borrow().iter().all(|(s, c, m)| *s == Error
+        && c == "logStatusError"
+        && m.contains("illegal call sequence")));
     assert_eq!(log.borrow().len(), 5);
     assert_eq!(i.enter_initialization_mode(), Ok);
     assert_eq!(i.setup_experiment(None, 0.0, None), Error);
@@ -84,7 +83,11 @@ fn step_size_communication_point_and_stop_time_errors() {
     assert_eq!(i.do_step(1.0, 0.0), Error);
     assert_eq!(i.do_step(1.0, -0.1), Error);
     assert_eq!(i.do_step(1.0, f64::NAN), Error);
-    assert_eq!(i.do_step(0.0, 0.1), Error, "the first step starts at startTime");
+    assert_eq!(
+        i.do_step(0.0, 0.1),
+        Error,
+        "the first step starts at startTime"
+    );
     assert_eq!(i.do_step(1.0, 1.5), Error, "past stopTime");
     assert_eq!(i.phase(), Phase::StepComplete);
     assert_eq!(i.do_step(1.0, 0.6), Ok);
@@ -297,9 +300,16 @@ fn parameters_rebuild_the_model_and_are_fixed_after_initialization() {
     assert_eq!(i.set_real(&[e], &[4.2e11]), Ok);
     let mut after = [0.0];
     assert_eq!(i.get_real(&[a2], &mut after), Ok, "rebuilt on demand");
-    assert!((after[0] / before[0] - 2.0).abs() < 1e-12, "{after:?} {before:?}");
+    assert!(
+        (after[0] / before[0] - 2.0).abs() < 1e-12,
+        "{after:?} {before:?}"
+    );
     assert_eq!(i.exit_initialization_mode(), Ok);
-    assert_eq!(i.set_real(&[e], &[3e11]), Error, "fixed after initialization");
+    assert_eq!(
+        i.set_real(&[e], &[3e11]),
+        Error,
+        "fixed after initialization"
+    );
     assert_eq!(i.set_real(&[0], &[1.0]), Ok, "inputs stay settable");
     // a rebuild that fails puts the instance into the error state
     let (mut j, _) = lag_instance(false);
@@ -343,7 +353,10 @@ fn logging_categories() {
     assert_eq!(i.do_step(0.1, 0.1), Ok);
     assert_eq!(log.borrow().len(), 1);
     assert_eq!(i.set_debug_logging(true, &["no%such%category"]), Error);
-    assert!(log.borrow()[1].2.contains("no%such%category"), "errors always");
+    assert!(
+        log.borrow()[1].2.contains("no%such%category"),
+        "errors always"
+    );
     assert_eq!(i.set_debug_logging(true, &["logAll"]), Ok);
     let mut s = 0;
     assert_eq!(i.get_fmu_state(&mut s), Ok);
@@ -351,7 +364,10 @@ fn logging_categories() {
     let (logger, all) = recording_logger(true);
     let source = beamfmu::fmi2::ModelSource::from_file(&model_path()).unwrap();
     let _j = Instance::new("j", None, source, lag_builder, logger, true).unwrap();
-    assert!(all.borrow().iter().any(|(s, c, _)| *s == Ok && c == "logEvents"));
+    assert!(all
+        .borrow()
+        .iter()
+        .any(|(s, c, _)| *s == Ok && c == "logEvents"));
 }
 
 #[test]
@@ -392,7 +408,10 @@ fn directional_derivatives_match_finite_differences() {
         .map(|(a, b)| (a - b) / h)
         .collect();
     for (k, (a, b)) in d.iter().zip(&fd).enumerate() {
-        assert!((a - b).abs() <= 1e-6 * (1.0 + b.abs()), "output {k}: {a} vs {b}");
+        assert!(
+            (a - b).abs() <= 1e-6 * (1.0 + b.abs()),
+            "output {k}: {a} vs {b}"
+        );
     }
     // dependencies agree: u has none, a depends on the inputs
     let t = i.table();
@@ -415,7 +434,11 @@ fn directional_derivatives_match_finite_differences() {
 fn status_queries() {
     let (mut i, _) = lag_instance(false);
     let mut t = 0.0;
-    assert_eq!(i.last_successful_time(&mut t), Error, "not before initialization");
+    assert_eq!(
+        i.last_successful_time(&mut t),
+        Error,
+        "not before initialization"
+    );
     let mut i = initialized(0.5, None);
     assert_eq!(i.last_successful_time(&mut t), Ok);
     assert_eq!(t, 0.5);

@@ -43,7 +43,8 @@ pub fn index_html(table: &VariableTable) -> String {
         } else {
             "dynamic (time integration)"
         },
-        dt = t.dt.map_or(String::new(), |d| format!(" (dt = {} s)", number(d)))
+        dt =
+            t.dt.map_or(String::new(), |d| format!(" (dt = {} s)", number(d)))
     );
     for (title, causality) in [
         ("Inputs", Causality::Input),
@@ -81,7 +82,12 @@ pub fn index_html(table: &VariableTable) -> String {
     );
     h.push_str("<h2>Log categories</h2>\n<table>\n<tr><th>name</th><th>what</th></tr>\n");
     for (n, d) in LOG_CATEGORIES {
-        let _ = writeln!(h, "<tr><td><code>{}</code></td><td>{}</td></tr>", esc(n), esc(d));
+        let _ = writeln!(
+            h,
+            "<tr><td><code>{}</code></td><td>{}</td></tr>",
+            esc(n),
+            esc(d)
+        );
     }
     h.push_str("</table>\n</body>\n</html>\n");
     h

@@ -106,7 +106,10 @@ fn write(w: &mut W, t: &VariableTable) -> io::Result<()> {
         empty(
             w,
             "Category",
-            &[("name", (*name).into()), ("description", (*description).into())],
+            &[
+                ("name", (*name).into()),
+                ("description", (*description).into()),
+            ],
         )?;
     }
     end(w, "LogCategories")?;
@@ -169,7 +172,11 @@ fn write(w: &mut W, t: &VariableTable) -> io::Result<()> {
         }
         end(w, "Outputs")?;
         start(w, "InitialUnknowns", &[])?;
-        for v in t.variables.iter().filter(|v| v.causality == Causality::Output) {
+        for v in t
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+        {
             let i = (v.value_reference as usize) - t.inputs;
             empty(
                 w,

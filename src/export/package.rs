@@ -74,7 +74,11 @@ pub fn export(model_path: &Path, binary: &Path, out: &Path) -> Result<ExportRepo
     let so = std::fs::read(binary)
         .map_err(|e| format!("cannot read the FMU binary {}: {e}", binary.display()))?;
     let mut files: Vec<(String, Vec<u8>, u32)> = vec![
-        ("modelDescription.xml".into(), xml.clone().into_bytes(), 0o644),
+        (
+            "modelDescription.xml".into(),
+            xml.clone().into_bytes(),
+            0o644,
+        ),
         (
             format!("binaries/linux64/{}.so", table.model_name),
             so,
@@ -106,7 +110,9 @@ pub fn export(model_path: &Path, binary: &Path, out: &Path) -> Result<ExportRepo
     }
     dirs.sort();
     dirs.dedup();
-    let mut entries: Vec<(String, Option<(Vec<u8>, u32)>)> = dirs
+    // (name, None for a directory or Some((content, unix mode)))
+    type Entry = (String, Option<(Vec<u8>, u32)>);
+    let mut entries: Vec<Entry> = dirs
         .into_iter()
         .map(|d| (d, None))
         .chain(files.into_iter().map(|(n, d, m)| (n, Some((d, m)))))
@@ -117,8 +123,8 @@ pub fn export(model_path: &Path, binary: &Path, out: &Path) -> Result<ExportRepo
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
-    let file = std::fs::File::create(out)
-        .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let file =
+        std::fs::File::create(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut zip = ZipWriter::new(file);
     let zerr = |e: zip::result::ZipError| format!("cannot write {}: {e}", out.display());
     let base = SimpleFileOptions::default()

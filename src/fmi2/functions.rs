@@ -46,7 +46,10 @@ fn c_sink(logger: Fmi2CallbackLogger, env: Fmi2ComponentEnvironment, name: &str)
 }
 
 /// Runs `f` on the instance behind `c`; NULL gives fmi2Error (there is nowhere to log).
-unsafe fn with_instance(c: Fmi2Component, f: impl FnOnce(&mut Instance) -> Fmi2Status) -> Fmi2Status {
+unsafe fn with_instance(
+    c: Fmi2Component,
+    f: impl FnOnce(&mut Instance) -> Fmi2Status,
+) -> Fmi2Status {
     if c.is_null() {
         return Fmi2Status::Error;
     }
@@ -188,7 +191,9 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::SetDebugLogging;
-        let list = arg!(i, f, unsafe { slice_arg(categories, nCategories, "categories") });
+        let list = arg!(i, f, unsafe {
+            slice_arg(categories, nCategories, "categories")
+        });
         let mut names = Vec::with_capacity(list.len());
         for &s in list {
             names.push(arg!(i, f, unsafe { str_arg(s, "a category") }));
@@ -420,10 +425,17 @@ fn to_state(id: u64) -> Fmi2FmuState {
 /// # Safety
 /// See the module documentation.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, FMUstate: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: Fmi2Component,
+    FMUstate: *mut Fmi2FmuState,
+) -> Fmi2Status {
     with_instance(c, |i| {
         if FMUstate.is_null() {
-            return reject(i, Func::FmuState("fmi2GetFMUstate"), "FMUstate is NULL".into());
+            return reject(
+                i,
+                Func::FmuState("fmi2GetFMUstate"),
+                "FMUstate is NULL".into(),
+            );
         }
         // SAFETY: non-null, by the caller's contract a valid fmi2FMUstate slot.
         let slot = unsafe { &mut *FMUstate };
@@ -450,10 +462,17 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, FMUstate: Fmi2FmuStat
 /// # Safety
 /// See the module documentation.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, FMUstate: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: Fmi2Component,
+    FMUstate: *mut Fmi2FmuState,
+) -> Fmi2Status {
     with_instance(c, |i| {
         if FMUstate.is_null() {
-            return reject(i, Func::FmuState("fmi2FreeFMUstate"), "FMUstate is NULL".into());
+            return reject(
+                i,
+                Func::FmuState("fmi2FreeFMUstate"),
+                "FMUstate is NULL".into(),
+            );
         }
         // SAFETY: non-null, a valid slot by the caller's contract.
         let slot = unsafe { &mut *FMUstate };
@@ -480,7 +499,11 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         if size.is_null() {
-            return reject(i, Func::FmuState("fmi2SerializedFMUstateSize"), "size is NULL".into());
+            return reject(
+                i,
+                Func::FmuState("fmi2SerializedFMUstateSize"),
+                "size is NULL".into(),
+            );
         }
         let mut n = 0;
         let status = i.serialized_size(handle(FMUstate), &mut n);
@@ -556,10 +579,14 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::GetDirectionalDerivative;
-        let unknowns = arg!(i, f, unsafe { slice_arg(vUnknown_ref, nUnknown, "vUnknown_ref") });
+        let unknowns = arg!(i, f, unsafe {
+            slice_arg(vUnknown_ref, nUnknown, "vUnknown_ref")
+        });
         let knowns = arg!(i, f, unsafe { slice_arg(vKnown_ref, nKnown, "vKnown_ref") });
         let dv_known = arg!(i, f, unsafe { slice_arg(dvKnown, nKnown, "dvKnown") });
-        let dv_unknown = arg!(i, f, unsafe { slice_mut_arg(dvUnknown, nUnknown, "dvUnknown") });
+        let dv_unknown = arg!(i, f, unsafe {
+            slice_mut_arg(dvUnknown, nUnknown, "dvUnknown")
+        });
         i.get_directional_derivative(unknowns, knowns, dv_known, dv_unknown)
     })
 }
@@ -605,7 +632,9 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: Fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: Fmi2Boolean,
 ) -> Fmi2Status {
-    with_instance(c, |i| i.do_step(currentCommunicationPoint, communicationStepSize))
+    with_instance(c, |i| {
+        i.do_step(currentCommunicationPoint, communicationStepSize)
+    })
 }
 
 /// `fmi2CancelStep`: steps are synchronous; always an illegal call.
@@ -682,7 +711,11 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         if value.is_null() {
-            return reject(i, Func::GetStatus("fmi2GetIntegerStatus"), "value is NULL".into());
+            return reject(
+                i,
+                Func::GetStatus("fmi2GetIntegerStatus"),
+                "value is NULL".into(),
+            );
         }
         i.status_not_available("fmi2GetIntegerStatus", &format!("Integer status kind {s}"))
     })
@@ -704,7 +737,8 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
             return reject(i, f, "value is NULL".into());
         }
         if s != FMI2_TERMINATED {
-            return i.status_not_available("fmi2GetBooleanStatus", &format!("Boolean status kind {s}"));
+            return i
+                .status_not_available("fmi2GetBooleanStatus", &format!("Boolean status kind {s}"));
         }
         let mut v = false;
         let status = i.terminated_status(&mut v);
@@ -726,7 +760,11 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         if value.is_null() {
-            return reject(i, Func::GetStatus("fmi2GetStringStatus"), "value is NULL".into());
+            return reject(
+                i,
+                Func::GetStatus("fmi2GetStringStatus"),
+                "value is NULL".into(),
+            );
         }
         let what = if s == FMI2_PENDING_STATUS {
             "fmi2PendingStatus (no asynchronous step)".to_string()

@@ -584,7 +584,7 @@ impl Instance {
                 )));
             }
             if let Some(stop) = stop_time {
-                if !(stop >= start_time) {
+                if stop.is_nan() || stop < start_time {
                     return Err(Fault::Rejected(format!(
                         "stopTime {stop} lies before startTime {start_time}"
                     )));
@@ -792,8 +792,7 @@ impl Instance {
                         )))
                     }
                     Role::Parameter(_) => {
-                        if s.phase == Phase::StepComplete
-                            && var.variability != Variability::Tunable
+                        if s.phase == Phase::StepComplete && var.variability != Variability::Tunable
                         {
                             return Err(Fault::Rejected(format!(
                                 "`{}` is a fixed parameter: set it before \
@@ -855,14 +854,16 @@ impl Instance {
     /// fmi2DoStep: from `tc` (the current time) to `tc + h`, inputs held.
     pub fn do_step(&mut self, tc: f64, h: f64) -> Fmi2Status {
         self.guarded(Func::DoStep, |s| {
-            s.log_call(|| format!("fmi2DoStep(currentCommunicationPoint={tc}, communicationStepSize={h})"));
+            s.log_call(|| {
+                format!("fmi2DoStep(currentCommunicationPoint={tc}, communicationStepSize={h})")
+            });
             if !(h > 0.0 && h.is_finite()) {
                 return Err(Fault::Rejected(format!(
                     "communicationStepSize must be > 0 and finite, got {h}"
                 )));
             }
             let eps = 1e-9 * s.time.abs().max(1.0);
-            if !((tc - s.time).abs() <= eps) {
+            if (tc - s.time).abs().is_nan() || (tc - s.time).abs() > eps {
                 return Err(Fault::Rejected(format!(
                     "currentCommunicationPoint {tc} is not the FMU's time {}",
                     s.time
@@ -1108,9 +1109,9 @@ impl Instance {
     }
 
     fn state_bytes(&self, id: u64) -> Result<&Vec<u8>, Fault> {
-        self.states
-            .get(&id)
-            .ok_or_else(|| Fault::Rejected(format!("FMU state {id:#x} is not one of this instance's")))
+        self.states.get(&id).ok_or_else(|| {
+            Fault::Rejected(format!("FMU state {id:#x} is not one of this instance's"))
+        })
     }
 
     /// fmi2GetFMUstate: saves the state into `*id` (a new handle if `*id` is 0, else
@@ -1126,7 +1127,11 @@ impl Instance {
                 s.next_state += 1;
             }
             s.states.insert(*id, bytes);
-            s.log(Fmi2Status::Ok, "logEvents", &format!("saved FMU state at t = {}", s.time));
+            s.log(
+                Fmi2Status::Ok,
+                "logEvents",
+                &format!("saved FMU state at t = {}", s.time),
+            );
             Ok(Fmi2Status::Ok)
         })
     }
@@ -1136,7 +1141,11 @@ impl Instance {
         self.guarded(Func::FmuState("fmi2SetFMUstate"), |s| {
             let bytes = s.state_bytes(id)?.clone();
             s.restore(&bytes)?;
-            s.log(Fmi2Status::Ok, "logEvents", &format!("restored FMU state of t = {}", s.time));
+            s.log(
+                Fmi2Status::Ok,
+                "logEvents",
+                &format!("restored FMU state of t = {}", s.time),
+            );
             Ok(Fmi2Status::Ok)
         })
     }

@@ -96,7 +96,10 @@ pub fn decode(guid: &str, bytes: &[u8]) -> Result<Snapshot, String> {
     if &content[..8] != MAGIC {
         return Err("not a serialized beamfmu FMU state (bad magic bytes)".into());
     }
-    let mut r = Reader { bytes: content, at: 8 };
+    let mut r = Reader {
+        bytes: content,
+        at: 8,
+    };
     let version = r.u32()?;
     if version != FORMAT_VERSION {
         return Err(format!(

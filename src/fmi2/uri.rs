@@ -78,7 +78,10 @@ mod tests {
         assert_eq!(p("file:/tmp/a/resources/").unwrap(), "/tmp/a/resources/");
         assert_eq!(p("file://localhost/tmp/x").unwrap(), "/tmp/x");
         assert_eq!(p("FILE://LocalHost/tmp/x").unwrap(), "/tmp/x");
-        assert_eq!(p("file:///tmp/with%20space/100%25").unwrap(), "/tmp/with space/100%");
+        assert_eq!(
+            p("file:///tmp/with%20space/100%25").unwrap(),
+            "/tmp/with space/100%"
+        );
         assert_eq!(p("file:///tmp/caf%C3%A9").unwrap(), "/tmp/café");
         assert_eq!(p("file:///tmp/café").unwrap(), "/tmp/café");
         assert_eq!(p("/plain/50%/x").unwrap(), "/plain/50%/x");

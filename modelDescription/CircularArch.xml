@@ -1,0 +1,170 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="CircularArch" guid="{1157cf8e-afc5-1e43-1b67-898ae969638e}" description="Clamped-hinged circular arch under a crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+  <CoSimulation modelIdentifier="CircularArch" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+      <DisplayUnit name="kN" factor="0.001"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="MPa" factor="1e-6"/>
+      <DisplayUnit name="GPa" factor="1e-9"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="initialization, termination, reset, FMU states, parameter changes"/>
+    <Category name="logSingularLinearSystems" description="singular linear systems in the solver"/>
+    <Category name="logNonlinearSystems" description="Newton iterations of the solver"/>
+    <Category name="logDynamicStateSelection" description="dynamic state selection (not used by this FMU)"/>
+    <Category name="logStatusWarning" description="calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="calls that return fmi2Discard (steps that could not be computed)"/>
+    <Category name="logStatusError" description="calls that return fmi2Error (always logged)"/>
+    <Category name="logStatusFatal" description="calls that return fmi2Fatal (always logged)"/>
+    <Category name="logStatusPending" description="asynchronous steps (not used: steps are synchronous)"/>
+    <Category name="logAll" description="all categories"/>
+    <Category name="logCalls" description="every FMI function call with its arguments"/>
+    <Category name="logSolver" description="communication steps: sub-steps and the time they took"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="crown.F[1]" valueReference="0" description="crown: point force along i1 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="crown.F[2]" valueReference="1" description="crown: point force along i2 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N" start="-1000"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="crown.F[3]" valueReference="2" description="crown: point force along i3 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="crown.M[1]" valueReference="3" description="crown: point moment about i1 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="crown.M[2]" valueReference="4" description="crown: point moment about i2 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="crown.M[3]" valueReference="5" description="crown: point moment about i3 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="crown.u[1]" valueReference="6" description="crown: displacement of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="crown.u[2]" valueReference="7" description="crown: displacement of the reference line, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="crown.u[3]" valueReference="8" description="crown: displacement of the reference line, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="crown.theta[1]" valueReference="9" description="crown: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="crown.theta[2]" valueReference="10" description="crown: rotation vector of the section, undeformed to deformed, unwrapped in time, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="crown.theta[3]" valueReference="11" description="crown: rotation vector of the section, undeformed to deformed, unwrapped in time, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="crown.q[1]" valueReference="12" description="crown: unit quaternion of the deformed section frame, component 1 (scalar part)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="crown.q[2]" valueReference="13" description="crown: unit quaternion of the deformed section frame, component 2 (vector part)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="crown.q[3]" valueReference="14" description="crown: unit quaternion of the deformed section frame, component 3 (vector part)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="crown.q[4]" valueReference="15" description="crown: unit quaternion of the deformed section frame, component 4 (vector part)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="crown.x[1]" valueReference="16" description="crown: position of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="crown.x[2]" valueReference="17" description="crown: position of the reference line, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="crown.x[3]" valueReference="18" description="crown: position of the reference line, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="m.E" valueReference="19" description="material m: Young&apos;s modulus" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="GPa" min="0" start="3000000"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="m.nu" valueReference="20" description="material m: Poisson&apos;s ratio" causality="parameter" variability="fixed">
+      <Real min="-1" max="0.5" start="0"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="m.rho" valueReference="21" description="material m: density" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0" start="1e-9"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="solver.tolerance" valueReference="22" description="relative tolerance of the solver&apos;s Newton iterations" causality="parameter" variability="fixed">
+      <Real min="0" max="1" start="1e-8"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="7" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="7" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
