@@ -179,14 +179,14 @@ fn errors_name_file_line_and_key_with_status_1() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("known: plate"));
 
-    let out = beamfmu(&["static", file]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("has no [beam] table"));
-
-    for command in [vec!["simulate", file], vec!["export", file, "-o", "x.fmu"]] {
+    for command in [
+        vec!["static", file],
+        vec!["simulate", file],
+        vec!["export", file, "-o", "x.fmu"],
+    ] {
         let out = beamfmu(&command);
         assert_eq!(out.status.code(), Some(1), "{command:?}");
-        assert!(String::from_utf8_lossy(&out.stderr).contains("not available yet"));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("has no [beam] table"));
     }
 
     let out = beamfmu(&["section", "/nonexistent/model.toml"]);
@@ -231,4 +231,38 @@ fn static_command_writes_the_load_path_as_csv() {
     assert!((last[0] - 1.0).abs() < 1e-12);
     assert!((last[col("tip.u[1]")] + 10.0).abs() < 1e-5);
     assert!((last[col("tip.theta[3]")] - 2.0 * std::f64::consts::PI).abs() < 1e-6);
+}
+
+#[test]
+fn export_writes_an_fmu_with_the_model_and_its_description() {
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/models/fmu_static.toml");
+    let dir = std::env::temp_dir().join(format!("beamfmu export {}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fmu = dir.join("StaticCantilever.fmu");
+    let xml = dir.join("md.xml");
+    // the cdylib if cargo built it beside the executable; the archive is all that is checked
+    let exe = PathBuf::from(env!("CARGO_BIN_EXE_beamfmu"));
+    let lib = exe.with_file_name("libbeamfmu.so");
+    let binary = if lib.is_file() { lib } else { exe };
+    let out = beamfmu(&[
+        "export",
+        model,
+        "-o",
+        fmu.to_str().unwrap(),
+        "--xml",
+        xml.to_str().unwrap(),
+        "--binary",
+        binary.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&fmu).unwrap();
+    assert_eq!(&bytes[..2], b"PK");
+    let text = std::fs::read_to_string(&xml).unwrap();
+    assert!(text.contains("modelIdentifier=\"StaticCantilever\""));
+    assert!(text.contains("name=\"tip.F[3]\""));
+    std::fs::remove_dir_all(&dir).unwrap();
 }
