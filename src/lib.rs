@@ -4,9 +4,12 @@
 //! Data flow: model file → section properties → beam model → solver → FMU instance.
 
 pub mod beam;
+pub mod export;
+pub mod fmi2;
 pub mod model;
 pub mod radau;
 pub mod rotation;
 pub mod section;
 pub mod simulation;
 pub mod statics;
+pub mod variables;

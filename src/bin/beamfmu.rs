@@ -70,6 +70,12 @@ enum Command {
         /// The .fmu file to write.
         #[arg(short, long)]
         output: PathBuf,
+        /// The FMU's shared library (default: libbeamfmu.so beside this executable).
+        #[arg(long)]
+        binary: Option<PathBuf>,
+        /// Also write the generated modelDescription.xml to this file.
+        #[arg(long)]
+        xml: Option<PathBuf>,
     },
 }
 
@@ -93,7 +99,12 @@ fn main() -> ExitCode {
             interval,
             out,
         } => simulate_command(&model, t_end, dt, interval, out.as_deref()),
-        Command::Export { model, .. } => not_yet("export", &model),
+        Command::Export {
+            model,
+            output,
+            binary,
+            xml,
+        } => export_command(&model, &output, binary, xml.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -104,14 +115,39 @@ fn main() -> ExitCode {
     }
 }
 
-/// Checks the model file, then reports that `command` is not available yet.
-fn not_yet(command: &str, path: &Path) -> Result<(), String> {
-    model::load(path).map_err(|e| e.to_string())?;
-    Err(format!(
-        "`beamfmu {command}` is not available yet in this build (the model file {} was read \
-         and is valid)",
-        path.display()
-    ))
+/// `beamfmu export MODEL -o NAME.fmu [--binary LIB.so] [--xml FILE]`.
+fn export_command(
+    model: &Path,
+    output: &Path,
+    binary: Option<PathBuf>,
+    xml: Option<&Path>,
+) -> Result<(), String> {
+    let binary = match binary {
+        Some(b) => b,
+        None => std::env::current_exe()
+            .map_err(|e| format!("cannot locate this executable: {e}"))?
+            .with_file_name("libbeamfmu.so"),
+    };
+    if !binary.is_file() {
+        return Err(format!(
+            "the FMU binary {} does not exist: build it (cargo build --release) or pass \
+             --binary",
+            binary.display()
+        ));
+    }
+    let report = beamfmu::export::export(model, &binary, output)?;
+    if let Some(path) = xml {
+        std::fs::write(path, &report.model_description)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    println!(
+        "wrote {} ({} {}, {} entries)",
+        output.display(),
+        report.model_name,
+        report.guid,
+        report.entries.len()
+    );
+    Ok(())
 }
 
 /// `beamfmu static MODEL [--steps N] [--arc-length] [--out FILE.csv]`: the equilibrium path
