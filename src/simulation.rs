@@ -262,6 +262,10 @@ impl Simulation {
 
     /// Equilibrium under the current inputs, continued from the last solved inputs.
     fn static_step(&mut self) -> Result<(), SimulationError> {
+        if self.state.inputs == self.state.solved_inputs && self.state.time > 0.0 {
+            // the equilibrium under these inputs is the current state
+            return Ok(());
+        }
         let before = self.state.beam.clone();
         let Engine::Static(model) = &mut self.engine else {
             return Err(SimulationError("not a static simulation".into()));
@@ -278,6 +282,7 @@ impl Simulation {
             newton: Newton {
                 residual_rel_tol: self.tolerance,
                 residual_abs_tol: problem.model.residual_floor(),
+                increment_abs_tol: problem.model.increment_floor(),
                 min_iterations: 1,
                 ..Default::default()
             },

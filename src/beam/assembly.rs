@@ -110,6 +110,13 @@ impl BeamModel {
         self.gravity = gravity;
     }
 
+    /// The round-off level of a Newton correction: 1e-12 of the largest coordinate (plus 1
+    /// for the rotation parameters), below which corrections are noise.
+    pub fn increment_floor(&self) -> f64 {
+        let x_max = self.state.x.iter().map(|x| x.norm()).fold(0.0, f64::max);
+        1e-12 * (x_max + self.geometry.length + 1.0)
+    }
+
     /// Adds springs to the ground.
     pub fn set_springs(&mut self, springs: Vec<SpringPart>) {
         self.springs = springs;

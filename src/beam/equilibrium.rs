@@ -82,6 +82,7 @@ fn newton(model: &BeamModel, tolerance: f64) -> crate::statics::Newton {
     crate::statics::Newton {
         residual_rel_tol: tolerance,
         residual_abs_tol: model.residual_floor(),
+        increment_abs_tol: model.increment_floor(),
         min_iterations: 1,
         ..Default::default()
     }

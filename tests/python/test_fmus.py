@@ -114,14 +114,21 @@ def test_static_fmu_simulates_with_start_values(test_fmu):
     assert np.all(np.isfinite(r["tip.u[3]"]))
 
 
-@pytest.mark.xfail(reason="solver side: the static load stepping of src/simulation.rs stalls "
-                          "at λ ≈ 0 on the unloaded arch (residual floor); the FMU reports it "
-                          "as fmi2Discard", strict=False)
 def test_arch_below_its_limit_load():
+    # P = 300 < 897 (the limit load): a static equilibrium; reading it twice changes nothing
     r = simulate_fmu(str(ROOT / "out" / "fmu" / "CircularArch.fmu"), stop_time=0.2,
-                     output_interval=0.1, start_values={"crown.F[2]": -300.0},
-                     debug_logging=True)
-    assert r["crown.u[2]"][-1] < 0.0
+                     output_interval=0.1, start_values={"crown.F[2]": -300.0})
+    assert r["crown.u[2]"][-1] < -10.0
+    assert r["crown.u[2]"][-1] == r["crown.u[2]"][1]
+
+
+def test_arch_beyond_its_limit_load_is_discarded():
+    # the shipped crown load, 1000, lies beyond the limit load 897: load control finds no
+    # equilibrium; the importer is told (fmi2GetReal of the initial outputs returns
+    # fmi2Error, a step would be fmi2Discard) and nothing crashes
+    with pytest.raises(Exception, match=r"status [23] \((error|discard)\)"):
+        simulate_fmu(str(ROOT / "out" / "fmu" / "CircularArch.fmu"), stop_time=0.1,
+                     output_interval=0.1)
 
 
 def test_dynamic_fmu_simulates():
