@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# The main job: set up, then analyse the shipped example's cross-section (the paper's
-# four-layer section) and write its properties to out/LayeredCantilever.section.json.
+# The main job: set up (release build, .venv with fmpy), package the shipped FMUs, then
+# co-simulate the layered cantilever FMU in fmpy with and without a tip-velocity feedback
+# controller and write the plot out/tip_damping.png (also the section properties of the
+# paper's four-layer section to out/LayeredCantilever.section.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+bash scripts/package.sh
 mkdir -p out
-./target/release/beamfmu section fmu/LayeredCantilever/model.toml
 ./target/release/beamfmu section fmu/LayeredCantilever/model.toml --json > out/LayeredCantilever.section.json
 echo "wrote out/LayeredCantilever.section.json"
+.venv/bin/python scripts/tip_damping.py --plot out/tip_damping.png

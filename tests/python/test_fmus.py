@@ -244,3 +244,17 @@ def test_directional_derivative_matches_finite_differences(test_fmu, tmp_path):
     for a, b in zip(d, fd):
         assert abs(a - b) <= 1e-4 * abs(b)
     s.freeInstance()
+
+
+def test_tip_velocity_feedback_damps_the_cantilever():
+    # the README's demo (scripts/tip_damping.py) at 10 ms: the closed loop's oscillation
+    # amplitude over the last quarter is below 5 mm, which the open loop exceeds tenfold
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("tip_damping", ROOT / "scripts" / "tip_damping.py")
+    demo = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(demo)
+    fmu = str(ROOT / "out" / "fmu" / "LayeredCantilever.fmu")
+    _, open_u3, _ = demo.run(0.01, 0.0, fmu=fmu)
+    _, closed_u3, _ = demo.run(0.01, 1000.0, fmu=fmu)
+    assert demo.amplitude(open_u3) > 0.05
+    assert demo.amplitude(closed_u3) < 0.005
