@@ -258,3 +258,20 @@ def test_tip_velocity_feedback_damps_the_cantilever():
     _, closed_u3, _ = demo.run(0.01, 1000.0, fmu=fmu)
     assert demo.amplitude(open_u3) > 0.05
     assert demo.amplitude(closed_u3) < 0.005
+
+
+def test_fmpy_reproduces_beamfmu_simulate(tmp_path):
+    # the example-1 FMU in fmpy.simulate_fmu and `beamfmu simulate` of the same model, with
+    # communication step = output interval = 10 dt: the same solver, 1e-10 relative
+    csv = tmp_path / "ex1.csv"
+    subprocess.run([str(ROOT / "target" / "release" / "beamfmu"), "simulate",
+                    str(ROOT / "fmu" / "LayeredCantilever" / "model.toml"), "--t-end", "2e-3",
+                    "--interval", "1e-4", "--out", str(csv)], check=True)
+    ref = np.genfromtxt(csv, delimiter=",", names=True, deletechars="")
+    r = simulate_fmu(str(ROOT / "out" / "fmu" / "LayeredCantilever.fmu"), stop_time=2e-3,
+                     output_interval=1e-4)
+    assert len(r) == len(ref)
+    for name in ("tip.u[3]", "tip.v[3]", "p1.eps22"):
+        scale = np.max(np.abs(ref[name]))
+        assert scale > 0
+        assert np.max(np.abs(r[name] - ref[name])) <= 1e-10 * scale, name
