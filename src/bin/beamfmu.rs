@@ -122,6 +122,9 @@ fn export_command(
     binary: Option<PathBuf>,
     xml: Option<&Path>,
 ) -> Result<(), String> {
+    // the model first: its errors (file, line, key) matter more than a missing binary
+    let checked = model::load(model).map_err(|e| e.to_string())?;
+    beamfmu::beam::build::build(&checked).map_err(|e| e.to_string())?;
     let binary = match binary {
         Some(b) => b,
         None => std::env::current_exe()
