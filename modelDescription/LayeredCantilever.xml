@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LayeredCantilever" guid="{c42ec254-3bc8-3fa2-ba7b-977e4bca5afb}" description="Four-layer cantilever under a sudden tip load (Wang 2015, example 1)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="LayeredCantilever" guid="{72c2c033-0d61-13c1-c246-d46faa7d25da}" description="Four-layer cantilever under a sudden tip load (Wang 2015, example 1)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="LayeredCantilever" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -247,9 +247,9 @@
       <Unknown index="23" dependencies=""/>
       <Unknown index="24" dependencies=""/>
       <Unknown index="25" dependencies=""/>
-      <Unknown index="26" dependencies=""/>
-      <Unknown index="27" dependencies=""/>
-      <Unknown index="28" dependencies=""/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6"/>
       <Unknown index="29" dependencies=""/>
       <Unknown index="30" dependencies=""/>
       <Unknown index="31" dependencies=""/>
@@ -277,9 +277,9 @@
       <Unknown index="23" dependencies="35 36 37 38 39 40 41 42"/>
       <Unknown index="24" dependencies="35 36 37 38 39 40 41 42"/>
       <Unknown index="25" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="26" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="27" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="28" dependencies="35 36 37 38 39 40 41 42"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 35 36 37 38 39 40 41 42"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 35 36 37 38 39 40 41 42"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 35 36 37 38 39 40 41 42"/>
       <Unknown index="29" dependencies="35 36 37 38 39 40 41 42"/>
       <Unknown index="30" dependencies="35 36 37 38 39 40 41 42"/>
       <Unknown index="31" dependencies="35 36 37 38 39 40 41 42"/>

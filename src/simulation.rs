@@ -15,9 +15,11 @@ use crate::beam::build::build;
 use crate::beam::dynamics::BeamDynamics;
 use crate::beam::output::OutputTracker;
 use crate::model::{Analysis, Integrator as Scheme, Model, ModelError};
+use crate::radau::ImplicitSystem;
 use crate::radau::{Integrator, Options, Snapshot, Stages, StepMode};
 use crate::statics::{Evaluation, LoadStepping, Newton, ProblemError, StaticProblem};
-use nalgebra::Vector3;
+use faer::sparse::SparseColMat;
+use nalgebra::{DMatrix, DVector, Vector3};
 use std::fmt;
 
 /// Why a step failed; the simulation state is unchanged.
@@ -260,6 +262,156 @@ impl Simulation {
         }
     }
 
+    /// Per output: whether it depends directly on the inputs. Static analysis: all of them.
+    /// Dynamic analysis: the accelerations `<sensor>.a[1..3]` (ẏ solves M(y) ẏ = f(t, y; u)
+    /// at the current state, so a load change at a communication point changes them at once);
+    /// the state outputs (u, theta, q, x, v, omega, strains) are functions of y only.
+    pub fn feedthrough(&self) -> Vec<bool> {
+        let names = self.output_names();
+        match self.analysis {
+            Analysis::Static => vec![true; names.len()],
+            Analysis::Dynamic => names.iter().map(|n| is_acceleration(n)).collect(),
+        }
+    }
+
+    /// The consistent ẏ at the integrator's current (t, y) under the current inputs:
+    /// g(t, y, ẏ) is affine in ẏ, g = M(y) ẏ + g(t, y, 0) with M = ∂g/∂ẏ, so
+    /// ẏ = −M⁻¹ g(t, y, 0). Also returns the LU of M for the input derivatives. The integrator's own state (y, its ẏ, its Jacobians) is untouched; the
+    /// system's loads are set to the current inputs (as every step sets them anyway).
+    fn consistent_rates(&mut self) -> Result<ConsistentRates, SimulationError> {
+        let Engine::Dynamic(integ) = &mut self.engine else {
+            return Err(SimulationError("not a dynamic simulation".into()));
+        };
+        let t = integ.t();
+        let y = integ.y().to_vec();
+        let n = y.len();
+        let system = integ.system_mut();
+        set_loads(system.model_mut(), &self.loads, &self.state.inputs);
+        let zero = vec![0.0; n];
+        let mut g0 = vec![0.0; n];
+        system
+            .residual(t, &y, &zero, &mut g0)
+            .map_err(|e| SimulationError(format!("residual at the current state: {e}")))?;
+        let mut jy = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &[])
+            .map_err(|e| SimulationError(format!("{e:?}")))?;
+        let mut jyd = jy.clone();
+        system
+            .jacobians(t, &y, &zero, &mut jy, &mut jyd)
+            .map_err(|e| SimulationError(format!("mass matrix at the current state: {e}")))?;
+        let mut m = DMatrix::<f64>::zeros(n, n);
+        let sym = jyd.symbolic();
+        let (cp, ri, val) = (sym.col_ptr(), sym.row_idx(), jyd.val());
+        for j in 0..n {
+            let end = sym.col_nnz().map_or(cp[j + 1], |nnz| cp[j] + nnz[j]);
+            for k in cp[j]..end {
+                m[(ri[k], j)] += val[k];
+            }
+        }
+        let lu = m.lu();
+        let ydot = lu
+            .solve(&-DVector::from_column_slice(&g0))
+            .ok_or_else(|| SimulationError("singular mass matrix".into()))?;
+        Ok(ConsistentRates {
+            t,
+            y,
+            lu,
+            ydot: ydot.as_slice().to_vec(),
+        })
+    }
+
+    /// Recomputes the feedthrough outputs at the current time under the current inputs
+    /// without advancing: in statics the equilibrium (`advance(0)`); in dynamics the
+    /// accelerations `<sensor>.a` of the consistent ẏ = −M(y)⁻¹ g(t, y, 0; u)
+    /// ([`Simulation::feedthrough`]). The integrator's state and ẏ stay as they are, so
+    /// rollback and replays are unaffected; the other outputs do not change.
+    pub fn update_feedthrough(&mut self) -> Result<(), SimulationError> {
+        if self.analysis == Analysis::Static {
+            return self.advance(0.0);
+        }
+        if let Some(i) = self.state.inputs.iter().position(|v| !v.is_finite()) {
+            return Err(SimulationError(format!(
+                "input {} is not finite ({})",
+                self.input_names[i], self.state.inputs[i]
+            )));
+        }
+        let rates = self.consistent_rates()?;
+        let acc = self.acceleration_outputs(&rates.y, &rates.ydot);
+        for (k, a) in acc {
+            self.state.outputs[k] = a;
+        }
+        Ok(())
+    }
+
+    /// The acceleration outputs (output index, value) of the nodal ẍ in `ydot`, interpolated
+    /// at the sensors as in [`OutputTracker::record_with`] (the model state is synced to y).
+    fn acceleration_outputs(&mut self, y: &[f64], ydot: &[f64]) -> Vec<(usize, f64)> {
+        let Engine::Dynamic(integ) = &mut self.engine else {
+            return Vec::new();
+        };
+        let system = integ.system_mut();
+        system.sync(y);
+        let vel = system.velocities(y);
+        let acc = system.accelerations(ydot);
+        let rates: Vec<_> = vel
+            .iter()
+            .zip(&acc)
+            .map(|(&(v, w), &a)| (v, w, a))
+            .collect();
+        // a copy of the tracker: the rotation unwrapping must not advance
+        let mut tracker = self.state.tracker.clone();
+        let all = tracker.record_with(system.model(), Some(&rates));
+        self.output_names()
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| is_acceleration(n))
+            .filter_map(|(k, _)| all.get(k).map(|&v| (k, v)))
+            .collect()
+    }
+
+    /// ∂a/∂u of the acceleration outputs at the current state (rows: outputs, zero for the
+    /// state outputs; columns: inputs). With ẏ = −M⁻¹ g(t, y, 0; u):
+    /// ∂ẏ/∂u_j = −M⁻¹ ∂g/∂u_j, where ∂g/∂u_j (g is affine in the loads, dead or follower)
+    /// is the central difference (g(u + d e_j) − g(u − d e_j)) / 2d, exact to round-off; the
+    /// sensor accelerations are linear in the nodal ẍ. Static analysis: see the FMI layer.
+    pub fn acceleration_jacobian(&mut self) -> Result<DMatrix<f64>, SimulationError> {
+        let (ni, no) = (self.state.inputs.len(), self.state.outputs.len());
+        let mut j = DMatrix::zeros(no, ni);
+        if self.analysis != Analysis::Dynamic {
+            return Ok(j);
+        }
+        let rates = self.consistent_rates()?;
+        let n = rates.y.len();
+        let u0 = self.state.inputs.clone();
+        let scale = u0.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1.0);
+        let d = 1e-3 * scale;
+        let zero = vec![0.0; n];
+        for c in 0..ni {
+            let mut g = [vec![0.0; n], vec![0.0; n]];
+            for (s, gs) in [d, -d].into_iter().zip(g.iter_mut()) {
+                let mut u = u0.clone();
+                u[c] += s;
+                let Engine::Dynamic(integ) = &mut self.engine else {
+                    return Ok(j);
+                };
+                let system = integ.system_mut();
+                set_loads(system.model_mut(), &self.loads, &u);
+                let r = system.residual(rates.t, &rates.y, &zero, gs);
+                set_loads(system.model_mut(), &self.loads, &u0);
+                r.map_err(|e| SimulationError(format!("residual at the current state: {e}")))?;
+            }
+            let dg = DVector::from_iterator(n, (0..n).map(|i| (g[0][i] - g[1][i]) / (2.0 * d)));
+            let dydot = rates
+                .lu
+                .solve(&-dg)
+                .ok_or_else(|| SimulationError("singular mass matrix".into()))?;
+            // the sensor accelerations are linear in ẍ: interpolate the derivative directly
+            for (k, v) in self.acceleration_outputs(&rates.y, dydot.as_slice()) {
+                j[(k, c)] = v;
+            }
+        }
+        Ok(j)
+    }
+
     /// Equilibrium under the current inputs, continued from the last solved inputs.
     fn static_step(&mut self) -> Result<(), SimulationError> {
         if self.state.inputs == self.state.solved_inputs && self.state.time > 0.0 {
@@ -419,6 +571,21 @@ impl Simulation {
         self.apply_state();
         Ok(())
     }
+}
+
+/// Whether an output name is a sensor acceleration `<sensor>.a[i]`.
+fn is_acceleration(name: &str) -> bool {
+    name.rsplit_once('.')
+        .is_some_and(|(_, q)| q.starts_with("a[") && q.ends_with(']'))
+}
+
+/// The consistent ẏ at (t, y) and what its input derivatives need.
+struct ConsistentRates {
+    t: f64,
+    y: Vec<f64>,
+    /// LU of M = ∂g/∂ẏ at (t, y).
+    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    ydot: Vec<f64>,
 }
 
 /// Sets the model's load values from an input vector (6 per load, file order).

@@ -699,3 +699,76 @@ fn dynamic_model_half_steps_rollback_and_no_feedthrough() {
     assert_eq!(set(&a, &[2], &[1.0]), Fmi2Status::Ok);
     assert_eq!(bits(&get(&a, &out)), before);
 }
+
+/// The tip accelerations of the dynamic cantilever have feedthrough from the tip load: after
+/// SetReal they are those of the consistent ẏ = −M⁻¹ g(t, y, 0) under the new load, and the
+/// directional derivative equals central differences of these refreshed outputs.
+#[test]
+fn dynamic_accelerations_feed_through_and_match_finite_differences() {
+    let path = model("fmu/LayeredCantilever/model.toml");
+    let res = resources("beamfmu dynamic feedthrough", &path);
+    let f = instantiate_at("acc", &uri(&res), &guid(&path), 301).expect("instantiates");
+    init(&f, 0.0, None);
+    for k in 0..2 {
+        assert_eq!(step(&f, 4e-5 * k as f64, 4e-5), Fmi2Status::Ok);
+    }
+    // inputs 0..6: tip.F[1..3], tip.M[1..3]; outputs from 6: u, theta, q, x, v, omega, a
+    let acc: Vec<u32> = (25..28).collect();
+    let state: Vec<u32> = (6..25).collect();
+    let knowns = [2u32];
+    let f0 = get(&f, &knowns)[0];
+    let s = save(&f);
+    let states0 = bits(&get(&f, &state));
+    let mut d = vec![0.0; acc.len()];
+    assert_eq!(
+        unsafe {
+            fmi2GetDirectionalDerivative(
+                f.c,
+                acc.as_ptr(),
+                acc.len(),
+                knowns.as_ptr(),
+                1,
+                [1.0].as_ptr(),
+                d.as_mut_ptr(),
+            )
+        },
+        Fmi2Status::Ok
+    );
+    let eps = 1e-3 * f0.abs();
+    let at = |v: f64| {
+        assert_eq!(set(&f, &knowns, &[v]), Fmi2Status::Ok);
+        get(&f, &acc)
+    };
+    let (up, down) = (at(f0 + eps), at(f0 - eps));
+    // state outputs have no feedthrough
+    assert_eq!(bits(&get(&f, &state)), states0);
+    for (k, ((a, p), m)) in d.iter().zip(&up).zip(&down).enumerate() {
+        let fd = (p - m) / (2.0 * eps);
+        assert!(
+            (a - fd).abs() <= 1e-6 * d[2].abs() + 1e-12,
+            "a[{}]: {a} vs {fd}",
+            k + 1
+        );
+    }
+    // a_tip ≈ F/m_eff: increases with F. The beam weighs ρAL = 5.11 kg; with the
+    // 3-point Gauss (reduced) mass of the 5 cubic elements, the tip entry of M⁻¹ of the
+    // clamped reference line is 117.6 /kg (m_eff = 8.5 g, computed apart); the state after
+    // 8e-5 s is close to the reference
+    eprintln!("d a_tip / d F3 = {d:?}");
+    assert!((d[2] - 117.6).abs() < 0.05 * 117.6, "{}", d[2]);
+    assert!(up[2] > down[2]);
+    // a refresh changes neither the state nor the trajectory: rollback replays bit for bit
+    let _ = at(f0);
+    let t = 8e-5;
+    assert_eq!(step(&f, t, 4e-5), Fmi2Status::Ok);
+    let y1 = bits(&get(&f, &state));
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, Fmi2Status::Ok);
+    let _ = at(2.0 * f0);
+    let _ = at(f0);
+    assert_eq!(step(&f, t, 4e-5), Fmi2Status::Ok);
+    assert_eq!(
+        bits(&get(&f, &state)),
+        y1,
+        "a refresh does not change the trajectory"
+    );
+}

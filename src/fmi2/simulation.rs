@@ -5,10 +5,13 @@
 //!   ([`CoSimModel::update_outputs`], `advance(0)`); ∂outputs/∂inputs is the tangent
 //!   compliance, from central differences of re-solved equilibria (snapshot/restore around
 //!   each, so the state is untouched).
-//! - Dynamic analysis: the outputs at a communication point come from the state reached by
-//!   the last step, whose inputs were held over it; an input set at the communication point
-//!   changes no output until the next step. So no output has feedthrough (ModelStructure
-//!   lists no dependencies) and the directional derivatives are zero.
+//! - Dynamic analysis: the state outputs (u, theta, q, x, v, omega, strains) come from the
+//!   state y reached by the last step and have no feedthrough (ModelStructure lists no
+//!   dependencies, zero derivatives). The accelerations `<sensor>.a[1..3]` have feedthrough:
+//!   after an input change, reading them solves M(y) ẏ = f(t, y; u) at the current state
+//!   ([`Simulation::update_feedthrough`]), and ∂a/∂u = M⁻¹ ∂f/∂u
+//!   ([`Simulation::acceleration_jacobian`]: one LU of M, ∂f/∂u by central differences of
+//!   the residual, which is affine in the loads).
 
 use super::model::CoSimModel;
 use crate::model::{Analysis, Model};
@@ -33,7 +36,7 @@ impl CoSimModel for Simulation {
         Simulation::output_names(self)
     }
     fn feedthrough(&self) -> Vec<bool> {
-        vec![self.analysis() == Analysis::Static; self.outputs().len()]
+        Simulation::feedthrough(self)
     }
     fn is_static(&self) -> bool {
         self.analysis() == Analysis::Static
@@ -54,11 +57,7 @@ impl CoSimModel for Simulation {
         Simulation::advance(self, h).map_err(|e| e.to_string())
     }
     fn update_outputs(&mut self) -> Result<(), String> {
-        if self.analysis() == Analysis::Static {
-            Simulation::advance(self, 0.0).map_err(|e| e.to_string())
-        } else {
-            Ok(())
-        }
+        Simulation::update_feedthrough(self).map_err(|e| e.to_string())
     }
     fn state_to_bytes(&self) -> Vec<u8> {
         Simulation::state_to_bytes(self)
@@ -70,7 +69,7 @@ impl CoSimModel for Simulation {
         let (ni, no) = (self.inputs().len(), self.outputs().len());
         let mut j = DMatrix::zeros(no, ni);
         if self.analysis() != Analysis::Static {
-            return Ok(j);
+            return Simulation::acceleration_jacobian(self).map_err(|e| e.to_string());
         }
         let base = self.snapshot();
         let u0 = self.inputs().to_vec();
