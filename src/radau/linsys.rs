@@ -4,7 +4,8 @@
 //! The union pattern (plus the diagonal, so that it is never structurally singular) is built
 //! once per Jacobian pattern, with index maps from the entries of `J` and `M` to the union, so
 //! that assembling a matrix is a scatter. One symbolic LU (fill-reducing COLAMD ordering and,
-//! for large problems, the supernodal structure; faer `factorize_symbolic_lu`) serves every
+//! the supernodal structure up to `FORCE_SUPERNODAL_MAX_DIM` unknowns, faer's automatic
+//! choice beyond; faer `factorize_symbolic_lu`) serves every
 //! numeric factorisation, real (`f64`) and complex (`c64`): the symbolic analysis does not
 //! depend on the values. The numeric factors and the workspace are kept and reused, so a
 //! refactorisation or a solve does not allocate once the buffers have grown. faer runs
@@ -17,7 +18,10 @@
 
 use faer::c64;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
+use faer::sparse::linalg::lu::{
+    factorize_symbolic_lu, LuRef, LuSymbolicParams, NumericLu, SymbolicLu,
+};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par};
 
@@ -98,7 +102,11 @@ impl NewtonMatrices {
         let m_map = entry_map(m.symbolic(), &col_ptr, &row_idx);
         let nnz = row_idx.len();
         let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        let symbolic = factorize_symbolic_lu(pattern.as_ref(), Default::default())
+        let params = LuSymbolicParams {
+            supernodal_flop_ratio_threshold: lu_threshold(n),
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_lu(pattern.as_ref(), params)
             .map_err(|e| LinearError(format!("symbolic LU: {e:?}")))?;
         let par = Par::Seq;
         let req = StackReq::any_of(&[
@@ -233,6 +241,24 @@ impl NewtonMatrices {
             *i = c.im;
         }
         Ok(())
+    }
+}
+
+/// Largest dimension for which the supernodal LU is forced.
+///
+/// faer's automatic choice (a flop-ratio heuristic) picks the simplicial LU for the small,
+/// banded beam matrices. Forcing the supernodal factorisation (dense kernels on the
+/// supernodes, block triangular solves) made example 1 (dimension 180) about 30 % faster in
+/// `cargo bench --bench beam`, was no faster at dimension 360 and slower at 3600, so the
+/// automatic choice is kept beyond this small size.
+const FORCE_SUPERNODAL_MAX_DIM: usize = 300;
+
+/// The supernodal threshold of the symbolic LU for dimension `n`.
+fn lu_threshold(n: usize) -> SupernodalThreshold {
+    if n <= FORCE_SUPERNODAL_MAX_DIM {
+        SupernodalThreshold::FORCE_SUPERNODAL
+    } else {
+        SupernodalThreshold::AUTO
     }
 }
 
