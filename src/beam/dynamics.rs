@@ -26,9 +26,9 @@ pub struct BeamDynamics {
     x0: Vec<Vector3<f64>>,
 }
 
-/// Per-node kinematic quantities decoded from (y, ẏ), global components.
+/// Per-node kinematic quantities decoded from (y, ẏ), global components (the positions and
+/// rotations are set as the model's state).
 struct Decoded {
-    state: BeamState,
     dc: Vec<Vector3<f64>>,
     dc_dot: Vec<Vector3<f64>>,
     v: Vec<Vector3<f64>>,
@@ -90,11 +90,11 @@ impl BeamDynamics {
             }
             out
         };
+        let mut state = BeamState {
+            x: Vec::with_capacity(nodes),
+            c: Vec::with_capacity(nodes),
+        };
         let mut d = Decoded {
-            state: BeamState {
-                x: Vec::with_capacity(nodes),
-                c: Vec::with_capacity(nodes),
-            },
             dc: Vec::with_capacity(nodes),
             dc_dot: Vec::with_capacity(nodes),
             v: Vec::with_capacity(nodes),
@@ -105,8 +105,8 @@ impl BeamDynamics {
         for node in 0..nodes {
             let b = self.model.basis[node];
             let dc = b * get(y, node, 3, 0);
-            d.state.x.push(self.x0[node] + get(y, node, 0, 0));
-            d.state.c.push(compose(&dc, &self.chart[node]));
+            state.x.push(self.x0[node] + get(y, node, 0, 0));
+            state.c.push(compose(&dc, &self.chart[node]));
             d.dc.push(dc);
             d.dc_dot.push(b * get(ydot, node, 3, 0));
             d.v.push(get(y, node, 0, n));
@@ -114,7 +114,7 @@ impl BeamDynamics {
             d.acc.push(get(ydot, node, 0, n));
             d.alpha.push(b * get(ydot, node, 3, n));
         }
-        self.model.set_state(d.state.clone());
+        self.model.set_state(state);
         d
     }
 
@@ -139,7 +139,7 @@ impl BeamDynamics {
         for b in &self.model.bodies {
             let n = b.node;
             let f = b.forces(
-                &d.state.c[n],
+                &self.model.state().c[n],
                 &d.omega[n],
                 &(d.acc[n] - self.model.gravity),
                 &d.alpha[n],
@@ -150,8 +150,9 @@ impl BeamDynamics {
         }
         for sp in &self.model.springs {
             let n = sp.node;
-            let u = d.state.x[n] - self.x0[n];
-            let f = sp.forces(&u, &d.state.c[n], &d.v[n], &d.omega[n]);
+            let st = self.model.state();
+            let u = st.x[n] - self.x0[n];
+            let f = sp.forces(&u, &st.c[n], &d.v[n], &d.omega[n]);
             for a in 0..6 {
                 out[n][a] += f[a];
             }
@@ -346,7 +347,7 @@ impl ImplicitSystem for BeamDynamics {
         for b in &self.model.bodies {
             let nd = b.node;
             let (bb, hc) = (basis[nd], h_matrix(&d.dc[nd]));
-            let c = d.state.c[nd];
+            let c = self.model.state().c[nd];
             let mass = b.mass_block(&c);
             let acc = d.acc[nd] - self.model.gravity;
             let (dt, dw) = b.tangents(&c, &d.omega[nd], &acc, &d.alpha[nd]);
@@ -437,8 +438,8 @@ impl ImplicitSystem for BeamDynamics {
 
     fn accept(&mut self, _t: f64, y: &mut [f64], ydot: &mut [f64]) {
         let n = self.n();
-        let d = self.decode(y, ydot);
-        self.chart = d.state.c.clone();
+        self.decode(y, ydot);
+        self.chart.clone_from(&self.model.state().c);
         for node in 0..self.x0.len() {
             for a in 3..6 {
                 let f = self.model.free[node][a];
@@ -449,7 +450,6 @@ impl ImplicitSystem for BeamDynamics {
                 }
             }
         }
-        self.model.set_state(d.state);
     }
 
     fn save_chart(&self, out: &mut Vec<f64>) {
