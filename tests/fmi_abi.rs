@@ -750,12 +750,11 @@ fn dynamic_accelerations_feed_through_and_match_finite_differences() {
             k + 1
         );
     }
-    // a_tip ≈ F/m_eff: increases with F. The beam weighs ρAL = 5.11 kg; with the
-    // 3-point Gauss (reduced) mass of the 5 cubic elements, the tip entry of M⁻¹ of the
-    // clamped reference line is 117.6 /kg (m_eff = 8.5 g, computed apart); the state after
-    // 8e-5 s is close to the reference
-    eprintln!("d a_tip / d F3 = {d:?}");
-    assert!((d[2] - 117.6).abs() < 0.05 * 117.6, "{}", d[2]);
+    // a_tip ≈ F/m_eff: increases with F. The beam weighs ρAL = 5.11 kg; with the consistent
+    // (fully integrated) mass of the 5 cubic elements, the tip entry of M⁻¹ of the clamped
+    // reference line is 15.2 /kg (m_eff = 66 g, computed apart); the state after 8e-5 s is
+    // close to the reference
+    assert!((d[2] - 15.2).abs() < 0.05 * 15.2, "{}", d[2]);
     assert!(up[2] > down[2]);
     // a refresh changes neither the state nor the trajectory: rollback replays bit for bit
     let _ = at(f0);

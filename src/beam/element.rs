@@ -158,6 +158,10 @@ pub struct BeamElement {
     /// ds/dξ (element length / 2; nodes equally spaced in arc length).
     jacobian: f64,
     gauss: Vec<GaussPoint>,
+    /// Gauss points of the inertia: always full (p + 1 points, exact for the consistent mass
+    /// ∫ N_i N_j of a straight element); reduced integration is for the stiffness only, the
+    /// under-integrated mass matrix of a cubic element is nearly singular at its end nodes.
+    mass_gauss: Vec<GaussPoint>,
     /// Reference strains at the Gauss points.
     eps0: Vec<Vector6<f64>>,
     stiffness: Matrix6<f64>,
@@ -189,23 +193,26 @@ impl BeamElement {
         let ref_params: Vec<Vector3<f64>> =
             frames.iter().map(crate::rotation::from_matrix).collect();
         let jacobian = 0.5 * length;
-        let gauss = gauss_legendre(quadrature.points(order))
-            .into_iter()
-            .map(|(xi, w)| {
-                let (n, d) = lagrange(order, xi);
-                GaussPoint {
-                    n,
-                    dn: d.iter().map(|v| v / jacobian).collect(),
-                    weight: w * jacobian,
-                }
-            })
-            .collect();
+        let rule = |points: usize| -> Vec<GaussPoint> {
+            gauss_legendre(points)
+                .into_iter()
+                .map(|(xi, w)| {
+                    let (n, d) = lagrange(order, xi);
+                    GaussPoint {
+                        n,
+                        dn: d.iter().map(|v| v / jacobian).collect(),
+                        weight: w * jacobian,
+                    }
+                })
+                .collect()
+        };
         let mut el = BeamElement {
             order,
             x0: x0.to_vec(),
             ref_params,
             jacobian,
-            gauss,
+            gauss: rule(quadrature.points(order)),
+            mass_gauss: rule(Quadrature::Full.points(order)),
             eps0: Vec::new(),
             stiffness,
             mass,
@@ -375,7 +382,7 @@ impl BeamElement {
             crate::rotation::axial(&self.mass.fixed_view::<3, 3>(3, 0).into_owned()).map(k::<T>);
         let iota_star = self.mass.fixed_view::<3, 3>(3, 3).into_owned().map(k::<T>);
         let mut f = vec![T::zero(); 6 * x.len()];
-        for gp in &self.gauss {
+        for gp in &self.mass_gauss {
             let s = self.raw_state(x, &params, &gp.n, &gp.dn);
             let (mut w, mut a, mut al) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
             for i in 0..x.len() {
@@ -464,7 +471,7 @@ impl BeamElement {
         let eta_star = crate::rotation::axial(&self.mass.fixed_view::<3, 3>(3, 0).into_owned());
         let iota_star = self.mass.fixed_view::<3, 3>(3, 3).into_owned();
         let mut out = DMatrix::zeros(6 * n, 6 * n);
-        for gp in &self.gauss {
+        for gp in &self.mass_gauss {
             let st = self.raw_state(s.x, &params, &gp.n, &gp.dn);
             let et = crate::rotation::skew(&(st.frame * eta_star));
             let mut ms = Matrix6::zeros();
