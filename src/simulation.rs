@@ -13,11 +13,12 @@
 use crate::beam::assembly::{BeamModel, BeamState};
 use crate::beam::build::build;
 use crate::beam::dynamics::BeamDynamics;
+use crate::beam::equilibrium::{evaluation, newton};
 use crate::beam::output::OutputTracker;
 use crate::model::{Analysis, Integrator as Scheme, Model, ModelError};
 use crate::radau::ImplicitSystem;
 use crate::radau::{Integrator, Options, Snapshot, Stages, StepMode};
-use crate::statics::{Evaluation, LoadStepping, Newton, ProblemError, StaticProblem};
+use crate::statics::{Evaluation, LoadStepping, ProblemError, StaticProblem};
 use faer::sparse::SparseColMat;
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::fmt;
@@ -431,13 +432,7 @@ impl Simulation {
         problem.model.set_state(before.clone());
         let stepping = LoadStepping {
             steps: 1,
-            newton: Newton {
-                residual_rel_tol: self.tolerance,
-                residual_abs_tol: problem.model.residual_floor(),
-                increment_abs_tol: problem.model.increment_floor(),
-                min_iterations: 1,
-                ..Default::default()
-            },
+            newton: newton(problem.model, self.tolerance),
             ..Default::default()
         };
         let result = stepping.run(&mut problem);
@@ -626,14 +621,7 @@ impl StaticProblem for Continuation<'_> {
             .collect();
         set_loads(self.model, self.loads, &current);
         let lin = self.model.linearize(1.0);
-        if lin.residual.iter().any(|v| !v.is_finite()) {
-            return Err(ProblemError::new("non-finite residual"));
-        }
-        Ok(Evaluation {
-            residual: lin.residual,
-            tangent: lin.tangent,
-            load,
-        })
+        evaluation(lin.residual, lin.tangent, load)
     }
 
     fn apply(&mut self, dx: &[f64]) {

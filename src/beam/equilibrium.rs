@@ -47,14 +47,7 @@ impl StaticProblem for StaticBeam<'_> {
 
     fn evaluate(&mut self, lambda: f64) -> Result<Evaluation, ProblemError> {
         let lin = self.model.linearize(lambda);
-        if lin.residual.iter().any(|v| !v.is_finite()) {
-            return Err(ProblemError::new("non-finite residual"));
-        }
-        Ok(Evaluation {
-            residual: lin.residual,
-            tangent: lin.tangent,
-            load: lin.load,
-        })
+        evaluation(lin.residual, lin.tangent, lin.load)
     }
 
     fn apply(&mut self, dx: &[f64]) {
@@ -75,10 +68,26 @@ impl StaticProblem for StaticBeam<'_> {
     }
 }
 
+/// The evaluation of a beam linearization, refused when the residual is not finite.
+pub(crate) fn evaluation(
+    residual: Vec<f64>,
+    tangent: faer::sparse::SparseColMat<usize, f64>,
+    load: Vec<f64>,
+) -> Result<Evaluation, ProblemError> {
+    if residual.iter().any(|v| !v.is_finite()) {
+        return Err(ProblemError::new("non-finite residual"));
+    }
+    Ok(Evaluation {
+        residual,
+        tangent,
+        load,
+    })
+}
+
 /// Newton tolerances for the beam: residual relative to the load, `tolerance`, with an
 /// absolute floor at the round-off level of the internal forces
 /// ([`BeamModel::residual_floor`]); the increment criterion keeps the solution accurate.
-fn newton(model: &BeamModel, tolerance: f64) -> crate::statics::Newton {
+pub(crate) fn newton(model: &BeamModel, tolerance: f64) -> crate::statics::Newton {
     crate::statics::Newton {
         residual_rel_tol: tolerance,
         residual_abs_tol: model.residual_floor(),
