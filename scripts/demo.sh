@@ -8,6 +8,6 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/package.sh
 mkdir -p out
-./target/release/beamfmu section fmu/LayeredCantilever/model.toml --json > out/LayeredCantilever.section.json
+"${CARGO_TARGET_DIR:-target}/release/beamfmu" section fmu/LayeredCantilever/model.toml --json > out/LayeredCantilever.section.json
 echo "wrote out/LayeredCantilever.section.json"
 .venv/bin/python scripts/tip_damping.py --plot out/tip_damping.png

@@ -11,9 +11,9 @@ mkdir -p out/fmu out/test-fmu
 for model in fmu/*/model.toml; do
   name=$(basename "$(dirname "$model")")
   if [ -n "${BEAMFMU_BLESS:-}" ]; then
-    ./target/release/beamfmu export "$model" -o "out/fmu/$name.fmu" --xml "modelDescription/$name.xml"
+    "${CARGO_TARGET_DIR:-target}/release/beamfmu" export "$model" -o "out/fmu/$name.fmu" --xml "modelDescription/$name.xml"
   else
-    ./target/release/beamfmu export "$model" -o "out/fmu/$name.fmu"
+    "${CARGO_TARGET_DIR:-target}/release/beamfmu" export "$model" -o "out/fmu/$name.fmu"
   fi
 done
-./target/release/beamfmu export tests/models/fmu_static.toml -o out/test-fmu/StaticCantilever.fmu
+"${CARGO_TARGET_DIR:-target}/release/beamfmu" export tests/models/fmu_static.toml -o out/test-fmu/StaticCantilever.fmu

@@ -3,6 +3,7 @@ FMU states, derivatives), fmutool -check, nm, ldd, and the archive's layout."""
 
 import ctypes
 import math
+import os
 import pathlib
 import shutil
 import stat
@@ -264,7 +265,7 @@ def test_fmpy_reproduces_beamfmu_simulate(tmp_path):
     # the example-1 FMU in fmpy.simulate_fmu and `beamfmu simulate` of the same model, with
     # communication step = output interval = 10 dt: the same solver, 1e-10 relative
     csv = tmp_path / "ex1.csv"
-    subprocess.run([str(ROOT / "target" / "release" / "beamfmu"), "simulate",
+    subprocess.run([str(pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "beamfmu"), "simulate",
                     str(ROOT / "fmu" / "LayeredCantilever" / "model.toml"), "--t-end", "2e-3",
                     "--interval", "1e-4", "--out", str(csv)], check=True)
     ref = np.genfromtxt(csv, delimiter=",", names=True, deletechars="")
