@@ -191,6 +191,11 @@ impl Simulation {
         self.dt
     }
 
+    /// The beam's nodal state at the current time (positions and rotations).
+    pub fn beam_state(&self) -> &BeamState {
+        &self.state.beam
+    }
+
     /// The kind of analysis each step performs.
     pub fn analysis(&self) -> Analysis {
         self.analysis

@@ -238,9 +238,9 @@ fn dof_index(d: Dof) -> usize {
     }
 }
 
-/// The section's properties, analysed from its mesh (keeping the analysis for recovery) or
-/// derived from the given matrices.
-fn section_properties(
+/// The properties of section `index` of the model, analysed from its mesh (keeping the
+/// analysis for recovery) or derived from the given matrices.
+pub fn section_properties(
     model: &Model,
     index: usize,
 ) -> Result<(SectionProperties, Option<SectionAnalysis>), ModelError> {

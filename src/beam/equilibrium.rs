@@ -14,16 +14,20 @@ pub struct StaticBeam<'a> {
     tracker: OutputTracker,
     /// (λ, outputs) at every converged point, starting with the reference state at λ = 0.
     pub rows: Vec<(f64, Vec<f64>)>,
+    /// The beam state at every converged point (parallel to `rows`).
+    pub states: Vec<BeamState>,
 }
 
 impl<'a> StaticBeam<'a> {
     /// Starts at the model's current state, recorded as λ = `lambda0`.
     pub fn new(model: &'a mut BeamModel, mut tracker: OutputTracker, lambda0: f64) -> Self {
         let first = tracker.record(model);
+        let state = model.state().clone();
         StaticBeam {
             model,
             tracker,
             rows: vec![(lambda0, first)],
+            states: vec![state],
         }
     }
 
@@ -65,6 +69,7 @@ impl StaticProblem for StaticBeam<'_> {
     fn converged(&mut self, lambda: f64) {
         let row = self.tracker.record(self.model);
         self.rows.push((lambda, row));
+        self.states.push(self.model.state().clone());
     }
 }
 

@@ -3,7 +3,7 @@
 
 use beamfmu::model::{self, Model, ModelError};
 use beamfmu::section::SectionProperties;
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use nalgebra::{Dim, Matrix, RawStorage};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -43,6 +43,8 @@ enum Command {
         /// CSV output file.
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        vtk: VtkArgs,
     },
     /// Time simulation with the same solver as the FMU.
     Simulate {
@@ -62,6 +64,8 @@ enum Command {
         /// CSV output file.
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        vtk: VtkArgs,
     },
     /// Build the FMU for the model.
     Export {
@@ -79,6 +83,90 @@ enum Command {
     },
 }
 
+/// The ParaView output of `static` and `simulate`.
+#[derive(Args)]
+struct VtkArgs {
+    /// Also write a ParaView time series to this directory: DIR/NAME.pvd (NAME = [model].name)
+    /// and one DIR/NAME_NNNNNN.vtu per output row (time or load factor), the deformed beam as
+    /// its section outline swept along the reference line (quads) with the reference line
+    /// (lines). A section given by its matrices has no outline: the reference line only.
+    #[arg(long, value_name = "DIR")]
+    vtk: Option<PathBuf>,
+    /// The recovered field in the VTK files: eps11, eps22, eps33, gamma23, gamma13, gamma12,
+    /// sigma11, sigma22, sigma33, sigma23, sigma13, sigma12 or von_mises (meshed sections).
+    #[arg(long, value_name = "NAME", default_value = "eps11")]
+    vtk_field: String,
+    /// Write every K-th output row only (rows 0, K, 2K, …).
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    vtk_every: usize,
+    /// Stations drawn per beam element (the element is cut into N equal parts).
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    vtk_subdivisions: usize,
+}
+
+/// A VTK series being written alongside the CSV rows.
+struct VtkOutput {
+    series: beamfmu::viz::vtk::VtkSeries,
+    /// A beam of the model, its state set to each written frame's.
+    beam: beamfmu::beam::assembly::BeamModel,
+    every: usize,
+}
+
+impl VtkOutput {
+    /// The series of `args` for `model` (`None` without `--vtk`).
+    fn new(model: &Model, args: &VtkArgs) -> Result<Option<VtkOutput>, String> {
+        use beamfmu::viz::{field::Field, vtk};
+        let Some(dir) = &args.vtk else {
+            return Ok(None);
+        };
+        let field = Field::parse(&args.vtk_field).map_err(|e| format!("--vtk-field: {e}"))?;
+        if args.vtk_every == 0 || args.vtk_subdivisions == 0 {
+            return Err("--vtk-every and --vtk-subdivisions must be ≥ 1".to_string());
+        }
+        let beam = beamfmu::beam::build::build(model).map_err(|e| e.to_string())?;
+        let section = match &model.beam {
+            Some(spec) => {
+                beamfmu::beam::build::section_properties(model, spec.section)
+                    .map_err(|e| e.to_string())?
+                    .1
+            }
+            None => None,
+        };
+        let options = vtk::SweepOptions {
+            field,
+            subdivisions: args.vtk_subdivisions,
+        };
+        let series = vtk::VtkSeries::new(dir, &model.name, &beam.model, section.as_ref(), options)
+            .map_err(|e| e.to_string())?;
+        Ok(Some(VtkOutput {
+            series,
+            beam: beam.model,
+            every: args.vtk_every,
+        }))
+    }
+
+    /// Writes output row `k` (time or load factor `t`, beam `state`) if it is due.
+    fn row(
+        &mut self,
+        k: usize,
+        t: f64,
+        state: &beamfmu::beam::assembly::BeamState,
+    ) -> Result<(), String> {
+        if k % self.every == 0 {
+            self.beam.set_state(state.clone());
+            self.series
+                .write(t, &self.beam)
+                .map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+
+    /// Reports where the index is.
+    fn done(&self) {
+        eprintln!("wrote {}", self.series.pvd_path().display());
+    }
+}
+
 fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Section {
@@ -91,14 +179,16 @@ fn main() -> ExitCode {
             steps,
             arc_length,
             out,
-        } => static_command(&model, steps, arc_length, out.as_deref()),
+            vtk,
+        } => static_command(&model, steps, arc_length, out.as_deref(), &vtk),
         Command::Simulate {
             model,
             t_end,
             dt,
             interval,
             out,
-        } => simulate_command(&model, t_end, dt, interval, out.as_deref()),
+            vtk,
+        } => simulate_command(&model, t_end, dt, interval, out.as_deref(), &vtk),
         Command::Export {
             model,
             output,
@@ -161,9 +251,11 @@ fn static_command(
     steps: Option<usize>,
     arc_length: bool,
     out: Option<&Path>,
+    vtk: &VtkArgs,
 ) -> Result<(), String> {
     use beamfmu::beam::{build, equilibrium, output::OutputTracker};
     let model = model::load(path).map_err(|e| e.to_string())?;
+    let mut vtk = VtkOutput::new(&model, vtk)?;
     let mut beam = build::build(&model).map_err(|e| e.to_string())?;
     let tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
     let mut problem = equilibrium::StaticBeam::new(&mut beam.model, tracker, 0.0);
@@ -195,6 +287,12 @@ fn static_command(
     for (lambda, row) in &problem.rows {
         csv_row(&mut csv, *lambda, row);
     }
+    if let Some(v) = &mut vtk {
+        for (k, ((lambda, _), state)) in problem.rows.iter().zip(&problem.states).enumerate() {
+            v.row(k, *lambda, state)?;
+        }
+        v.done();
+    }
     write_out(out, &csv)
 }
 
@@ -207,9 +305,11 @@ fn simulate_command(
     dt: Option<f64>,
     interval: Option<f64>,
     out: Option<&Path>,
+    vtk: &VtkArgs,
 ) -> Result<(), String> {
     use beamfmu::simulation::Simulation;
     let mut model = model::load(path).map_err(|e| e.to_string())?;
+    let mut vtk = VtkOutput::new(&model, vtk)?;
     if let Some(h) = dt {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!(
@@ -230,17 +330,30 @@ fn simulate_command(
     let n = (t_end / step).round() as usize;
     let mut csv = csv_header("time", &sim.output_names());
     csv_row(&mut csv, 0.0, sim.outputs());
-    let progress = n >= 200 && std::io::IsTerminal::is_terminal(&std::io::stderr());
-    for k in 1..=n {
+    if let Some(v) = &mut vtk {
+        v.row(0, 0.0, sim.beam_state())?;
+    }
+    // on stderr when it is a terminal, throttled, cleared at the end
+    let mut progress = beamfmu::progress::Progress::on_terminal(n);
+    let run = (1..=n).try_for_each(|k| {
         sim.advance(step)
             .map_err(|e| format!("at t = {}: {e}", sim.time()))?;
-        csv_row(&mut csv, k as f64 * step, sim.outputs());
-        if progress && k % (n / 100).max(1) == 0 {
-            eprint!("\rsimulating: {:3}% (t = {:.4} s)", 100 * k / n, sim.time());
+        let t = k as f64 * step;
+        csv_row(&mut csv, t, sim.outputs());
+        if let Some(v) = &mut vtk {
+            v.row(k, t, sim.beam_state())?;
         }
+        if let Some(p) = &mut progress {
+            p.update(k, t);
+        }
+        Ok::<(), String>(())
+    });
+    if let Some(p) = &mut progress {
+        p.finish();
     }
-    if progress {
-        eprintln!();
+    run?;
+    if let Some(v) = &vtk {
+        v.done();
     }
     write_out(out, &csv)
 }

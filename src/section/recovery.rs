@@ -66,6 +66,12 @@ impl SectionAnalysis {
         let (element, xi, eta) = self
             .locate(x)
             .ok_or(SectionError::PointOutside { point: x })?;
+        Ok(self.recovery_at(element, xi, eta))
+    }
+
+    /// Prepares the recovery at the reference coordinates (ξ, η) of `element` (an index
+    /// into the analysed mesh's elements, which must exist).
+    pub fn recovery_at(&self, element: usize, xi: f64, eta: f64) -> RecoveryPoint {
         let el = &self.mesh.elements[element];
         let nn = el.kind.node_count();
         let xy = self.mesh.element_coords(el);
@@ -96,12 +102,12 @@ impl SectionAnalysis {
                 warping[(i, j)] = s;
             }
         }
-        Ok(RecoveryPoint {
+        RecoveryPoint {
             element,
             strain,
             warping,
             material: self.d[element],
-        })
+        }
     }
 
     /// The linear maps ε* ↦ ε̄ (T0) and ε* ↦ ε̄′ (T1), both 4×6.
