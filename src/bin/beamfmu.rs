@@ -29,6 +29,16 @@ enum Command {
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
+        /// Draw the section (one: the --section or the only one) to FILE.svg or FILE.png:
+        /// the mesh, its materials and the mass, tension and shear centres.
+        #[arg(long, value_name = "FILE")]
+        plot: Option<PathBuf>,
+        /// With --plot: also draw a recovered field under a sectional load, FIELD:LOAD or
+        /// FIELD:LOAD=VALUE (default 1 N or N·m), e.g. gamma13:N3 (γ13 under N3 = 1 N) or
+        /// sigma11:M2=250; FIELD eps11 … gamma12, sigma11 … sigma12 or von_mises, LOAD N1, N2,
+        /// N3, M1, M2 or M3 (section frame).
+        #[arg(long, value_name = "FIELD:LOAD", requires = "plot")]
+        field: Option<String>,
     },
     /// Static equilibrium path under the model's loads.
     Static {
@@ -173,7 +183,18 @@ fn main() -> ExitCode {
             model,
             section,
             json,
-        } => section_command(&model, section.as_deref(), json),
+            plot,
+            field,
+        } => match &plot {
+            // a plot replaces the table; --json still prints
+            Some(file) => (if json {
+                section_command(&model, section.as_deref(), true)
+            } else {
+                Ok(())
+            })
+            .and_then(|()| plot_command(&model, section.as_deref(), file, field.as_deref())),
+            None => section_command(&model, section.as_deref(), json),
+        },
         Command::Static {
             model,
             steps,
@@ -420,6 +441,52 @@ fn section_command(path: &Path, only: Option<&str>, json: bool) -> Result<(), St
             print!("{}", report.table());
         }
     }
+    Ok(())
+}
+
+/// `beamfmu section MODEL [--section NAME] --plot FILE.svg|FILE.png [--field FIELD:LOAD]`.
+fn plot_command(
+    path: &Path,
+    only: Option<&str>,
+    file: &Path,
+    field: Option<&str>,
+) -> Result<(), String> {
+    use beamfmu::viz::{raster, section_plot};
+    let model = model::load(path).map_err(|e| e.to_string())?;
+    let chosen = chosen_sections(&model, path, only).map_err(|e| e.to_string())?;
+    let [index] = chosen[..] else {
+        return Err(format!(
+            "--plot draws one section: choose it with --section (the model has {})",
+            chosen.len()
+        ));
+    };
+    let section = &model.sections[index];
+    let model::SectionSource::Mesh { mesh, materials } = &section.source else {
+        return Err(format!(
+            "--plot: section `{}` is given by its matrices: there is no mesh to draw",
+            section.name
+        ));
+    };
+    let field = field
+        .map(section_plot::LoadedField::parse)
+        .transpose()
+        .map_err(|e| format!("--field {e}"))?;
+    let analysis = beamfmu::section::analyze(mesh, materials).map_err(|e| e.to_string())?;
+    let svg = section_plot::section_svg(&section.name, &analysis, materials, field.as_ref())
+        .map_err(|e| e.to_string())?;
+    let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let bytes = match ext.to_ascii_lowercase().as_str() {
+        "svg" => svg.into_bytes(),
+        "png" => raster::svg_to_png(&svg).map_err(|e| e.to_string())?,
+        _ => {
+            return Err(format!(
+                "--plot {}: the file name must end in .svg or .png",
+                file.display()
+            ))
+        }
+    };
+    std::fs::write(file, bytes).map_err(|e| format!("{}: cannot write: {e}", file.display()))?;
+    eprintln!("wrote {}", file.display());
     Ok(())
 }
 
