@@ -12,8 +12,8 @@ if [ ! -x .venv/bin/python ]; then
   echo "== python virtual environment (.venv)"
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c "import fmpy, numpy, matplotlib, pytest, fmu_manipulation_toolbox" 2>/dev/null; then
-  echo "== pip install fmpy fmu-manipulation-toolbox numpy matplotlib pytest"
+if ! .venv/bin/python -c "import fmpy, numpy, matplotlib, pytest, fmu_manipulation_toolbox, meshio" 2>/dev/null; then
+  echo "== pip install fmpy fmu-manipulation-toolbox numpy matplotlib pytest meshio"
   .venv/bin/pip install --quiet --disable-pip-version-check \
-    fmpy fmu-manipulation-toolbox numpy matplotlib pytest
+    fmpy fmu-manipulation-toolbox numpy matplotlib pytest meshio
 fi

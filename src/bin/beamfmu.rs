@@ -29,8 +29,9 @@ enum Command {
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
-        /// Draw the section (one: the --section or the only one) to FILE.svg or FILE.png:
-        /// the mesh, its materials and the mass, tension and shear centres.
+        /// Draw the section (one: the --section or the only one) to FILE.svg or FILE.png
+        /// (its folder is created): the mesh, its materials and the mass, tension and shear
+        /// centres, instead of printing the table.
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
         /// With --plot: also draw a recovered field under a sectional load, FIELD:LOAD or
@@ -485,6 +486,10 @@ fn plot_command(
             ))
         }
     };
+    if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+    }
     std::fs::write(file, bytes).map_err(|e| format!("{}: cannot write: {e}", file.display()))?;
     eprintln!("wrote {}", file.display());
     Ok(())

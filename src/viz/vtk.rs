@@ -122,7 +122,7 @@ impl VtkSeries {
                 }
             }
             centreline = match an.recovery_point([0.0, 0.0]) {
-                Ok(r) => Centreline::Recovered(r),
+                Ok(r) => Centreline::Recovered(Box::new(r)),
                 Err(_) => Centreline::Hidden,
             };
         }
@@ -285,7 +285,7 @@ enum Centreline {
     /// Drawn without a field (a section given by its matrices).
     Plain,
     /// Drawn with the field recovered at the section origin.
-    Recovered(RecoveryPoint),
+    Recovered(Box<RecoveryPoint>),
 }
 
 /// Stations at ξ = −1 + 2j/k (j = 0 … k) of every element, element ends shared.
