@@ -9,10 +9,11 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// The shipped cantilever (paper example 1), with two strain points on the section's outline
-/// at s = 0.2286 m: element 3 of 5 (0.1016 m each), ξ = −1/2, a station of the drawing with
-/// 4 subdivisions per element. `bottom` is a mid-side node of the bottom face
-/// (x2 = −12.7 + 5 · 25.4/16 mm), `side` the corner node at mid-height of the +x2 face.
+/// The shipped cantilever (paper example 1), with strain points on the section's outline.
+/// Two at s = 0.2286 m: element 3 of 5 (0.1016 m each), ξ = −1/2, a station of the drawing
+/// with 4 subdivisions per element; `bottom` is a mid-side node of the bottom face
+/// (x2 = −12.7 + 5 · 25.4/16 mm), `side` the corner node at mid-height of the +x2 face. One,
+/// `root`, at the top +x2 corner of the clamped end (s = 0, the first station).
 fn cantilever_with_outline_points() -> String {
     let shipped = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/LayeredCantilever/model.toml"),
@@ -21,7 +22,8 @@ fn cantilever_with_outline_points() -> String {
     shipped.replace(
         "[solver]",
         "[[strain_point]]\nname = \"bottom\"\ns = 0.2286\nx2 = -0.0047625\nx3 = -0.0254\n\n\
-         [[strain_point]]\nname = \"side\"\ns = 0.2286\nx2 = 0.0127\nx3 = 0.0\n\n[solver]",
+         [[strain_point]]\nname = \"side\"\ns = 0.2286\nx2 = 0.0127\nx3 = 0.0\n\n\
+         [[strain_point]]\nname = \"root\"\ns = 0.0\nx2 = 0.0127\nx3 = 0.0254\n\n[solver]",
     )
 }
 
@@ -244,14 +246,12 @@ fn simulate_vtk_series_matches_the_model_and_the_csv() {
         assert_eq!(frames.len(), rows.len());
         assert_eq!(frames.len(), 6);
         let tip_u = column(&header, "tip.u[1]");
-        let (probe, component) = match field {
-            "eps11" => ("bottom", "eps11"),
-            _ => ("side", "gamma13"),
-        };
-        let strain = column(&header, &format!("{probe}.{component}"));
-        let probe_x = match probe {
-            "bottom" => [0.2286, -0.0047625, -0.0254],
-            _ => [0.2286, 0.0127, 0.0],
+        let probes: &[(&str, [f64; 3])] = match field {
+            "eps11" => &[
+                ("bottom", [0.2286, -0.0047625, -0.0254]),
+                ("root", [0.0, 0.0127, 0.0254]),
+            ],
+            _ => &[("side", [0.2286, 0.0127, 0.0])],
         };
         for (k, ((t, file), row)) in frames.iter().zip(&rows).enumerate() {
             // the requested output times, as in the CSV's time column
@@ -279,21 +279,20 @@ fn simulate_vtk_series_matches_the_model_and_the_csv() {
                 let vtk_u = f.arrays["displacement"][3 * tip + i];
                 assert!((vtk_u - row[tip_u + i]).abs() <= 1e-12, "frame {k}: u[{i}]");
             }
-            // the strain point lies on the outline: the drawn field there is its output
-            let (p, distance) = nearest(&f, probe_x);
-            assert!(
-                distance < 1e-12,
-                "no drawn point at {probe_x:?}: {distance}"
-            );
-            let drawn = f.arrays[field][p];
-            assert!(
-                (drawn - row[strain]).abs() <= 1e-10,
-                "frame {k}: {field} {drawn} vs {}",
-                row[strain]
-            );
-            if k == frames.len() - 1 {
-                // the sudden tip load has bent the beam by now: not a comparison of zeros
-                assert!(row[tip_u + 2] > 1e-4 && row[strain].abs() > 1e-6, "{row:?}");
+            // the strain points lie on the outline: the drawn field there is their output
+            for (probe, x) in probes {
+                let strain = row[column(&header, &format!("{probe}.{field}"))];
+                let (p, distance) = nearest(&f, *x);
+                assert!(distance < 1e-12, "no drawn point at {x:?}: {distance}");
+                let drawn = f.arrays[field][p];
+                assert!(
+                    (drawn - strain).abs() <= 1e-10,
+                    "frame {k}, {probe}: {field} {drawn} vs {strain}"
+                );
+                if k == frames.len() - 1 {
+                    // the sudden tip load has bent the beam by now: not a comparison of zeros
+                    assert!(row[tip_u + 2] > 1e-4 && strain.abs() > 1e-6, "{row:?}");
+                }
             }
         }
         // the undeformed outline at every station is the 25.4 × 50.8 mm rectangle

@@ -288,11 +288,15 @@ enum Centreline {
     Recovered(Box<RecoveryPoint>),
 }
 
-/// Stations at ξ = −1 + 2j/k (j = 0 … k) of every element, element ends shared.
+/// Stations at ξ = −1 + 2j/k (j = 0 … k) of every element; a node between two elements is
+/// drawn once, as the start of the element after it (where `[[strain_point]]`s and sensors
+/// on that node are evaluated, [`crate::beam::geometry::BeamGeometry::locate`]).
 fn stations(model: &BeamModel, k: usize) -> Vec<Place> {
     let mut out = Vec::new();
-    for (e, el) in model.geometry().elements.iter().enumerate() {
-        for j in usize::from(e > 0)..=k {
+    let elements = &model.geometry().elements;
+    for (e, el) in elements.iter().enumerate() {
+        let last = if e + 1 == elements.len() { k } else { k - 1 };
+        for j in 0..=last {
             let f = j as f64 / k as f64;
             out.push(Place {
                 element: e,
