@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CircularArch" guid="{1157cf8e-afc5-1e43-1b67-898ae969638e}" description="Clamped-hinged circular arch under a crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="CircularArch" guid="{f96ae16d-60c6-2e0d-c991-7b3d5f7a0380}" description="Clamped-hinged circular arch under a crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="CircularArch" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -119,20 +119,68 @@
       <Real unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="m.E" valueReference="19" description="material m: Young&apos;s modulus" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="GPa" min="0" start="3000000"/>
+    <ScalarVariable name="clamp.F[1]" valueReference="19" description="clamp: support reaction force, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="m.nu" valueReference="20" description="material m: Poisson&apos;s ratio" causality="parameter" variability="fixed">
-      <Real min="-1" max="0.5" start="0"/>
+    <ScalarVariable name="clamp.F[2]" valueReference="20" description="clamp: support reaction force, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="m.rho" valueReference="21" description="material m: density" causality="parameter" variability="fixed">
-      <Real unit="kg/m3" min="0" start="1e-9"/>
+    <ScalarVariable name="clamp.F[3]" valueReference="21" description="clamp: support reaction force, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="solver.tolerance" valueReference="22" description="relative tolerance of the solver&apos;s Newton iterations" causality="parameter" variability="fixed">
-      <Real min="0" max="1" start="1e-8"/>
+    <ScalarVariable name="clamp.M[1]" valueReference="22" description="clamp: support reaction moment, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="clamp.M[2]" valueReference="23" description="clamp: support reaction moment, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="clamp.M[3]" valueReference="24" description="clamp: support reaction moment, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="hinge.F[1]" valueReference="25" description="hinge: support reaction force, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="hinge.F[2]" valueReference="26" description="hinge: support reaction force, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="hinge.F[3]" valueReference="27" description="hinge: support reaction force, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="hinge.M[1]" valueReference="28" description="hinge: support reaction moment, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="hinge.M[2]" valueReference="29" description="hinge: support reaction moment, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="hinge.M[3]" valueReference="30" description="hinge: support reaction moment, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="m.E" valueReference="31" description="material m: Young&apos;s modulus" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="GPa" min="0" start="3000000"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="m.nu" valueReference="32" description="material m: Poisson&apos;s ratio" causality="parameter" variability="fixed">
+      <Real min="-1" max="0.5" start="0"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="m.rho" valueReference="33" description="material m: density" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0" start="1e-9"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="solver.tolerance" valueReference="34" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on)" causality="parameter" variability="tunable">
+      <Real min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -150,21 +198,45 @@
       <Unknown index="17" dependencies="1 2 3 4 5 6"/>
       <Unknown index="18" dependencies="1 2 3 4 5 6"/>
       <Unknown index="19" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="8" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="9" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="10" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="14" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="15" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="16" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="17" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="18" dependencies="1 2 3 4 5 6 20 21 22 23"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 20 21 22 23"/>
+      <Unknown index="7" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 32 33 34 35"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 32 33 34 35"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LayeredCantilever" guid="{72c2c033-0d61-13c1-c246-d46faa7d25da}" description="Four-layer cantilever under a sudden tip load (Wang 2015, example 1)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="LayeredCantilever" guid="{3c10c5cc-673b-a8a4-19c8-a876f8f29185}" description="Four-layer cantilever under a sudden tip load (Wang 2015, example 1)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="LayeredCantilever" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -194,36 +194,60 @@
       <Real/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="stiff.E" valueReference="34" description="material stiff: Young&apos;s modulus" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="GPa" min="0" start="179263700000"/>
+    <ScalarVariable name="root.F[1]" valueReference="34" description="root: support reaction force, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="stiff.nu" valueReference="35" description="material stiff: Poisson&apos;s ratio" causality="parameter" variability="fixed">
-      <Real min="-1" max="0.5" start="0.3"/>
+    <ScalarVariable name="root.F[2]" valueReference="35" description="root: support reaction force, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="stiff.rho" valueReference="36" description="material stiff: density" causality="parameter" variability="fixed">
-      <Real unit="kg/m3" min="0" start="7800"/>
+    <ScalarVariable name="root.F[3]" valueReference="36" description="root: support reaction force, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="soft.E" valueReference="37" description="material soft: Young&apos;s modulus" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="GPa" min="0" start="17926370000"/>
+    <ScalarVariable name="root.M[1]" valueReference="37" description="root: support reaction moment, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="soft.nu" valueReference="38" description="material soft: Poisson&apos;s ratio" causality="parameter" variability="fixed">
-      <Real min="-1" max="0.5" start="0.3"/>
+    <ScalarVariable name="root.M[2]" valueReference="38" description="root: support reaction moment, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="soft.rho" valueReference="39" description="material soft: density" causality="parameter" variability="fixed">
-      <Real unit="kg/m3" min="0" start="7800"/>
+    <ScalarVariable name="root.M[3]" valueReference="39" description="root: support reaction moment, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="solver.dt" valueReference="40" description="internal step of the solver: DoStep(h) takes ceil(h/dt) equal sub-steps" causality="parameter" variability="fixed">
-      <Real unit="s" min="0" start="1e-5"/>
+    <ScalarVariable name="stiff.E" valueReference="40" description="material stiff: Young&apos;s modulus" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="GPa" min="0" start="179263700000"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="solver.tolerance" valueReference="41" description="relative tolerance of the solver&apos;s Newton iterations" causality="parameter" variability="fixed">
-      <Real min="0" max="1" start="1e-8"/>
+    <ScalarVariable name="stiff.nu" valueReference="41" description="material stiff: Poisson&apos;s ratio" causality="parameter" variability="fixed">
+      <Real min="-1" max="0.5" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="stiff.rho" valueReference="42" description="material stiff: density" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0" start="7800"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="soft.E" valueReference="43" description="material soft: Young&apos;s modulus" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="GPa" min="0" start="17926370000"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="soft.nu" valueReference="44" description="material soft: Poisson&apos;s ratio" causality="parameter" variability="fixed">
+      <Real min="-1" max="0.5" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="soft.rho" valueReference="45" description="material soft: density" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0" start="7800"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="solver.dt" valueReference="46" description="internal step of the solver: DoStep(h) takes ceil(h/dt) equal sub-steps" causality="parameter" variability="fixed">
+      <Real unit="s" min="0" start="1e-5"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="solver.tolerance" valueReference="47" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on)" causality="parameter" variability="tunable">
+      <Real min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -256,36 +280,48 @@
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>
       <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="8" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="9" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="10" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="11" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="12" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="13" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="14" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="15" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="16" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="17" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="18" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="19" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="20" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="21" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="22" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="23" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="24" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="25" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 35 36 37 38 39 40 41 42"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 35 36 37 38 39 40 41 42"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 35 36 37 38 39 40 41 42"/>
-      <Unknown index="29" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="30" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="31" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="32" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="33" dependencies="35 36 37 38 39 40 41 42"/>
-      <Unknown index="34" dependencies="35 36 37 38 39 40 41 42"/>
+      <Unknown index="7" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="8" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="9" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="10" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="11" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="12" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="13" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="14" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="15" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="16" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="17" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="18" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="19" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="20" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="21" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="22" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="23" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="24" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="25" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
+      <Unknown index="29" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="30" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="31" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="32" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="33" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="34" dependencies="41 42 43 44 45 46 47 48"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -717,14 +717,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
         let tab = Tableau::new(opts.stages);
         let s = tab.s;
-        let rtol = 0.1 * opts.rtol.powf((s + 1) as f64 / (2 * s) as f64);
-        let atol = rtol * opts.atol / opts.rtol;
-        // Below 10ε/rtol' the increments are roundoff and θ is noise (RADAU5's floor).
-        let floor = 10.0 * f64::EPSILON / rtol;
-        let kappa = opts
-            .newton_tol
-            .unwrap_or_else(|| 0.03f64.min(rtol.sqrt()))
-            .max(floor);
+        let (rtol, atol, kappa) = calibrated(&opts, s);
         Ok(Self {
             system,
             tab,
@@ -745,6 +738,21 @@ impl<S: ImplicitSystem> Integrator<S> {
             counters: Counters::default(),
             opts,
         })
+    }
+
+    /// Changes `rtol` and `atol` for the next steps (recalibrating the error weights and
+    /// the Newton tolerance); the state is untouched. Refused, changing nothing, if the
+    /// options would be invalid.
+    pub fn set_tolerances(&mut self, rtol: f64, atol: f64) -> Result<(), Error> {
+        let opts = Options {
+            rtol,
+            atol,
+            ..self.opts.clone()
+        };
+        validate(&opts)?;
+        (self.rtol, self.atol, self.kappa) = calibrated(&opts, self.tab.s);
+        self.opts = opts;
+        Ok(())
     }
 
     /// Current time.
@@ -1476,6 +1484,19 @@ fn lu_failure(e: linsys::LinearError) -> Failure {
 /// `a > b`, false for NaN (keeps the validation below NaN-proof and readable).
 fn gt(a: f64, b: f64) -> bool {
     a > b
+}
+
+/// The calibrated tolerances `rtol'`, `atol'` and the Newton tolerance `κ` of `s` stages.
+fn calibrated(opts: &Options, s: usize) -> (f64, f64, f64) {
+    let rtol = 0.1 * opts.rtol.powf((s + 1) as f64 / (2 * s) as f64);
+    let atol = rtol * opts.atol / opts.rtol;
+    // Below 10ε/rtol' the increments are roundoff and θ is noise (RADAU5's floor).
+    let floor = 10.0 * f64::EPSILON / rtol;
+    let kappa = opts
+        .newton_tol
+        .unwrap_or_else(|| 0.03f64.min(rtol.sqrt()))
+        .max(floor);
+    (rtol, atol, kappa)
 }
 
 fn validate(o: &Options) -> Result<(), Error> {

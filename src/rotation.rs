@@ -361,6 +361,28 @@ pub fn unwrap_rotation_vector(prev_theta: &Vector3<f64>, r_new: &Matrix3<f64>) -
     unwrap_parameters(prev_theta, &from_matrix(r_new))
 }
 
+/// The change δθ of a rotation vector θ (R = exp(θ̃), any magnitude, e.g. an unwrapped
+/// one) for a spatial rotation increment δψ (δR Rᵀ = δψ̃): δψ = T(θ) δθ with the tangent
+/// operator T(θ) = I + (1 − cos φ)/φ² θ̃ + (φ − sin φ)/φ³ θ̃², φ = |θ|, whose inverse is
+///
+/// ```text
+/// T(θ)⁻¹ = I − ½ θ̃ + (1 − (φ/2) cot(φ/2))/φ² θ̃²
+/// ```
+///
+/// (check: T T⁻¹ = I using θ̃³ = −φ² θ̃). Near φ = 0 the coefficient is 1/12 + φ²/720; it is
+/// singular at φ = 2πk, k ≠ 0, the rotation vector's own singularity.
+pub fn rotation_vector_increment(theta: &Vector3<f64>, dpsi: &Vector3<f64>) -> Vector3<f64> {
+    let phi = theta.norm();
+    let coefficient = if phi < 1e-4 {
+        1.0 / 12.0 + phi * phi / 720.0
+    } else {
+        let half = 0.5 * phi;
+        (1.0 - half * half.cos() / half.sin()) / (phi * phi)
+    };
+    let t = skew(theta);
+    dpsi - t * dpsi * 0.5 + t * (t * dpsi) * coefficient
+}
+
 /// Keeps a continuous rotation vector along a path of rotations (see [`unwrap_parameters`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RotationVectorUnwrapper {
@@ -796,6 +818,29 @@ mod tests {
             assert!(c.norm() <= 4.0 + 1e-12);
             let got = u.update(&c);
             assert!((got - theta).norm() < 1e-9, "step {k}: {got} vs {theta}");
+        }
+    }
+
+    /// δθ = T(θ)⁻¹ δψ against central differences of the rotation vector along
+    /// R(ε) = exp(ε δψ̃) R(θ), for small, medium, beyond-π (unwrapped) angles.
+    #[test]
+    fn rotation_vector_increment_matches_finite_differences() {
+        let dpsi = Vector3::new(0.3, -0.7, 0.4);
+        for theta in [
+            Vector3::new(1e-6, 0.0, 2e-6),
+            Vector3::new(0.4, 0.9, -0.2),
+            Vector3::new(2.0, -1.5, 1.0),
+            Vector3::new(0.0, 0.0, 4.5),
+        ] {
+            let c = from_rotation_vector(&theta);
+            let at = |e: f64| {
+                let r = compose(&from_rotation_vector(&(dpsi * e)), &c);
+                unwrap_parameters(&theta, &r)
+            };
+            let h = 1e-6;
+            let fd = (at(h) - at(-h)) / (2.0 * h);
+            let got = rotation_vector_increment(&theta, &dpsi);
+            assert!((got - fd).norm() < 1e-8, "θ = {theta}: {got} vs {fd}");
         }
     }
 

@@ -18,7 +18,7 @@ use crate::beam::output::OutputTracker;
 use crate::model::{Analysis, Integrator as Scheme, Model, ModelError};
 use crate::radau::ImplicitSystem;
 use crate::radau::{Integrator, Options, Snapshot, Stages, StepMode};
-use crate::statics::{Evaluation, LoadStepping, ProblemError, StaticProblem};
+use crate::statics::{Evaluation, LinearSolver, LoadStepping, ProblemError, StaticProblem};
 use faer::sparse::SparseColMat;
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::fmt;
@@ -67,6 +67,9 @@ pub struct Simulation {
     dt: f64,
     input_names: Vec<String>,
     state: SimulationState,
+    /// A tunable parameter that changes the equilibrium was set since the last solve
+    /// (statics: the next step solves even if the inputs are unchanged).
+    resolve: bool,
 }
 
 /// Format of the serialized state, version 1: magic, version, then little-endian f64 arrays.
@@ -98,7 +101,8 @@ impl Simulation {
         }
         let analysis = model.solver.analysis;
         let dt = model.solver.dt.unwrap_or(f64::INFINITY);
-        let mut tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
+        let mut tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone())
+            .with_reactions(beam.reactions.clone());
         let beam_state = beam.model.state().clone();
         let outputs = tracker.record(&beam.model);
         let (engine, integrator) = match analysis {
@@ -149,6 +153,7 @@ impl Simulation {
                 time: 0.0,
                 solved_inputs: zero,
             },
+            resolve: false,
         };
         sim.record();
         Ok(sim)
@@ -244,34 +249,28 @@ impl Simulation {
         Ok(())
     }
 
-    /// Outputs of the dynamic state (positions from y, rates from y and ẏ).
+    /// Outputs of the dynamic state (positions from y, rates and reactions from y and ẏ).
     fn record(&mut self) {
         if let Engine::Dynamic(integ) = &mut self.engine {
             let y = integ.y().to_vec();
             let ydot = integ.ydot().to_vec();
             let system = integ.system_mut();
-            system.sync(&y);
-            let vel = system.velocities(&y);
-            let acc = system.accelerations(&ydot);
-            let rates: Vec<_> = vel
-                .iter()
-                .zip(&acc)
-                .map(|(&(v, w), &a)| (v, w, a))
-                .collect();
+            self.state.outputs = dynamic_outputs(system, &mut self.state.tracker, &y, &ydot);
             self.state.beam = system.model().state().clone();
-            self.state.outputs = self.state.tracker.record_with(system.model(), Some(&rates));
         }
     }
 
     /// Per output: whether it depends directly on the inputs. Static analysis: all of them.
     /// Dynamic analysis: the accelerations `<sensor>.a[1..3]` (ẏ solves M(y) ẏ = f(t, y; u)
-    /// at the current state, so a load change at a communication point changes them at once);
-    /// the state outputs (u, theta, q, x, v, omega, strains) are functions of y only.
+    /// at the current state, so a load change at a communication point changes them at once)
+    /// and the reactions `<support>.F[i]`, `.M[i]` (inertial forces of those accelerations,
+    /// and a load at the support itself); the state outputs (u, theta, q, x, v, omega,
+    /// strains) are functions of y only.
     pub fn feedthrough(&self) -> Vec<bool> {
         let names = self.output_names();
         match self.analysis {
             Analysis::Static => vec![true; names.len()],
-            Analysis::Dynamic => names.iter().map(|n| is_acceleration(n)).collect(),
+            Analysis::Dynamic => names.iter().map(|n| has_feedthrough(n)).collect(),
         }
     }
 
@@ -300,14 +299,7 @@ impl Simulation {
             .jacobians(t, &y, &zero, &mut jy, &mut jyd)
             .map_err(|e| SimulationError(format!("mass matrix at the current state: {e}")))?;
         let mut m = DMatrix::<f64>::zeros(n, n);
-        let sym = jyd.symbolic();
-        let (cp, ri, val) = (sym.col_ptr(), sym.row_idx(), jyd.val());
-        for j in 0..n {
-            let end = sym.col_nnz().map_or(cp[j + 1], |nnz| cp[j] + nnz[j]);
-            for k in cp[j]..end {
-                m[(ri[k], j)] += val[k];
-            }
-        }
+        for_each_entry(&jyd, |i, j, v| m[(i, j)] += v);
         let lu = m.lu();
         let ydot = lu
             .solve(&-DVector::from_column_slice(&g0))
@@ -322,9 +314,9 @@ impl Simulation {
 
     /// Recomputes the feedthrough outputs at the current time under the current inputs
     /// without advancing: in statics the equilibrium (`advance(0)`); in dynamics the
-    /// accelerations `<sensor>.a` of the consistent ẏ = −M(y)⁻¹ g(t, y, 0; u)
-    /// ([`Simulation::feedthrough`]). The integrator's state and ẏ stay as they are, so
-    /// rollback and replays are unaffected; the other outputs do not change.
+    /// accelerations `<sensor>.a` of the consistent ẏ = −M(y)⁻¹ g(t, y, 0; u) and the
+    /// reactions under them ([`Simulation::feedthrough`]). The integrator's state and ẏ stay
+    /// as they are, so rollback and replays are unaffected; the other outputs do not change.
     pub fn update_feedthrough(&mut self) -> Result<(), SimulationError> {
         if self.analysis == Analysis::Static {
             return self.advance(0.0);
@@ -336,50 +328,62 @@ impl Simulation {
             )));
         }
         let rates = self.consistent_rates()?;
-        let acc = self.acceleration_outputs(&rates.y, &rates.ydot);
-        for (k, a) in acc {
-            self.state.outputs[k] = a;
+        let inputs = self.state.inputs.clone();
+        for (k, v) in self.feedthrough_outputs(&rates.y, &rates.ydot, &inputs) {
+            self.state.outputs[k] = v;
         }
         Ok(())
     }
 
-    /// The acceleration outputs (output index, value) of the nodal ẍ in `ydot`, interpolated
-    /// at the sensors as in [`OutputTracker::record_with`] (the model state is synced to y).
-    fn acceleration_outputs(&mut self, y: &[f64], ydot: &[f64]) -> Vec<(usize, f64)> {
+    /// The feedthrough outputs (output index, value) at (y, ẏ) under the load values
+    /// `inputs`: the sensor accelerations of the nodal ẍ in ẏ, interpolated as in
+    /// [`OutputTracker::record_with`], and the reactions of the nodal forces at (y, ẏ). The
+    /// model state is synced to y; the loads are left at the current inputs.
+    fn feedthrough_outputs(
+        &mut self,
+        y: &[f64],
+        ydot: &[f64],
+        inputs: &[f64],
+    ) -> Vec<(usize, f64)> {
+        let names = self.output_names();
         let Engine::Dynamic(integ) = &mut self.engine else {
             return Vec::new();
         };
         let system = integ.system_mut();
-        system.sync(y);
-        let vel = system.velocities(y);
-        let acc = system.accelerations(ydot);
-        let rates: Vec<_> = vel
-            .iter()
-            .zip(&acc)
-            .map(|(&(v, w), &a)| (v, w, a))
-            .collect();
+        set_loads(system.model_mut(), &self.loads, inputs);
         // a copy of the tracker: the rotation unwrapping must not advance
         let mut tracker = self.state.tracker.clone();
-        let all = tracker.record_with(system.model(), Some(&rates));
-        self.output_names()
+        let all = dynamic_outputs(system, &mut tracker, y, ydot);
+        set_loads(system.model_mut(), &self.loads, &self.state.inputs);
+        names
             .iter()
             .enumerate()
-            .filter(|(_, n)| is_acceleration(n))
+            .filter(|(_, n)| has_feedthrough(n))
             .filter_map(|(k, _)| all.get(k).map(|&v| (k, v)))
             .collect()
     }
 
-    /// ∂a/∂u of the acceleration outputs at the current state (rows: outputs, zero for the
-    /// state outputs; columns: inputs). With ẏ = −M⁻¹ g(t, y, 0; u):
-    /// ∂ẏ/∂u_j = −M⁻¹ ∂g/∂u_j, where ∂g/∂u_j (g is affine in the loads, dead or follower)
-    /// is the central difference (g(u + d e_j) − g(u − d e_j)) / 2d, exact to round-off; the
-    /// sensor accelerations are linear in the nodal ẍ. Static analysis: see the FMI layer.
-    pub fn acceleration_jacobian(&mut self) -> Result<DMatrix<f64>, SimulationError> {
+    /// ∂outputs/∂inputs at the current point (rows: outputs, columns: inputs): the tangent
+    /// compliance in statics ([`Simulation::static_jacobian`]), the feedthrough outputs'
+    /// derivatives in dynamics ([`Simulation::feedthrough_jacobian`]; zero rows for the
+    /// state outputs).
+    pub fn output_input_jacobian(&mut self) -> Result<DMatrix<f64>, SimulationError> {
+        match self.analysis {
+            Analysis::Static => self.static_jacobian(),
+            Analysis::Dynamic => self.feedthrough_jacobian(),
+        }
+    }
+
+    /// ∂/∂u of the accelerations and reactions at the current state. With
+    /// ẏ = −M⁻¹ g(t, y, 0; u): ∂ẏ/∂u_j = −M⁻¹ ∂g/∂u_j, where ∂g/∂u_j (g is affine in the
+    /// loads, dead or follower) is the central difference (g(u + d e_j) − g(u − d e_j)) / 2d,
+    /// exact to round-off. At fixed y the feedthrough outputs are affine in (ẏ, u) (the
+    /// accelerations linear in ẍ, the reactions' inertial forces linear in the accelerations,
+    /// their external part linear in the loads), so the central difference along
+    /// (∂ẏ/∂u_j, e_j) is their exact derivative to round-off as well.
+    fn feedthrough_jacobian(&mut self) -> Result<DMatrix<f64>, SimulationError> {
         let (ni, no) = (self.state.inputs.len(), self.state.outputs.len());
         let mut j = DMatrix::zeros(no, ni);
-        if self.analysis != Analysis::Dynamic {
-            return Ok(j);
-        }
         let rates = self.consistent_rates()?;
         let n = rates.y.len();
         let u0 = self.state.inputs.clone();
@@ -405,9 +409,76 @@ impl Simulation {
                 .lu
                 .solve(&-dg)
                 .ok_or_else(|| SimulationError("singular mass matrix".into()))?;
-            // the sensor accelerations are linear in ẍ: interpolate the derivative directly
-            for (k, v) in self.acceleration_outputs(&rates.y, dydot.as_slice()) {
-                j[(k, c)] = v;
+            let mut side = |s: f64| {
+                let yd: Vec<f64> = rates
+                    .ydot
+                    .iter()
+                    .zip(&dydot)
+                    .map(|(a, b)| a + s * b)
+                    .collect();
+                let mut u = u0.clone();
+                u[c] += s;
+                self.feedthrough_outputs(&rates.y, &yd, &u)
+            };
+            let (up, down) = (side(d), side(-d));
+            for ((k, p), (_, m)) in up.into_iter().zip(down) {
+                j[(k, c)] = (p - m) / (2.0 * d);
+            }
+        }
+        Ok(j)
+    }
+
+    /// ∂outputs/∂inputs at the current equilibrium: the tangent compliance. With
+    /// r(x; u) = f_int(x) − f_ext(x; u) = 0 at the converged state, K_T δx = ∂f_ext/∂u_j
+    /// (K_T the tangent of the solves, follower and gravity terms included; f_ext is linear
+    /// in the load values, dead or follower, so ∂f_ext/∂u_j is f_ext of the unit load at
+    /// the current rotations): one sparse LU, one solve per input. The outputs follow δx by
+    /// their exact linearization ([`OutputTracker::linearized`]); the reactions' nodal
+    /// forces change by K_full δx − ∂f_ext/∂u_j, K_full the tangent of the unconstrained
+    /// beam (node-wise rows, held dofs included).
+    fn static_jacobian(&mut self) -> Result<DMatrix<f64>, SimulationError> {
+        if self.state.inputs != self.state.solved_inputs {
+            return Err(SimulationError(
+                "the equilibrium under the current inputs is not solved (advance(0) first)".into(),
+            ));
+        }
+        let (ni, no) = (self.state.inputs.len(), self.state.outputs.len());
+        let Engine::Static(model) = &mut self.engine else {
+            return Err(SimulationError("not a static simulation".into()));
+        };
+        let fail = |e: crate::statics::Failure| SimulationError(format!("tangent compliance: {e}"));
+        set_loads(model, &self.loads, &self.state.inputs);
+        let lu = LinearSolver::new()
+            .factor(&model.linearize(1.0).tangent)
+            .map_err(fail)?;
+        let full = self
+            .state
+            .tracker
+            .has_reactions()
+            .then(|| model.unconstrained().linearize(1.0).tangent);
+        let mut j = DMatrix::zeros(no, ni);
+        for c in 0..ni {
+            let mut unit = vec![0.0; ni];
+            unit[c] = 1.0;
+            set_loads(model, &self.loads, &unit);
+            let (dext, _) = model.external();
+            let rhs = model.external_vector();
+            set_loads(model, &self.loads, &self.state.inputs);
+            let dn = model.nodal_increments(&lu.solve(&rhs).map_err(fail)?);
+            let mut dforces = vec![[0.0; 6]; dn.len()];
+            if let Some(k) = &full {
+                for_each_entry(k, |r, col, v| {
+                    dforces[r / 6][r % 6] += v * dn[col / 6][col % 6]
+                });
+                for (f, e) in dforces.iter_mut().zip(&dext) {
+                    for a in 0..6 {
+                        f[a] -= e[a];
+                    }
+                }
+            }
+            let column = self.state.tracker.linearized(model, &dn, &dforces);
+            for (r, v) in column.into_iter().enumerate() {
+                j[(r, c)] = v;
             }
         }
         Ok(j)
@@ -415,7 +486,7 @@ impl Simulation {
 
     /// Equilibrium under the current inputs, continued from the last solved inputs.
     fn static_step(&mut self) -> Result<(), SimulationError> {
-        if self.state.inputs == self.state.solved_inputs && self.state.time > 0.0 {
+        if self.state.inputs == self.state.solved_inputs && self.state.time > 0.0 && !self.resolve {
             // the equilibrium under these inputs is the current state
             return Ok(());
         }
@@ -441,6 +512,7 @@ impl Simulation {
                 self.state.beam = model.state().clone();
                 self.state.outputs = self.state.tracker.record(model);
                 self.state.solved_inputs = self.state.inputs.clone();
+                self.resolve = false;
                 Ok(())
             }
             Err(e) => {
@@ -463,8 +535,52 @@ impl Simulation {
         self.apply_state();
     }
 
-    /// Makes the engine's state that of `self.state`.
+    /// Sets a tunable parameter, by its FMU variable name, for the next solves and steps:
+    /// `solver.tolerance` (the Newton tolerance of the equilibrium solves; in dynamics the
+    /// integrator's rtol = atol) and `solver.gravity[i]` (m/s², inertial). The state is
+    /// untouched; in statics the next step solves the equilibrium under the new gravity.
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), SimulationError> {
+        let refuse = |why: String| Err(SimulationError(format!("{name} = {value}: {why}")));
+        if !value.is_finite() {
+            return refuse("not a finite number".into());
+        }
+        let gravity = match crate::variables::split_name(name) {
+            ("solver", "tolerance", None) => None,
+            ("solver", "gravity", Some(i @ 1..=3)) => Some(i - 1),
+            _ => return refuse("not a tunable parameter of this model".into()),
+        };
+        let model = match &mut self.engine {
+            Engine::Static(model) => model.as_mut(),
+            Engine::Dynamic(integ) => {
+                if gravity.is_none() {
+                    if let Err(e) = integ.set_tolerances(value, value) {
+                        return refuse(e.to_string());
+                    }
+                }
+                integ.system_mut().model_mut()
+            }
+        };
+        match gravity {
+            None => {
+                if value <= 0.0 {
+                    return refuse("the tolerance must be > 0".into());
+                }
+                self.tolerance = value;
+            }
+            Some(i) => {
+                if model.gravity[i].to_bits() != value.to_bits() {
+                    model.gravity[i] = value;
+                    self.resolve = true;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Makes the engine's state that of `self.state` (an equilibrium of the current
+    /// parameters in statics: restoring a state does not ask for a new solve).
     fn apply_state(&mut self) {
+        self.resolve = false;
         match &mut self.engine {
             Engine::Static(model) => model.set_state(self.state.beam.clone()),
             Engine::Dynamic(integ) => {
@@ -568,10 +684,48 @@ impl Simulation {
     }
 }
 
-/// Whether an output name is a sensor acceleration `<sensor>.a[i]`.
-fn is_acceleration(name: &str) -> bool {
-    name.rsplit_once('.')
-        .is_some_and(|(_, q)| q.starts_with("a[") && q.ends_with(']'))
+/// Whether an output of a dynamic analysis depends directly on the inputs: a sensor
+/// acceleration `<sensor>.a[i]` or a support reaction `<support>.F[i]`, `<support>.M[i]`
+/// (no other output has these quantities).
+fn has_feedthrough(name: &str) -> bool {
+    let (_, quantity, index) = crate::variables::split_name(name);
+    index.is_some() && matches!(quantity, "a" | "F" | "M")
+}
+
+/// The outputs of a dynamic state (y, ẏ): kinematics from y, rates from y and ẏ, reactions
+/// from the nodal forces at (y, ẏ). Advances `tracker`'s rotation unwrapping.
+fn dynamic_outputs(
+    system: &mut BeamDynamics,
+    tracker: &mut OutputTracker,
+    y: &[f64],
+    ydot: &[f64],
+) -> Vec<f64> {
+    let forces = if tracker.has_reactions() {
+        system.nodal_forces(y, ydot)
+    } else {
+        Vec::new()
+    };
+    system.sync(y);
+    let vel = system.velocities(y);
+    let acc = system.accelerations(ydot);
+    let rates: Vec<_> = vel
+        .iter()
+        .zip(&acc)
+        .map(|(&(v, w), &a)| (v, w, a))
+        .collect();
+    tracker.record_with(system.model(), Some(&rates), &forces)
+}
+
+/// Calls `f(row, column, value)` for every stored entry of a sparse matrix.
+fn for_each_entry(m: &SparseColMat<usize, f64>, mut f: impl FnMut(usize, usize, f64)) {
+    let sym = m.symbolic();
+    let (cp, ri, val) = (sym.col_ptr(), sym.row_idx(), m.val());
+    for j in 0..m.ncols() {
+        let end = sym.col_nnz().map_or(cp[j + 1], |nnz| cp[j] + nnz[j]);
+        for k in cp[j]..end {
+            f(ri[k], j, val[k]);
+        }
+    }
 }
 
 /// The consistent ẏ at (t, y) and what its input derivatives need.

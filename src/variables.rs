@@ -6,6 +6,12 @@
 //! Parameters are read from the model file's TOML text (so that their start values are the
 //! file's numbers, bit for bit) and written back into it to rebuild the model when they are
 //! changed ([`with_parameters`]).
+//!
+//! Fixed parameters (material constants, the internal step `solver.dt`) shape what is built
+//! at the end of initialization: the section analysis, the mesh of time steps. Tunable
+//! parameters can change between communication steps and act from the next solve on:
+//! `solver.tolerance` and, when the model file gives it, `solver.gravity[1..3]`.
+//! (The loads need no scale parameters: they are inputs, settable at every step.)
 
 use crate::model::{Model, ModelError};
 use std::fmt::Write as _;
@@ -209,8 +215,10 @@ pub enum ParameterPath {
     },
     /// A `[solver]` setting.
     Solver {
-        /// `dt` or `tolerance`.
+        /// `dt`, `tolerance` or `gravity`.
         key: &'static str,
+        /// Array component (0-based) for `gravity`.
+        component: Option<usize>,
     },
 }
 
@@ -233,6 +241,9 @@ pub struct Parameter {
     pub min: Option<f64>,
     /// Largest valid value.
     pub max: Option<f64>,
+    /// Fixed (`false`: set before the end of initialization) or tunable (also between
+    /// steps, acting from the next step on).
+    pub tunable: bool,
 }
 
 /// The variables of one FMU, with its model structure.
@@ -401,6 +412,7 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
                     display_unit: display,
                     min,
                     max,
+                    tunable: false,
                 });
             };
             match value {
@@ -440,7 +452,10 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
     if let Some(dt) = model.solver.dt {
         out.push(Parameter {
             name: "solver.dt".into(),
-            path: ParameterPath::Solver { key: "dt" },
+            path: ParameterPath::Solver {
+                key: "dt",
+                component: None,
+            },
             start: dt,
             description: "internal step of the solver: DoStep(h) takes ceil(h/dt) equal sub-steps"
                 .into(),
@@ -448,18 +463,53 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
             display_unit: None,
             min: Some(0.0),
             max: None,
+            tunable: false,
         });
     }
     out.push(Parameter {
         name: "solver.tolerance".into(),
-        path: ParameterPath::Solver { key: "tolerance" },
+        path: ParameterPath::Solver {
+            key: "tolerance",
+            component: None,
+        },
         start: model.solver.tolerance,
-        description: "relative tolerance of the solver's Newton iterations".into(),
+        description: "relative tolerance of the solver's Newton iterations (tunable: used \
+                      from the next step on)"
+            .into(),
         unit: None,
         display_unit: None,
-        min: Some(0.0),
+        // the integrator needs rtol > 10 ε
+        min: Some(1e-14),
         max: Some(1.0),
+        tunable: true,
     });
+    let file_gravity = doc
+        .get("solver")
+        .and_then(|s| s.get("gravity"))
+        .and_then(|g| g.as_array());
+    if let Some(g) = file_gravity {
+        for (c, item) in g.iter().enumerate() {
+            let v = number(item).ok_or_else(|| "solver.gravity is not numeric".to_string())?;
+            out.push(Parameter {
+                name: format!("solver.gravity[{}]", c + 1),
+                path: ParameterPath::Solver {
+                    key: "gravity",
+                    component: Some(c),
+                },
+                start: v,
+                description: format!(
+                    "gravitational acceleration, i{} component (inertial frame; tunable: \
+                     acts from the next step on)",
+                    c + 1
+                ),
+                unit: Some("m/s2"),
+                display_unit: None,
+                min: None,
+                max: None,
+                tunable: true,
+            });
+        }
+    }
     Ok(out)
 }
 
@@ -508,13 +558,25 @@ pub fn with_parameters(
                 };
                 *slot = toml::Value::Float(v);
             }
-            ParameterPath::Solver { key } => {
+            ParameterPath::Solver { key, component } => {
                 let solver = doc
                     .entry("solver")
                     .or_insert_with(|| toml::Value::Table(toml::Table::new()))
                     .as_table_mut()
                     .ok_or_else(|| "[solver] is not a table".to_string())?;
-                solver.insert((*key).to_string(), toml::Value::Float(v));
+                match component {
+                    None => {
+                        solver.insert((*key).to_string(), toml::Value::Float(v));
+                    }
+                    Some(c) => {
+                        let slot = solver
+                            .get_mut(*key)
+                            .and_then(|a| a.as_array_mut())
+                            .and_then(|a| a.get_mut(*c))
+                            .ok_or_else(|| format!("{}: component not found", p.name))?;
+                        *slot = toml::Value::Float(v);
+                    }
+                }
             }
         }
     }
@@ -580,7 +642,11 @@ impl VariableTable {
                 value_reference: vr,
                 description: p.description.clone(),
                 causality: Causality::Parameter,
-                variability: Variability::Fixed,
+                variability: if p.tunable {
+                    Variability::Tunable
+                } else {
+                    Variability::Fixed
+                },
                 start: Some(p.start),
                 unit: p.unit,
                 display_unit: p.display_unit,

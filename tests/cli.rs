@@ -232,6 +232,79 @@ fn static_command_writes_the_load_path_as_csv() {
     assert!((last[col("tip.theta[3]")] - 2.0 * std::f64::consts::PI).abs() < 1e-6);
 }
 
+/// The CSV of `path`: header and rows.
+fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).expect("csv written");
+    let _ = std::fs::remove_file(path);
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn static_and_simulate_csv_have_the_reactions_of_named_supports() {
+    // the static cantilever (tip load (0, 0, −20) N on 1 m): root.F[3] = λ · 20 N,
+    // root.M[2] ≈ −λ · 20 N·m (−x_tip × F, x_tip ≈ (1, 0, −0.02))
+    let out = std::env::temp_dir().join(format!("beamfmu-react-{}.csv", std::process::id()));
+    let o = out.to_str().expect("utf-8 path");
+    let status = beamfmu(&[
+        "static",
+        "tests/models/fmu_static.toml",
+        "--steps",
+        "2",
+        "--out",
+        o,
+    ]);
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let (header, rows) = read_csv(&out);
+    let col = |name: &str| header.iter().position(|h| h == name).expect(name);
+    for (row, lambda) in rows.iter().zip([0.0, 0.5, 1.0]) {
+        assert!((row[0] - lambda).abs() < 1e-12);
+        assert!(
+            (row[col("root.F[3]")] - 20.0 * lambda).abs() < 1e-7,
+            "{row:?}"
+        );
+        assert!(
+            (row[col("root.M[2]")] + 20.0 * lambda).abs() < 0.01 * 20.0,
+            "{row:?}"
+        );
+    }
+    let status = beamfmu(&[
+        "simulate",
+        "fmu/LayeredCantilever/model.toml",
+        "--t-end",
+        "2e-5",
+        "--interval",
+        "1e-5",
+        "--out",
+        o,
+    ]);
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let (header, rows) = read_csv(&out);
+    let reactions: Vec<String> = ["F", "M"]
+        .iter()
+        .flat_map(|q| (1..=3).map(move |i| format!("root.{q}[{i}]")))
+        .collect();
+    assert_eq!(header[header.len() - 6..], reactions[..]);
+    assert_eq!(rows.len(), 3);
+}
+
 #[test]
 fn export_writes_an_fmu_with_the_model_and_its_description() {
     let model = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/models/fmu_static.toml");

@@ -413,22 +413,81 @@ impl BeamModel {
         }
     }
 
+    /// A free-dof increment node by node, [δx; δθ] in global components (held ones 0).
+    pub fn nodal_increments(&self, dx: &[f64]) -> Vec<[f64; 6]> {
+        (0..self.state.x.len())
+            .map(|node| {
+                let mut local = [0.0; 6];
+                for (a, l) in local.iter_mut().enumerate() {
+                    let f = self.free[node][a];
+                    if f != HELD {
+                        *l = dx[f];
+                    }
+                }
+                let dth = self.basis[node] * Vector3::new(local[3], local[4], local[5]);
+                [local[0], local[1], local[2], dth[0], dth[1], dth[2]]
+            })
+            .collect()
+    }
+
     /// state ← state ⊕ dx: x_i += Δu_i, R_i ← exp(Δθ̃_i) R_i.
     pub fn apply(&mut self, dx: &[f64]) {
-        for node in 0..self.state.x.len() {
-            let mut local = [0.0; 6];
-            for (a, l) in local.iter_mut().enumerate() {
-                let f = self.free[node][a];
-                if f != HELD {
-                    *l = dx[f];
-                }
-            }
-            let du = Vector3::new(local[0], local[1], local[2]);
-            let dth = self.basis[node] * Vector3::new(local[3], local[4], local[5]);
-            self.state.x[node] += du;
+        for (node, d) in self.nodal_increments(dx).into_iter().enumerate() {
+            let dth = Vector3::new(d[3], d[4], d[5]);
+            self.state.x[node] += Vector3::new(d[0], d[1], d[2]);
             if dth != Vector3::zeros() {
                 self.state.c[node] = compose(&from_rotation_vector(&dth), &self.state.c[node]);
             }
         }
+    }
+
+    /// The same beam with no support: every node's six dofs free, in global components
+    /// (node i's dofs are 6i..6i + 6), so that its residual and tangent are node-wise.
+    pub fn unconstrained(&self) -> BeamModel {
+        let nodes = self.state.x.len();
+        BeamModel {
+            free: (0..nodes)
+                .map(|i| std::array::from_fn(|a| 6 * i + a))
+                .collect(),
+            basis: vec![Matrix3::identity(); nodes],
+            n_free: 6 * nodes,
+            ..self.clone()
+        }
+    }
+
+    /// The static nodal forces f_int + springs + gravity (as inertial forces) − f_ext of
+    /// every node, [force; moment about the node] in global components: zero at the free
+    /// dofs of an equilibrium, the supports' reactions at the held ones.
+    pub fn nodal_forces(&self) -> Vec<[f64; 6]> {
+        self.unconstrained()
+            .residual(1.0)
+            .chunks_exact(6)
+            .map(|c| std::array::from_fn(|a| c[a]))
+            .collect()
+    }
+
+    /// The section state at element `e`, ξ, in dual numbers whose ε parts are its derivative
+    /// along the nodal increment `dn` ([δx; δθ] per node, global): x_i + ε δx_i and
+    /// R_i ← exp(ε δθ̃_i) R_i (WM parameters of ε δθ are ε δθ to first order).
+    pub fn section_derivative(
+        &self,
+        e: usize,
+        xi: f64,
+        dn: &[[f64; 6]],
+    ) -> SectionState<num_dual::Dual64> {
+        use num_dual::Dual64;
+        let nodes = &self.geometry.elements[e].nodes;
+        let x: Vec<_> = nodes
+            .iter()
+            .map(|&i| Vector3::from_fn(|a, _| Dual64::new(self.state.x[i][a], dn[i][a])))
+            .collect();
+        let c: Vec<_> = nodes
+            .iter()
+            .map(|&i| {
+                let d = Vector3::from_fn(|a, _| Dual64::new(0.0, dn[i][3 + a]));
+                compose(&d, &self.state.c[i].map(Dual64::from_re))
+            })
+            .collect();
+        self.elements[e].section_at_generic(&x, &c, xi)
     }
 }

@@ -45,6 +45,8 @@ pub struct Beam {
     /// For each model load and then each distributed load (file order), its index in the
     /// model's point loads.
     pub loads: Vec<(String, usize)>,
+    /// The named supports (file order) with what they hold: their reaction outputs.
+    pub reactions: Vec<(String, NodeConstraint)>,
 }
 
 /// Relative tolerance for a station to coincide with a node.
@@ -87,10 +89,26 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
         })
         .collect();
 
-    let mut constraints = Vec::new();
+    let mut constraints: Vec<NodeConstraint> = Vec::new();
+    let mut reactions = Vec::new();
     for (i, sup) in model.supports.iter().enumerate() {
         let key = format!("support[{}].at", i + 1);
         let node = node_at(model, &geometry, sup.at.arc_length(length), &key)?;
+        let named = |j: usize| model.supports[j].name.is_some();
+        if let Some(j) = constraints.iter().position(|c| c.node == node) {
+            if named(i) || named(j) {
+                // the reaction would be shared between them in no defined way
+                return Err(model.error(
+                    &key,
+                    format!(
+                        "support[{}] holds the same node as support[{}]: a named support \
+                         (reaction outputs) must be the only one at its node; merge them",
+                        i + 1,
+                        j + 1
+                    ),
+                ));
+            }
+        }
         constraints.push(match &sup.fix {
             Fixity::Clamp => NodeConstraint::clamp(node),
             Fixity::Pin => NodeConstraint::pin(node),
@@ -103,6 +121,9 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
                 NodeConstraint::components(node, held)
             }
         });
+        if let Some(name) = &sup.name {
+            reactions.push((name.clone(), constraints[i].clone()));
+        }
     }
 
     let mut loads = Vec::new();
@@ -198,6 +219,7 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
         sensors,
         strain_points,
         loads: named,
+        reactions,
     })
 }
 

@@ -509,6 +509,14 @@ impl BeamDynamics {
             .collect()
     }
 
+    /// Node-wise dynamic forces M a + gyroscopic + f_int − f_ext (eq. 37–38, global
+    /// components, moments about the node) at (y, ẏ), held nodes included: zero at the free
+    /// dofs of a solution, the supports' reactions at the held ones. Sets the model state.
+    pub fn nodal_forces(&mut self, y: &[f64], ydot: &[f64]) -> Vec<[f64; 6]> {
+        let d = self.decode(y, ydot);
+        self.dynamic_forces(&d)
+    }
+
     /// Sets the model state from y (for outputs).
     pub fn sync(&mut self, y: &[f64]) {
         let zeros = vec![0.0; y.len()];

@@ -507,13 +507,24 @@ impl BeamElement {
 
     /// The section state at ξ ∈ [−1, 1] (position, frame, strains and loads).
     pub fn section_at(&self, s: NodalState<'_>, xi: f64) -> SectionState<f64> {
+        self.section_at_generic(s.x, s.c, xi)
+    }
+
+    /// [`BeamElement::section_at`] for nodal positions `x` and rotations `c` (R_i) in any
+    /// scalar type: with dual numbers, the derivatives along a nodal increment.
+    pub fn section_at_generic<T: RealField + Copy>(
+        &self,
+        x: &[Vector3<T>],
+        c: &[Vector3<T>],
+        xi: f64,
+    ) -> SectionState<T> {
         let (n, d) = lagrange(self.order, xi);
         let dn: Vec<f64> = d.iter().map(|v| v / self.jacobian).collect();
         let zero = vec![Vector3::zeros(); self.x0.len()];
         let eps0 = self
             .raw_state(&self.x0, &self.local_params(&zero), &n, &dn)
             .strain;
-        self.state_at(s.x, &self.local_params(s.c), &n, &dn, &eps0)
+        self.state_at(x, &self.local_params(c), &n, &dn, &eps0)
     }
 }
 

@@ -6,14 +6,23 @@
 //! - `<sensor>.q[1..4]`: unit quaternion (q0 ≥ 0) of the deformed section frame Λ = R R0;
 //! - `<sensor>.x[1..3]`: absolute position;
 //! - `<point>.eps11 … <point>.gamma12`: 3D strain at a section point (engineering shears,
-//!   deformed section frame).
+//!   deformed section frame);
+//! - `<support>.F[1..3]`, `<support>.M[1..3]`: reaction of a named support, the force and
+//!   the moment about its node that the support exerts on the beam, inertial components
+//!   ([`reaction`]).
+//!
+//! [`OutputTracker::linearized`] gives the derivatives of these outputs along a nodal
+//! increment (the static FMU's tangent compliance).
 
 use super::assembly::BeamModel;
 use super::build::{Place, StrainProbe};
 use super::element::lagrange;
-use crate::rotation::{from_matrix, to_quaternion, RotationVectorUnwrapper};
+use super::parts::NodeConstraint;
+use crate::rotation::{
+    axial, from_matrix, rotation_vector_increment, to_quaternion, RotationVectorUnwrapper,
+};
 use crate::section::recovery::to_output_order;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Kinematic outputs at a place.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,6 +77,35 @@ pub fn sensor_names(name: &str, dynamic: bool) -> Vec<String> {
     out
 }
 
+/// Output names of a named support's reaction.
+pub fn reaction_names(name: &str) -> Vec<String> {
+    ["F", "M"]
+        .iter()
+        .flat_map(|q| (1..=3).map(move |i| format!("{name}.{q}[{i}]")))
+        .collect()
+}
+
+/// The reaction of a support from the nodal forces `f` of its node (f_int + inertial −
+/// f_ext, [force; moment], global components): the support supplies what the node's
+/// equation lacks at the dofs it holds, R = P f with P the projection on the held
+/// components of its basis (inertial translations; rotations in `rotation_basis`, e.g. the
+/// two normal to a hinge axis), expressed back in inertial components. At the free dofs f
+/// is zero to the solver's tolerance; the projection drops that residue.
+pub fn reaction(support: &NodeConstraint, f: &[f64; 6]) -> [f64; 6] {
+    let b = &support.rotation_basis;
+    let local = b.transpose() * Vector3::new(f[3], f[4], f[5]);
+    let keep = |a: usize, v: f64| if support.held[a] { v } else { 0.0 };
+    let m = b * Vector3::from_fn(|a, _| keep(3 + a, local[a]));
+    [
+        keep(0, f[0]),
+        keep(1, f[1]),
+        keep(2, f[2]),
+        m[0],
+        m[1],
+        m[2],
+    ]
+}
+
 /// Output names of a strain point.
 pub fn strain_names(name: &str) -> Vec<String> {
     ["eps11", "eps22", "eps33", "gamma23", "gamma13", "gamma12"]
@@ -82,6 +120,7 @@ pub struct OutputTracker {
     dynamic: bool,
     sensors: Vec<(String, Place)>,
     strain_points: Vec<StrainProbe>,
+    reactions: Vec<(String, NodeConstraint)>,
     unwrap: Vec<RotationVectorUnwrapper>,
 }
 
@@ -96,8 +135,20 @@ impl OutputTracker {
             dynamic: false,
             sensors,
             strain_points,
+            reactions: Vec::new(),
             unwrap,
         }
+    }
+
+    /// The same, with the reaction outputs of these named supports (after the strains).
+    pub fn with_reactions(mut self, reactions: Vec<(String, NodeConstraint)>) -> Self {
+        self.reactions = reactions;
+        self
+    }
+
+    /// Whether there are reaction outputs (which need the nodal forces).
+    pub fn has_reactions(&self) -> bool {
+        !self.reactions.is_empty()
     }
 
     /// The same, with the dynamic outputs (v, omega, a) of every sensor.
@@ -127,18 +178,33 @@ impl OutputTracker {
         for p in &self.strain_points {
             names.extend(strain_names(&p.name));
         }
+        for (r, _) in &self.reactions {
+            names.extend(reaction_names(r));
+        }
         names
     }
 
-    /// The outputs at the model's current state; advances the rotation-vector unwrapping,
-    /// so call it at every point of the path, in order.
+    /// The outputs at the model's current static state (reactions from its static nodal
+    /// forces, [`BeamModel::nodal_forces`]); advances the rotation-vector unwrapping, so
+    /// call it at every point of the path, in order.
     pub fn record(&mut self, model: &BeamModel) -> Vec<f64> {
-        self.record_with(model, None)
+        let forces = if self.has_reactions() {
+            model.nodal_forces()
+        } else {
+            Vec::new()
+        };
+        self.record_with(model, None, &forces)
     }
 
     /// [`OutputTracker::record`] with the nodal rates for the dynamic outputs (interpolated
-    /// with the shape functions at the sensor's place, as the velocities of eq. 33).
-    pub fn record_with(&mut self, model: &BeamModel, rates: Option<&NodalRates>) -> Vec<f64> {
+    /// with the shape functions at the sensor's place, as the velocities of eq. 33) and the
+    /// nodal forces of the reactions (one per node; may be empty without reactions).
+    pub fn record_with(
+        &mut self,
+        model: &BeamModel,
+        rates: Option<&NodalRates>,
+        forces: &[[f64; 6]],
+    ) -> Vec<f64> {
         let mut out = Vec::new();
         for ((_, place), unwrap) in self.sensors.iter().zip(&mut self.unwrap) {
             let p = pose(model, place);
@@ -166,6 +232,53 @@ impl OutputTracker {
         }
         for probe in &self.strain_points {
             out.extend(strain(model, probe));
+        }
+        for (_, support) in &self.reactions {
+            out.extend(reaction(support, &forces[support.node]));
+        }
+        out
+    }
+
+    /// The derivatives of the outputs (order of [`OutputTracker::names`]) along the nodal
+    /// increment `dn` ([δx; δθ] per node, global, δθ spatial), with `dforces` the matching
+    /// change of the nodal forces, at the model's current state, which the tracker has
+    /// recorded last. Exact linearizations, by dual numbers through the interpolation
+    /// ([`BeamModel::section_derivative`]), giving δx and the spatial rotation increment δψ
+    /// of the section frame (δΛ Λᵀ = δψ̃):
+    /// - u, x: δx at the place; theta: T(θ)⁻¹ δψ at the continuous θ (the rotation-vector
+    ///   chain rule, [`rotation_vector_increment`]); q: δq = ½ (0, δψ) ⊗ q, i.e.
+    ///   δq₀ = −½ δψ·q⃗, δq⃗ = ½ (q₀ δψ + δψ × q⃗) (Λ ← exp(δψ̃) Λ, Hamilton product);
+    /// - strains: the recovery matrix (linear in ε*) times δε*;
+    /// - reactions: the projection ([`reaction`], linear) of `dforces`.
+    ///
+    /// The rate outputs v, omega, a of a dynamic tracker are not differentiated (0).
+    pub fn linearized(&self, model: &BeamModel, dn: &[[f64; 6]], dforces: &[[f64; 6]]) -> Vec<f64> {
+        let mut out = Vec::new();
+        for ((_, place), unwrap) in self.sensors.iter().zip(&self.unwrap) {
+            let s = model.section_derivative(place.element, place.xi, dn);
+            let frame = s.frame.map(|v| v.re);
+            let dpsi = axial(&(s.frame.map(|v| v.eps) * frame.transpose()));
+            let dx = s.x.map(|v| v.eps);
+            let theta = rotation_vector_increment(&unwrap.theta(), &dpsi);
+            let q = to_quaternion(&from_matrix(&frame));
+            let qv = Vector3::new(q[1], q[2], q[3]);
+            let dqv = (dpsi * q[0] + dpsi.cross(&qv)) * 0.5;
+            out.extend(dx.iter());
+            out.extend(theta.iter());
+            out.push(-0.5 * dpsi.dot(&qv));
+            out.extend(dqv.iter());
+            out.extend(dx.iter());
+            if self.dynamic {
+                out.extend([0.0; 9]);
+            }
+        }
+        for probe in &self.strain_points {
+            let s = model.section_derivative(probe.place.element, probe.place.xi, dn);
+            let de = Vector6::from_fn(|a, _| s.strain[a].eps);
+            out.extend(to_output_order(&probe.recovery.strain_of(&de)));
+        }
+        for (_, support) in &self.reactions {
+            out.extend(reaction(support, &dforces[support.node]));
         }
         out
     }

@@ -165,7 +165,8 @@ fn static_command(
     use beamfmu::beam::{build, equilibrium, output::OutputTracker};
     let model = model::load(path).map_err(|e| e.to_string())?;
     let mut beam = build::build(&model).map_err(|e| e.to_string())?;
-    let tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
+    let tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone())
+        .with_reactions(beam.reactions.clone());
     let mut problem = equilibrium::StaticBeam::new(&mut beam.model, tracker, 0.0);
     let tolerance = model.solver.tolerance;
     let report = if arc_length {

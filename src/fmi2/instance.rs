@@ -354,7 +354,10 @@ pub struct Instance {
     sim: Box<dyn CoSimModel>,
     /// Simulation state right after building with the start parameters (for fmi2Reset).
     pristine: Vec<u8>,
+    /// Parameter values as set (tunable ones pending until the next step).
     params: Vec<f64>,
+    /// Parameter values in effect in the simulation: fixed ones as built, tunable ones as
+    /// last applied ([`Instance::apply_tunables`]).
     built_params: Vec<f64>,
     inputs: Vec<f64>,
     phase: Phase,
@@ -659,10 +662,11 @@ impl Instance {
                 .collect();
             s.params = start.clone();
             s.inputs = start_inputs;
-            if bits_equal(&s.built_params, &start) {
+            if s.fixed_equal(&s.built_params, &start) {
                 let pristine = s.pristine.clone();
                 s.sim.state_from_bytes(&pristine).map_err(Fault::Failed)?;
                 s.apply_inputs();
+                s.apply_tunables(&start).map_err(Fault::Failed)?;
             } else {
                 s.rebuild(&start).map_err(Fault::Failed)?;
             }
@@ -732,13 +736,49 @@ impl Instance {
         Ok(())
     }
 
-    /// Rebuilds if a parameter was set since the last build.
+    /// Rebuilds if a fixed parameter was set since the last build; before the end of
+    /// initialization also applies the tunable ones (after it, they wait for the next step).
     fn ensure_built(&mut self) -> Outcome {
-        if bits_equal(&self.params, &self.built_params) {
-            return Ok(());
+        if !self.fixed_equal(&self.params, &self.built_params) {
+            let p = self.params.clone();
+            self.rebuild(&p).map_err(Fault::Failed)?;
         }
-        let p = self.params.clone();
-        self.rebuild(&p).map_err(Fault::Failed)
+        if self.phase != Phase::StepComplete {
+            let p = self.params.clone();
+            self.apply_tunables(&p).map_err(Fault::Failed)?;
+        }
+        Ok(())
+    }
+
+    /// Whether two parameter vectors agree (bit for bit) in their fixed parameters.
+    fn fixed_equal(&self, a: &[f64], b: &[f64]) -> bool {
+        let fixed = |v: &[f64]| -> Vec<f64> {
+            v.iter()
+                .zip(&self.table.parameters)
+                .filter(|(_, p)| !p.tunable)
+                .map(|(x, _)| *x)
+                .collect()
+        };
+        bits_equal(&fixed(a), &fixed(b))
+    }
+
+    /// Puts the tunable parameters of `values` into effect in the simulation (those that
+    /// differ from the values in effect), for its next solves and steps.
+    fn apply_tunables(&mut self, values: &[f64]) -> Result<(), String> {
+        for (i, p) in self.table.parameters.iter().enumerate() {
+            let v = values[i];
+            if p.tunable && v.to_bits() != self.built_params[i].to_bits() {
+                self.sim.set_parameter(&p.name, v)?;
+                self.built_params[i] = v;
+                self.jacobian = None;
+                self.logger.log(
+                    Fmi2Status::Ok,
+                    "logEvents",
+                    &format!("tunable parameter {} = {v} in effect", p.name),
+                );
+            }
+        }
+        Ok(())
     }
 
     fn variable(&self, vr: u32, kind: &str) -> Result<&variables::Variable, Fault> {
@@ -827,10 +867,16 @@ impl Instance {
                     }
                     Role::Parameter(i) => {
                         s.params[i] = v;
+                        let p = &s.table.parameters[i];
+                        let when = if p.tunable {
+                            "tunable: in effect from the next step"
+                        } else {
+                            "fixed: the model is rebuilt at the end of initialization"
+                        };
                         s.log(
                             Fmi2Status::Ok,
                             "logEvents",
-                            &format!("parameter {} = {v}", s.table.parameters[i].name),
+                            &format!("parameter {} = {v} ({when})", p.name),
                         );
                     }
                     Role::Output(_) => {}
@@ -878,6 +924,10 @@ impl Instance {
                 }
             }
             s.jacobian = None;
+            let pending = s.params.clone();
+            s.apply_tunables(&pending).map_err(|e| {
+                Fault::Rejected(format!("a tunable parameter cannot be applied: {e}"))
+            })?;
             if let Some((i, v)) = s.inputs.iter().enumerate().find(|(_, v)| !v.is_finite()) {
                 s.phase = Phase::StepFailed;
                 s.last_step = Fmi2Status::Discard;
@@ -1083,12 +1133,19 @@ impl Instance {
             2 => Fmi2Status::Discard,
             c => return Err(Fault::Rejected(format!("invalid step status code {c}"))),
         };
-        if !bits_equal(&s.built_parameters, &self.built_params) {
+        if !self.fixed_equal(&s.built_parameters, &self.built_params) {
             self.rebuild(&s.built_parameters).map_err(Fault::Failed)?;
         }
         let before = self.sim.state_to_bytes();
-        if let Err(e) = self.sim.state_from_bytes(&s.simulation) {
+        let in_effect = self.built_params.clone();
+        // the tunable parameters in effect when the state was taken, then its simulation
+        // state (a static equilibrium of those parameters)
+        let restored = self
+            .apply_tunables(&s.built_parameters)
+            .and_then(|()| self.sim.state_from_bytes(&s.simulation));
+        if let Err(e) = restored {
             // keep the instance consistent whatever the simulation did
+            let _ = self.apply_tunables(&in_effect);
             let _ = self.sim.state_from_bytes(&before);
             return Err(Fault::Rejected(format!(
                 "the FMU state's simulation part is invalid: {e}"

@@ -40,6 +40,11 @@ pub trait CoSimModel {
     fn state_from_bytes(&mut self, bytes: &[u8]) -> Result<(), String>;
     /// ∂outputs/∂inputs at the current point (rows: outputs, columns: inputs).
     fn output_input_jacobian(&mut self) -> Result<DMatrix<f64>, String>;
+    /// Sets the tunable parameter `name` (its FMU variable name) for the next steps and
+    /// solves; the state is untouched. None by default.
+    fn set_parameter(&mut self, name: &str, _value: f64) -> Result<(), String> {
+        Err(format!("`{name}` is not a tunable parameter of this model"))
+    }
 }
 
 /// Builds the simulation of a checked model file.
