@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# One-time set-up on a fresh machine: the release build of the beamfmu binary and library,
-# and a local Python virtual environment (.venv) with the FMU tools used by the demos and
-# the FMU compliance tests. Safe to run again.
+# One-time set-up on a fresh machine: system packages (scripts/system-deps.sh: libclang-dev
+# for the Rust importer test), the release build of the beamfmu binary and library, and a
+# local Python virtual environment (.venv) with the FMU tools used by the demos and the FMU
+# compliance tests. Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+bash scripts/system-deps.sh
 
 echo "== cargo build --release"
 cargo build --release --quiet
