@@ -196,15 +196,27 @@ fn errors_name_file_line_and_key_with_status_1() {
 #[test]
 fn static_command_writes_the_load_path_as_csv() {
     // roll-up (tests/models/rollup.toml, λ = 1): the tip returns to the root, θ3 reads 2π
-    let out = std::env::temp_dir().join(format!("beamfmu-rollup-{}.csv", std::process::id()));
-    let status = beamfmu(&[
-        "static",
-        "tests/models/rollup.toml",
-        "--steps",
-        "20",
-        "--out",
-        out.to_str().expect("utf-8 path"),
-    ]);
+    let (header, rows) = csv_of(&["static", "tests/models/rollup.toml", "--steps", "20"]);
+    assert_eq!(header[0], "load_factor");
+    assert_eq!(&header[1..4], ["tip.u[1]", "tip.u[2]", "tip.u[3]"]);
+    let has = |name: &str| header.iter().any(|h| h == name);
+    assert!(has("tip.theta[3]") && has("tip.q[4]") && has("tip.x[1]"));
+    assert_eq!(rows.len(), 21);
+    let last = rows.last().expect("rows");
+    let col = |name: &str| header.iter().position(|h| h == name).expect("column");
+    assert!((last[0] - 1.0).abs() < 1e-12);
+    assert!((last[col("tip.u[1]")] + 10.0).abs() < 1e-5);
+    assert!((last[col("tip.theta[3]")] - 2.0 * std::f64::consts::PI).abs() < 1e-6);
+}
+
+/// Runs `beamfmu ARGS --out FILE` and returns the CSV's header and rows.
+fn csv_of(args: &[&str]) -> (Vec<String>, Vec<Vec<f64>>) {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let out = std::env::temp_dir().join(format!("beamfmu-csv-{}-{k}.csv", std::process::id()));
+    let mut all = args.to_vec();
+    all.extend(["--out", out.to_str().expect("utf-8 path")]);
+    let status = beamfmu(&all);
     assert!(
         status.status.success(),
         "{}",
@@ -212,30 +224,6 @@ fn static_command_writes_the_load_path_as_csv() {
     );
     let text = std::fs::read_to_string(&out).expect("csv written");
     let _ = std::fs::remove_file(&out);
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    assert_eq!(header[0], "load_factor");
-    assert_eq!(&header[1..4], ["tip.u[1]", "tip.u[2]", "tip.u[3]"]);
-    assert!(
-        header.contains(&"tip.theta[3]")
-            && header.contains(&"tip.q[4]")
-            && header.contains(&"tip.x[1]")
-    );
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
-        .collect();
-    assert_eq!(rows.len(), 21);
-    let last = rows.last().expect("rows");
-    let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
-    assert!((last[0] - 1.0).abs() < 1e-12);
-    assert!((last[col("tip.u[1]")] + 10.0).abs() < 1e-5);
-    assert!((last[col("tip.theta[3]")] - 2.0 * std::f64::consts::PI).abs() < 1e-6);
-}
-
-/// The CSV of `path`: header and rows.
-fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).expect("csv written");
-    let _ = std::fs::remove_file(path);
     let mut lines = text.lines();
     let header = lines
         .next()
@@ -253,22 +241,7 @@ fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
 fn static_and_simulate_csv_have_the_reactions_of_named_supports() {
     // the static cantilever (tip load (0, 0, −20) N on 1 m): root.F[3] = λ · 20 N,
     // root.M[2] ≈ −λ · 20 N·m (−x_tip × F, x_tip ≈ (1, 0, −0.02))
-    let out = std::env::temp_dir().join(format!("beamfmu-react-{}.csv", std::process::id()));
-    let o = out.to_str().expect("utf-8 path");
-    let status = beamfmu(&[
-        "static",
-        "tests/models/fmu_static.toml",
-        "--steps",
-        "2",
-        "--out",
-        o,
-    ]);
-    assert!(
-        status.status.success(),
-        "{}",
-        String::from_utf8_lossy(&status.stderr)
-    );
-    let (header, rows) = read_csv(&out);
+    let (header, rows) = csv_of(&["static", "tests/models/fmu_static.toml", "--steps", "2"]);
     let col = |name: &str| header.iter().position(|h| h == name).expect(name);
     for (row, lambda) in rows.iter().zip([0.0, 0.5, 1.0]) {
         assert!((row[0] - lambda).abs() < 1e-12);
@@ -281,22 +254,14 @@ fn static_and_simulate_csv_have_the_reactions_of_named_supports() {
             "{row:?}"
         );
     }
-    let status = beamfmu(&[
+    let (header, rows) = csv_of(&[
         "simulate",
         "fmu/LayeredCantilever/model.toml",
         "--t-end",
         "2e-5",
         "--interval",
         "1e-5",
-        "--out",
-        o,
     ]);
-    assert!(
-        status.status.success(),
-        "{}",
-        String::from_utf8_lossy(&status.stderr)
-    );
-    let (header, rows) = read_csv(&out);
     let reactions: Vec<String> = ["F", "M"]
         .iter()
         .flat_map(|q| (1..=3).map(move |i| format!("root.{q}[{i}]")))
