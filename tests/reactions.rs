@@ -327,3 +327,19 @@ fn dynamic_reaction_derivatives_match_finite_differences_and_are_declared() {
         assert_eq!(deps.len(), if expected { u0.len() } else { 0 }, "{name}");
     }
 }
+
+/// A named support must be the only support at its node (the reaction would be shared in no
+/// defined way): the error names the file's key.
+#[test]
+fn a_named_support_sharing_its_node_is_refused() {
+    let extra = "\n[[support]]\nat = \"root\"\nfix = \"pin\"\n";
+    let model = with_extra("fmu/LayeredCantilever/model.toml", extra);
+    let err = match Simulation::from_model(&model) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        err.contains("support[2].at") && err.contains("same node as support[1]"),
+        "{err}"
+    );
+}

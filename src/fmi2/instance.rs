@@ -743,7 +743,7 @@ impl Instance {
             let p = self.params.clone();
             self.rebuild(&p).map_err(Fault::Failed)?;
         }
-        if self.phase != Phase::StepComplete {
+        if matches!(self.phase, Phase::Instantiated | Phase::Initialization) {
             let p = self.params.clone();
             self.apply_tunables(&p).map_err(Fault::Failed)?;
         }
