@@ -72,10 +72,17 @@ fn the_fmi_crate_runs_the_fmu_like_the_simulation_in_process() {
     let inputs: Vec<u32> = sim.input_names().iter().map(|n| vr(n)).collect();
     let f3 = vr("tip.F[3]");
 
-    // GUID mismatches (a cdylib of other sources) fail here
+    // a GUID mismatch fails here: the cdylib is of other sources than this test (a
+    // CARGO_TARGET_DIR shared by several checkouts holds only the last one built)
     let mut inst = import
         .instantiate_cs("importer", false, false)
-        .expect("the fmi crate instantiates the FMU");
+        .unwrap_or_else(|e| {
+            panic!(
+                "the fmi crate cannot instantiate the FMU ({e}); is {} built from these \
+                 sources?",
+                cdylib().display()
+            )
+        });
     Common::setup_experiment(&mut inst, None, 0.0, None).unwrap();
     Common::enter_initialization_mode(&mut inst).unwrap();
     Common::exit_initialization_mode(&mut inst).unwrap();
