@@ -12,4 +12,5 @@ pub mod rotation;
 pub mod section;
 pub mod simulation;
 pub mod statics;
+pub mod time_law;
 pub mod variables;

@@ -1,21 +1,24 @@
 //! A model file's beam and solver advancing in communication steps: the object the FMU
 //! instance drives and `beamfmu simulate` runs. Inputs are the loads (`<load>.F[i]`,
-//! `<load>.M[i]`, `<dload>.f[i]`, `<dload>.m[i]`), held over a step; outputs refer to the end
-//! of the step (see [`crate::beam::output`]).
+//! `<load>.M[i]`, `<dload>.f[i]`, `<dload>.m[i]`) and the torques of torque-driven revolutes
+//! (`<revolute>.torque`), held over a step (and multiplied by their time laws); outputs
+//! refer to the end of the step (see [`crate::beam::output`]).
 //!
 //! `analysis = "static"`: each step solves the equilibrium under the current inputs, starting
 //! from the previous equilibrium (load continued from the previous inputs to the new ones,
 //! with automatic step cutting). `analysis = "dynamic"`: Radau IIA (2 or 3 stages) with the
-//! fixed internal step dt: a step of h takes ⌈h/dt⌉ equal sub-steps, starting at rest with
-//! the loads at their input values (applied suddenly at t = 0). On failure the state is left
-//! at the previous point.
+//! fixed internal step dt: a step of h takes ⌈h/dt⌉ equal sub-steps, starting from the
+//! model's `[initial]` conditions (default: at rest in the reference configuration) with the
+//! loads at their input values (applied suddenly at t = 0). On failure the state is left at
+//! the previous point.
 
 use crate::beam::assembly::{BeamModel, BeamState};
 use crate::beam::build::build;
 use crate::beam::dynamics::BeamDynamics;
 use crate::beam::equilibrium::{evaluation, newton};
+use crate::beam::initial::{initial_velocities, massless_dof, static_equilibrium};
 use crate::beam::output::OutputTracker;
-use crate::model::{Analysis, Integrator as Scheme, Model, ModelError};
+use crate::model::{Analysis, Integrator as Scheme, Model, ModelError, RevoluteDrive};
 use crate::radau::ImplicitSystem;
 use crate::radau::{Integrator, Options, Snapshot, Stages, StepMode};
 use crate::statics::{Evaluation, LoadStepping, ProblemError, StaticProblem};
@@ -60,8 +63,8 @@ enum Engine {
 /// A beam with its solver, stepping in time.
 pub struct Simulation {
     engine: Engine,
-    /// For each model load (then distributed load), its index in the beam's point loads.
-    loads: Vec<(String, usize)>,
+    /// Where the inputs go.
+    ports: Ports,
     analysis: Analysis,
     tolerance: f64,
     dt: f64,
@@ -77,7 +80,7 @@ impl Simulation {
     /// at their start values). The initial outputs are those of the unloaded reference
     /// state; call [`Simulation::advance`] with h = 0 to apply the start loads in statics.
     pub fn from_model(model: &Model) -> Result<Simulation, ModelError> {
-        let beam = build(model)?;
+        let mut beam = build(model)?;
         let mut input_names = Vec::new();
         let mut inputs = Vec::new();
         for l in &model.loads {
@@ -96,8 +99,27 @@ impl Simulation {
                 }
             }
         }
+        for (r, (name, _, _)) in model
+            .revolutes
+            .iter()
+            .filter(|r| matches!(r.drive, RevoluteDrive::Torque(_)))
+            .zip(&beam.torques)
+        {
+            if let RevoluteDrive::Torque(start) = r.drive {
+                input_names.push(format!("{name}.torque"));
+                inputs.push(start);
+            }
+        }
+        let ports = Ports {
+            loads: beam.loads.iter().map(|(_, i)| *i).collect(),
+            torques: beam.torques.iter().map(|(_, i, a)| (*i, *a)).collect(),
+        };
         let analysis = model.solver.analysis;
         let dt = model.solver.dt.unwrap_or(f64::INFINITY);
+        if analysis == Analysis::Dynamic {
+            ports.apply(&mut beam.model, &inputs);
+            start_dynamics(model, &mut beam)?;
+        }
         let mut tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
         let beam_state = beam.model.state().clone();
         let outputs = tracker.record(&beam.model);
@@ -111,9 +133,9 @@ impl Simulation {
                     ));
                 }
                 tracker = tracker.dynamic();
-                let mut system = BeamDynamics::new(beam.model);
-                set_loads(system.model_mut(), &beam.loads, &inputs);
-                let y0 = system.rest_state();
+                let velocities = initial_velocities(&beam.model, &model.initial);
+                let system = BeamDynamics::new(beam.model);
+                let y0 = system.initial_state(&velocities);
                 let options = Options {
                     stages: match model.solver.integrator {
                         Scheme::Radau2 => Stages::Two,
@@ -135,7 +157,7 @@ impl Simulation {
         let zero = vec![0.0; inputs.len()];
         let mut sim = Simulation {
             engine,
-            loads: beam.loads,
+            ports,
             analysis,
             tolerance: model.solver.tolerance,
             dt,
@@ -210,7 +232,7 @@ impl Simulation {
             )));
         }
         match self.analysis {
-            Analysis::Static => self.static_step()?,
+            Analysis::Static => self.static_step(h)?,
             Analysis::Dynamic => self.dynamic_step(h)?,
         }
         self.state.time += h;
@@ -222,11 +244,8 @@ impl Simulation {
         let Engine::Dynamic(integ) = &mut self.engine else {
             return Err(SimulationError("not a dynamic simulation".into()));
         };
-        set_loads(
-            integ.system_mut().model_mut(),
-            &self.loads,
-            &self.state.inputs,
-        );
+        self.ports
+            .apply(integ.system_mut().model_mut(), &self.state.inputs);
         let t_end = self.state.time + h;
         if h > 0.0 {
             if let Err(e) = integ.advance_to(t_end) {
@@ -247,10 +266,10 @@ impl Simulation {
     /// Outputs of the dynamic state (positions from y, rates from y and ẏ).
     fn record(&mut self) {
         if let Engine::Dynamic(integ) = &mut self.engine {
-            let y = integ.y().to_vec();
+            let (t, y) = (integ.t(), integ.y().to_vec());
             let ydot = integ.ydot().to_vec();
             let system = integ.system_mut();
-            system.sync(&y);
+            system.sync(t, &y);
             let vel = system.velocities(&y);
             let acc = system.accelerations(&ydot);
             let rates: Vec<_> = vel
@@ -287,7 +306,7 @@ impl Simulation {
         let y = integ.y().to_vec();
         let n = y.len();
         let system = integ.system_mut();
-        set_loads(system.model_mut(), &self.loads, &self.state.inputs);
+        self.ports.apply(system.model_mut(), &self.state.inputs);
         let zero = vec![0.0; n];
         let mut g0 = vec![0.0; n];
         system
@@ -349,8 +368,9 @@ impl Simulation {
         let Engine::Dynamic(integ) = &mut self.engine else {
             return Vec::new();
         };
+        let t = integ.t();
         let system = integ.system_mut();
-        system.sync(y);
+        system.sync(t, y);
         let vel = system.velocities(y);
         let acc = system.accelerations(ydot);
         let rates: Vec<_> = vel
@@ -395,9 +415,9 @@ impl Simulation {
                     return Ok(j);
                 };
                 let system = integ.system_mut();
-                set_loads(system.model_mut(), &self.loads, &u);
+                self.ports.apply(system.model_mut(), &u);
                 let r = system.residual(rates.t, &rates.y, &zero, gs);
-                set_loads(system.model_mut(), &self.loads, &u0);
+                self.ports.apply(system.model_mut(), &u0);
                 r.map_err(|e| SimulationError(format!("residual at the current state: {e}")))?;
             }
             let dg = DVector::from_iterator(n, (0..n).map(|i| (g[0][i] - g[1][i]) / (2.0 * d)));
@@ -414,8 +434,12 @@ impl Simulation {
     }
 
     /// Equilibrium under the current inputs, continued from the last solved inputs.
-    fn static_step(&mut self) -> Result<(), SimulationError> {
-        if self.state.inputs == self.state.solved_inputs && self.state.time > 0.0 {
+    fn static_step(&mut self, h: f64) -> Result<(), SimulationError> {
+        let Engine::Static(model) = &mut self.engine else {
+            return Err(SimulationError("not a static simulation".into()));
+        };
+        let steady = !model.depends_on_time() || h == 0.0;
+        if self.state.inputs == self.state.solved_inputs && self.state.time > 0.0 && steady {
             // the equilibrium under these inputs is the current state
             return Ok(());
         }
@@ -425,9 +449,10 @@ impl Simulation {
         };
         let mut problem = Continuation {
             model,
-            loads: &self.loads,
+            ports: &self.ports,
             from: &self.state.solved_inputs,
             to: &self.state.inputs,
+            times: (self.state.time, self.state.time + h),
         };
         problem.model.set_state(before.clone());
         let stepping = LoadStepping {
@@ -583,23 +608,75 @@ struct ConsistentRates {
     ydot: Vec<f64>,
 }
 
-/// Sets the model's load values from an input vector (6 per load, file order).
-fn set_loads(model: &mut BeamModel, loads: &[(String, usize)], values: &[f64]) {
-    let point = model.loads_mut();
-    for (k, (_, index)) in loads.iter().enumerate() {
-        let v = &values[6 * k..6 * k + 6];
-        point[*index].force = Vector3::new(v[0], v[1], v[2]);
-        point[*index].moment = Vector3::new(v[3], v[4], v[5]);
+/// Where the inputs go: 6 per load (force, moment; file order, distributed loads after
+/// the point loads), then one per torque-driven revolute (its point load's moment is the
+/// torque times the axis).
+#[derive(Clone, Debug)]
+struct Ports {
+    /// Point-load index of each load.
+    loads: Vec<usize>,
+    /// Point-load index and unit axis of each torque.
+    torques: Vec<(usize, Vector3<f64>)>,
+}
+
+impl Ports {
+    /// Sets the model's load values from an input vector.
+    fn apply(&self, model: &mut BeamModel, values: &[f64]) {
+        let point = model.loads_mut();
+        for (k, index) in self.loads.iter().enumerate() {
+            let v = &values[6 * k..6 * k + 6];
+            point[*index].force = Vector3::new(v[0], v[1], v[2]);
+            point[*index].moment = Vector3::new(v[3], v[4], v[5]);
+        }
+        let first = 6 * self.loads.len();
+        for (k, (index, axis)) in self.torques.iter().enumerate() {
+            point[*index].moment = axis * values[first + k];
+        }
     }
 }
 
-/// The loads continued linearly from the inputs `from` (λ = 0) to `to` (λ = 1):
-/// r(x, λ) = f_int(x) − f_ext(x; from + λ (to − from)).
+/// Prepares the beam for time integration: the check that every free dof has mass, and the
+/// static equilibrium of `[initial] static_equilibrium` (loads at their start values, t = 0).
+fn start_dynamics(model: &Model, beam: &mut crate::beam::build::Beam) -> Result<(), ModelError> {
+    if let Some((node, dof)) = massless_dof(&beam.model) {
+        let component = ["u1", "u2", "u3", "theta1", "theta2", "theta3"][dof];
+        let why = "a dynamic analysis needs mass on every free dof: attach a [[rigid_body]] \
+                   with mass (and inertia for free rotations), or hold the dof";
+        return Err(match beam.joint_nodes.iter().position(|&n| n == node) {
+            Some(j) => model.error(
+                &format!("node[{}]", j + 1),
+                format!(
+                    "node `{}` has no mass on its free dof {component}: {why}",
+                    model.nodes[j].name
+                ),
+            ),
+            None => model.error(
+                "beam.section",
+                format!("beam node {node} has no mass on its free dof {component}: {why}"),
+            ),
+        });
+    }
+    if model.initial.static_equilibrium {
+        static_equilibrium(&mut beam.model, model.solver.tolerance).map_err(|e| {
+            model.error(
+                "initial.static_equilibrium",
+                format!("the static equilibrium at t = 0 was not found: {e}"),
+            )
+        })?;
+    }
+    Ok(())
+}
+
+/// The loads continued linearly from the inputs `from` (λ = 0, time t0) to `to` (λ = 1, time
+/// t1), the time laws and drives following t = t0 + λ (t1 − t0):
+/// r(x, λ) = f_int(x, t) − f_ext(x; from + λ (to − from), t). The reference load (∂r/∂λ
+/// scale) is the secant f_ext(to, t1) − f_ext(from, t0) at the current state.
 struct Continuation<'a> {
     model: &'a mut BeamModel,
-    loads: &'a [(String, usize)],
+    ports: &'a Ports,
     from: &'a [f64],
     to: &'a [f64],
+    times: (f64, f64),
 }
 
 impl StaticProblem for Continuation<'_> {
@@ -610,16 +687,26 @@ impl StaticProblem for Continuation<'_> {
     }
 
     fn evaluate(&mut self, lambda: f64) -> Result<Evaluation, ProblemError> {
-        let delta: Vec<f64> = self.to.iter().zip(self.from).map(|(b, a)| b - a).collect();
-        set_loads(self.model, self.loads, &delta);
-        let load = self.model.external_vector();
+        let (t0, t1) = self.times;
+        let mut external = |inputs: &[f64], t: f64| {
+            self.ports.apply(self.model, inputs);
+            self.model.set_time(t);
+            self.model.external_vector()
+        };
+        let start = external(self.from, t0);
+        let load: Vec<f64> = external(self.to, t1)
+            .iter()
+            .zip(&start)
+            .map(|(b, a)| b - a)
+            .collect();
         let current: Vec<f64> = self
             .from
             .iter()
-            .zip(&delta)
-            .map(|(a, d)| a + lambda * d)
+            .zip(self.to)
+            .map(|(a, b)| a + lambda * (b - a))
             .collect();
-        set_loads(self.model, self.loads, &current);
+        self.ports.apply(self.model, &current);
+        self.model.set_time(t0 + lambda * (t1 - t0));
         let lin = self.model.linearize(1.0);
         evaluation(lin.residual, lin.tangent, load)
     }

@@ -273,8 +273,8 @@ name = "tip"
 at = "tip"
 "#;
     let mut a = beam_from(layered);
-    let c = a.section.stiffness;
-    let mm = a.section.mass;
+    let section = a.section.clone().expect("a beam section");
+    let (c, mm) = (section.stiffness, section.mass);
     assert!(
         c[(0, 1)].abs() > 1e-3 * (c[(0, 0)] * c[(1, 1)]).sqrt(),
         "coupled"

@@ -7,7 +7,8 @@
 
 use super::element::{BeamElement, NodalState, SectionState};
 use super::geometry::BeamGeometry;
-use super::parts::{NodeConstraint, PointLoad, RigidBodyPart, SpringPart};
+use super::parts::{DrivePart, NodeConstraint, PointLoad, RigidBodyPart};
+use super::spring::{EndState, SpringPart};
 use crate::rotation::{compose, from_rotation_vector, rotation_matrix, skew};
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{Matrix3, Vector3};
@@ -36,6 +37,10 @@ pub struct BeamModel {
     pub(crate) springs: Vec<SpringPart>,
     /// Gravitational acceleration (inertial).
     pub(crate) gravity: Vector3<f64>,
+    /// Driven joints: nodes whose rotation is a function of time.
+    pub(crate) drives: Vec<DrivePart>,
+    /// The time of the loads' time laws and of the drives.
+    time: f64,
     state: BeamState,
 }
 
@@ -60,7 +65,9 @@ pub(crate) type FollowerBlock = (usize, Matrix3<f64>, Matrix3<f64>);
 
 impl BeamModel {
     /// Assembles `elements` (one per geometry element) with the supports and loads. A node
-    /// may appear in several constraints: the held components are united (the last basis wins).
+    /// may appear in several constraints: the held components are united, the rotation basis
+    /// is that of the last constraint holding a rotation (see [`NodeConstraint::merged`] for
+    /// a checked union). The geometry's nodes beyond the elements' are joint nodes.
     pub fn new(
         geometry: BeamGeometry,
         elements: Vec<BeamElement>,
@@ -74,7 +81,9 @@ impl BeamModel {
             for (h, &v) in held[c.node].iter_mut().zip(&c.held) {
                 *h |= v;
             }
-            basis[c.node] = c.rotation_basis;
+            if c.held[3..].iter().any(|&h| h) {
+                basis[c.node] = c.rotation_basis;
+            }
         }
         let mut free = vec![[HELD; 6]; n];
         let mut next = 0;
@@ -100,7 +109,88 @@ impl BeamModel {
             bodies: Vec::new(),
             springs: Vec::new(),
             gravity: Vector3::zeros(),
+            drives: Vec::new(),
+            time: 0.0,
             state,
+        }
+    }
+
+    /// Adds driven joints (their nodes' rotation dofs must be held).
+    pub fn set_drives(&mut self, drives: Vec<DrivePart>) {
+        self.drives = drives;
+        self.apply_drives();
+    }
+
+    /// The time of the time laws and drives.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Sets the time: the loads' time laws and the driven rotations follow it.
+    pub fn set_time(&mut self, t: f64) {
+        self.time = t;
+        self.apply_drives();
+    }
+
+    /// Whether the model depends on time (time laws or drives).
+    pub fn depends_on_time(&self) -> bool {
+        !self.drives.is_empty() || self.loads.iter().any(|l| l.time.is_some())
+    }
+
+    /// Sets the driven nodes' rotations to their values at the current time.
+    fn apply_drives(&mut self) {
+        for d in &self.drives {
+            self.state.c[d.node] = d.rotation(self.time);
+        }
+    }
+
+    /// The end states of spring `sp` at the current positions and rotations, with the nodal
+    /// velocities `rates` (v, ω per node; none: at rest). A ground end sits at the other
+    /// end's reference position.
+    pub(crate) fn spring_ends(
+        &self,
+        sp: &SpringPart,
+        rates: Option<(&[Vector3<f64>], &[Vector3<f64>])>,
+    ) -> (EndState<f64>, EndState<f64>) {
+        let zero = Vector3::zeros();
+        let end = |n: usize| EndState {
+            x: self.state.x[n],
+            c: self.state.c[n],
+            v: rates.map_or(zero, |r| r.0[n]),
+            w: rates.map_or(zero, |r| r.1[n]),
+        };
+        let a = match sp.a {
+            Some(n) => end(n),
+            None => EndState {
+                x: self.geometry.nodes[sp.b],
+                c: zero,
+                v: zero,
+                w: zero,
+            },
+        };
+        (a, end(sp.b))
+    }
+
+    /// Scatters a spring's end forces [f_a, m_a, f_b, m_b] to node-wise 6-vectors.
+    pub(crate) fn spring_nodes(sp: &SpringPart, f: &[f64; 12]) -> [(Option<usize>, [f64; 6]); 2] {
+        let half = |k: usize| -> [f64; 6] { std::array::from_fn(|i| f[6 * k + i]) };
+        [(sp.a, half(0)), (Some(sp.b), half(1))]
+    }
+
+    /// The static spring stiffness ∂f/∂(u, θ) as free-dof triplets.
+    pub(crate) fn spring_stiffness(&self, out: &mut Vec<FreeTriplet>) {
+        for sp in &self.springs {
+            let (a, b) = self.spring_ends(sp, None);
+            let (kt, _) = sp.tangents(&a, &b);
+            let nodes = [sp.a, Some(sp.b)];
+            for (kr, nr) in nodes.iter().enumerate() {
+                for (kc, nc) in nodes.iter().enumerate() {
+                    if let (Some(nr), Some(nc)) = (nr, nc) {
+                        let block = nalgebra::Matrix6::from_fn(|i, j| kt[(6 * kr + i, 6 * kc + j)]);
+                        self.push_block(*nr, *nc, &block, out);
+                    }
+                }
+            }
         }
     }
 
@@ -117,25 +207,23 @@ impl BeamModel {
         1e-12 * (x_max + self.geometry.length + 1.0)
     }
 
-    /// Adds springs to the ground.
+    /// Adds springs (between nodes or to the ground).
     pub fn set_springs(&mut self, springs: Vec<SpringPart>) {
         self.springs = springs;
     }
 
     /// Spring forces (static: no velocity) added to `r`, and with `tangent` their stiffness.
     fn add_springs(&self, r: &mut [f64], triplets: Option<&mut Vec<FreeTriplet>>) {
-        let zero = Vector3::zeros();
         for sp in &self.springs {
-            let n = sp.node;
-            let u = self.state.x[n] - self.geometry.nodes[n];
-            let f = sp.forces(&u, &self.state.c[n], &zero, &zero);
-            self.scatter(n, &f, r);
+            let (a, b) = self.spring_ends(sp, None);
+            for (node, f) in Self::spring_nodes(sp, &sp.forces(&a, &b)) {
+                if let Some(n) = node {
+                    self.scatter(n, &f, r);
+                }
+            }
         }
         if let Some(t) = triplets {
-            for sp in &self.springs {
-                let k = nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::from(sp.stiffness));
-                self.push_block(sp.node, sp.node, &k, t);
-            }
+            self.spring_stiffness(t);
         }
     }
 
@@ -230,9 +318,10 @@ impl BeamModel {
         &self.state
     }
 
-    /// Replaces the nodal state.
+    /// Replaces the nodal state (the driven nodes keep their prescribed rotations).
     pub fn set_state(&mut self, s: BeamState) {
         self.state = s;
+        self.apply_drives();
     }
 
     /// The point loads (their values may be changed between evaluations).
@@ -271,13 +360,18 @@ impl BeamModel {
         }
     }
 
-    /// External nodal loads at λ = 1 (6 per node), and for follower loads their derivative
-    /// blocks ∂f/∂θ_node (3×3 for the force and the moment rows).
+    /// External nodal loads at λ = 1 (6 per node) at the current time, and for follower
+    /// loads their derivative blocks ∂f/∂θ_node (3×3 for the force and the moment rows).
     pub(crate) fn external(&self) -> (Vec<[f64; 6]>, Vec<FollowerBlock>) {
         let mut f = vec![[0.0; 6]; self.state.x.len()];
         let mut d = Vec::new();
         for load in &self.loads {
-            for &(node, w) in &load.nodes {
+            let s = load.factor(self.time);
+            if s == 0.0 {
+                continue;
+            }
+            for &(node, weight) in &load.nodes {
+                let w = s * weight;
                 let (force, moment) = if load.follower {
                     let r = rotation_matrix(&self.state.c[node]);
                     let (fr, mr) = (r * load.force * w, r * load.moment * w);

@@ -1,14 +1,16 @@
 //! From a checked model file to the assembled beam: reference geometry, section properties
-//! (VAM analysis or given matrices), supports, loads, sensor stations and strain points.
-//! Errors name the model file's line and key.
+//! (VAM analysis or given matrices), joint nodes, supports and revolute joints, loads,
+//! rigid bodies, springs, sensor stations and strain points. Errors name the model file's
+//! line and key.
 
 use super::assembly::BeamModel;
 use super::element::{gauss_legendre, lagrange, BeamElement, Quadrature};
 use super::geometry::{self, BeamGeometry, ReferenceLine, Twist};
-use super::parts::{NodeConstraint, PointLoad, RigidBodyPart, SpringPart};
-use crate::model::{self, Dof, Fixity, Model, ModelError, SectionSource};
+use super::parts::{DrivePart, NodeConstraint, PointLoad, RigidBodyPart};
+use super::spring::SpringPart;
+use crate::model::{self, Dof, Fixity, Model, ModelError, RevoluteDrive, SectionSource, Station};
 use crate::section::{analyze, RecoveryPoint, SectionAnalysis, SectionProperties};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// A place on the beam: an element and the element coordinate ξ ∈ [−1, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,6 +21,20 @@ pub struct Place {
     pub xi: f64,
     /// Arc length.
     pub s: f64,
+}
+
+/// Where a sensor is: a place on the beam, or a joint node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SensorPlace {
+    /// On the beam, interpolated.
+    Beam(Place),
+    /// At a joint node: its global index and reference frame.
+    Node {
+        /// Global node index.
+        node: usize,
+        /// The node's reference frame (columns).
+        frame: Matrix3<f64>,
+    },
 }
 
 /// A strain point ready for recovery.
@@ -36,26 +52,281 @@ pub struct StrainProbe {
 pub struct Beam {
     /// The assembled model (state at the reference configuration).
     pub model: BeamModel,
-    /// Properties of the beam's section.
-    pub section: SectionProperties,
+    /// Properties of the beam's section (none without a beam: joint nodes only).
+    pub section: Option<SectionProperties>,
     /// Sensors: name and place.
-    pub sensors: Vec<(String, Place)>,
+    pub sensors: Vec<(String, SensorPlace)>,
     /// Strain points.
     pub strain_points: Vec<StrainProbe>,
     /// For each model load and then each distributed load (file order), its index in the
     /// model's point loads.
     pub loads: Vec<(String, usize)>,
+    /// For each torque-driven revolute (file order): its name, the index of its point load
+    /// (a moment about the axis) and the unit axis.
+    pub torques: Vec<(String, usize, Vector3<f64>)>,
+    /// For each `[[node]]` (file order), its global node index.
+    pub joint_nodes: Vec<usize>,
 }
 
 /// Relative tolerance for a station to coincide with a node.
 const AT_NODE: f64 = 1e-9;
 
-/// Builds the beam of `model` (which must have a `[beam]`), with its `quadrature` setting.
+/// Builds the beam of `model` (its `[beam]`, if any, with its `quadrature` setting) and the
+/// joint nodes, which follow the beam's nodes.
 pub fn build(model: &Model) -> Result<Beam, ModelError> {
-    let spec = model
-        .beam
-        .as_ref()
-        .ok_or_else(|| model.error("beam", "the model has no [beam] table"))?;
+    let (mut geometry, elements, section, analysis) = match &model.beam {
+        Some(spec) => beam_elements(model, spec)?,
+        None if model.nodes.is_empty() => {
+            return Err(model.error(
+                "beam",
+                "the model has no [beam] table and no [[node]]: nothing to analyse",
+            ))
+        }
+        None => (
+            BeamGeometry {
+                nodes: Vec::new(),
+                elements: Vec::new(),
+                length: 0.0,
+            },
+            Vec::new(),
+            None,
+            None,
+        ),
+    };
+    let length = geometry.length;
+    let first_joint = geometry.nodes.len();
+    geometry
+        .nodes
+        .extend(model.nodes.iter().map(|n| Vector3::from(n.position)));
+    let joint_nodes: Vec<usize> = (first_joint..geometry.nodes.len()).collect();
+    let node_of = |station: Station, key: &str| -> Result<usize, ModelError> {
+        match station.arc_length(length) {
+            Some(s) => node_at(model, &geometry, s, key),
+            None => match station {
+                Station::Node(i) => Ok(first_joint + i),
+                _ => unreachable!("stations without arc length are joint nodes"),
+            },
+        }
+    };
+    let frame_of = |node: usize| match node.checked_sub(first_joint) {
+        Some(i) => model.nodes[i].frame,
+        None => node_frame(&geometry, node),
+    };
+    let on_beam = |station: Station, key: &str| -> Result<f64, ModelError> {
+        station
+            .arc_length(length)
+            .ok_or_else(|| model.error(key, "must be a station on the beam"))
+    };
+
+    let mut constraints: Vec<(NodeConstraint, String)> = Vec::new();
+    let mut add_constraint = |c: NodeConstraint, key: String| -> Result<(), ModelError> {
+        match constraints.iter_mut().find(|(d, _)| d.node == c.node) {
+            Some((d, first)) => {
+                *d = d.merged(&c).ok_or_else(|| {
+                    model.error(
+                        &key,
+                        format!(
+                            "holds rotations of the node of {first} in another basis: the \
+                             two cannot be combined on one node"
+                        ),
+                    )
+                })?;
+            }
+            None => constraints.push((c, key)),
+        }
+        Ok(())
+    };
+    for (i, sup) in model.supports.iter().enumerate() {
+        let key = format!("support[{}].at", i + 1);
+        let node = node_of(sup.at, &key)?;
+        let c = match &sup.fix {
+            Fixity::Clamp => NodeConstraint::clamp(node),
+            Fixity::Pin => NodeConstraint::pin(node),
+            Fixity::Hinge { axis } => NodeConstraint::hinge(node, &Vector3::from(*axis)),
+            Fixity::Dofs(list) => {
+                let mut held = [false; 6];
+                for d in list {
+                    held[dof_index(*d)] = true;
+                }
+                NodeConstraint::components(node, held)
+            }
+        };
+        add_constraint(c, key)?;
+    }
+
+    let mut loads = Vec::new();
+    let mut named = Vec::new();
+    for (i, l) in model.loads.iter().enumerate() {
+        let key = format!("load[{}].at", i + 1);
+        let nodes = match l.at {
+            Station::Node(j) => vec![(first_joint + j, 1.0)],
+            s => shared_by_nodes(
+                &geometry,
+                place_at(model, &geometry, on_beam(s, &key)?, &key)?,
+            ),
+        };
+        named.push((l.name.clone(), loads.len()));
+        loads.push(PointLoad {
+            nodes,
+            force: Vector3::from(l.force),
+            moment: Vector3::from(l.moment),
+            follower: l.follower,
+            time: l.time.clone(),
+        });
+    }
+
+    for (i, l) in model.distributed_loads.iter().enumerate() {
+        let key = format!("distributed_load[{}]", i + 1);
+        named.push((l.name.clone(), loads.len()));
+        loads.push(PointLoad {
+            nodes: span_weights(
+                &geometry,
+                on_beam(l.from, &format!("{key}.from"))?,
+                on_beam(l.to, &format!("{key}.to"))?,
+            ),
+            force: Vector3::from(l.force),
+            moment: Vector3::from(l.moment),
+            follower: l.follower,
+            time: l.time.clone(),
+        });
+    }
+
+    let mut drives: Vec<DrivePart> = Vec::new();
+    let mut torques = Vec::new();
+    for (i, r) in model.revolutes.iter().enumerate() {
+        let key = format!("revolute[{}].at", i + 1);
+        let node = node_of(r.at, &key)?;
+        let axis = Vector3::from(r.axis);
+        let driven = matches!(r.drive, RevoluteDrive::Speed(_));
+        if driven && drives.iter().any(|d| d.node == node) {
+            return Err(model.error(&key, "the node is driven by another revolute already"));
+        }
+        add_constraint(NodeConstraint::revolute(node, &axis, driven), key.clone())?;
+        match r.drive {
+            RevoluteDrive::Free => {}
+            RevoluteDrive::Speed(speed) => drives.push(DrivePart {
+                node,
+                axis,
+                speed,
+                law: r.time.clone(),
+            }),
+            RevoluteDrive::Torque(torque) => {
+                torques.push((r.name.clone(), loads.len(), axis));
+                loads.push(PointLoad {
+                    nodes: vec![(node, 1.0)],
+                    force: Vector3::zeros(),
+                    moment: axis * torque,
+                    follower: false,
+                    time: r.time.clone(),
+                });
+            }
+        }
+    }
+
+    let mut sensors = Vec::new();
+    for (i, s) in model.sensors.iter().enumerate() {
+        let key = format!("sensor[{}].at", i + 1);
+        let place = match s.at {
+            Station::Node(j) => SensorPlace::Node {
+                node: first_joint + j,
+                frame: model.nodes[j].frame,
+            },
+            at => SensorPlace::Beam(place_at(model, &geometry, on_beam(at, &key)?, &key)?),
+        };
+        sensors.push((s.name.clone(), place));
+    }
+
+    let mut strain_points = Vec::new();
+    if let Some(spec) = &model.beam {
+        for (i, p) in model.strain_points.iter().enumerate() {
+            let key = format!("strain_point[{}]", i + 1);
+            if p.section != spec.section {
+                return Err(model.error(
+                    &format!("{key}.section"),
+                    "the strain point's section must be the beam's section (one section per beam)",
+                ));
+            }
+            let an = analysis.as_ref().ok_or_else(|| {
+                model.error(
+                    &key,
+                    "strain recovery needs a meshed section, not given matrices",
+                )
+            })?;
+            let recovery = an
+                .recovery_point([p.x2, p.x3])
+                .map_err(|e| model.error(&format!("{key}.x2"), e.to_string()))?;
+            strain_points.push(StrainProbe {
+                name: p.name.clone(),
+                place: place_at(model, &geometry, p.s, &format!("{key}.s"))?,
+                recovery,
+            });
+        }
+    }
+
+    let mut bodies = Vec::new();
+    for (i, b) in model.rigid_bodies.iter().enumerate() {
+        let node = node_of(b.at, &format!("rigid_body[{}].at", i + 1))?;
+        bodies.push(RigidBodyPart::new(
+            node,
+            b.mass,
+            Matrix3::from_fn(|r, c| b.inertia[r][c]),
+            Vector3::from(b.offset),
+            frame_of(node),
+        ));
+    }
+    let mut springs = Vec::new();
+    for (i, sp) in model.springs.iter().enumerate() {
+        let key = format!("spring[{}]", i + 1);
+        let first = node_of(sp.at, &format!("{key}.at"))?;
+        let (a, b) = match sp.to {
+            Some(to) => {
+                let second = node_of(to, &format!("{key}.to"))?;
+                if second == first {
+                    return Err(model.error(
+                        &format!("{key}.to"),
+                        "is the node of `at`: a spring joins two different nodes",
+                    ));
+                }
+                (Some(first), second)
+            }
+            None => (None, first),
+        };
+        springs.push(SpringPart {
+            a,
+            b,
+            frame: sp.frame,
+            offset: a.map_or(Vector3::zeros(), |a| geometry.nodes[b] - geometry.nodes[a]),
+            stiffness: sp.stiffness,
+            damping: sp.damping,
+        });
+    }
+    let constraints: Vec<NodeConstraint> = constraints.into_iter().map(|(c, _)| c).collect();
+    let mut beam_model = BeamModel::new(geometry, elements, &constraints, loads);
+    beam_model.set_inertia_parts(bodies, Vector3::from(model.solver.gravity));
+    beam_model.set_springs(springs);
+    beam_model.set_drives(drives);
+
+    Ok(Beam {
+        model: beam_model,
+        section,
+        sensors,
+        strain_points,
+        loads: named,
+        torques,
+        joint_nodes,
+    })
+}
+
+/// The beam's elements, geometry and section of a `[beam]`.
+type BeamParts = (
+    BeamGeometry,
+    Vec<BeamElement>,
+    Option<SectionProperties>,
+    Option<SectionAnalysis>,
+);
+
+/// Discretizes the `[beam]` and makes its elements on its section.
+fn beam_elements(model: &Model, spec: &model::Beam) -> Result<BeamParts, ModelError> {
     let quadrature = if spec.full_quadrature {
         Quadrature::Full
     } else {
@@ -69,8 +340,6 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
         &twist(spec.twist.as_ref()),
     )
     .map_err(|e| model.error(&format!("beam.{}", e.key()), e.to_string()))?;
-    let length = geometry.length;
-
     let (properties, analysis) = section_properties(model, spec.section)?;
     let elements = geometry
         .elements
@@ -86,119 +355,7 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
             )
         })
         .collect();
-
-    let mut constraints = Vec::new();
-    for (i, sup) in model.supports.iter().enumerate() {
-        let key = format!("support[{}].at", i + 1);
-        let node = node_at(model, &geometry, sup.at.arc_length(length), &key)?;
-        constraints.push(match &sup.fix {
-            Fixity::Clamp => NodeConstraint::clamp(node),
-            Fixity::Pin => NodeConstraint::pin(node),
-            Fixity::Hinge { axis } => NodeConstraint::hinge(node, &Vector3::from(*axis)),
-            Fixity::Dofs(list) => {
-                let mut held = [false; 6];
-                for d in list {
-                    held[dof_index(*d)] = true;
-                }
-                NodeConstraint::components(node, held)
-            }
-        });
-    }
-
-    let mut loads = Vec::new();
-    let mut named = Vec::new();
-    for (i, l) in model.loads.iter().enumerate() {
-        let key = format!("load[{}].at", i + 1);
-        let place = place_at(model, &geometry, l.at.arc_length(length), &key)?;
-        named.push((l.name.clone(), loads.len()));
-        loads.push(PointLoad {
-            nodes: shared_by_nodes(&geometry, place),
-            force: Vector3::from(l.force),
-            moment: Vector3::from(l.moment),
-            follower: l.follower,
-        });
-    }
-
-    for l in &model.distributed_loads {
-        named.push((l.name.clone(), loads.len()));
-        loads.push(PointLoad {
-            nodes: span_weights(
-                &geometry,
-                l.from.arc_length(length),
-                l.to.arc_length(length),
-            ),
-            force: Vector3::from(l.force),
-            moment: Vector3::from(l.moment),
-            follower: l.follower,
-        });
-    }
-
-    let mut sensors = Vec::new();
-    for (i, s) in model.sensors.iter().enumerate() {
-        let key = format!("sensor[{}].at", i + 1);
-        sensors.push((
-            s.name.clone(),
-            place_at(model, &geometry, s.at.arc_length(length), &key)?,
-        ));
-    }
-
-    let mut strain_points = Vec::new();
-    for (i, p) in model.strain_points.iter().enumerate() {
-        let key = format!("strain_point[{}]", i + 1);
-        if p.section != spec.section {
-            return Err(model.error(
-                &format!("{key}.section"),
-                "the strain point's section must be the beam's section (one section per beam)",
-            ));
-        }
-        let an = analysis.as_ref().ok_or_else(|| {
-            model.error(
-                &key,
-                "strain recovery needs a meshed section, not given matrices",
-            )
-        })?;
-        let recovery = an
-            .recovery_point([p.x2, p.x3])
-            .map_err(|e| model.error(&format!("{key}.x2"), e.to_string()))?;
-        strain_points.push(StrainProbe {
-            name: p.name.clone(),
-            place: place_at(model, &geometry, p.s, &format!("{key}.s"))?,
-            recovery,
-        });
-    }
-
-    let mut bodies = Vec::new();
-    for (i, b) in model.rigid_bodies.iter().enumerate() {
-        let key = format!("rigid_body[{}].at", i + 1);
-        let node = node_at(model, &geometry, b.at.arc_length(length), &key)?;
-        bodies.push(RigidBodyPart::new(
-            node,
-            b.mass,
-            nalgebra::Matrix3::from_fn(|r, c| b.inertia[r][c]),
-            Vector3::from(b.offset),
-            node_frame(&geometry, node),
-        ));
-    }
-    let mut springs = Vec::new();
-    for (i, sp) in model.springs.iter().enumerate() {
-        let key = format!("spring[{}].at", i + 1);
-        springs.push(SpringPart {
-            node: node_at(model, &geometry, sp.at.arc_length(length), &key)?,
-            stiffness: sp.stiffness,
-            damping: sp.damping,
-        });
-    }
-    let mut beam_model = BeamModel::new(geometry, elements, &constraints, loads);
-    beam_model.set_inertia_parts(bodies, Vector3::from(model.solver.gravity));
-    beam_model.set_springs(springs);
-
-    Ok(Beam {
-        model: beam_model,
-        section: properties,
-        sensors,
-        strain_points,
-        loads: named,
-    })
+    Ok((geometry, elements, Some(properties), analysis))
 }
 
 fn reference_line(line: &model::ReferenceLine) -> ReferenceLine {

@@ -9,6 +9,8 @@
 //!   dynamics:    M(Λ) [v̇; ω̇] + [ω̃ω̃η; ω̃ιω] + f_int(x, Λ) − f_ext = 0   (eq. 37–38).
 //! After every accepted step the increments are folded into the rotations, R_n+1 = R(Δc) R_n,
 //! and Δc restarts from 0 (with Δċ = ω, as H(0) = I): rotations of any size, no singularity.
+//! Driven nodes have no rotation dofs: their R(t), ω(t), α(t) are prescribed
+//! ([`DrivePart`](super::parts::DrivePart)) and enter the inertial and spring forces.
 
 use super::assembly::{BeamModel, BeamState, HELD};
 use super::element::NodalState;
@@ -62,7 +64,28 @@ impl BeamDynamics {
 
     /// The initial y for the model's current state at rest.
     pub fn rest_state(&self) -> Vec<f64> {
-        let mut y = vec![0.0; 2 * self.n()];
+        let nodes = self.x0.len();
+        self.initial_state(&vec![(Vector3::zeros(), Vector3::zeros()); nodes])
+    }
+
+    /// The initial y for the model's current state with the nodal velocities (ẋ, ω) (global
+    /// components; the components of held dofs are dropped).
+    pub fn initial_state(&self, velocities: &[(Vector3<f64>, Vector3<f64>)]) -> Vec<f64> {
+        let n = self.n();
+        let mut y = vec![0.0; 2 * n];
+        for (node, (v, w)) in velocities.iter().enumerate() {
+            let w = self.model.basis[node].transpose() * w;
+            for a in 0..3 {
+                for (f, value) in [
+                    (self.model.free[node][a], v[a]),
+                    (self.model.free[node][3 + a], w[a]),
+                ] {
+                    if f != HELD {
+                        y[n + f] = value;
+                    }
+                }
+            }
+        }
         for (node, x) in self.model.state().x.iter().enumerate() {
             let u = x - self.x0[node];
             for a in 0..3 {
@@ -75,9 +98,9 @@ impl BeamDynamics {
         y
     }
 
-    /// Sets the model state from y (positions and rotations) and returns all nodal
+    /// Sets the model time and state from y (positions and rotations) and returns all nodal
     /// kinematic quantities.
-    fn decode(&mut self, y: &[f64], ydot: &[f64]) -> Decoded {
+    fn decode(&mut self, t: f64, y: &[f64], ydot: &[f64]) -> Decoded {
         let n = self.n();
         let nodes = self.x0.len();
         let get = |v: &[f64], node: usize, off: usize, base: usize| -> Vector3<f64> {
@@ -114,7 +137,12 @@ impl BeamDynamics {
             d.acc.push(get(ydot, node, 0, n));
             d.alpha.push(b * get(ydot, node, 3, n));
         }
+        self.model.set_time(t);
         self.model.set_state(state);
+        for dr in &self.model.drives {
+            d.omega[dr.node] = dr.angular_velocity(t);
+            d.alpha[dr.node] = dr.angular_acceleration(t);
+        }
         d
     }
 
@@ -149,12 +177,13 @@ impl BeamDynamics {
             }
         }
         for sp in &self.model.springs {
-            let n = sp.node;
-            let st = self.model.state();
-            let u = st.x[n] - self.x0[n];
-            let f = sp.forces(&u, &st.c[n], &d.v[n], &d.omega[n]);
-            for a in 0..6 {
-                out[n][a] += f[a];
+            let (a, b) = self.model.spring_ends(sp, Some((&d.v, &d.omega)));
+            for (node, f) in BeamModel::spring_nodes(sp, &sp.forces(&a, &b)) {
+                if let Some(n) = node {
+                    for k in 0..6 {
+                        out[n][k] += f[k];
+                    }
+                }
             }
         }
         let (fext, _) = self.model.external();
@@ -202,13 +231,13 @@ impl ImplicitSystem for BeamDynamics {
 
     fn residual(
         &mut self,
-        _t: f64,
+        t: f64,
         y: &[f64],
         ydot: &[f64],
         out: &mut [f64],
     ) -> Result<(), SystemError> {
         let n = self.n();
-        let d = self.decode(y, ydot);
+        let d = self.decode(t, y, ydot);
         out.fill(0.0);
         for node in 0..self.x0.len() {
             let b = self.model.basis[node];
@@ -248,14 +277,14 @@ impl ImplicitSystem for BeamDynamics {
 
     fn jacobians(
         &mut self,
-        _t: f64,
+        t: f64,
         y: &[f64],
         ydot: &[f64],
         dg_dy: &mut SparseColMat<usize, f64>,
         dg_dydot: &mut SparseColMat<usize, f64>,
     ) -> Result<(), SystemError> {
         let n = self.n();
-        let d = self.decode(y, ydot);
+        let d = self.decode(t, y, ydot);
         let free = self.model.free.clone();
         let basis = self.model.basis.clone();
         let id = Matrix3::identity();
@@ -387,46 +416,31 @@ impl ImplicitSystem for BeamDynamics {
             }
         }
         for sp in &self.model.springs {
-            let nd = sp.node;
-            let (bb, hc) = (basis[nd], h_matrix(&d.dc[nd]));
-            let diag = |v: &[f64]| Matrix3::from_diagonal(&Vector3::new(v[0], v[1], v[2]));
-            let (k, c) = (&sp.stiffness, &sp.damping);
-            push3(
-                &mut jy,
-                &free,
-                (nd, 0, n),
-                (nd, 0, 0),
-                &id,
-                &id,
-                &diag(&k[..3]),
-            );
-            push3(
-                &mut jy,
-                &free,
-                (nd, 0, n),
-                (nd, 0, n),
-                &id,
-                &id,
-                &diag(&c[..3]),
-            );
-            push3(
-                &mut jy,
-                &free,
-                (nd, 3, n),
-                (nd, 3, 0),
-                &bb,
-                &bb,
-                &(diag(&k[3..]) * hc),
-            );
-            push3(
-                &mut jy,
-                &free,
-                (nd, 3, n),
-                (nd, 3, n),
-                &bb,
-                &bb,
-                &diag(&c[3..]),
-            );
+            let (a, b) = self.model.spring_ends(sp, Some((&d.v, &d.omega)));
+            let (k_pos, k_vel) = sp.tangents(&a, &b);
+            let nodes = [sp.a, Some(sp.b)];
+            for (kr, nr) in nodes.iter().enumerate() {
+                for (kc, nc) in nodes.iter().enumerate() {
+                    let (Some(nr), Some(nc)) = (*nr, *nc) else {
+                        continue;
+                    };
+                    let blk = |m: &nalgebra::SMatrix<f64, 12, 12>, r: usize, c: usize| {
+                        Matrix3::from_fn(|i, j| m[(6 * kr + r + i, 6 * kc + c + j)])
+                    };
+                    let (bc, hc) = (basis[nc], h_matrix(&d.dc[nc]));
+                    for (ro, rb) in [(0, id), (3, basis[nr])] {
+                        // ∂/∂u, ∂/∂Δc = ∂/∂θ · H(Δc), ∂/∂v, ∂/∂ω
+                        for (m, co, off, cb) in [
+                            (blk(&k_pos, ro, 0), 0, 0, id),
+                            (blk(&k_pos, ro, 3) * hc, 3, 0, bc),
+                            (blk(&k_vel, ro, 0), 0, n, id),
+                            (blk(&k_vel, ro, 3), 3, n, bc),
+                        ] {
+                            push3(&mut jy, &free, (nr, ro, n), (nc, co, off), &rb, &cb, &m);
+                        }
+                    }
+                }
+            }
         }
         let dim = 2 * n;
         *dg_dy = SparseColMat::try_new_from_triplets(dim, dim, &jy)
@@ -436,9 +450,9 @@ impl ImplicitSystem for BeamDynamics {
         Ok(())
     }
 
-    fn accept(&mut self, _t: f64, y: &mut [f64], ydot: &mut [f64]) {
+    fn accept(&mut self, t: f64, y: &mut [f64], ydot: &mut [f64]) {
         let n = self.n();
-        self.decode(y, ydot);
+        self.decode(t, y, ydot);
         self.chart.clone_from(&self.model.state().c);
         for node in 0..self.x0.len() {
             for a in 3..6 {
@@ -470,10 +484,12 @@ impl ImplicitSystem for BeamDynamics {
 }
 
 impl BeamDynamics {
-    /// Velocities (ẋ, ω) of every node from y (global components).
+    /// Velocities (ẋ, ω) of every node from y (global components; driven nodes: ω at the
+    /// model's time).
     pub fn velocities(&self, y: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
         let n = self.n();
-        (0..self.x0.len())
+        let t = self.model.time();
+        let mut out: Vec<_> = (0..self.x0.len())
             .map(|node| {
                 let mut v = Vector3::zeros();
                 let mut w = Vector3::zeros();
@@ -489,7 +505,11 @@ impl BeamDynamics {
                 }
                 (v, self.model.basis[node] * w)
             })
-            .collect()
+            .collect();
+        for dr in &self.model.drives {
+            out[dr.node].1 = dr.angular_velocity(t);
+        }
+        out
     }
 
     /// Translational accelerations ẍ of every node from ẏ (global components).
@@ -509,9 +529,9 @@ impl BeamDynamics {
             .collect()
     }
 
-    /// Sets the model state from y (for outputs).
-    pub fn sync(&mut self, y: &[f64]) {
+    /// Sets the model time and state from (t, y) (for outputs).
+    pub fn sync(&mut self, t: f64, y: &[f64]) {
         let zeros = vec![0.0; y.len()];
-        self.decode(y, &zeros);
+        self.decode(t, y, &zeros);
     }
 }

@@ -130,7 +130,8 @@ pub enum Twist {
 /// The finite-element reference geometry of a beam.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BeamGeometry {
-    /// Global nodes, root first, tip last; element end nodes are shared.
+    /// Global nodes, root first, tip last; element end nodes are shared. A model's joint
+    /// nodes (on no element) may follow the tip.
     pub nodes: Vec<Vector3<f64>>,
     /// Elements from root to tip.
     pub elements: Vec<ElementGeometry>,
@@ -356,9 +357,15 @@ impl BeamGeometry {
         (distance <= tol).then_some(node)
     }
 
-    /// Arc length of every node: `s_e + ℓ_e j/p` for node `j` of element `e`, the tip at `L`.
+    /// Arc length of every node of the elements: `s_e + ℓ_e j/p` for node `j` of element
+    /// `e`, the tip at `L` (nodes beyond the elements', joint nodes, are not on the beam).
     pub fn node_s(&self) -> Vec<f64> {
-        let mut s = vec![0.0; self.nodes.len()];
+        let on_beam = self
+            .elements
+            .last()
+            .and_then(|e| e.nodes.last())
+            .map_or(0, |&n| n + 1);
+        let mut s = vec![0.0; on_beam];
         for el in &self.elements {
             let p = el.nodes.len().saturating_sub(1).max(1) as f64;
             for (j, &node) in el.nodes.iter().enumerate() {

@@ -7,6 +7,8 @@ pub mod dynamics;
 pub mod element;
 pub mod equilibrium;
 pub mod geometry;
+pub mod initial;
 pub mod modes;
 pub mod output;
 pub mod parts;
+pub mod spring;

@@ -67,10 +67,7 @@ pub fn natural_frequencies(model: &BeamModel) -> Result<Vec<f64>, ModesError> {
     }
     let mut k = k;
     let mut springs = Vec::new();
-    for sp in &model.springs {
-        let ks = Matrix6::from_diagonal(&nalgebra::Vector6::from(sp.stiffness));
-        model.push_block(sp.node, sp.node, &ks, &mut springs);
-    }
+    model.spring_stiffness(&mut springs);
     for t in springs {
         k[(t.row, t.col)] += t.val;
     }

@@ -9,7 +9,7 @@
 //!   deformed section frame).
 
 use super::assembly::BeamModel;
-use super::build::{Place, StrainProbe};
+use super::build::{Place, SensorPlace, StrainProbe};
 use super::element::lagrange;
 use crate::rotation::{from_matrix, to_quaternion, RotationVectorUnwrapper};
 use crate::section::recovery::to_output_order;
@@ -28,8 +28,25 @@ pub struct Pose {
     pub x: Vector3<f64>,
 }
 
+/// The pose at a sensor's place: on the beam, or of a joint node.
+pub fn pose(model: &BeamModel, place: &SensorPlace) -> Pose {
+    match place {
+        SensorPlace::Beam(p) => beam_pose(model, p),
+        SensorPlace::Node { node, frame } => {
+            let (x, c) = (model.state().x[*node], model.state().c[*node]);
+            let rotation = crate::rotation::rotation_matrix(&c);
+            Pose {
+                u: x - model.geometry().nodes[*node],
+                rotation,
+                frame: rotation * frame,
+                x,
+            }
+        }
+    }
+}
+
 /// The pose of the beam at `place`.
-pub fn pose(model: &BeamModel, place: &Place) -> Pose {
+pub fn beam_pose(model: &BeamModel, place: &Place) -> Pose {
     let s = model.section_at(place.element, place.xi);
     let g = model.geometry();
     let nodes = &g.elements[place.element].nodes;
@@ -80,14 +97,14 @@ pub fn strain_names(name: &str) -> Vec<String> {
 #[derive(Clone, Debug)]
 pub struct OutputTracker {
     dynamic: bool,
-    sensors: Vec<(String, Place)>,
+    sensors: Vec<(String, SensorPlace)>,
     strain_points: Vec<StrainProbe>,
     unwrap: Vec<RotationVectorUnwrapper>,
 }
 
 impl OutputTracker {
     /// Starts at the reference configuration (all rotation vectors zero).
-    pub fn new(sensors: Vec<(String, Place)>, strain_points: Vec<StrainProbe>) -> Self {
+    pub fn new(sensors: Vec<(String, SensorPlace)>, strain_points: Vec<StrainProbe>) -> Self {
         let unwrap = sensors
             .iter()
             .map(|_| RotationVectorUnwrapper::default())
@@ -149,8 +166,13 @@ impl OutputTracker {
             out.extend(q.iter());
             out.extend(p.x.iter());
             if self.dynamic {
-                let nodes = &model.geometry().elements[place.element].nodes;
-                let (n, _) = lagrange(nodes.len() - 1, place.xi);
+                let (nodes, n) = match place {
+                    SensorPlace::Beam(p) => {
+                        let nodes = &model.geometry().elements[p.element].nodes;
+                        (nodes.clone(), lagrange(nodes.len() - 1, p.xi).0)
+                    }
+                    SensorPlace::Node { node, .. } => (vec![*node], vec![1.0]),
+                };
                 let (mut v, mut w, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
                 if let Some(r) = rates {
                     for (&i, ni) in nodes.iter().zip(&n) {

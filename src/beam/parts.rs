@@ -1,7 +1,9 @@
-//! Model parts attached to the beam's nodes: supports (which dofs are held, in which basis)
-//! and point loads (dead or follower), distributed consistently to the nodes of the element
-//! that contains their station.
+//! Model parts attached to the beam's nodes: supports and revolute joints (which dofs are
+//! held, in which basis), driven joints (rotations prescribed in time), point loads (dead or
+//! follower, optionally scaled by a time law), distributed consistently to the nodes of the
+//! element that contains their station, and rigid bodies.
 
+use crate::time_law::TimeLaw;
 use nalgebra::{Matrix3, Vector3};
 
 /// The dofs of one node that a support holds, in a local basis: translations in the inertial
@@ -63,6 +65,84 @@ impl NodeConstraint {
             rotation_basis: Matrix3::identity(),
         }
     }
+
+    /// A revolute joint to the ground about `axis`: the rotations about the axes normal to
+    /// it held, the displacements free (bearings are springs); `driven` holds the rotation
+    /// about the axis as well (it is prescribed, see [`DrivePart`]).
+    pub fn revolute(node: usize, axis: &Vector3<f64>, driven: bool) -> Self {
+        let mut c = Self::hinge(node, axis);
+        c.held = [false, false, false, driven, true, true];
+        c
+    }
+
+    /// Whether any rotation component is held.
+    fn holds_rotation(&self) -> bool {
+        self.held[3..].iter().any(|&h| h)
+    }
+
+    /// The union of two constraints on the same node: the held components of both, in the
+    /// rotation basis of the one holding rotations. `None` when both hold some but not all
+    /// rotations in different bases (no common basis describes the union).
+    pub fn merged(&self, other: &NodeConstraint) -> Option<NodeConstraint> {
+        let mut held = self.held;
+        for (h, &o) in held.iter_mut().zip(&other.held) {
+            *h |= o;
+        }
+        let all = |c: &NodeConstraint| c.held[3..].iter().all(|&h| h);
+        let rotation_basis = if !other.holds_rotation() || all(self) {
+            self.rotation_basis
+        } else if !self.holds_rotation()
+            || all(other)
+            || (self.rotation_basis - other.rotation_basis).norm() < 1e-12
+        {
+            other.rotation_basis
+        } else {
+            return None;
+        };
+        Some(NodeConstraint {
+            node: self.node,
+            held,
+            rotation_basis,
+        })
+    }
+}
+
+/// A revolute joint driven at a prescribed speed: the node's rotation is the rotation about
+/// the fixed (inertial) unit `axis` by the angle φ(t) = Ω ∫₀ᵗ s dτ, with ω = Ω s(t) a and
+/// α = Ω ṡ(t) a, Ω = `speed`, s the time law (1 without one). All three rotation dofs of the
+/// node are held; the node's rotation is set from φ(t) whenever the time changes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrivePart {
+    /// Global node.
+    pub node: usize,
+    /// Unit axis.
+    pub axis: Vector3<f64>,
+    /// Speed Ω (rad/s).
+    pub speed: f64,
+    /// Time law of the speed.
+    pub law: Option<TimeLaw>,
+}
+
+impl DrivePart {
+    /// φ(t).
+    pub fn angle(&self, t: f64) -> f64 {
+        self.speed * self.law.as_ref().map_or(t, |l| l.integral(t))
+    }
+
+    /// The node's rotation R(t) (WM parameters).
+    pub fn rotation(&self, t: f64) -> Vector3<f64> {
+        crate::rotation::from_rotation_vector(&(self.axis * self.angle(t)))
+    }
+
+    /// ω(t).
+    pub fn angular_velocity(&self, t: f64) -> Vector3<f64> {
+        self.axis * (self.speed * self.law.as_ref().map_or(1.0, |l| l.value(t)))
+    }
+
+    /// α(t).
+    pub fn angular_acceleration(&self, t: f64) -> Vector3<f64> {
+        self.axis * (self.speed * self.law.as_ref().map_or(0.0, |l| l.rate(t)))
+    }
 }
 
 /// A force and moment shared by nodes with weights: a point load at a station with the
@@ -79,6 +159,15 @@ pub struct PointLoad {
     pub moment: Vector3<f64>,
     /// Whether the load turns with the section (F = R F0).
     pub follower: bool,
+    /// The time law s(t) scaling force and moment (applied: s(t) F, s(t) M); none: s = 1.
+    pub time: Option<TimeLaw>,
+}
+
+impl PointLoad {
+    /// The factor s(t) of the time law at `t`.
+    pub fn factor(&self, t: f64) -> f64 {
+        self.time.as_ref().map_or(1.0, |l| l.value(t))
+    }
 }
 
 /// A rigid body attached to a node: its mass, the first moment η* = m d and the inertia ι*
@@ -178,40 +267,5 @@ impl RigidBodyPart {
             }
         }
         (d_theta, d_omega)
-    }
-}
-
-/// A node held to the ground by diagonal springs and dampers, inertial components: the
-/// resisting force k_u (x − x0) + c_u ẋ and moment k_θ θ + c_θ ω, θ the rotation vector of R
-/// (the node's rotation from its reference). The rotational stiffness is linear in θ, meant
-/// for rotations well below π; its tangent is taken as diag(k_θ), exact at θ = 0.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SpringPart {
-    /// Global node.
-    pub node: usize,
-    /// Stiffnesses of u1, u2, u3, θ1, θ2, θ3.
-    pub stiffness: [f64; 6],
-    /// Damping coefficients.
-    pub damping: [f64; 6],
-}
-
-impl SpringPart {
-    /// The resisting force and moment at displacement `u`, rotation `c`, velocities `v`, `w`.
-    pub fn forces(
-        &self,
-        u: &Vector3<f64>,
-        c: &Vector3<f64>,
-        v: &Vector3<f64>,
-        w: &Vector3<f64>,
-    ) -> [f64; 6] {
-        let theta = crate::rotation::to_rotation_vector(c);
-        let (k, d) = (&self.stiffness, &self.damping);
-        std::array::from_fn(|a| {
-            if a < 3 {
-                k[a] * u[a] + d[a] * v[a]
-            } else {
-                k[a] * theta[a - 3] + d[a] * w[a - 3]
-            }
-        })
     }
 }

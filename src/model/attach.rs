@@ -1,11 +1,13 @@
-//! The beam and what is placed on it — supports, loads, sensors, strain points: section
-//! names resolved, stations checked to lie on the beam, strain points within their section.
+//! The beam, the joint nodes and what is placed on them — supports, loads, sensors, strain
+//! points, rigid bodies, springs, revolute joints: section and node names resolved, stations
+//! checked to lie on the beam, strain points within their section.
 
 use super::error::{Checked, Fault};
+use super::joints::{frame, optional_time_law, revolute_drive, spring_matrix};
 use super::names::find;
 use super::parts::{
-    Beam, DistributedLoad, Load, RigidBody, Section, SectionSource, Sensor, Spring, Station,
-    StrainPoint, Support, Twist,
+    Beam, DistributedLoad, Load, Node, Revolute, RigidBody, Section, SectionSource, Sensor, Spring,
+    Station, StrainPoint, Support, Twist,
 };
 use super::schema::{
     BeamEnd, BeamEntry, Inertia, ModelFile, QuadratureEntry, RigidBodyEntry, StationEntry,
@@ -14,10 +16,12 @@ use super::schema::{
 use super::validate::{beam_line, fixity};
 use nalgebra::Vector3;
 
-/// The beam, if any, and the parts on it (none without a beam).
+/// The beam, if any, the joint nodes and the parts on them.
 pub(crate) struct OnBeam {
     /// `[beam]`.
     pub beam: Option<Beam>,
+    /// `[[node]]`s.
+    pub nodes: Vec<Node>,
     /// `[[support]]`s.
     pub supports: Vec<Support>,
     /// `[[load]]`s.
@@ -28,53 +32,93 @@ pub(crate) struct OnBeam {
     pub rigid_bodies: Vec<RigidBody>,
     /// `[[spring]]`s.
     pub springs: Vec<Spring>,
+    /// `[[revolute]]`s.
+    pub revolutes: Vec<Revolute>,
     /// `[[sensor]]`s.
     pub sensors: Vec<Sensor>,
     /// `[[strain_point]]`s.
     pub strain_points: Vec<StrainPoint>,
 }
 
-/// The beam of `file` on the model's `sections`, and the parts placed on it.
-pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam> {
-    let Some(entry) = &file.beam else {
-        let placed = [
-            ("support", file.support.len()),
-            ("load", file.load.len()),
-            ("distributed_load", file.distributed_load.len()),
-            ("rigid_body", file.rigid_body.len()),
-            ("spring", file.spring.len()),
-            ("sensor", file.sensor.len()),
-            ("strain_point", file.strain_point.len()),
-        ];
-        if let Some((table, _)) = placed.iter().find(|(_, n)| *n > 0) {
+/// Resolves the stations of the file: on the beam (if there is one) or at a joint node.
+struct Places<'a> {
+    /// The beam's length, if there is a beam.
+    length: Option<f64>,
+    /// The joint nodes.
+    nodes: &'a [Node],
+}
+
+impl Places<'_> {
+    /// The station `entry` of the part `part` (`load[2]`), at key `key` (`load[2].at`).
+    fn station(&self, part: &str, key: &str, entry: &StationEntry) -> Checked<Station> {
+        if let StationEntry::Node(r) = entry {
+            let i = find(&format!("{key}.node"), "node", &r.node, self.nodes, |n| {
+                &n.name
+            })?;
+            return Ok(Station::Node(i));
+        }
+        let Some(length) = self.length else {
             return Err(Fault::new(
-                format!("{table}[1]"),
+                part,
                 "is placed on the beam, but the file has no [beam]",
             ));
+        };
+        station(key, entry, length)
+    }
+
+    /// A station that must lie on the beam (distributed loads).
+    fn on_beam(&self, part: &str, key: &str, entry: &StationEntry) -> Checked<Station> {
+        match self.station(part, key, entry)? {
+            Station::Node(_) => Err(Fault::new(
+                key,
+                "must be a station on the beam (\"root\", \"tip\" or { s = ... }), not a \
+                 joint node",
+            )),
+            s => Ok(s),
         }
-        return Ok(OnBeam {
-            beam: None,
-            supports: Vec::new(),
-            loads: Vec::new(),
-            distributed_loads: Vec::new(),
-            rigid_bodies: Vec::new(),
-            springs: Vec::new(),
-            sensors: Vec::new(),
-            strain_points: Vec::new(),
-        });
+    }
+}
+
+/// The joint nodes of `file`.
+fn nodes(file: &ModelFile) -> Checked<Vec<Node>> {
+    file.node
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            Ok(Node {
+                name: n.name.clone(),
+                position: n.position,
+                frame: frame(&format!("node[{}].frame", i + 1), n.frame.as_ref())?,
+            })
+        })
+        .collect()
+}
+
+/// The beam of `file` on the model's `sections`, its joint nodes, and the parts placed on
+/// them.
+pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam> {
+    let beam = match &file.beam {
+        Some(entry) => Some(beam(entry, sections)?),
+        None => None,
     };
-    let beam = beam(entry, sections)?;
-    let length = beam.line.length();
+    let nodes = nodes(file)?;
+    let places = Places {
+        length: beam.as_ref().map(|b| b.line.length()),
+        nodes: &nodes,
+    };
+    let at = |table: &str, i: usize, entry: &StationEntry| {
+        let part = format!("{table}[{}]", i + 1);
+        places.station(&part, &format!("{part}.at"), entry)
+    };
     let supports = file
         .support
         .iter()
         .enumerate()
         .map(|(i, s)| {
-            let key = format!("support[{}]", i + 1);
             Ok(Support {
                 name: s.name.clone(),
-                at: station(&format!("{key}.at"), s.at, length)?,
-                fix: fixity(&key, s)?,
+                at: at("support", i, &s.at)?,
+                fix: fixity(&format!("support[{}]", i + 1), s)?,
             })
         })
         .collect::<Checked<Vec<_>>>()?;
@@ -85,10 +129,11 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         .map(|(i, l)| {
             Ok(Load {
                 name: l.name.clone(),
-                at: station(&format!("load[{}].at", i + 1), l.at, length)?,
+                at: at("load", i, &l.at)?,
                 force: l.force,
                 moment: l.moment,
                 follower: l.follower,
+                time: optional_time_law(&format!("load[{}].time", i + 1), l.time.as_ref())?,
             })
         })
         .collect::<Checked<Vec<_>>>()?;
@@ -98,22 +143,23 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         .enumerate()
         .map(|(i, l)| {
             let key = format!("distributed_load[{}]", i + 1);
-            let from = match l.from {
-                Some(e) => station(&format!("{key}.from"), e, length)?,
-                None => Station::Root,
+            let end = |which: &str, e: &Option<StationEntry>, default: BeamEnd| {
+                let entry = e.clone().unwrap_or(StationEntry::End(default));
+                places.on_beam(&key, &format!("{key}.{which}"), &entry)
             };
-            let to = match l.to {
-                Some(e) => station(&format!("{key}.to"), e, length)?,
-                None => Station::Tip,
-            };
-            if to.arc_length(length) <= from.arc_length(length) {
+            let from = end("from", &l.from, BeamEnd::Root)?;
+            let to = end("to", &l.to, BeamEnd::Tip)?;
+            let length = places.length.unwrap_or_default();
+            let (a, b) = (
+                from.arc_length(length).unwrap_or_default(),
+                to.arc_length(length).unwrap_or_default(),
+            );
+            if b <= a {
                 return Err(Fault::new(
                     format!("{key}.to"),
                     format!(
-                        "the loaded span must have a positive length: to (s = {}) must lie \
-                         after from (s = {})",
-                        to.arc_length(length),
-                        from.arc_length(length)
+                        "the loaded span must have a positive length: to (s = {b}) must lie \
+                         after from (s = {a})"
                     ),
                 ));
             }
@@ -124,6 +170,7 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
                 force: l.force,
                 moment: l.moment,
                 follower: l.follower,
+                time: optional_time_law(&format!("{key}.time"), l.time.as_ref())?,
             })
         })
         .collect::<Checked<Vec<_>>>()?;
@@ -131,7 +178,13 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         .rigid_body
         .iter()
         .enumerate()
-        .map(|(i, b)| rigid_body(&format!("rigid_body[{}]", i + 1), b, length))
+        .map(|(i, b)| {
+            rigid_body(
+                &format!("rigid_body[{}]", i + 1),
+                b,
+                at("rigid_body", i, &b.at)?,
+            )
+        })
         .collect::<Checked<Vec<_>>>()?;
     let springs = file
         .spring
@@ -139,19 +192,47 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         .enumerate()
         .map(|(i, sp)| {
             let key = format!("spring[{}]", i + 1);
-            for (what, values) in [("stiffness", sp.stiffness), ("damping", sp.damping)] {
-                if let Some(j) = values.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
-                    return Err(Fault::new(
-                        format!("{key}.{what}"),
-                        format!("entry {} must be ≥ 0, got {}", j + 1, values[j]),
-                    ));
-                }
+            let first = at("spring", i, &sp.at)?;
+            let to = match &sp.to {
+                Some(e) => Some(places.station(&key, &format!("{key}.to"), e)?),
+                None => None,
+            };
+            if to == Some(first) {
+                return Err(Fault::new(
+                    format!("{key}.to"),
+                    "is the spring's first node (`at`): a spring joins two different nodes",
+                ));
             }
+            let damping = match &sp.damping {
+                Some(d) => spring_matrix(&format!("{key}.damping"), d, "the damping")?,
+                None => nalgebra::Matrix6::zeros(),
+            };
             Ok(Spring {
                 name: sp.name.clone(),
-                at: station(&format!("{key}.at"), sp.at, length)?,
-                stiffness: sp.stiffness,
-                damping: sp.damping,
+                at: first,
+                to,
+                stiffness: spring_matrix(
+                    &format!("{key}.stiffness"),
+                    &sp.stiffness,
+                    "the stiffness",
+                )?,
+                damping,
+                frame: frame(&format!("{key}.frame"), sp.frame.as_ref())?,
+            })
+        })
+        .collect::<Checked<Vec<_>>>()?;
+    let revolutes = file
+        .revolute
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let (axis, drive, time) = revolute_drive(&format!("revolute[{}]", i + 1), r)?;
+            Ok(Revolute {
+                name: r.name.clone(),
+                at: at("revolute", i, &r.at)?,
+                axis,
+                drive,
+                time,
             })
         })
         .collect::<Checked<Vec<_>>>()?;
@@ -162,23 +243,34 @@ pub(crate) fn on_beam(file: &ModelFile, sections: &[Section]) -> Checked<OnBeam>
         .map(|(i, s)| {
             Ok(Sensor {
                 name: s.name.clone(),
-                at: station(&format!("sensor[{}].at", i + 1), s.at, length)?,
+                at: at("sensor", i, &s.at)?,
             })
         })
         .collect::<Checked<Vec<_>>>()?;
-    let strain_points = file
-        .strain_point
-        .iter()
-        .enumerate()
-        .map(|(i, p)| strain_point(&format!("strain_point[{}]", i + 1), p, &beam, sections))
-        .collect::<Checked<Vec<_>>>()?;
+    let strain_points = match &beam {
+        Some(beam) => file
+            .strain_point
+            .iter()
+            .enumerate()
+            .map(|(i, p)| strain_point(&format!("strain_point[{}]", i + 1), p, beam, sections))
+            .collect::<Checked<Vec<_>>>()?,
+        None if !file.strain_point.is_empty() => {
+            return Err(Fault::new(
+                "strain_point[1]",
+                "is placed on the beam, but the file has no [beam]",
+            ))
+        }
+        None => Vec::new(),
+    };
     Ok(OnBeam {
-        beam: Some(beam),
+        beam,
+        nodes,
         supports,
         loads,
         distributed_loads,
         rigid_bodies,
         springs,
+        revolutes,
         sensors,
         strain_points,
     })
@@ -266,14 +358,17 @@ fn within_beam(key: &str, s: f64, length: f64) -> Checked {
     }
 }
 
-/// A station of the file, checked to lie on the beam.
-fn station(key: &str, entry: StationEntry, length: f64) -> Checked<Station> {
+/// A station of the file on the beam, checked to lie on it (not a joint node).
+fn station(key: &str, entry: &StationEntry, length: f64) -> Checked<Station> {
     Ok(match entry {
         StationEntry::End(BeamEnd::Root) => Station::Root,
         StationEntry::End(BeamEnd::Tip) => Station::Tip,
         StationEntry::At(at) => {
             within_beam(&format!("{key}.s"), at.s, length)?;
             Station::At(at.s)
+        }
+        StationEntry::Node(_) => {
+            return Err(Fault::new(key, "must be a station on the beam"));
         }
     })
 }
@@ -313,8 +408,8 @@ fn inside_section(key: &str, x2: f64, x3: f64, section: &Section) -> Checked {
     Ok(())
 }
 
-/// A rigid body: mass ≥ 0, a symmetric positive semi-definite inertia, finite offset.
-fn rigid_body(key: &str, b: &RigidBodyEntry, length: f64) -> Checked<RigidBody> {
+/// A rigid body at `at`: mass ≥ 0, a symmetric positive semi-definite inertia, finite offset.
+fn rigid_body(key: &str, b: &RigidBodyEntry, at: Station) -> Checked<RigidBody> {
     if !(b.mass.is_finite() && b.mass >= 0.0) {
         return Err(Fault::new(
             format!("{key}.mass"),
@@ -337,7 +432,7 @@ fn rigid_body(key: &str, b: &RigidBodyEntry, length: f64) -> Checked<RigidBody> 
     }
     Ok(RigidBody {
         name: b.name.clone(),
-        at: station(&format!("{key}.at"), b.at, length)?,
+        at,
         mass: b.mass,
         inertia,
         offset: b.offset,

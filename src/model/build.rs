@@ -46,14 +46,17 @@ pub(crate) fn build(file: &ModelFile, base_dir: &Path, locator: Locator) -> Chec
         materials,
         sections,
         beam: parts.beam,
+        nodes: parts.nodes,
         supports: parts.supports,
         loads: parts.loads,
         distributed_loads: parts.distributed_loads,
         rigid_bodies: parts.rigid_bodies,
         springs: parts.springs,
+        revolutes: parts.revolutes,
         sensors: parts.sensors,
         strain_points: parts.strain_points,
         solver,
+        initial: super::joints::initial(file.initial.as_ref())?,
         locator,
     })
 }

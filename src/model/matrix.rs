@@ -46,6 +46,16 @@ pub(crate) fn positive_definite(key: &str, rows: &[[f64; 6]; 6]) -> Checked<Matr
 /// The mass `rows` as a symmetric positive semi-definite matrix (symmetrized), or the entry
 /// where it fails.
 pub(crate) fn positive_semidefinite(key: &str, rows: &[[f64; 6]; 6]) -> Checked<Matrix6<f64>> {
+    semidefinite(key, rows, "the mass matrix", "kinetic energy")
+}
+
+/// `rows` (`what`, storing `energy`) as a symmetric positive semi-definite matrix.
+pub(crate) fn semidefinite(
+    key: &str,
+    rows: &[[f64; 6]; 6],
+    what: &str,
+    energy: &str,
+) -> Checked<Matrix6<f64>> {
     let a = symmetric(key, rows)?;
     for i in 0..6 {
         if a[(i, i)] < 0.0 {
@@ -77,9 +87,9 @@ pub(crate) fn positive_semidefinite(key: &str, rows: &[[f64; 6]; 6]) -> Checked<
         return Err(Fault::new(
             key,
             format!(
-                "the mass matrix is not positive semi-definite (smallest eigenvalue of the \
-                 matrix scaled to a unit diagonal: {smallest:.3e}); kinetic energy must be \
-                 >= 0 for every velocity"
+                "{what} is not positive semi-definite (smallest eigenvalue of the matrix \
+                 scaled to a unit diagonal: {smallest:.3e}); {energy} must be >= 0 for every \
+                 motion"
             ),
         ));
     }

@@ -39,6 +39,7 @@
 mod attach;
 mod build;
 mod error;
+mod joints;
 mod locate;
 mod matrix;
 mod mesh_file;
@@ -51,8 +52,9 @@ mod validate;
 
 pub use error::ModelError;
 pub use parts::{
-    Analysis, Beam, DistributedLoad, Dof, Fixity, Integrator, Load, ReferenceLine, RigidBody,
-    Section, SectionSource, Sensor, Solver, Spring, Station, StrainPoint, Support, Twist,
+    Analysis, Beam, DistributedLoad, Dof, Fixity, Initial, Integrator, Load, Node, ReferenceLine,
+    Revolute, RevoluteDrive, RigidBody, Section, SectionSource, Sensor, Solver, Spin, Spring,
+    Station, StrainPoint, Support, Twist,
 };
 pub use properties::from_matrices;
 
@@ -75,7 +77,9 @@ pub struct Model {
     pub sections: Vec<Section>,
     /// The `[beam]`, if the file has one.
     pub beam: Option<Beam>,
-    /// The `[[support]]`s (empty without a beam).
+    /// The `[[node]]`s (joint nodes off the beam).
+    pub nodes: Vec<Node>,
+    /// The `[[support]]`s.
     pub supports: Vec<Support>,
     /// The `[[load]]`s.
     pub loads: Vec<Load>,
@@ -85,12 +89,16 @@ pub struct Model {
     pub rigid_bodies: Vec<RigidBody>,
     /// The `[[spring]]`s.
     pub springs: Vec<Spring>,
+    /// The `[[revolute]]`s.
+    pub revolutes: Vec<Revolute>,
     /// The `[[sensor]]`s.
     pub sensors: Vec<Sensor>,
     /// The `[[strain_point]]`s.
     pub strain_points: Vec<StrainPoint>,
     /// `[solver]`, with defaults.
     pub solver: Solver,
+    /// `[initial]`, with defaults (at rest).
+    pub initial: Initial,
     /// Lines of the file's keys, for [`Model::error`].
     locator: Locator,
 }

@@ -71,6 +71,7 @@ const SENSOR: &[&str] = &["u", "theta", "v", "omega", "q", "x", "a"];
 const STRAIN_POINT: &[&str] = &["eps11", "eps22", "eps33", "gamma23", "gamma13", "gamma12"];
 const SUPPORT: &[&str] = &["F", "M"];
 const DISTRIBUTED_LOAD: &[&str] = &["f", "m"];
+const REVOLUTE: &[&str] = &["torque"];
 const ISOTROPIC: &[&str] = &["E", "nu", "rho"];
 const ORTHOTROPIC: &[&str] = &["E", "G", "nu", "rho"];
 
@@ -103,6 +104,11 @@ pub(crate) fn check_fmu_variables(file: &ModelFile) -> Checked {
     }
     for (i, s) in file.sensor.iter().enumerate() {
         parts.push((format!("sensor[{}]", i + 1), &s.name, SENSOR));
+    }
+    for (i, r) in file.revolute.iter().enumerate() {
+        if r.torque.is_some() {
+            parts.push((format!("revolute[{}]", i + 1), &r.name, REVOLUTE));
+        }
     }
     for (i, p) in file.strain_point.iter().enumerate() {
         parts.push((format!("strain_point[{}]", i + 1), &p.name, STRAIN_POINT));

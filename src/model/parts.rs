@@ -2,7 +2,8 @@
 //! radians, defaults filled in, sections turned into meshes or given matrices.
 
 use crate::section::{Material, Mesh};
-use nalgebra::{Matrix6, Vector3};
+use crate::time_law::TimeLaw;
+use nalgebra::{Matrix3, Matrix6, Vector3};
 use serde::Deserialize;
 
 /// A named cross-section.
@@ -131,7 +132,7 @@ pub struct Twist {
     pub angle: Vec<f64>,
 }
 
-/// A place on the beam.
+/// A place on the beam, or a joint node.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Station {
     /// s = 0.
@@ -140,17 +141,79 @@ pub enum Station {
     Tip,
     /// 0 ≤ s ≤ length (m).
     At(f64),
+    /// Index into [`Model::nodes`](super::Model::nodes).
+    Node(usize),
 }
 
 impl Station {
-    /// Arc length of the station on a beam of `length`.
-    pub fn arc_length(self, length: f64) -> f64 {
+    /// Arc length of the station on a beam of `length`; `None` for a joint node.
+    pub fn arc_length(self, length: f64) -> Option<f64> {
         match self {
-            Station::Root => 0.0,
-            Station::Tip => length,
-            Station::At(s) => s,
+            Station::Root => Some(0.0),
+            Station::Tip => Some(length),
+            Station::At(s) => Some(s),
+            Station::Node(_) => None,
         }
     }
+}
+
+/// A `[[node]]`: a joint node off the beam, with six dofs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    /// Name.
+    pub name: String,
+    /// Reference position (m).
+    pub position: [f64; 3],
+    /// Reference frame (orthonormal columns x1, x2, x3).
+    pub frame: Matrix3<f64>,
+}
+
+/// What drives a revolute joint about its axis.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RevoluteDrive {
+    /// Nothing: the rotation about the axis is free.
+    Free,
+    /// Prescribed speed Ω (rad/s) times the time law: φ = Ω ∫₀ᵗ s.
+    Speed(f64),
+    /// The FMU input `<name>.torque` (start value, N·m) times the time law.
+    Torque(f64),
+}
+
+/// A `[[revolute]]`: a revolute joint to the ground at a node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Revolute {
+    /// Name.
+    pub name: String,
+    /// The node (a station on a node, or a joint node).
+    pub at: Station,
+    /// Unit axis (inertial).
+    pub axis: [f64; 3],
+    /// The drive.
+    pub drive: RevoluteDrive,
+    /// Time law of the speed or torque.
+    pub time: Option<TimeLaw>,
+}
+
+/// `[initial]`: initial conditions of a dynamic analysis.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Initial {
+    /// Start from the static equilibrium under the loads and gravity at t = 0.
+    pub static_equilibrium: bool,
+    /// Velocity of every node (m/s).
+    pub velocity: [f64; 3],
+    /// Rigid spin (unit axis, rate rad/s, point of the axis).
+    pub spin: Option<Spin>,
+}
+
+/// A rigid spin: v = rate a × (x − point), ω = rate a.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spin {
+    /// Unit axis.
+    pub axis: [f64; 3],
+    /// Rate (rad/s).
+    pub rate: f64,
+    /// A point of the axis.
+    pub point: [f64; 3],
 }
 
 /// A degree of freedom a support can hold: displacement or rotation component, inertial
@@ -217,6 +280,8 @@ pub struct Load {
     pub moment: [f64; 3],
     /// Turns with the section when true, else fixed in the inertial frame.
     pub follower: bool,
+    /// Time law: the applied load is s(t) times the input values.
+    pub time: Option<TimeLaw>,
 }
 
 /// A `[[distributed_load]]`: force and moment per unit length, each an FMU input port.
@@ -234,19 +299,26 @@ pub struct DistributedLoad {
     pub moment: [f64; 3],
     /// Turns with the section when true.
     pub follower: bool,
+    /// Time law: the applied load is s(t) times the input values.
+    pub time: Option<TimeLaw>,
 }
 
-/// A `[[spring]]`: a node held to the ground by diagonal springs and dampers.
+/// A `[[spring]]`: a spring and damper from a node to the ground or to another node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spring {
     /// Name.
     pub name: String,
-    /// The node.
+    /// The (first) node.
     pub at: Station,
-    /// Stiffnesses of u1, u2, u3, θ1, θ2, θ3 (inertial), ≥ 0.
-    pub stiffness: [f64; 6],
-    /// Damping coefficients, ≥ 0.
-    pub damping: [f64; 6],
+    /// The second node; `None`: the ground.
+    pub to: Option<Station>,
+    /// Stiffness, symmetric positive semi-definite, order [u1, u2, u3, θ1, θ2, θ3] in the
+    /// spring frame.
+    pub stiffness: Matrix6<f64>,
+    /// Damping, symmetric positive semi-definite.
+    pub damping: Matrix6<f64>,
+    /// Spring frame (orthonormal columns), carried by the first node.
+    pub frame: Matrix3<f64>,
 }
 
 /// A `[[rigid_body]]`: mass and inertia attached to a node.

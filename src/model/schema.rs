@@ -34,6 +34,14 @@ pub(crate) struct ModelFile {
     /// `[[spring]]`.
     #[serde(default)]
     pub spring: Vec<SpringEntry>,
+    /// `[[node]]`: joint nodes off the beam.
+    #[serde(default)]
+    pub node: Vec<NodeEntry>,
+    /// `[[revolute]]`.
+    #[serde(default)]
+    pub revolute: Vec<RevoluteEntry>,
+    /// `[initial]`.
+    pub initial: Option<InitialEntry>,
     /// `[[sensor]]`.
     #[serde(default)]
     pub sensor: Vec<SensorEntry>,
@@ -278,14 +286,28 @@ pub(crate) struct TwistEntry {
     pub angle_deg: Vec<f64>,
 }
 
-/// `at = "root" | "tip" | { s = ... }`.
-#[derive(Clone, Copy, Debug, Deserialize)]
-#[serde(untagged, expecting = "\"root\", \"tip\" or { s = arc length }")]
+/// `at = "root" | "tip" | { s = ... } | { node = "..." }`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "\"root\", \"tip\" or { s = arc length } on the beam, or a joint node \
+                 { node = \"name\" }"
+)]
 pub(crate) enum StationEntry {
     /// One end of the beam.
     End(BeamEnd),
     /// A station by arc length.
     At(ArcLength),
+    /// A joint node by name.
+    Node(NodeRef),
+}
+
+/// `{ node = "..." }`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct NodeRef {
+    /// The `[[node]]`'s name.
+    pub node: String,
 }
 
 /// `"root"` or `"tip"`.
@@ -363,21 +385,154 @@ pub(crate) struct LoadEntry {
     /// Follows the section's rotation when true.
     #[serde(default)]
     pub follower: bool,
+    /// Time law scaling the load (the inputs are its amplitude).
+    pub time: Option<TimeEntry>,
 }
 
-/// `[[spring]]`: a 6-dof spring and damper from a node to the ground.
+/// `[[spring]]`: a 6-dof spring and damper from a node to the ground, or between two nodes.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct SpringEntry {
     /// Name.
     pub name: String,
+    /// The (first) node.
+    pub at: StationEntry,
+    /// The second node; none: the ground.
+    pub to: Option<StationEntry>,
+    /// `[k_u1, k_u2, k_u3, k_θ1, k_θ2, k_θ3]` (N/m, N·m/rad) or a symmetric 6×6, in the
+    /// spring frame.
+    pub stiffness: SpringMatrix,
+    /// As `stiffness` (N·s/m, N·m·s/rad), default 0.
+    pub damping: Option<SpringMatrix>,
+    /// The spring frame (default: the inertial axes), carried by the first node.
+    pub frame: Option<FrameEntry>,
+}
+
+/// Six diagonal values or a 6×6 matrix.
+#[derive(Debug, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "6 numbers (the diagonal) or a 6×6 array of numbers (row by row)"
+)]
+pub(crate) enum SpringMatrix {
+    /// The diagonal.
+    Diagonal([f64; 6]),
+    /// Row by row.
+    Full([[f64; 6]; 6]),
+}
+
+/// `frame = { x1 = [...], x2 = [...] }`: axes x1, x2 (x2 made normal to x1), x3 = x1 × x2.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct FrameEntry {
+    /// Direction of x1 (inertial).
+    pub x1: [f64; 3],
+    /// A direction in the (x1, x2) plane, not along x1.
+    pub x2: [f64; 3],
+}
+
+/// `[[node]]`: a joint node with its own position, not on the beam.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct NodeEntry {
+    /// Name, referred to as `{ node = "name" }`.
+    pub name: String,
+    /// Reference position (m).
+    pub position: [f64; 3],
+    /// Reference frame (rigid-body inertia and follower loads); default the inertial axes.
+    pub frame: Option<FrameEntry>,
+}
+
+/// `[[revolute]]`: a revolute joint to the ground at a node: rotations about the axes normal
+/// to `axis` held; about `axis` driven at `speed`, driven by the input `<name>.torque`, or
+/// free.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RevoluteEntry {
+    /// Name.
+    pub name: String,
     /// The node.
     pub at: StationEntry,
-    /// `[k_u1, k_u2, k_u3, k_θ1, k_θ2, k_θ3]` (N/m, N·m/rad), inertial components.
-    pub stiffness: [f64; 6],
-    /// `[c_u1, …, c_θ3]` (N·s/m, N·m·s/rad), default 0.
+    /// Joint axis (inertial).
+    pub axis: [f64; 3],
+    /// Prescribed speed (rad/s) about the axis (times `time` if given).
+    pub speed: Option<f64>,
+    /// Start value of the torque input `<name>.torque` (N·m) about the axis.
+    pub torque: Option<f64>,
+    /// Time law scaling the speed or the torque.
+    pub time: Option<TimeEntry>,
+}
+
+/// `time = { sine = {...} | table = {...}, from = t0, until = t1 }`: a dimensionless law.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TimeEntry {
+    /// offset + amplitude sin(2π frequency t + phase).
+    pub sine: Option<SineEntry>,
+    /// Piecewise linear in time.
+    pub table: Option<TableEntry>,
+    /// Start of the active window (s); default none.
+    pub from: Option<f64>,
+    /// End of the active window (s); default none.
+    pub until: Option<f64>,
+}
+
+/// `sine = { frequency, amplitude = 1, phase_deg = 0, offset = 0 }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SineEntry {
+    /// Hz, ≥ 0.
+    pub frequency: f64,
+    /// Default 1.
+    #[serde(default = "one")]
+    pub amplitude: f64,
+    /// Degrees, default 0.
     #[serde(default)]
-    pub damping: [f64; 6],
+    pub phase_deg: f64,
+    /// Default 0.
+    #[serde(default)]
+    pub offset: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `table = { t = [...], value = [...] }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TableEntry {
+    /// Times (s), increasing.
+    pub t: Vec<f64>,
+    /// One value per time.
+    pub value: Vec<f64>,
+}
+
+/// `[initial]`: initial conditions of a dynamic analysis.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct InitialEntry {
+    /// Start from the static equilibrium under the loads and gravity at t = 0.
+    #[serde(default)]
+    pub static_equilibrium: bool,
+    /// Velocity of every node (m/s), default 0.
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    /// A rigid spin added to it.
+    pub spin: Option<SpinEntry>,
+}
+
+/// `spin = { axis, rate, point = [0, 0, 0] }`: v = rate a × (x − point), ω = rate a.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SpinEntry {
+    /// Spin axis (inertial).
+    pub axis: [f64; 3],
+    /// Rate (rad/s).
+    pub rate: f64,
+    /// A point of the axis (m).
+    #[serde(default)]
+    pub point: [f64; 3],
 }
 
 /// `[[rigid_body]]`: a point mass or rigid body attached to a node.
@@ -427,6 +582,8 @@ pub(crate) struct DistributedLoadEntry {
     /// Follows the section's rotation when true.
     #[serde(default)]
     pub follower: bool,
+    /// Time law scaling the load.
+    pub time: Option<TimeEntry>,
 }
 
 /// `[[sensor]]`.

@@ -35,6 +35,11 @@ fn names(file: &ModelFile) -> Checked {
             "spring",
             indexed(file.spring.iter().map(|b| Some(&*b.name))),
         ),
+        ("node", indexed(file.node.iter().map(|n| Some(&*n.name)))),
+        (
+            "revolute",
+            indexed(file.revolute.iter().map(|r| Some(&*r.name))),
+        ),
         (
             "distributed_load",
             indexed(file.distributed_load.iter().map(|l| Some(&*l.name))),
