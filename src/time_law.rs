@@ -1,8 +1,10 @@
 //! Dimensionless time laws s(t) that scale a model part's value: a load is its (input) value
 //! times s(t), a driven revolute joint's speed is `speed` times s(t).
 //!
-//! A law is a shape inside an active window [from, until] and zero outside it:
-//!   s(t) = shape(t)  for from ≤ t ≤ until,   s(t) = 0 otherwise,
+//! A law is a shape inside an active window (from, until] and zero outside it:
+//!   s(t) = shape(t)  for from < t ≤ until,   s(t) = 0 otherwise
+//! (open at `from`, closed at `until`: Radau IIA's stages lie in (t_n, t_n + h], so a window
+//! whose edges fall on step boundaries is integrated exactly),
 //! with the shapes
 //! - constant: 1;
 //! - sine: offset + amplitude · sin(2π f t + φ) (t is the simulation time, not t − from);
@@ -40,7 +42,7 @@ pub enum Shape {
     },
 }
 
-/// A time law: a shape active in [from, until].
+/// A time law: a shape active in (from, until].
 #[derive(Clone, Debug, PartialEq)]
 pub struct TimeLaw {
     shape: Shape,
@@ -75,7 +77,7 @@ impl TimeLaw {
 
     /// Whether t lies in the active window.
     fn active(&self, t: f64) -> bool {
-        t >= self.from && t <= self.until
+        t > self.from && t <= self.until
     }
 
     /// s(t).
