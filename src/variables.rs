@@ -348,6 +348,10 @@ pub fn describe_input(name: &str, follower: bool) -> (String, Option<&'static st
     match quantity {
         "F" => (format!("{object}: point force along {frame}"), Some("N")),
         "M" => (format!("{object}: point moment about {frame}"), Some("N.m")),
+        "torque" => (
+            format!("{object}: drive torque about the revolute joint's axis"),
+            Some("N.m"),
+        ),
         _ => (format!("input {name}"), None),
     }
 }
@@ -738,5 +742,6 @@ mod tests {
         assert_eq!(describe_output("tip.theta[2]").2, Some("deg"));
         assert_eq!(describe_output("p.gamma12").1, None);
         assert_eq!(describe_input("tip.M[2]", false).1, Some("N.m"));
+        assert_eq!(describe_input("drive.torque", false).1, Some("N.m"));
     }
 }
