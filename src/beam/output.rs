@@ -1,5 +1,5 @@
-//! Outputs of the beam at its sensors and strain points, named as the FMU's output variables
-//! (CONTRACT.md, PRECISIONS.md):
+//! Outputs of the beam at its sensors (on the beam, interpolated, or at joint nodes) and
+//! strain points, named as the FMU's output variables (CONTRACT.md, PRECISIONS.md):
 //! - `<sensor>.u[1..3]`: displacement of the reference line (inertial);
 //! - `<sensor>.theta[1..3]`: rotation vector φ·n of R (undeformed → deformed section frame),
 //!   inertial components, continuous along the path (unwrapped by composition: may exceed π);
@@ -166,19 +166,19 @@ impl OutputTracker {
             out.extend(q.iter());
             out.extend(p.x.iter());
             if self.dynamic {
-                let (nodes, n) = match place {
-                    SensorPlace::Beam(p) => {
-                        let nodes = &model.geometry().elements[p.element].nodes;
-                        (nodes.clone(), lagrange(nodes.len() - 1, p.xi).0)
-                    }
-                    SensorPlace::Node { node, .. } => (vec![*node], vec![1.0]),
-                };
                 let (mut v, mut w, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
                 if let Some(r) = rates {
-                    for (&i, ni) in nodes.iter().zip(&n) {
-                        v += r[i].0 * *ni;
-                        w += r[i].1 * *ni;
-                        a += r[i].2 * *ni;
+                    match place {
+                        SensorPlace::Beam(p) => {
+                            let nodes = &model.geometry().elements[p.element].nodes;
+                            let (n, _) = lagrange(nodes.len() - 1, p.xi);
+                            for (&i, ni) in nodes.iter().zip(&n) {
+                                v += r[i].0 * *ni;
+                                w += r[i].1 * *ni;
+                                a += r[i].2 * *ni;
+                            }
+                        }
+                        SensorPlace::Node { node, .. } => (v, w, a) = r[*node],
                     }
                 }
                 out.extend(v.iter());

@@ -33,8 +33,21 @@
 //! - `[[rigid_body]]` (name, `at` a node, `mass`, `inertia` about the mass centre in the
 //!   node's section frame as `[I1, I2, I3]` or 3×3, `offset` of the mass centre);
 //! - `[[spring]]` (name, `at` a node, `stiffness` and `damping` of u1, u2, u3, θ1, θ2, θ3 to
-//!   the ground, inertial components);
-//! - `[solver] gravity = [g1, g2, g3]` (m/s², inertial; acts on the beam and rigid bodies).
+//!   the ground, inertial components; `to` a second node for a spring between nodes;
+//!   `stiffness`/`damping` as 6 diagonal values or a symmetric 6×6; `frame = { x1, x2 }` the
+//!   spring frame, carried by the first node — [`crate::beam::spring`]);
+//! - `[solver] gravity = [g1, g2, g3]` (m/s², inertial; acts on the beam and rigid bodies);
+//! - `[[node]]` (name, `position`, optional `frame = { x1, x2 }`): joint nodes with six dofs
+//!   off the beam (a model may have nodes and no `[beam]`); every `at` (and `to`) may name
+//!   one as `{ node = "name" }`, except distributed loads and strain points;
+//! - `[[revolute]]` (name, `at` a node, `axis`): rotations about the axes normal to `axis`
+//!   held; about it free, driven at `speed` (rad/s), or by the FMU input `<name>.torque`
+//!   (start value `torque`), either scaled by `time`;
+//! - `time = { sine = { frequency, amplitude, phase_deg, offset } | table = { t, value },
+//!   from, until }` on loads, distributed loads and revolutes: a dimensionless factor
+//!   ([`crate::time_law`]), zero outside (from, until]; the inputs are its amplitude;
+//! - `[initial]` (`static_equilibrium`, `velocity`, `spin = { axis, rate, point }`): initial
+//!   conditions of a dynamic analysis (default: at rest in the reference configuration).
 
 mod attach;
 mod build;
