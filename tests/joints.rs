@@ -179,12 +179,11 @@ time = { table = { t = [0.0, 0.5], value = [0.0, 1.0] } }
 "#;
     let mut sim = simulation(&wheel(revolute));
     sim.advance(0.4).expect("steps");
-    let axis = [0.0, 0.6, 0.8];
-    for i in 0..3 {
+    for (i, a) in [0.0, 0.6, 0.8].iter().enumerate() {
         let theta = output(&sim, &format!("hub.theta[{}]", i + 1));
         let omega = output(&sim, &format!("hub.omega[{}]", i + 1));
-        assert!((theta - 3.0 * 0.16 * axis[i]).abs() < 1e-12, "θ{i} {theta}");
-        assert!((omega - 3.0 * 0.8 * axis[i]).abs() < 1e-12, "ω{i} {omega}");
+        assert!((theta - 3.0 * 0.16 * a).abs() < 1e-12, "θ{i} {theta}");
+        assert!((omega - 3.0 * 0.8 * a).abs() < 1e-12, "ω{i} {omega}");
     }
 }
 

@@ -60,6 +60,9 @@ pub(crate) const HELD: usize = usize::MAX;
 /// An entry of a free-dof sparse matrix.
 pub(crate) type FreeTriplet = Triplet<usize, usize, f64>;
 
+/// Velocities ẋ and ω of every node.
+pub(crate) type NodalVelocities<'a> = (&'a [Vector3<f64>], &'a [Vector3<f64>]);
+
 /// A follower load's derivative at a node: (node, ∂force/∂θ, ∂moment/∂θ).
 pub(crate) type FollowerBlock = (usize, Matrix3<f64>, Matrix3<f64>);
 
@@ -150,7 +153,7 @@ impl BeamModel {
     pub(crate) fn spring_ends(
         &self,
         sp: &SpringPart,
-        rates: Option<(&[Vector3<f64>], &[Vector3<f64>])>,
+        rates: Option<NodalVelocities<'_>>,
     ) -> (EndState<f64>, EndState<f64>) {
         let zero = Vector3::zeros();
         let end = |n: usize| EndState {

@@ -37,11 +37,11 @@ pub(crate) fn frame(key: &str, f: Option<&FrameEntry>) -> Checked<Matrix3<f64>> 
 }
 
 /// A spring's stiffness or damping: six diagonal values ≥ 0, or a symmetric positive
-/// semi-definite 6×6.
+/// semi-definite 6×6 (numbers are finite: the file's NaN and infinities are refused first).
 pub(crate) fn spring_matrix(key: &str, m: &SpringMatrix, what: &str) -> Checked<Matrix6<f64>> {
     match m {
         SpringMatrix::Diagonal(d) => {
-            if let Some(j) = d.iter().position(|v| !(*v >= 0.0)) {
+            if let Some(j) = d.iter().position(|v| *v < 0.0) {
                 return Err(Fault::new(
                     key,
                     format!("entry {} must be ≥ 0, got {}", j + 1, d[j]),
@@ -65,7 +65,7 @@ pub(crate) fn time_law(key: &str, t: &TimeEntry) -> Checked<TimeLaw> {
         }
         (None, None) => Shape::Constant,
         (Some(s), None) => {
-            if !(s.frequency >= 0.0) {
+            if s.frequency < 0.0 {
                 return Err(Fault::new(
                     format!("{key}.sine.frequency"),
                     format!("must be ≥ 0 (Hz), got {}", s.frequency),

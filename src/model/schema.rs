@@ -418,7 +418,7 @@ pub(crate) enum SpringMatrix {
     /// The diagonal.
     Diagonal([f64; 6]),
     /// Row by row.
-    Full([[f64; 6]; 6]),
+    Full(Box<[[f64; 6]; 6]>),
 }
 
 /// `frame = { x1 = [...], x2 = [...] }`: axes x1, x2 (x2 made normal to x1), x3 = x1 × x2.
