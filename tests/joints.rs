@@ -436,3 +436,89 @@ fn bad_multibody_inputs_name_their_key() {
         "duplicate name `p`",
     );
 }
+
+#[test]
+fn the_dynamic_jacobians_match_finite_differences_with_springs_and_drives() {
+    // the shipped rotor (elements, rigid bodies, springs between nodes and to the ground with
+    // damping added, a driven and a free revolute) at a perturbed moving state: ∂g/∂y and
+    // ∂g/∂ẏ against central differences of the residual
+    use beamfmu::beam::{build::build, dynamics::BeamDynamics};
+    use beamfmu::radau::ImplicitSystem;
+    use faer::sparse::SparseColMat;
+    let text = std::fs::read_to_string("fmu/Rotor/model.toml").expect("model file");
+    let text = text.replace(
+        "stiffness = [1.0e6, 1.0e6, 1.0e6, 1.0e4, 1.0e4, 1.0e4]\n",
+        "stiffness = [1.0e6, 1.0e6, 1.0e6, 1.0e4, 1.0e4, 1.0e4]\ndamping = [30.0, 20.0, 10.0, 0.3, 0.2, 0.1]\n",
+    );
+    let m = model::parse(&text, "rotor.toml", Path::new("fmu/Rotor")).expect("model");
+    let mut system = BeamDynamics::new(build(&m).expect("beam").model);
+    let n = system.dim();
+    // a deterministic, irregular state: displacements ~1 mm, rotation increments ~0.01,
+    // velocities ~0.1 m/s and ~24 rad/s, rates alike
+    let wave = |k: usize, s: f64| s * ((k as f64 * 0.7713).sin() + 0.3 * (k as f64 * 2.31).cos());
+    let y: Vec<f64> = (0..n)
+        .map(|k| {
+            if k < n / 2 {
+                wave(k, 1e-3)
+            } else {
+                wave(k, 5.0)
+            }
+        })
+        .collect();
+    let ydot: Vec<f64> = (0..n).map(|k| wave(k + 7, 3.0)).collect();
+    let t = 0.013;
+    let dense = |a: &SparseColMat<usize, f64>| {
+        let mut d = nalgebra::DMatrix::<f64>::zeros(n, n);
+        let sym = a.symbolic();
+        for j in 0..n {
+            for p in sym.col_range(j) {
+                d[(sym.row_idx()[p], j)] += a.val()[p];
+            }
+        }
+        d
+    };
+    let empty = || SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &[]).expect("empty");
+    let (mut jy, mut jyd) = (empty(), empty());
+    system
+        .jacobians(t, &y, &ydot, &mut jy, &mut jyd)
+        .expect("jacobians");
+    let (jy, jyd) = (dense(&jy), dense(&jyd));
+    let mut residual = |y: &[f64], ydot: &[f64]| {
+        let mut g = vec![0.0; n];
+        system.residual(t, y, ydot, &mut g).expect("residual");
+        g
+    };
+    for (exact, rates) in [(&jy, false), (&jyd, true)] {
+        let mut fd = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for j in 0..n {
+            // g is affine in ẏ: a large step there keeps the round-off small
+            let h =
+                if rates { 1e-2 } else { 1e-7 } * (1.0 + if rates { ydot[j] } else { y[j] }.abs());
+            let (mut up, mut down) = if rates {
+                (ydot.clone(), ydot.clone())
+            } else {
+                (y.clone(), y.clone())
+            };
+            up[j] += h;
+            down[j] -= h;
+            let (gp, gm) = if rates {
+                (residual(&y, &up), residual(&y, &down))
+            } else {
+                (residual(&up, &ydot), residual(&down, &ydot))
+            };
+            for i in 0..n {
+                fd[(i, j)] = (gp[i] - gm[i]) / (2.0 * h);
+            }
+        }
+        let err = (exact - &fd).norm() / exact.norm();
+        eprintln!(
+            "rotor Jacobian {}: relative error {err:.2e}",
+            if rates { "∂g/∂ẏ" } else { "∂g/∂y" }
+        );
+        assert!(
+            err < 1e-6,
+            "{}: relative error {err:.2e}",
+            if rates { "∂g/∂ẏ" } else { "∂g/∂y" }
+        );
+    }
+}

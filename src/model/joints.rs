@@ -79,27 +79,10 @@ pub(crate) fn time_law(key: &str, t: &TimeEntry) -> Checked<TimeLaw> {
             }
         }
         (None, Some(table)) => {
-            if table.t.is_empty() || table.t.len() != table.value.len() {
-                return Err(Fault::new(
-                    format!("{key}.table.value"),
-                    format!(
-                        "needs one value per time, and at least one time: got {} times and {} \
-                         values",
-                        table.t.len(),
-                        table.value.len()
-                    ),
-                ));
-            }
-            if let Some(i) = (1..table.t.len()).find(|&i| table.t[i] <= table.t[i - 1]) {
-                return Err(Fault::new(
-                    format!("{key}.table.t[{}]", i + 1),
-                    format!(
-                        "times must increase, got {} after {}",
-                        table.t[i],
-                        table.t[i - 1]
-                    ),
-                ));
-            }
+            super::validate::table(
+                (&format!("{key}.table.t"), "time", &table.t),
+                (&format!("{key}.table.value"), "value", table.value.len()),
+            )?;
             Shape::Table {
                 t: table.t.clone(),
                 v: table.value.clone(),

@@ -99,6 +99,29 @@ pub(crate) fn at_least_one(key: String, count: usize) -> Checked {
     }
 }
 
+/// A table of (x, y) rows given as two lists: `x` (key, word for one entry, values) at least
+/// one entry and strictly increasing, `y` (key, word, length) as long as `x`.
+pub(crate) fn table(x: (&str, &str, &[f64]), y: (&str, &str, usize)) -> Checked {
+    let ((x_key, x_word, xs), (y_key, y_word, ys)) = (x, y);
+    if xs.is_empty() || xs.len() != ys {
+        return Err(Fault::new(
+            y_key,
+            format!(
+                "needs one {y_word} per {x_word}, and at least one {x_word}: got {} {x_word}s \
+                 and {ys} {y_word}s",
+                xs.len()
+            ),
+        ));
+    }
+    if let Some(i) = (1..xs.len()).find(|&i| xs[i] <= xs[i - 1]) {
+        return Err(Fault::new(
+            format!("{x_key}[{}]", i + 1),
+            format!("{x_word}s must increase, got {} after {}", xs[i], xs[i - 1]),
+        ));
+    }
+    Ok(())
+}
+
 /// Most elements a beam may have.
 const MAX_BEAM_ELEMENTS: usize = 100_000;
 
@@ -117,27 +140,10 @@ pub(crate) fn beam_line(b: &BeamEntry) -> Checked<ReferenceLine> {
         ));
     }
     if let Some(twist) = &b.twist {
-        if twist.s.is_empty() || twist.s.len() != twist.angle_deg.len() {
-            return Err(Fault::new(
-                "beam.twist.angle_deg",
-                format!(
-                    "needs one angle per station, and at least one station: got {} stations \
-                     and {} angles",
-                    twist.s.len(),
-                    twist.angle_deg.len()
-                ),
-            ));
-        }
-        if let Some(i) = (1..twist.s.len()).find(|&i| twist.s[i] <= twist.s[i - 1]) {
-            return Err(Fault::new(
-                format!("beam.twist.s[{}]", i + 1),
-                format!(
-                    "stations must increase, got {} after {}",
-                    twist.s[i],
-                    twist.s[i - 1]
-                ),
-            ));
-        }
+        table(
+            ("beam.twist.s", "station", &twist.s),
+            ("beam.twist.angle_deg", "angle", twist.angle_deg.len()),
+        )?;
     }
     match (&b.points, &b.arc) {
         (None, None) => Err(Fault::new(
