@@ -200,8 +200,8 @@ fn static_command(
 
 /// `beamfmu simulate MODEL [--t-end T] [--dt H] [--interval I] [--out FILE.csv]`: a time
 /// simulation from the model's `[initial]` conditions (default: at rest) with the loads at
-/// the model's values from t = 0, one CSV row per
-/// interval (the FMU's communication step), columns named as the FMU outputs.
+/// the model's values from t = 0, one CSV row per interval (the FMU's communication step),
+/// columns named as the FMU outputs.
 fn simulate_command(
     path: &Path,
     t_end: Option<f64>,
