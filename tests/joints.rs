@@ -522,3 +522,32 @@ fn the_dynamic_jacobians_match_finite_differences_with_springs_and_drives() {
         );
     }
 }
+
+#[test]
+fn a_static_fmu_follows_the_time_law_of_its_load() {
+    // analysis = "static": each step solves the equilibrium at the step's end time, the
+    // load s(t) F with s a ramp 0 → 1 over 1 s: u = s(t) F / k
+    let spring = r#"
+[[spring]]
+name = "k"
+at = { node = "a" }
+to = { node = "b" }
+stiffness = [100.0, 100.0, 100.0, 10.0, 10.0, 10.0]
+[[load]]
+name = "p"
+at = { node = "b" }
+force = [0.0, 2.0, 0.0]
+time = { table = { t = [0.0, 1.0], value = [0.0, 1.0] } }
+[solver]
+analysis = "static"
+"#;
+    let mut sim = simulation(&two_nodes(spring));
+    for (h, t) in [(0.25, 0.25), (0.5, 0.75)] {
+        sim.advance(h).expect("equilibrium");
+        let u = output(&sim, "b.u[2]");
+        assert!((u / (t * 2.0 / 100.0) - 1.0).abs() < 1e-9, "t = {t}: {u}");
+    }
+    // a repeated step at the same inputs still follows the time
+    sim.advance(0.25).expect("equilibrium");
+    assert!((output(&sim, "b.u[2]") / 0.02 - 1.0).abs() < 1e-9);
+}

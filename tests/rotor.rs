@@ -314,3 +314,21 @@ fn rotor_converges_in_dt_and_elements_and_whirls_at_the_rayleigh_frequency() {
     assert!(r >= f_whirl && r / f_whirl - 1.0 < 5e-3, "{f_whirl} vs {r}");
     assert!(e.jeffcott / f_whirl > 1.08);
 }
+
+#[test]
+fn rotor_rollback_and_serialization_are_bit_identical() {
+    // the drive's rotation is a function of time and the chart is part of the state
+    let m = model::load(Path::new("fmu/Rotor/model.toml")).expect("model");
+    let mut sim = Simulation::from_model(&m).expect("simulation");
+    sim.advance(2e-3).expect("step");
+    let (saved, bytes) = (sim.snapshot(), sim.state_to_bytes());
+    sim.advance(3e-3).expect("step");
+    let first = sim.outputs().to_vec();
+    sim.restore(&saved);
+    sim.advance(3e-3).expect("step");
+    assert_eq!(sim.outputs(), &first[..]);
+    let mut other = Simulation::from_model(&m).expect("simulation");
+    other.state_from_bytes(&bytes).expect("restore");
+    other.advance(3e-3).expect("step");
+    assert_eq!(other.outputs(), &first[..]);
+}
