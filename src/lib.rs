@@ -13,5 +13,6 @@ pub mod rotation;
 pub mod section;
 pub mod simulation;
 pub mod statics;
+pub mod time_law;
 pub mod variables;
 pub mod viz;

@@ -1,5 +1,5 @@
-//! Outputs of the beam at its sensors and strain points, named as the FMU's output variables
-//! (CONTRACT.md, PRECISIONS.md):
+//! Outputs of the beam at its sensors (on the beam, interpolated, or at joint nodes) and
+//! strain points, named as the FMU's output variables (CONTRACT.md, PRECISIONS.md):
 //! - `<sensor>.u[1..3]`: displacement of the reference line (inertial);
 //! - `<sensor>.theta[1..3]`: rotation vector φ·n of R (undeformed → deformed section frame),
 //!   inertial components, continuous along the path (unwrapped by composition: may exceed π);
@@ -15,7 +15,7 @@
 //! increment (the static FMU's tangent compliance).
 
 use super::assembly::BeamModel;
-use super::build::{Place, StrainProbe};
+use super::build::{Place, SensorPlace, StrainProbe};
 use super::element::lagrange;
 use super::parts::NodeConstraint;
 use crate::rotation::{
@@ -37,8 +37,25 @@ pub struct Pose {
     pub x: Vector3<f64>,
 }
 
+/// The pose at a sensor's place: on the beam, or of a joint node.
+pub fn pose(model: &BeamModel, place: &SensorPlace) -> Pose {
+    match place {
+        SensorPlace::Beam(p) => beam_pose(model, p),
+        SensorPlace::Node { node, frame } => {
+            let (x, c) = (model.state().x[*node], model.state().c[*node]);
+            let rotation = crate::rotation::rotation_matrix(&c);
+            Pose {
+                u: x - model.geometry().nodes[*node],
+                rotation,
+                frame: rotation * frame,
+                x,
+            }
+        }
+    }
+}
+
 /// The pose of the beam at `place`.
-pub fn pose(model: &BeamModel, place: &Place) -> Pose {
+pub fn beam_pose(model: &BeamModel, place: &Place) -> Pose {
     let s = model.section_at(place.element, place.xi);
     let g = model.geometry();
     let nodes = &g.elements[place.element].nodes;
@@ -118,7 +135,7 @@ pub fn strain_names(name: &str) -> Vec<String> {
 #[derive(Clone, Debug)]
 pub struct OutputTracker {
     dynamic: bool,
-    sensors: Vec<(String, Place)>,
+    sensors: Vec<(String, SensorPlace)>,
     strain_points: Vec<StrainProbe>,
     reactions: Vec<(String, NodeConstraint)>,
     unwrap: Vec<RotationVectorUnwrapper>,
@@ -126,7 +143,7 @@ pub struct OutputTracker {
 
 impl OutputTracker {
     /// Starts at the reference configuration (all rotation vectors zero).
-    pub fn new(sensors: Vec<(String, Place)>, strain_points: Vec<StrainProbe>) -> Self {
+    pub fn new(sensors: Vec<(String, SensorPlace)>, strain_points: Vec<StrainProbe>) -> Self {
         let unwrap = sensors
             .iter()
             .map(|_| RotationVectorUnwrapper::default())
@@ -215,14 +232,19 @@ impl OutputTracker {
             out.extend(q.iter());
             out.extend(p.x.iter());
             if self.dynamic {
-                let nodes = &model.geometry().elements[place.element].nodes;
-                let (n, _) = lagrange(nodes.len() - 1, place.xi);
                 let (mut v, mut w, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
                 if let Some(r) = rates {
-                    for (&i, ni) in nodes.iter().zip(&n) {
-                        v += r[i].0 * *ni;
-                        w += r[i].1 * *ni;
-                        a += r[i].2 * *ni;
+                    match place {
+                        SensorPlace::Beam(p) => {
+                            let nodes = &model.geometry().elements[p.element].nodes;
+                            let (n, _) = lagrange(nodes.len() - 1, p.xi);
+                            for (&i, ni) in nodes.iter().zip(&n) {
+                                v += r[i].0 * *ni;
+                                w += r[i].1 * *ni;
+                                a += r[i].2 * *ni;
+                            }
+                        }
+                        SensorPlace::Node { node, .. } => (v, w, a) = r[*node],
                     }
                 }
                 out.extend(v.iter());
@@ -255,10 +277,23 @@ impl OutputTracker {
     pub fn linearized(&self, model: &BeamModel, dn: &[[f64; 6]], dforces: &[[f64; 6]]) -> Vec<f64> {
         let mut out = Vec::new();
         for ((_, place), unwrap) in self.sensors.iter().zip(&self.unwrap) {
-            let s = model.section_derivative(place.element, place.xi, dn);
-            let frame = s.frame.map(|v| v.re);
-            let dpsi = axial(&(s.frame.map(|v| v.eps) * frame.transpose()));
-            let dx = s.x.map(|v| v.eps);
+            let (frame, dpsi, dx) = match place {
+                SensorPlace::Beam(p) => {
+                    let s = model.section_derivative(p.element, p.xi, dn);
+                    let frame = s.frame.map(|v| v.re);
+                    let dpsi = axial(&(s.frame.map(|v| v.eps) * frame.transpose()));
+                    (frame, dpsi, s.x.map(|v| v.eps))
+                }
+                // a joint node: its own increment
+                SensorPlace::Node { node, .. } => {
+                    let d = &dn[*node];
+                    (
+                        pose(model, place).frame,
+                        Vector3::new(d[3], d[4], d[5]),
+                        Vector3::new(d[0], d[1], d[2]),
+                    )
+                }
+            };
             let theta = rotation_vector_increment(&unwrap.theta(), &dpsi);
             let q = to_quaternion(&from_matrix(&frame));
             let qv = Vector3::new(q[1], q[2], q[3]);

@@ -6,7 +6,7 @@
 //! [`super::outline`]) swept along the reference line: at stations spaced evenly in each
 //! element's coordinate ξ, the outline point (x2, x3) sits at x(s) + Λ(s) (0, x2, x3), with the
 //! position x and the section frame Λ = R Λ0 interpolated as the beam element does
-//! (Jelenić–Crisfield; [`crate::beam::output::pose`]); warping displacements are not drawn.
+//! (Jelenić–Crisfield; [`crate::beam::output::beam_pose`]); warping displacements are not drawn.
 //! Consecutive stations are joined by quads (VTK_QUAD), one per outline segment, their normals
 //! pointing out of the material. The reference line itself is drawn as segments (VTK_LINE)
 //! between the stations' x(s): always for a section given by its matrices (there is no outline then),
@@ -24,7 +24,7 @@ use super::outline::outline;
 use super::{write_file, VizError};
 use crate::beam::assembly::BeamModel;
 use crate::beam::build::Place;
-use crate::beam::output::pose;
+use crate::beam::output::beam_pose;
 use crate::section::{RecoveryPoint, SectionAnalysis};
 use nalgebra::{Matrix3, Vector3};
 use std::fmt::Write as _;
@@ -202,7 +202,7 @@ impl VtkSeries {
         let mut field = Vec::with_capacity(n);
         let mut line = Vec::with_capacity(n_line);
         for (place, frame0) in self.stations.iter().zip(&self.frames0) {
-            let p = pose(model, place);
+            let p = beam_pose(model, place);
             let s = model.section_at(place.element, place.xi);
             for (x, rec) in self.ring.iter().zip(&self.recovery) {
                 let q = Vector3::new(0.0, x[0], x[1]);
