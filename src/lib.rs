@@ -1,12 +1,14 @@
 //! beamfmu: geometrically exact beams with cross-sections from the variational asymptotic
 //! method (Wang 2015, Yu 2002), for FMI 2.0 Co-Simulation.
 //!
-//! Data flow: model file → section properties → beam model → solver → FMU instance.
+//! Data flow: model file → section properties → beam model → solver → FMU instance. A
+//! second kind of model file makes a controller FMU (`pid`) with the same FMI layer.
 
 pub mod beam;
 pub mod export;
 pub mod fmi2;
 pub mod model;
+pub mod pid;
 pub mod radau;
 pub mod rotation;
 pub mod section;

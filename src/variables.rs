@@ -212,6 +212,13 @@ pub enum ParameterPath {
         /// `dt` or `tolerance`.
         key: &'static str,
     },
+    /// A key of another top-level table (the gains of a controller's `[controller]`).
+    Key {
+        /// The table.
+        table: &'static str,
+        /// The key.
+        key: &'static str,
+    },
 }
 
 /// A parameter: where it lives and how it is described.
@@ -508,17 +515,22 @@ pub fn with_parameters(
                 };
                 *slot = toml::Value::Float(v);
             }
-            ParameterPath::Solver { key } => {
-                let solver = doc
-                    .entry("solver")
-                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-                    .as_table_mut()
-                    .ok_or_else(|| "[solver] is not a table".to_string())?;
-                solver.insert((*key).to_string(), toml::Value::Float(v));
-            }
+            ParameterPath::Solver { key } => set_key(&mut doc, "solver", key, v)?,
+            ParameterPath::Key { table, key } => set_key(&mut doc, table, key, v)?,
         }
     }
     toml::to_string(&doc).map_err(|e| format!("cannot write the model file: {e}"))
+}
+
+/// Sets `[table].key = v` in `doc`, making the table if it is missing.
+fn set_key(doc: &mut toml::Table, table: &str, key: &str, v: f64) -> Result<(), String> {
+    let entry = doc
+        .entry(table)
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+        .as_table_mut()
+        .ok_or_else(|| format!("[{table}] is not a table"))?;
+    entry.insert(key.to_string(), toml::Value::Float(v));
+    Ok(())
 }
 
 impl VariableTable {

@@ -123,8 +123,8 @@ fn export_command(
     xml: Option<&Path>,
 ) -> Result<(), String> {
     // the model first: its errors (file, line, key) matter more than a missing binary
-    let checked = model::load(model).map_err(|e| e.to_string())?;
-    beamfmu::beam::build::build(&checked).map_err(|e| e.to_string())?;
+    let source = beamfmu::fmi2::ModelSource::from_file(model)?;
+    beamfmu::fmi2::kind_of(&source).open(&source)?;
     let binary = match binary {
         Some(b) => b,
         None => std::env::current_exe()

@@ -5,7 +5,9 @@
 //! `documentation/index.html`.
 
 use super::{documentation, model_description};
-use crate::fmi2::instance::{open, ModelSource, RESOURCE_MODEL_FILE};
+use crate::fmi2::instance::{ModelSource, RESOURCE_MODEL_FILE};
+use crate::fmi2::kind_of;
+use crate::variables::VariableTable;
 use std::io::Write as _;
 use std::path::{Component, Path};
 use zip::write::SimpleFileOptions;
@@ -58,18 +60,24 @@ fn mesh_files(text: &str) -> Result<Vec<String>, String> {
     Ok(out)
 }
 
+/// The variable table of the model file at `model_path`, of either kind (runs the section
+/// analysis).
+pub fn table_of(model_path: &Path) -> Result<VariableTable, String> {
+    let source = ModelSource::from_file(model_path)?;
+    Ok(kind_of(&source).open(&source)?.1)
+}
+
 /// The modelDescription.xml of the model file at `model_path` (runs the section analysis).
 pub fn model_description_of(model_path: &Path) -> Result<String, String> {
-    let source = ModelSource::from_file(model_path)?;
-    let opened = open(&source, crate::fmi2::builder())?;
-    Ok(model_description(&opened.table))
+    Ok(model_description(&table_of(model_path)?))
 }
 
 /// Builds `out` (a .fmu) for the model file at `model_path`, with the cdylib `binary`.
 pub fn export(model_path: &Path, binary: &Path, out: &Path) -> Result<ExportReport, String> {
     let source = ModelSource::from_file(model_path)?;
-    let opened = open(&source, crate::fmi2::builder())?;
-    let table = &opened.table;
+    let kind = kind_of(&source);
+    let (_, table) = kind.open(&source)?;
+    let table = &table;
     let xml = model_description(table);
     let so = std::fs::read(binary)
         .map_err(|e| format!("cannot read the FMU binary {}: {e}", binary.display()))?;
@@ -91,7 +99,7 @@ pub fn export(model_path: &Path, binary: &Path, out: &Path) -> Result<ExportRepo
         ),
         (
             "documentation/index.html".into(),
-            documentation::index_html(table).into_bytes(),
+            documentation::index_html(table, &kind.about(table)).into_bytes(),
             0o644,
         ),
     ];

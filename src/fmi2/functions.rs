@@ -85,8 +85,8 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 }
 
 /// `fmi2Instantiate`: checks the name, type and GUID, decodes the resource location, reads
-/// `resources/model.toml` and runs the section analysis. NULL (with a logged reason) on
-/// any failure.
+/// `resources/model.toml` (a beam model, or a controller's) and runs the section analysis.
+/// NULL (with a logged reason) on any failure.
 ///
 /// # Safety
 /// See the module documentation.
@@ -149,11 +149,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Ok(s) => s,
             Err(m) => return fail(&logger, m),
         };
-        match Instance::new(
+        let kind = super::kind_of(&source);
+        match Instance::of_kind(
             name,
             Some(guid),
             source,
-            super::builder(),
+            kind,
             logger,
             loggingOn != FMI2_FALSE,
         ) {

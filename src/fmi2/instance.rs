@@ -15,7 +15,7 @@
 //!   fmi2FreeInstance returns `fmi2Fatal`); the host process survives.
 
 use super::ffi::Fmi2Status;
-use super::model::{Builder, CoSimModel};
+use super::model::{CoSimModel, ModelKind};
 use super::state::{self, Snapshot};
 use crate::model::{self, Model};
 use crate::variables::{self, Causality, Role, Variability, VariableTable};
@@ -309,9 +309,12 @@ pub struct Opened {
     pub table: VariableTable,
 }
 
-/// Checks the model file, builds its simulation (running the section analysis) and its
-/// variable table.
-pub fn open(source: &ModelSource, builder: Builder) -> Result<Opened, String> {
+/// Checks the (beam) model file, builds its simulation with `builder` (running the section
+/// analysis) and its variable table.
+pub fn open(
+    source: &ModelSource,
+    builder: impl Fn(&Model) -> Result<Box<dyn CoSimModel>, String>,
+) -> Result<Opened, String> {
     let model = model::parse(&source.text, &source.file_name, &source.base_dir)
         .map_err(|e| e.to_string())?;
     let simulation = builder(&model)?;
@@ -348,7 +351,7 @@ fn bits_equal(a: &[f64], b: &[f64]) -> bool {
 pub struct Instance {
     name: String,
     source: ModelSource,
-    builder: Builder,
+    kind: Box<dyn ModelKind>,
     table: VariableTable,
     guid: String,
     sim: Box<dyn CoSimModel>,
@@ -373,13 +376,26 @@ pub struct Instance {
 }
 
 impl Instance {
-    /// Opens the model and builds the instance; `guid`, when given, must be the table's.
-    /// On failure the reason is also logged.
+    /// Opens the model (a beam [`Builder`](super::Builder) or any other [`ModelKind`]) and
+    /// builds the instance; `guid`, when given, must be the table's. On failure the reason is
+    /// also logged.
     pub fn new(
         name: &str,
         guid: Option<&str>,
         source: ModelSource,
-        builder: Builder,
+        kind: impl ModelKind + 'static,
+        logger: Logger,
+        logging_on: bool,
+    ) -> Result<Instance, String> {
+        Self::of_kind(name, guid, source, Box::new(kind), logger, logging_on)
+    }
+
+    /// [`Instance::new`] with the kind of model file boxed.
+    pub fn of_kind(
+        name: &str,
+        guid: Option<&str>,
+        source: ModelSource,
+        kind: Box<dyn ModelKind>,
         logger: Logger,
         logging_on: bool,
     ) -> Result<Instance, String> {
@@ -394,8 +410,8 @@ impl Instance {
         if name.is_empty() {
             return Err(fail("the instance name is empty".into()));
         }
-        let opened = open(&source, builder).map_err(fail)?;
-        let table_guid = opened.table.guid();
+        let (simulation, table) = kind.open(&source).map_err(fail)?;
+        let table_guid = table.guid();
         if let Some(g) = guid {
             if g != table_guid {
                 return Err(fail(format!(
@@ -404,17 +420,17 @@ impl Instance {
                 )));
             }
         }
-        let params: Vec<f64> = opened.table.parameters.iter().map(|p| p.start).collect();
-        let inputs = opened.simulation.inputs().to_vec();
-        let pristine = opened.simulation.state_to_bytes();
-        let outputs_stale = opened.table.has_feedthrough();
+        let params: Vec<f64> = table.parameters.iter().map(|p| p.start).collect();
+        let inputs = simulation.inputs().to_vec();
+        let pristine = simulation.state_to_bytes();
+        let outputs_stale = table.has_feedthrough();
         let instance = Instance {
             name: name.to_string(),
             source,
-            builder,
+            kind,
             guid: table_guid,
-            table: opened.table,
-            sim: opened.simulation,
+            table,
+            sim: simulation,
             pristine,
             built_params: params.clone(),
             params,
@@ -689,10 +705,9 @@ impl Instance {
 
     /// Rebuilds the simulation from the model file with parameters `values`.
     fn rebuild(&mut self, values: &[f64]) -> Result<(), String> {
-        let text = variables::with_parameters(&self.source.text, &self.table.parameters, values)?;
-        let model = model::parse(&text, &self.source.file_name, &self.source.base_dir)
-            .map_err(|e| format!("the model with the changed parameters is invalid: {e}"))?;
-        let sim = (self.builder)(&model)?;
+        let sim = self
+            .kind
+            .rebuild(&self.source, &self.table.parameters, values)?;
         if sim.input_names().len() != self.table.inputs
             || sim.output_names().len() != self.table.outputs
         {

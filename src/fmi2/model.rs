@@ -1,7 +1,10 @@
-//! What the FMI layer needs from a simulation: [`CoSimModel`]. The real one is the beam
-//! solver of a model file; tests drive the FMI machinery with small stand-ins.
+//! What the FMI layer needs from a simulation: [`CoSimModel`], and from a kind of model file:
+//! [`ModelKind`]. The real ones are the beam solver of a model file and the controller
+//! (`controller`); tests drive the FMI machinery with small stand-ins.
 
-use crate::model::Model;
+use super::instance::{open, ModelSource};
+use crate::model::{self, Model};
+use crate::variables::{self, Parameter, VariableTable};
 use nalgebra::DMatrix;
 
 /// A model advancing in time with held inputs, as a co-simulation slave sees it.
@@ -44,3 +47,43 @@ pub trait CoSimModel {
 
 /// Builds the simulation of a checked model file.
 pub type Builder = fn(&Model) -> Result<Box<dyn CoSimModel>, String>;
+
+/// A kind of model file: how an instance gets its simulation and variable table from the
+/// file, and rebuilds the simulation when parameters change. Every beam [`Builder`] is one
+/// (the model file of CONTRACT.md, its parameters written back into the TOML text).
+pub trait ModelKind {
+    /// Checks the model file and builds its simulation and variable table.
+    fn open(&self, source: &ModelSource) -> Result<(Box<dyn CoSimModel>, VariableTable), String>;
+    /// A new simulation of the model file with `parameters` set to `values`.
+    fn rebuild(
+        &self,
+        source: &ModelSource,
+        parameters: &[Parameter],
+        values: &[f64],
+    ) -> Result<Box<dyn CoSimModel>, String>;
+    /// The paragraphs of documentation/index.html (HTML) that explain this kind of model.
+    fn about(&self, table: &VariableTable) -> String;
+}
+
+impl<F: Fn(&Model) -> Result<Box<dyn CoSimModel>, String>> ModelKind for F {
+    fn open(&self, source: &ModelSource) -> Result<(Box<dyn CoSimModel>, VariableTable), String> {
+        let opened = open(source, self)?;
+        Ok((opened.simulation, opened.table))
+    }
+
+    fn rebuild(
+        &self,
+        source: &ModelSource,
+        parameters: &[Parameter],
+        values: &[f64],
+    ) -> Result<Box<dyn CoSimModel>, String> {
+        let text = variables::with_parameters(&source.text, parameters, values)?;
+        let model = model::parse(&text, &source.file_name, &source.base_dir)
+            .map_err(|e| format!("the model with the changed parameters is invalid: {e}"))?;
+        self(&model)
+    }
+
+    fn about(&self, table: &VariableTable) -> String {
+        crate::export::documentation::beam_about(table)
+    }
+}

@@ -35,9 +35,13 @@
 //! - `[[spring]]` (name, `at` a node, `stiffness` and `damping` of u1, u2, u3, θ1, θ2, θ3 to
 //!   the ground, inertial components);
 //! - `[solver] gravity = [g1, g2, g3]` (m/s², inertial; acts on the beam and rigid bodies).
+//!
+//! A second kind of model file describes a controller FMU: `[model]` and `[controller]`
+//! (`controller`, [`parse_controller`]).
 
 mod attach;
 mod build;
+mod controller;
 mod error;
 mod locate;
 mod matrix;
@@ -49,6 +53,7 @@ mod schema;
 mod shape;
 mod validate;
 
+pub use controller::{is_controller, parse_controller, Controller};
 pub use error::ModelError;
 pub use parts::{
     Analysis, Beam, DistributedLoad, Dof, Fixity, Integrator, Load, ReferenceLine, RigidBody,
@@ -59,7 +64,6 @@ pub use properties::from_matrices;
 use crate::section::Material;
 use error::Fault;
 use locate::Locator;
-use serde::Deserialize;
 use std::path::Path;
 
 /// A checked model: everything the analyses need, in file order.
@@ -128,15 +132,25 @@ pub fn load(path: &Path) -> Result<Model, ModelError> {
 /// Checks the model file text `text`; errors name `file_name`, relative paths start at
 /// `base_dir`.
 pub fn parse(text: &str, file_name: &str, base_dir: &Path) -> Result<Model, ModelError> {
+    let (file, locator) = read::<schema::ModelFile>(text, file_name)?;
+    build::build(&file, base_dir, locator.clone()).map_err(|fault| locator.error(fault))
+}
+
+/// The schema `T` of the file text `text` with the locator of its keys: syntax errors, type
+/// errors and non-finite numbers located by line and key.
+fn read<T: serde::de::DeserializeOwned>(
+    text: &str,
+    file_name: &str,
+) -> Result<(T, Locator), ModelError> {
     let (document, syntax_errors) = toml::de::DeTable::parse_recoverable(text);
     let locator = Locator::new(file_name, text, &document);
     if let Some(error) = syntax_errors.first() {
         return Err(locator.toml_error(error));
     }
-    let file = schema::ModelFile::deserialize(toml::de::Deserializer::from(document))
-        .map_err(|e| locator.toml_error(&e))?;
+    let file =
+        T::deserialize(toml::de::Deserializer::from(document)).map_err(|e| locator.toml_error(&e))?;
     if let Some(fault) = locator.non_finite() {
         return Err(locator.error(fault));
     }
-    build::build(&file, base_dir, locator.clone()).map_err(|fault| locator.error(fault))
+    Ok((file, locator))
 }
