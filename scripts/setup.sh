@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One-time set-up on a fresh machine: the release build of the beamfmu binary and library,
 # and a local Python virtual environment (.venv) with the FMU tools used by the demos and
-# the FMU compliance tests. Safe to run again.
+# the FMU compliance tests, the co-simulation examples (Dask) and the Gmsh section script.
+# Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,8 +13,8 @@ if [ ! -x .venv/bin/python ]; then
   echo "== python virtual environment (.venv)"
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c "import fmpy, numpy, matplotlib, pytest, fmu_manipulation_toolbox" 2>/dev/null; then
-  echo "== pip install fmpy fmu-manipulation-toolbox numpy matplotlib pytest"
+if ! .venv/bin/python -c "import fmpy, numpy, matplotlib, pytest, fmu_manipulation_toolbox, dask.distributed, gmsh" 2>/dev/null; then
+  echo "== pip install fmpy fmu-manipulation-toolbox numpy matplotlib pytest dask[distributed] gmsh"
   .venv/bin/pip install --quiet --disable-pip-version-check \
-    fmpy fmu-manipulation-toolbox numpy matplotlib pytest
+    fmpy fmu-manipulation-toolbox numpy matplotlib pytest "dask[distributed]" gmsh
 fi
