@@ -77,6 +77,14 @@ enum Command {
         #[arg(long)]
         xml: Option<PathBuf>,
     },
+    /// The FMU variables of the model (beam or controller), as a Markdown table.
+    Variables {
+        /// The model file.
+        model: PathBuf,
+        /// Output file (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -105,6 +113,13 @@ fn main() -> ExitCode {
             binary,
             xml,
         } => export_command(&model, &output, binary, xml.as_deref()),
+        Command::Variables { model, out } => beamfmu::export::package::table_of(&model)
+            .and_then(|t| {
+                write_out(
+                    out.as_deref(),
+                    &beamfmu::export::documentation::variables_markdown(&t),
+                )
+            }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,279 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="IBeamCantilever" guid="{409c5cdd-a345-a8bc-b079-0473cf6acd4d}" description="Steel cantilever of IPE 200 section (Gmsh mesh) under a sudden 10 kN tip load" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+  <CoSimulation modelIdentifier="IBeamCantilever" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1000"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+      <DisplayUnit name="kN" factor="0.001"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="MPa" factor="1e-6"/>
+      <DisplayUnit name="GPa" factor="1e-9"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+      <DisplayUnit name="ms" factor="1000"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="initialization, termination, reset, FMU states, parameter changes"/>
+    <Category name="logSingularLinearSystems" description="singular linear systems in the solver"/>
+    <Category name="logNonlinearSystems" description="Newton iterations of the solver"/>
+    <Category name="logDynamicStateSelection" description="dynamic state selection (not used by this FMU)"/>
+    <Category name="logStatusWarning" description="calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="calls that return fmi2Discard (steps that could not be computed)"/>
+    <Category name="logStatusError" description="calls that return fmi2Error (always logged)"/>
+    <Category name="logStatusFatal" description="calls that return fmi2Fatal (always logged)"/>
+    <Category name="logStatusPending" description="asynchronous steps (not used: steps are synchronous)"/>
+    <Category name="logAll" description="all categories"/>
+    <Category name="logCalls" description="every FMI function call with its arguments"/>
+    <Category name="logSolver" description="communication steps: sub-steps and the time they took"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stepSize="0.0001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="tip.F[1]" valueReference="0" description="tip: point force along i1 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="tip.F[2]" valueReference="1" description="tip: point force along i2 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="tip.F[3]" valueReference="2" description="tip: point force along i3 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N" start="10000"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="tip.M[1]" valueReference="3" description="tip: point moment about i1 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="tip.M[2]" valueReference="4" description="tip: point moment about i2 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="tip.M[3]" valueReference="5" description="tip: point moment about i3 (inertial frame, dead load)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="tip.u[1]" valueReference="6" description="tip: displacement of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="tip.u[2]" valueReference="7" description="tip: displacement of the reference line, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="tip.u[3]" valueReference="8" description="tip: displacement of the reference line, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="tip.theta[1]" valueReference="9" description="tip: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="tip.theta[2]" valueReference="10" description="tip: rotation vector of the section, undeformed to deformed, unwrapped in time, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="tip.theta[3]" valueReference="11" description="tip: rotation vector of the section, undeformed to deformed, unwrapped in time, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="tip.q[1]" valueReference="12" description="tip: unit quaternion of the deformed section frame, component 1 (scalar part)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="tip.q[2]" valueReference="13" description="tip: unit quaternion of the deformed section frame, component 2 (vector part)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="tip.q[3]" valueReference="14" description="tip: unit quaternion of the deformed section frame, component 3 (vector part)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="tip.q[4]" valueReference="15" description="tip: unit quaternion of the deformed section frame, component 4 (vector part)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="tip.x[1]" valueReference="16" description="tip: position of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="tip.x[2]" valueReference="17" description="tip: position of the reference line, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="tip.x[3]" valueReference="18" description="tip: position of the reference line, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="tip.v[1]" valueReference="19" description="tip: velocity of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="tip.v[2]" valueReference="20" description="tip: velocity of the reference line, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="tip.v[3]" valueReference="21" description="tip: velocity of the reference line, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="tip.omega[1]" valueReference="22" description="tip: angular velocity of the section, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="tip.omega[2]" valueReference="23" description="tip: angular velocity of the section, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="tip.omega[3]" valueReference="24" description="tip: angular velocity of the section, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="tip.a[1]" valueReference="25" description="tip: acceleration of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="tip.a[2]" valueReference="26" description="tip: acceleration of the reference line, i2 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="tip.a[3]" valueReference="27" description="tip: acceleration of the reference line, i3 component (inertial frame)" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="root_flange.eps11" valueReference="28" description="root_flange: normal strain eps11 (3D, deformed section frame)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="root_flange.eps22" valueReference="29" description="root_flange: normal strain eps22 (3D, deformed section frame)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="root_flange.eps33" valueReference="30" description="root_flange: normal strain eps33 (3D, deformed section frame)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="root_flange.gamma23" valueReference="31" description="root_flange: engineering shear strain gamma23 (3D, deformed section frame)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="root_flange.gamma13" valueReference="32" description="root_flange: engineering shear strain gamma13 (3D, deformed section frame)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="root_flange.gamma12" valueReference="33" description="root_flange: engineering shear strain gamma12 (3D, deformed section frame)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="steel.E" valueReference="34" description="material steel: Young&apos;s modulus" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="GPa" min="0" start="210000000000"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="steel.nu" valueReference="35" description="material steel: Poisson&apos;s ratio" causality="parameter" variability="fixed">
+      <Real min="-1" max="0.5" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="steel.rho" valueReference="36" description="material steel: density" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0" start="7850"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="solver.dt" valueReference="37" description="internal step of the solver: DoStep(h) takes ceil(h/dt) equal sub-steps" causality="parameter" variability="fixed">
+      <Real unit="s" min="0" start="0.0001"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="solver.tolerance" valueReference="38" description="relative tolerance of the solver&apos;s Newton iterations" causality="parameter" variability="fixed">
+      <Real min="0" max="1" start="1e-8"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="7" dependencies="35 36 37 38 39"/>
+      <Unknown index="8" dependencies="35 36 37 38 39"/>
+      <Unknown index="9" dependencies="35 36 37 38 39"/>
+      <Unknown index="10" dependencies="35 36 37 38 39"/>
+      <Unknown index="11" dependencies="35 36 37 38 39"/>
+      <Unknown index="12" dependencies="35 36 37 38 39"/>
+      <Unknown index="13" dependencies="35 36 37 38 39"/>
+      <Unknown index="14" dependencies="35 36 37 38 39"/>
+      <Unknown index="15" dependencies="35 36 37 38 39"/>
+      <Unknown index="16" dependencies="35 36 37 38 39"/>
+      <Unknown index="17" dependencies="35 36 37 38 39"/>
+      <Unknown index="18" dependencies="35 36 37 38 39"/>
+      <Unknown index="19" dependencies="35 36 37 38 39"/>
+      <Unknown index="20" dependencies="35 36 37 38 39"/>
+      <Unknown index="21" dependencies="35 36 37 38 39"/>
+      <Unknown index="22" dependencies="35 36 37 38 39"/>
+      <Unknown index="23" dependencies="35 36 37 38 39"/>
+      <Unknown index="24" dependencies="35 36 37 38 39"/>
+      <Unknown index="25" dependencies="35 36 37 38 39"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 35 36 37 38 39"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 35 36 37 38 39"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 35 36 37 38 39"/>
+      <Unknown index="29" dependencies="35 36 37 38 39"/>
+      <Unknown index="30" dependencies="35 36 37 38 39"/>
+      <Unknown index="31" dependencies="35 36 37 38 39"/>
+      <Unknown index="32" dependencies="35 36 37 38 39"/>
+      <Unknown index="33" dependencies="35 36 37 38 39"/>
+      <Unknown index="34" dependencies="35 36 37 38 39"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
