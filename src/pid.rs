@@ -220,7 +220,11 @@ mod tests {
             c.step(e, 0.01);
         }
         let exact = kd / tf * e * (-0.06f64 / tf).exp();
-        assert!((c.output(e) - exact).abs() < 1e-12, "{} {exact}", c.output(e));
+        assert!(
+            (c.output(e) - exact).abs() < 1e-12,
+            "{} {exact}",
+            c.output(e)
+        );
     }
 
     #[test]
@@ -256,7 +260,11 @@ mod tests {
         for _ in 0..10 {
             c.step(1.0, 0.1);
         }
-        assert!((c.integral - 0.5).abs() < 1e-12, "no windup: I = {}", c.integral);
+        assert!(
+            (c.integral - 0.5).abs() < 1e-12,
+            "no windup: I = {}",
+            c.integral
+        );
         assert_eq!(c.output(1.0), 1.0);
         assert_eq!(c.gain(1.0), 0.0, "saturated");
         // the error reverses: the output leaves the limit at once, 0.2 per 0.1 s

@@ -107,7 +107,11 @@ fn rollback_replays_and_derivatives_are_the_gain() {
     assert_eq!(i.set_fmu_state(s), Ok);
     assert_eq!(run(&mut i), first, "bit-identical replay");
     // ∂u/∂measurement = −(kp + kd/Tf) = −500 unsaturated; ∂u/∂setpoint = +500
-    let (m, sp, u) = (vr(&i, "measurement"), vr(&i, "setpoint"), vr(&i, "actuation"));
+    let (m, sp, u) = (
+        vr(&i, "measurement"),
+        vr(&i, "setpoint"),
+        vr(&i, "actuation"),
+    );
     set(&mut i, "measurement", 0.0);
     let mut d = [0.0];
     assert_eq!(
@@ -132,8 +136,9 @@ fn inconsistent_limits_fail_at_the_end_of_initialization_naming_the_key() {
     assert_eq!(i.phase(), Phase::Error);
     let log = messages.borrow();
     assert!(
-        log.iter().any(|(_, _, m)| m.contains("controller.actuation_max")
-            && m.contains("must be > actuation_min = 20000")),
+        log.iter()
+            .any(|(_, _, m)| m.contains("controller.actuation_max")
+                && m.contains("must be > actuation_min = 20000")),
         "{log:?}"
     );
     let r = vr(&i, "controller.derivative_filter");

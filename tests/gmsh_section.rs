@@ -28,8 +28,8 @@ fn ibeam_section_constants_match_closed_forms() {
     let p = m.sections[0].properties().unwrap();
     let hw = H - 2.0 * TF;
     let area = 2.0 * B * TF + hw * TW;
-    let i22 = 2.0 * (B * TF.powi(3) / 12.0 + B * TF * ((H - TF) / 2.0).powi(2))
-        + TW * hw.powi(3) / 12.0;
+    let i22 =
+        2.0 * (B * TF.powi(3) / 12.0 + B * TF * ((H - TF) / 2.0).powi(2)) + TW * hw.powi(3) / 12.0;
     let i33 = 2.0 * TF * B.powi(3) / 12.0 + hw * TW.powi(3) / 12.0;
     let g = E / (2.0 * (1.0 + NU));
     let thin = 2.0 * B * TF.powi(3) / 3.0 + hw * TW.powi(3) / 3.0;
@@ -40,14 +40,31 @@ fn ibeam_section_constants_match_closed_forms() {
     assert!(rel(p.area, area) < 1e-12, "A {} vs {area}", p.area);
     assert!(rel(p.mass_per_length, RHO * area) < 1e-12);
     assert!(rel(c[(0, 0)], E * area) < 1e-12, "EA {}", c[(0, 0)]);
-    assert!(rel(c[(2, 2)], E * i22) < 1e-11, "EI22 {} vs {}", c[(2, 2)], E * i22);
-    assert!(rel(c[(3, 3)], E * i33) < 1e-11, "EI33 {} vs {}", c[(3, 3)], E * i33);
+    assert!(
+        rel(c[(2, 2)], E * i22) < 1e-11,
+        "EI22 {} vs {}",
+        c[(2, 2)],
+        E * i22
+    );
+    assert!(
+        rel(c[(3, 3)], E * i33) < 1e-11,
+        "EI33 {} vs {}",
+        c[(3, 3)],
+        E * i33
+    );
     let gj = c[(1, 1)];
-    assert!(rel(gj, g * thin) < 0.05, "GJ {gj} vs G Σ b t³/3 = {}", g * thin);
+    assert!(
+        rel(gj, g * thin) < 0.05,
+        "GJ {gj} vs G Σ b t³/3 = {}",
+        g * thin
+    );
     assert!(gj > g * ends, "GJ {gj} vs {}", g * ends);
     // doubly symmetric: centres at the origin, no couplings
     for centre in [p.mass_center, p.tension_center, p.shear_center] {
-        assert!(centre[0].abs() < 1e-12 && centre[1].abs() < 1e-12, "{centre:?}");
+        assert!(
+            centre[0].abs() < 1e-12 && centre[1].abs() < 1e-12,
+            "{centre:?}"
+        );
     }
     assert!(c[(0, 2)].abs() < 1e-12 * c[(0, 0)] && c[(2, 3)].abs() < 1e-12 * c[(2, 2)]);
 }

@@ -113,13 +113,14 @@ fn main() -> ExitCode {
             binary,
             xml,
         } => export_command(&model, &output, binary, xml.as_deref()),
-        Command::Variables { model, out } => beamfmu::export::package::table_of(&model)
-            .and_then(|t| {
+        Command::Variables { model, out } => {
+            beamfmu::export::package::table_of(&model).and_then(|t| {
                 write_out(
                     out.as_deref(),
                     &beamfmu::export::documentation::variables_markdown(&t),
                 )
-            }),
+            })
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -119,9 +119,27 @@ fn parameters(c: &Controller) -> Vec<Parameter> {
     let s = &c.settings;
     let u = c.actuation_unit;
     [
-        ("kp", "proportional gain kp: actuation per unit error", None, None, s.kp),
-        ("ki", "integral gain ki: actuation per unit error and second", None, None, s.ki),
-        ("kd", "derivative gain kd: actuation per unit error rate", None, None, s.kd),
+        (
+            "kp",
+            "proportional gain kp: actuation per unit error",
+            None,
+            None,
+            s.kp,
+        ),
+        (
+            "ki",
+            "integral gain ki: actuation per unit error and second",
+            None,
+            None,
+            s.ki,
+        ),
+        (
+            "kd",
+            "derivative gain kd: actuation per unit error rate",
+            None,
+            None,
+            s.kd,
+        ),
         (
             "derivative_filter",
             "time constant Tf of the derivative filter kd s/(1 + Tf s); 0: backward difference \
@@ -130,8 +148,20 @@ fn parameters(c: &Controller) -> Vec<Parameter> {
             Some(0.0),
             s.filter,
         ),
-        ("actuation_min", "lower limit of the actuation", u, None, s.min),
-        ("actuation_max", "upper limit of the actuation", u, None, s.max),
+        (
+            "actuation_min",
+            "lower limit of the actuation",
+            u,
+            None,
+            s.min,
+        ),
+        (
+            "actuation_max",
+            "upper limit of the actuation",
+            u,
+            None,
+            s.max,
+        ),
     ]
     .into_iter()
     .map(|(key, description, unit, min, start)| Parameter {

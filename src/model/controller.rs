@@ -171,7 +171,10 @@ mod tests {
         );
         let bad = FILE.replace("ki = 0.5", "ki = 0.5\nderivative_filter = -1.0");
         let e = parse_controller(&bad, "c.toml").unwrap_err().to_string();
-        assert!(e.starts_with("c.toml:7: controller.derivative_filter: must be >= 0"), "{e}");
+        assert!(
+            e.starts_with("c.toml:7: controller.derivative_filter: must be >= 0"),
+            "{e}"
+        );
         let bad = FILE.replace("\"N\"", "\"furlong\"");
         let e = parse_controller(&bad, "c.toml").unwrap_err().to_string();
         assert!(e.starts_with("c.toml:9: controller.actuation_unit: unknown unit `furlong`"));
@@ -180,9 +183,15 @@ mod tests {
         assert!(e.contains(":6:") && e.contains("gain"), "{e}");
         let bad = FILE.replace("kp = 2.0", "kp = nan");
         let e = parse_controller(&bad, "c.toml").unwrap_err().to_string();
-        assert!(e.starts_with("c.toml:5: controller.kp: must be a finite number"), "{e}");
+        assert!(
+            e.starts_with("c.toml:5: controller.kp: must be a finite number"),
+            "{e}"
+        );
         let bad = FILE.replace("actuation_min = -1.0\n", "");
         let e = parse_controller(&bad, "c.toml").unwrap_err().to_string();
-        assert!(e.contains("controller.actuation_min") && e.contains("missing"), "{e}");
+        assert!(
+            e.contains("controller.actuation_min") && e.contains("missing"),
+            "{e}"
+        );
     }
 }

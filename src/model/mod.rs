@@ -147,8 +147,8 @@ fn read<T: serde::de::DeserializeOwned>(
     if let Some(error) = syntax_errors.first() {
         return Err(locator.toml_error(error));
     }
-    let file =
-        T::deserialize(toml::de::Deserializer::from(document)).map_err(|e| locator.toml_error(&e))?;
+    let file = T::deserialize(toml::de::Deserializer::from(document))
+        .map_err(|e| locator.toml_error(&e))?;
     if let Some(fault) = locator.non_finite() {
         return Err(locator.error(fault));
     }
