@@ -265,3 +265,33 @@ fn export_writes_an_fmu_with_the_model_and_its_description() {
     assert!(text.contains("name=\"tip.F[3]\""));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn variables_prints_the_kept_page_and_controller_errors_are_located() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = beamfmu(&["variables", &format!("{root}/fmu/PidController/model.toml")]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let kept = std::fs::read_to_string(format!("{root}/docs/variables/PidController.md")).unwrap();
+    assert_eq!(String::from_utf8_lossy(&out.stdout), kept);
+    // a controller model file with a bad key: file, line and key on stderr
+    let dir = std::env::temp_dir().join(format!("beamfmu variables {}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("pid.toml");
+    std::fs::write(
+        &bad,
+        "[model]\nname = \"P\"\n\n[controller]\nkp = 1.0\nactuation_min = 1.0\nactuation_max = 0.5\n",
+    )
+    .unwrap();
+    let out = beamfmu(&["export", bad.to_str().unwrap(), "-o", "x.fmu"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("pid.toml:7: controller.actuation_max: must be > actuation_min = 1"),
+        "{err}"
+    );
+}
