@@ -92,6 +92,14 @@ enum Command {
         #[arg(long)]
         xml: Option<PathBuf>,
     },
+    /// The FMU variables of the model (beam or controller), as a Markdown table.
+    Variables {
+        /// The model file.
+        model: PathBuf,
+        /// Output file (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 /// The ParaView output of `static` and `simulate`.
@@ -217,6 +225,14 @@ fn main() -> ExitCode {
             binary,
             xml,
         } => export_command(&model, &output, binary, xml.as_deref()),
+        Command::Variables { model, out } => {
+            beamfmu::export::package::table_of(&model).and_then(|t| {
+                write_out(
+                    out.as_deref(),
+                    &beamfmu::export::documentation::variables_markdown(&t),
+                )
+            })
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -235,8 +251,8 @@ fn export_command(
     xml: Option<&Path>,
 ) -> Result<(), String> {
     // the model first: its errors (file, line, key) matter more than a missing binary
-    let checked = model::load(model).map_err(|e| e.to_string())?;
-    beamfmu::beam::build::build(&checked).map_err(|e| e.to_string())?;
+    let source = beamfmu::fmi2::ModelSource::from_file(model)?;
+    beamfmu::fmi2::kind_of(&source).open(&source)?;
     let binary = match binary {
         Some(b) => b,
         None => std::env::current_exe()
