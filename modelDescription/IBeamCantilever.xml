@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IBeamCantilever" guid="{409c5cdd-a345-a8bc-b079-0473cf6acd4d}" description="Steel cantilever of IPE 200 section (Gmsh mesh) under a sudden 10 kN tip load" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="IBeamCantilever" guid="{fead4787-352c-f8fe-fdec-483f18b69373}" description="Steel cantilever of IPE 200 section (Gmsh mesh) under a sudden 10 kN tip load" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="IBeamCantilever" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -210,8 +210,8 @@
       <Real unit="s" min="0" start="0.0001"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="solver.tolerance" valueReference="38" description="relative tolerance of the solver&apos;s Newton iterations" causality="parameter" variability="fixed">
-      <Real min="0" max="1" start="1e-8"/>
+    <ScalarVariable name="solver.tolerance" valueReference="38" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on)" causality="parameter" variability="tunable">
+      <Real min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

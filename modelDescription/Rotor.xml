@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Rotor" guid="{58440917-2e5c-535a-7bf7-a18d7a8a7b41}" description="Jeffcott rotor: flexible shaft, mid-span disk, driven and free revolute joints on bearings (Wang 2015, example 3)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="Rotor" guid="{53233456-2ffb-3104-22d5-a1e5ac012a2f}" description="Jeffcott rotor: flexible shaft, mid-span disk, driven and free revolute joints on bearings (Wang 2015, example 3)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Rotor" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -362,8 +362,8 @@
       <Real unit="s" min="0" start="0.0001"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="solver.tolerance" valueReference="76" description="relative tolerance of the solver&apos;s Newton iterations" causality="parameter" variability="fixed">
-      <Real min="0" max="1" start="1e-8"/>
+    <ScalarVariable name="solver.tolerance" valueReference="76" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on)" causality="parameter" variability="tunable">
+      <Real min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
