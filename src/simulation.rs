@@ -279,8 +279,7 @@ impl Simulation {
             let (t, y) = (integ.t(), integ.y().to_vec());
             let ydot = integ.ydot().to_vec();
             let system = integ.system_mut();
-            self.state.outputs =
-                dynamic_outputs(system, &mut self.state.tracker, t, &y, &ydot);
+            self.state.outputs = dynamic_outputs(system, &mut self.state.tracker, t, &y, &ydot);
             self.state.beam = system.model().state().clone();
         }
     }
