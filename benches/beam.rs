@@ -1,9 +1,17 @@
-//! Beam dynamics timings (issue 4): the paper's example 1 over 20 ms (dt = 1e-5, 2000 Radau
-//! IIA steps, communication step 0.1 ms) and µs per step of a cantilever as the number of
-//! cubic elements grows. Run: `cargo bench --bench beam`.
+//! Beam dynamics timings (issue 4). Run: `cargo bench --bench beam [-- PART…]` with parts
+//! `example1`, `rotor`, `scaling` (default: all).
+//!
+//! - `example1`: the paper's example 1 (fmu/LayeredCantilever) over 20 ms (dt = 1e-5, 2000
+//!   Radau IIA(2) steps, communication step 0.1 ms).
+//! - `rotor`: a rotor-like shaft (steel Ø 20 mm, L = 1 m, 6 cubic elements, a 5 kg disk at
+//!   mid-span, 6-dof springs to the ground at both ends), Radau IIA(3), 1 s at dt = 1e-4 with a
+//!   disk force 100 sin(20πt) N for t ≤ 0.05 s set as an input at every 1 ms communication
+//!   point.
+//! - `scaling`: µs per step of a cantilever as the number of cubic elements grows.
 
 use beamfmu::model;
 use beamfmu::simulation::Simulation;
+use std::f64::consts::PI;
 use std::path::Path;
 use std::time::Instant;
 
@@ -39,7 +47,59 @@ dt = 1.0e-5
     )
 }
 
-fn main() {
+/// The rotor-like shaft; `solver` is the body of its `[solver]` table.
+pub fn rotor(solver: &str) -> String {
+    format!(
+        r#"
+[model]
+name = "RotorBench"
+[[material]]
+name = "steel"
+E = 2.1e11
+nu = 0.3
+rho = 7850.0
+[[section]]
+name = "shaft"
+element = "Q8"
+circle = {{ radius = 0.01, circumferential = 16, radial = 3, material = "steel" }}
+[beam]
+points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+elements = 6
+order = 3
+section = "shaft"
+x2 = [0.0, 1.0, 0.0]
+[[rigid_body]]
+name = "disk"
+at = {{ s = 0.5 }}
+mass = 5.0
+inertia = [0.081, 0.0405, 0.0405]
+[[spring]]
+name = "left"
+at = "root"
+stiffness = [1e6, 1e6, 1e6, 1e4, 1e4, 1e4]
+[[spring]]
+name = "right"
+at = "tip"
+stiffness = [1e6, 1e6, 1e6, 1e4, 1e4, 1e4]
+[[load]]
+name = "disk"
+at = {{ s = 0.5 }}
+force = [0.0, 0.0, 0.0]
+[[sensor]]
+name = "disk"
+at = {{ s = 0.5 }}
+[solver]
+{solver}
+"#
+    )
+}
+
+fn parse(text: &str) -> Simulation {
+    let m = model::parse(text, "bench.toml", Path::new(".")).expect("model");
+    Simulation::from_model(&m).expect("simulation")
+}
+
+fn example1() {
     let m = model::load(Path::new("fmu/LayeredCantilever/model.toml")).expect("model");
     let mut sim = Simulation::from_model(&m).expect("simulation");
     let t = Instant::now();
@@ -50,10 +110,72 @@ fn main() {
         "example 1, 20 ms (2000 steps of 1e-5, 5 cubic elements): {:.3} s wall",
         t.elapsed().as_secs_f64()
     );
+    println!("  {:?}", sim.counters().expect("dynamic"));
+}
+
+/// Runs the rotor-like shaft for 1 s; returns the disk's u3 history at the 1 ms points.
+fn rotor_run(label: &str, solver: &str) -> Vec<f64> {
+    let mut sim = parse(&rotor(solver));
+    let input = sim
+        .input_names()
+        .iter()
+        .position(|n| n == "disk.F[3]")
+        .expect("input");
+    let output = sim
+        .output_names()
+        .iter()
+        .position(|n| n == "disk.u[3]")
+        .expect("output");
+    let comm = 1e-3;
+    let mut u3 = Vec::with_capacity(1000);
+    let t = Instant::now();
+    for k in 0..1000 {
+        let time = k as f64 * comm;
+        let f = if time < 0.05 {
+            100.0 * (20.0 * PI * time).sin()
+        } else {
+            0.0
+        };
+        sim.set_input(input, f);
+        sim.advance(comm).expect("step");
+        u3.push(sim.outputs()[output]);
+    }
+    let wall = t.elapsed().as_secs_f64();
+    let c = sim.counters().expect("dynamic");
+    println!(
+        "{label}: {wall:.3} s wall, {:.1} µs/step",
+        1e6 * wall / c.steps as f64
+    );
+    println!("  {c:?}");
+    u3
+}
+
+fn rotor_runs() {
+    let fixed = rotor_run(
+        "rotor-like, radau3, dt 1e-4, 1 s",
+        "integrator = \"radau3\"\ndt = 1.0e-4",
+    );
+    let fine = rotor_run(
+        "  reference: radau3, dt 2.5e-5",
+        "integrator = \"radau3\"\ndt = 2.5e-5",
+    );
+    let scale = fine.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let dev = |a: &[f64]| {
+        a.iter()
+            .zip(&fine)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+            / scale
+    };
+    println!(
+        "  max|u3 − u3_ref| / max|u3_ref|: dt 1e-4 {:.2e}",
+        dev(&fixed)
+    );
+}
+
+fn scaling() {
     println!("{:>9} {:>8} {:>12}", "elements", "dofs", "µs/step");
     for elements in [10, 100, 1000] {
-        let m = model::parse(&cantilever(elements), "bench.toml", Path::new(".")).expect("model");
-        let mut sim = Simulation::from_model(&m).expect("simulation");
+        let mut sim = parse(&cantilever(elements));
         let steps = if elements >= 1000 { 20 } else { 200 };
         let t = Instant::now();
         // communication step of 10 internal steps, as an FMU master would call it
@@ -62,5 +184,22 @@ fn main() {
         }
         let us = 1e6 * t.elapsed().as_secs_f64() / steps as f64;
         println!("{:>9} {:>8} {:>12.1}", elements, 6 * 3 * elements, us);
+    }
+}
+
+fn main() {
+    let parts: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let want = |p: &str| parts.is_empty() || parts.iter().any(|a| a == p);
+    if want("example1") {
+        example1();
+    }
+    if want("rotor") {
+        rotor_runs();
+    }
+    if want("scaling") {
+        scaling();
     }
 }

@@ -112,11 +112,16 @@
 //! After every accepted step [`ImplicitSystem::accept`] may re-parametrise the state (beam:
 //! fold the incremental rotations `Δc` into the reference rotations, `Δc → 0`); the integrator
 //! continues from the returned `(y, ẏ)`. [`Integrator::save`] / [`Integrator::restore`] capture
-//! the complete state (including the system's chart via [`ImplicitSystem::save_chart`], the
-//! controller and Newton history and, unless [`Options::refactor_on_advance`] is set, the cached
-//! Jacobian), so that replays after a restore are bit-identical. With `refactor_on_advance`
-//! every [`Integrator::advance_to`] / [`Integrator::step`] starts with a fresh Jacobian, so the
-//! results depend only on plain numbers that [`Snapshot::to_vec`] serialises.
+//! the complete state: `(t, y, ẏ)`, the stage increments of the last step (Newton starting
+//! values), the system's chart ([`ImplicitSystem::save_chart`]), the controller and Newton
+//! history (step-size proposal, Gustafsson memory, `η`, `θ`, the step size of the factors) and
+//! the cached Jacobian `(J, M)` whenever the next step would reuse it. [`Snapshot::to_vec`]
+//! serialises all of it, the Jacobian as its sparse pattern and values; the LU factors are
+//! recomputed from them on the first step after a restore, deterministically (sequential
+//! faer, symbolic analysis from the pattern alone), so that replays after a restore — in the
+//! same integrator or, from the serialised numbers, in another one — are bit-identical to the
+//! uninterrupted run. With [`Options::refactor_on_advance`] every [`Integrator::advance_to`] /
+//! [`Integrator::step`] starts with a fresh Jacobian instead (the snapshot then carries none).
 
 mod linsys;
 pub mod tableau;
@@ -463,7 +468,7 @@ pub struct Snapshot {
 const FACTOR_REUSE_REL: f64 = 1e-8;
 
 /// Tag of the serialised snapshot format.
-const SNAPSHOT_TAG: f64 = 5.0e7 + 1.0;
+const SNAPSHOT_TAG: f64 = 5.0e7 + 2.0;
 
 impl Snapshot {
     /// Time of the snapshot.
@@ -481,17 +486,27 @@ impl Snapshot {
         &self.ydot
     }
 
-    /// Whether the snapshot carries the cached Jacobian (not serialised by [`to_vec`](Self::to_vec)).
+    /// Whether the snapshot carries the cached Jacobian (it does when the next step would reuse
+    /// it; [`to_vec`](Self::to_vec) serialises it).
     pub fn has_jacobian(&self) -> bool {
         self.jacobian.is_some()
     }
 
-    /// Serialise everything but the cached Jacobian: `[tag, s, n, t, history…, y, ẏ, Z_prev,
-    /// chart length, chart…]`. A deserialised snapshot forces a fresh Jacobian at the next step;
-    /// with [`Options::refactor_on_advance`] replays are still bit-identical.
+    /// Serialise the snapshot: `[tag, s, n, t, history…, y, ẏ, Z_prev, chart length, chart…,
+    /// Jacobian flag (0/1), then if 1: ∂g/∂y and ∂g/∂ẏ as sparse matrices]`, each matrix as
+    /// `[nnz, column pointers (n + 1), row indices (nnz), values (nnz)]` (indices as exact
+    /// integers). The numeric LU factors are not stored: a restored integrator refactorises
+    /// the stored Jacobian with the stored step size of its factors (`h_factor`) before its
+    /// next step, which reproduces them bit for bit (the symbolic analysis depends only on the
+    /// pattern, the sequential numeric factorisation only on the values), so replays are
+    /// bit-identical.
     pub fn to_vec(&self) -> Vec<f64> {
+        let jac_len = self
+            .jacobian
+            .as_ref()
+            .map_or(0, |(a, b)| 2 * (self.y.len() + 1) + 4 * (a.val().len() + b.val().len()));
         let mut v = Vec::with_capacity(
-            5 + History::LEN + 2 * self.y.len() + self.z_prev.len() + self.chart.len(),
+            6 + History::LEN + 2 * self.y.len() + self.z_prev.len() + self.chart.len() + jac_len,
         );
         v.extend_from_slice(&[
             SNAPSHOT_TAG,
@@ -505,33 +520,51 @@ impl Snapshot {
         v.extend_from_slice(&self.z_prev);
         v.push(self.chart.len() as f64);
         v.extend_from_slice(&self.chart);
+        match &self.jacobian {
+            Some((jy, jyd)) => {
+                v.push(1.0);
+                write_matrix(&mut v, jy);
+                write_matrix(&mut v, jyd);
+            }
+            None => v.push(0.0),
+        }
         v
     }
 
-    /// Inverse of [`to_vec`](Self::to_vec).
+    /// Inverse of [`to_vec`](Self::to_vec); every count and index is checked.
     pub fn from_slice(data: &[f64]) -> Result<Self, Error> {
         let bad = || Error::Invalid("malformed snapshot".into());
         let head = 4 + History::LEN;
         if data.len() < head || data[0] != SNAPSHOT_TAG {
             return Err(bad());
         }
-        let count = |x: f64| {
-            if x >= 0.0 && x.fract() == 0.0 && x < 1e15 {
-                Ok(x as usize)
-            } else {
-                Err(bad())
-            }
-        };
-        let s = count(data[1])?;
-        let n = count(data[2])?;
+        let s = count(data[1]).ok_or_else(bad)?;
+        let n = count(data[2]).ok_or_else(bad)?;
         let t = data[3];
         let hist = History::from_slice(&data[4..head]);
-        let body = head + (2 + s) * n;
+        let body = (2 + s)
+            .checked_mul(n)
+            .and_then(|b| b.checked_add(head))
+            .ok_or_else(bad)?;
         if data.len() < body + 1 {
             return Err(bad());
         }
-        let chart_len = count(data[body])?;
-        if data.len() != body + 1 + chart_len {
+        let chart_len = count(data[body]).ok_or_else(bad)?;
+        let chart_end = body + 1 + chart_len;
+        if data.len() < chart_end + 1 {
+            return Err(bad());
+        }
+        let mut rest = &data[chart_end + 1..];
+        let jacobian = match data[chart_end] {
+            0.0 => None,
+            1.0 => {
+                let jy = read_matrix(n, &mut rest).ok_or_else(bad)?;
+                let jyd = read_matrix(n, &mut rest).ok_or_else(bad)?;
+                Some((jy, jyd))
+            }
+            _ => return Err(bad()),
+        };
+        if !rest.is_empty() {
             return Err(bad());
         }
         Ok(Self {
@@ -541,10 +574,61 @@ impl Snapshot {
             ydot: data[head + n..head + 2 * n].to_vec(),
             z_prev: data[head + 2 * n..body].to_vec(),
             hist,
-            chart: data[body + 1..].to_vec(),
-            jacobian: None,
+            chart: data[body + 1..chart_end].to_vec(),
+            jacobian,
         })
     }
+}
+
+/// A non-negative integer stored as `f64` (exact below 2⁵³), `None` otherwise.
+fn count(x: f64) -> Option<usize> {
+    (x >= 0.0 && x.fract() == 0.0 && x < 9.0e15).then_some(x as usize)
+}
+
+/// Append `[nnz, column pointers, row indices, values]` of `m` (compressed: only the stored
+/// entries of every column).
+fn write_matrix(v: &mut Vec<f64>, m: &SparseColMat<usize, f64>) {
+    let sym = m.symbolic();
+    let nnz = sym.compute_nnz();
+    v.push(nnz as f64);
+    let mut at = 0usize;
+    v.push(0.0);
+    for j in 0..m.ncols() {
+        at += sym.col_range(j).len();
+        v.push(at as f64);
+    }
+    for j in 0..m.ncols() {
+        v.extend(sym.row_idx()[sym.col_range(j)].iter().map(|&r| r as f64));
+    }
+    for j in 0..m.ncols() {
+        v.extend_from_slice(&m.val()[sym.col_range(j)]);
+    }
+}
+
+/// Read an `n × n` matrix written by [`write_matrix`] from the front of `data` (advanced past
+/// it); `None` if anything is out of range (pointers not increasing, rows not strictly
+/// increasing within a column or ≥ n, too few numbers).
+fn read_matrix(n: usize, data: &mut &[f64]) -> Option<SparseColMat<usize, f64>> {
+    let nnz = count(*data.first()?)?;
+    let len = (n + 2).checked_add(nnz.checked_mul(2)?)?;
+    if data.len() < len {
+        return None;
+    }
+    let ptr: Vec<usize> = data[1..n + 2].iter().map(|&x| count(x)).collect::<Option<_>>()?;
+    let rows: Vec<usize> = data[n + 2..n + 2 + nnz]
+        .iter()
+        .map(|&x| count(x).filter(|&r| r < n))
+        .collect::<Option<_>>()?;
+    let vals = data[n + 2 + nnz..len].to_vec();
+    if ptr[0] != 0 || ptr[n] != nnz || ptr.windows(2).any(|w| w[0] > w[1]) {
+        return None;
+    }
+    if (0..n).any(|j| rows[ptr[j]..ptr[j + 1]].windows(2).any(|w| w[0] >= w[1])) {
+        return None;
+    }
+    *data = &data[len..];
+    let sym = SymbolicSparseColMat::new_checked(n, n, ptr, None, rows);
+    Some(SparseColMat::new(sym, vals))
 }
 
 /// Why a step attempt failed.

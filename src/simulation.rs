@@ -17,7 +17,7 @@ use crate::beam::equilibrium::{evaluation, newton};
 use crate::beam::output::OutputTracker;
 use crate::model::{Analysis, Integrator as Scheme, Model, ModelError};
 use crate::radau::ImplicitSystem;
-use crate::radau::{Integrator, Options, Snapshot, Stages, StepMode};
+use crate::radau::{Counters, Integrator, Options, Snapshot, Stages, StepMode};
 use crate::statics::{Evaluation, LoadStepping, ProblemError, StaticProblem};
 use faer::sparse::SparseColMat;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -69,8 +69,9 @@ pub struct Simulation {
     state: SimulationState,
 }
 
-/// Format of the serialized state, version 1: magic, version, then little-endian f64 arrays.
-const MAGIC: &[u8; 8] = b"BEAMFMU\x01";
+/// Format of the serialized state: magic with the version in its last byte, then
+/// little-endian f64 arrays. Version 2: the integrator snapshot carries the cached Jacobian.
+const MAGIC: &[u8; 8] = b"BEAMFMU\x02";
 
 impl Simulation {
     /// Builds the simulation of a checked model (the beam, its section analysis, the loads
@@ -122,7 +123,6 @@ impl Simulation {
                     mode: StepMode::Fixed { h: dt },
                     rtol: model.solver.tolerance,
                     atol: model.solver.tolerance,
-                    refactor_on_advance: true,
                     ..Default::default()
                 };
                 let integ = Integrator::new(system, 0.0, &y0, options).map_err(|e| {
@@ -194,6 +194,14 @@ impl Simulation {
     /// The kind of analysis each step performs.
     pub fn analysis(&self) -> Analysis {
         self.analysis
+    }
+
+    /// The time integrator's work counters (dynamic analysis).
+    pub fn counters(&self) -> Option<Counters> {
+        match &self.engine {
+            Engine::Dynamic(integ) => Some(integ.counters()),
+            Engine::Static(_) => None,
+        }
     }
 
     /// Advances by `h` ≥ 0. On error the state is unchanged.

@@ -133,21 +133,38 @@ fn paper_example_1_converges_in_dt_and_in_elements() {
 
 #[test]
 fn dynamic_rollback_and_serialization_are_bit_identical() {
+    // The integrator keeps its Jacobian across communication steps; the state carries it, so
+    // a replay (in the same simulation or from bytes in another one) evaluates no extra
+    // Jacobian and gives the same bits. Several save points, as whether the Jacobian is due
+    // for re-evaluation varies from step to step.
     let m = model::load(Path::new("fmu/LayeredCantilever/model.toml")).expect("model");
     let mut sim = Simulation::from_model(&m).expect("simulation");
-    sim.advance(2e-4).expect("step");
-    let saved = sim.snapshot();
-    let bytes = sim.state_to_bytes();
-    sim.advance(3e-4).expect("step");
-    let first = sim.outputs().to_vec();
-    sim.restore(&saved);
-    sim.advance(3e-4).expect("step");
-    assert_eq!(sim.outputs(), &first[..]);
-    let mut other = Simulation::from_model(&m).expect("simulation");
-    other.state_from_bytes(&bytes).expect("restore");
-    other.advance(3e-4).expect("step");
-    assert_eq!(other.outputs(), &first[..]);
-    assert!(other.state_from_bytes(&bytes[..bytes.len() - 16]).is_err());
+    let jacobians = |s: &Simulation| s.counters().expect("dynamic").jacobians;
+    for _ in 0..4 {
+        sim.advance(1e-4).expect("step");
+        let saved = sim.snapshot();
+        let bytes = sim.state_to_bytes();
+        let before = jacobians(&sim);
+        sim.advance(3e-4).expect("step");
+        let used = jacobians(&sim) - before;
+        let first = sim.outputs().to_vec();
+        sim.restore(&saved);
+        let before = jacobians(&sim);
+        sim.advance(3e-4).expect("step");
+        assert_eq!(sim.outputs(), &first[..]);
+        assert_eq!(jacobians(&sim) - before, used);
+        let mut other = Simulation::from_model(&m).expect("simulation");
+        other.state_from_bytes(&bytes).expect("restore");
+        let before = jacobians(&other);
+        other.advance(3e-4).expect("step");
+        assert_eq!(other.outputs(), &first[..]);
+        assert_eq!(jacobians(&other) - before, used);
+        assert!(other.state_from_bytes(&bytes[..bytes.len() - 16]).is_err());
+        sim.restore(&saved);
+    }
+    // fewer Jacobians than steps: they are reused across steps and communication points
+    let c = sim.counters().expect("dynamic");
+    assert!(c.jacobians < c.steps / 2, "{c:?}");
 }
 
 /// A cantilever along i1 (EI = 100, m = `m` per length, L = 1, 8 cubic elements) with extra

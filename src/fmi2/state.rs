@@ -22,7 +22,10 @@ use crate::variables::fnv1a64;
 /// Magic bytes at the start of a serialized state.
 pub const MAGIC: &[u8; 8] = b"BEAMFMU\0";
 /// Version of the format; bump it when the layout changes.
-pub const FORMAT_VERSION: u32 = 1;
+///
+/// 2: the simulation state carries the integrator's cached Jacobian (its reuse across
+/// communication steps stays bit-identical after a restore).
+pub const FORMAT_VERSION: u32 = 2;
 const CHECKSUM_SEED: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// Everything an instance needs to continue from a point.

@@ -754,14 +754,11 @@ fn radau_save_restore_bit_identical() -> Res {
                 first, second,
                 "{stages:?} {mode:?} refactor {refactor}: in-memory replay"
             );
-            // Replay into a new integrator: from the in-memory snapshot (which carries the
-            // cached Jacobian unless refactor_on_advance), and from the serialised snapshot
-            // (no Jacobian; bit-identical when results depend only on serialised state, i.e.
-            // with refactor_on_advance).
-            let mut copies = vec![snap.clone()];
-            if refactor {
-                copies.push(Snapshot::from_slice(&snap.to_vec())?);
-            }
+            // Replay into a new integrator: from the in-memory snapshot and from the
+            // serialised one (both carry the cached Jacobian unless refactor_on_advance).
+            let serialised = Snapshot::from_slice(&snap.to_vec())?;
+            assert_eq!(serialised.has_jacobian(), snap.has_jacobian());
+            let copies = vec![snap.clone(), serialised];
             for copy in copies {
                 let mut other = Integrator::new(
                     Pendulum::new(Chart::Conformal),
@@ -783,6 +780,41 @@ fn radau_save_restore_bit_identical() -> Res {
         }
     }
     assert!(Snapshot::from_slice(&[1.0, 2.0]).is_err());
+    Ok(())
+}
+
+#[test]
+fn radau_serialised_snapshot_is_checked() -> Res {
+    let o = Options {
+        jacobian_reuse_theta: 0.05,
+        ..opts(Stages::Three, StepMode::Fixed { h: 0.01 }, 1e-6, 1e-6)
+    };
+    let mut int = Integrator::new(Pendulum::new(Chart::Conformal), 0.0, &[0.3, 2.5], o)?;
+    int.advance_to(0.5)?;
+    let snap = int.save();
+    assert!(snap.has_jacobian());
+    let v = snap.to_vec();
+    // Every truncation and any extra number is rejected, as are out-of-range counts.
+    for len in 0..v.len() {
+        assert!(Snapshot::from_slice(&v[..len]).is_err(), "truncated to {len}");
+    }
+    let mut longer = v.clone();
+    longer.push(0.0);
+    assert!(Snapshot::from_slice(&longer).is_err());
+    let n = 2;
+    let jac_flag = v.len() - 1 - 2 * (1 + (n + 1) + 2 * 4);
+    for (at, value) in [(jac_flag, 2.0), (jac_flag + 1, 1e300), (jac_flag + 3, -1.0)] {
+        let mut w = v.clone();
+        w[at] = value;
+        assert!(Snapshot::from_slice(&w).is_err(), "position {at} = {value}");
+    }
+    // A row index out of range or repeated in a column.
+    let rows = jac_flag + 2 + n + 1;
+    for value in [2.0, 1.0] {
+        let mut w = v.clone();
+        w[rows] = value;
+        assert!(Snapshot::from_slice(&w).is_err(), "row {value}");
+    }
     Ok(())
 }
 
