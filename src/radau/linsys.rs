@@ -1,13 +1,15 @@
-//! Sparse Newton matrices `λ M + μ J` (real `λ`, or complex `λ` for the conjugate pair) on the
-//! union pattern of `J = ∂g/∂y` and `M = ∂g/∂ẏ`.
+//! Sparse Newton matrices `λ M + μ J` (real `λ`, or complex `λ` for the conjugate pair) of
+//! `J = ∂g/∂y` and `M = ∂g/∂ẏ`, their LU factorisations and solves.
 //!
-//! The union pattern (plus the diagonal, so that it is never structurally singular) is built
-//! once per Jacobian pattern, with index maps from the entries of `J` and `M` to the union, so
-//! that assembling a matrix is a scatter. One symbolic LU (fill-reducing COLAMD ordering and,
-//! the supernodal structure up to `FORCE_SUPERNODAL_MAX_DIM` unknowns, faer's automatic
-//! choice beyond; faer `factorize_symbolic_lu`) serves every
-//! numeric factorisation, real (`f64`) and complex (`c64`): the symbolic analysis does not
-//! depend on the values. The numeric factors and the workspace are kept and reused, so a
+//! # Full systems
+//!
+//! The union pattern of `J` and `M` (plus the diagonal, so that it is never structurally
+//! singular) is built once per Jacobian pattern, with index maps from the entries of `J` and
+//! `M` to the union, so that assembling a matrix is a scatter. One symbolic LU (fill-reducing
+//! COLAMD ordering and, the supernodal structure up to `FORCE_SUPERNODAL_MAX_DIM` unknowns,
+//! faer's automatic choice beyond; faer `factorize_symbolic_lu`) serves every numeric
+//! factorisation, real (`f64`) and complex (`c64`): the symbolic analysis does not depend on
+//! the values. The numeric factors and the workspace are kept and reused, so a
 //! refactorisation or a solve does not allocate once the buffers have grown. faer runs
 //! sequentially here (`Par::Seq`): results must not depend on the thread count (FMU replays).
 //!
@@ -15,6 +17,31 @@
 //! `((α + iβ)/h) M + J` rather than the equivalent real `2n × 2n` system
 //! `[[α/h M + J, −β/h M], [β/h M, α/h M + J]]`: same information, half the dimension, and
 //! a fill pattern equal to that of the real matrix.
+//!
+//! # Second-order systems: the reduced (Schur complement) solve
+//!
+//! Mechanical systems written in first-order form, `y = [q; w]` (positions, velocities, `n/2`
+//! each) with the kinematic equations first, `g_q = A(q) q̇ − w`, have `∂g_q/∂w = −I` and
+//! `∂g_q/∂ẇ = 0`. This is detected from the patterns (and checked on the values at every
+//! factorisation). With `μ = 1` the Newton matrix is then
+//!
+//! ```text
+//! λ M + J = ⎡ A  −I ⎤,   A = λ M_qq + J_qq,  B = λ M_wq + J_wq,  C = λ M_ww + J_ww,
+//!           ⎣ B   C ⎦
+//! ```
+//!
+//! and `[A −I; B C] [x; z] = [r₁; r₂]` is solved by `z = A x − r₁` and the `n/2 × n/2` system
+//!
+//! ```text
+//! S x = r₂ + C r₁,   S = B + C A.
+//! ```
+//!
+//! For a beam, `A` is block diagonal (the kinematics of each node), so `S` has the pattern of
+//! the element matrices over the position dofs: half the dimension and half the bandwidth of
+//! the full system, about a quarter of the factor entries (solves) and an eighth of the
+//! factorisation work. Both forms are exact (the same Newton step up to round-off); the
+//! reduced one is used whenever the structure holds, the full one otherwise (e.g. `μ = 0`, `M`
+//! alone).
 
 use faer::c64;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
@@ -24,6 +51,7 @@ use faer::sparse::linalg::lu::{
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par};
+use std::ops::{Add, AddAssign, Mul, Sub};
 
 /// Failure of the sparse linear algebra (structurally singular pattern, allocation, …).
 #[derive(Clone, Debug, PartialEq)]
@@ -37,6 +65,23 @@ pub(crate) enum RealSlot {
     Newton = 0,
     /// `(√6/h) M + J` (`s = 2` error estimator).
     Estimator = 1,
+}
+
+/// Matrix entries: `f64` and `c64`.
+trait Entry: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + AddAssign {
+    fn real(x: f64) -> Self;
+}
+
+impl Entry for f64 {
+    fn real(x: f64) -> Self {
+        x
+    }
+}
+
+impl Entry for c64 {
+    fn real(x: f64) -> Self {
+        c64::new(x, 0.0)
+    }
 }
 
 /// Copy of a sparsity pattern, to detect a change of the Jacobian pattern.
@@ -69,38 +114,45 @@ impl Pattern {
     }
 }
 
-/// Union pattern, symbolic LU, numeric factors and workspace.
-pub(crate) struct NewtonMatrices {
+/// A compressed-column pattern `(col_ptr, row_idx)`.
+type Csc = (Vec<usize>, Vec<usize>);
+
+/// `(storage position in J or M, position in a target pattern)`.
+type EntryMap = Vec<(usize, usize)>;
+
+/// `out = λ M + μ J` on a target pattern through the entry maps of `J` and `M`.
+fn assemble<T: Entry>(out: &mut [T], lambda: T, mu: f64, jv: &[f64], mv: &[f64], maps: &Maps) {
+    for o in out.iter_mut() {
+        *o = T::real(0.0);
+    }
+    for &(q, p) in &maps.j {
+        out[p] += T::real(mu * jv[q]);
+    }
+    for &(q, p) in &maps.m {
+        out[p] += lambda * T::real(mv[q]);
+    }
+}
+
+/// Entry maps of `J` and `M` into one target pattern.
+#[derive(Default)]
+struct Maps {
+    j: EntryMap,
+    m: EntryMap,
+}
+
+/// One symbolic LU, the numeric factors of the two real slots and the complex one, and the
+/// workspace.
+struct Lu {
     n: usize,
-    j_pattern: Pattern,
-    m_pattern: Pattern,
     pattern: SymbolicSparseColMat<usize>,
-    /// `(storage position in J, position in the union)` for every entry of `J`.
-    j_map: Vec<(usize, usize)>,
-    /// Same for `M`.
-    m_map: Vec<(usize, usize)>,
     symbolic: SymbolicLu<usize>,
-    real_vals: Vec<f64>,
-    cplx_vals: Vec<c64>,
     real_lu: [NumericLu<usize, f64>; 2],
-    real_ok: [bool; 2],
     cplx_lu: NumericLu<usize, c64>,
-    cplx_ok: bool,
-    cbuf: Vec<c64>,
     mem: MemBuffer,
 }
 
-impl NewtonMatrices {
-    /// Build the union pattern of `j` and `m` (both `n × n`) and its symbolic LU.
-    pub fn new(
-        j: &SparseColMat<usize, f64>,
-        m: &SparseColMat<usize, f64>,
-    ) -> Result<Self, LinearError> {
-        let n = j.nrows();
-        let (col_ptr, row_idx) = union_pattern(n, j.symbolic(), m.symbolic());
-        let j_map = entry_map(j.symbolic(), &col_ptr, &row_idx);
-        let m_map = entry_map(m.symbolic(), &col_ptr, &row_idx);
-        let nnz = row_idx.len();
+impl Lu {
+    fn new(n: usize, (col_ptr, row_idx): Csc) -> Result<Self, LinearError> {
         let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let params = LuSymbolicParams {
             supernodal_flop_ratio_threshold: lu_threshold(n),
@@ -118,26 +170,353 @@ impl NewtonMatrices {
         let mem = MemBuffer::try_new(req).map_err(|_| LinearError("out of memory".into()))?;
         Ok(Self {
             n,
-            j_pattern: Pattern::of(j.symbolic()),
-            m_pattern: Pattern::of(m.symbolic()),
             pattern,
-            j_map,
-            m_map,
             symbolic,
+            real_lu: [NumericLu::new(), NumericLu::new()],
+            cplx_lu: NumericLu::new(),
+            mem,
+        })
+    }
+
+    #[cfg(test)]
+    fn nnz(&self) -> usize {
+        self.pattern.row_idx().len()
+    }
+
+    fn factor_real(&mut self, k: usize, vals: &[f64]) -> Result<(), LinearError> {
+        let mat = SparseColMatRef::new(self.pattern.as_ref(), vals);
+        self.symbolic
+            .factorize_numeric_lu(
+                &mut self.real_lu[k],
+                mat,
+                Par::Seq,
+                MemStack::new(&mut self.mem),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|e| LinearError(format!("real LU: {e:?}")))
+    }
+
+    fn factor_complex(&mut self, vals: &[c64]) -> Result<(), LinearError> {
+        let mat = SparseColMatRef::new(self.pattern.as_ref(), vals);
+        self.symbolic
+            .factorize_numeric_lu(
+                &mut self.cplx_lu,
+                mat,
+                Par::Seq,
+                MemStack::new(&mut self.mem),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|e| LinearError(format!("complex LU: {e:?}")))
+    }
+
+    fn solve_real(&mut self, k: usize, rhs: &mut [f64]) {
+        let lu = LuRef::new_unchecked(&self.symbolic, &self.real_lu[k]);
+        lu.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, self.n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+        );
+    }
+
+    fn solve_complex(&mut self, rhs: &mut [c64]) {
+        let lu = LuRef::new_unchecked(&self.symbolic, &self.cplx_lu);
+        lu.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, self.n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+        );
+    }
+}
+
+/// The full `n × n` Newton matrix on the union pattern.
+struct Full {
+    maps: Maps,
+    lu: Lu,
+    real_vals: Vec<f64>,
+    cplx_vals: Vec<c64>,
+}
+
+impl Full {
+    fn new(
+        j: &SparseColMat<usize, f64>,
+        m: &SparseColMat<usize, f64>,
+    ) -> Result<Self, LinearError> {
+        let n = j.nrows();
+        let (col_ptr, row_idx) = union_pattern(n, &[j.symbolic(), m.symbolic()], 0..n, 0..n);
+        let maps = Maps {
+            j: entry_map(j.symbolic(), &col_ptr, &row_idx, 0..n, 0..n),
+            m: entry_map(m.symbolic(), &col_ptr, &row_idx, 0..n, 0..n),
+        };
+        let nnz = row_idx.len();
+        Ok(Self {
+            maps,
+            lu: Lu::new(n, (col_ptr, row_idx))?,
             real_vals: vec![0.0; nnz],
             cplx_vals: vec![c64::new(0.0, 0.0); nnz],
-            real_lu: [NumericLu::new(), NumericLu::new()],
-            real_ok: [false; 2],
-            cplx_lu: NumericLu::new(),
-            cplx_ok: false,
+        })
+    }
+}
+
+/// Values of `A` and `C` of one factorisation of the reduced form (needed by its solves).
+struct BlockValues<T> {
+    a: Vec<T>,
+    c: Vec<T>,
+}
+
+impl<T: Entry> BlockValues<T> {
+    fn new(a: usize, c: usize) -> Self {
+        Self {
+            a: vec![T::real(0.0); a],
+            c: vec![T::real(0.0); c],
+        }
+    }
+}
+
+/// The reduced form `S = B + C A` (module documentation) of a second-order system.
+struct Reduced {
+    /// `n/2`.
+    h: usize,
+    a_pat: Csc,
+    c_pat: Csc,
+    a_maps: Maps,
+    b_maps: Maps,
+    c_maps: Maps,
+    /// Storage positions in `J` of the `−I` block `∂g_q/∂w` (row `i`'s entry at `i`).
+    minus_identity: Vec<usize>,
+    /// `S[s] += C[c] A[a]` for every `(c, a, s)`.
+    product: Vec<(usize, usize, usize)>,
+    /// `S[s] += B[b]` for every `(b, s)`.
+    b_to_s: Vec<(usize, usize)>,
+    lu: Lu,
+    real: [BlockValues<f64>; 2],
+    cplx: BlockValues<c64>,
+    b_vals: (Vec<f64>, Vec<c64>),
+    s_vals: (Vec<f64>, Vec<c64>),
+}
+
+impl Reduced {
+    /// The reduced form if `J` and `M` have the second-order structure.
+    fn new(
+        j: &SparseColMat<usize, f64>,
+        m: &SparseColMat<usize, f64>,
+    ) -> Result<Option<Self>, LinearError> {
+        let n = j.nrows();
+        if n % 2 != 0 || n == 0 {
+            return Ok(None);
+        }
+        let h = n / 2;
+        // ∂g_q/∂ẇ = 0 and ∂g_q/∂w = −I (pattern: exactly the entries (i, i + h), i < h)
+        let (js, ms) = (j.symbolic(), m.symbolic());
+        if (h..n).any(|c| ms.row_idx()[ms.col_range(c)].iter().any(|&r| r < h)) {
+            return Ok(None);
+        }
+        let mut minus_identity = Vec::with_capacity(h);
+        for c in h..n {
+            let upper: Vec<usize> = js.col_range(c).filter(|&q| js.row_idx()[q] < h).collect();
+            if upper.len() != 1 || js.row_idx()[upper[0]] != c - h {
+                return Ok(None);
+            }
+            minus_identity.push(upper[0]);
+        }
+        let pats = [js, ms];
+        let a_pat = union_pattern(h, &pats, 0..h, 0..h);
+        let b_pat = union_pattern(h, &pats, h..n, 0..h);
+        let c_pat = union_pattern(h, &pats, h..n, h..n);
+        let maps = |p: &Csc, rows: std::ops::Range<usize>, cols: std::ops::Range<usize>| Maps {
+            j: entry_map(js, &p.0, &p.1, rows.clone(), cols.clone()),
+            m: entry_map(ms, &p.0, &p.1, rows, cols),
+        };
+        let a_maps = maps(&a_pat, 0..h, 0..h);
+        let b_maps = maps(&b_pat, h..n, 0..h);
+        let c_maps = maps(&c_pat, h..n, h..n);
+        // S = B + C A: column j of S collects B[:, j] and C[:, k] for every A[k, j]
+        let mut s_ptr = vec![0];
+        let mut s_rows = Vec::new();
+        let mut col = Vec::new();
+        for jc in 0..h {
+            col.clear();
+            col.extend_from_slice(&b_pat.1[b_pat.0[jc]..b_pat.0[jc + 1]]);
+            for &k in &a_pat.1[a_pat.0[jc]..a_pat.0[jc + 1]] {
+                col.extend_from_slice(&c_pat.1[c_pat.0[k]..c_pat.0[k + 1]]);
+            }
+            col.push(jc);
+            col.sort_unstable();
+            col.dedup();
+            s_rows.extend_from_slice(&col);
+            s_ptr.push(s_rows.len());
+        }
+        let find = |jc: usize, r: usize| {
+            let rows = &s_rows[s_ptr[jc]..s_ptr[jc + 1]];
+            s_ptr[jc] + rows.partition_point(|&x| x < r)
+        };
+        let mut product = Vec::new();
+        let mut b_to_s = Vec::new();
+        for jc in 0..h {
+            for b in b_pat.0[jc]..b_pat.0[jc + 1] {
+                b_to_s.push((b, find(jc, b_pat.1[b])));
+            }
+            for a in a_pat.0[jc]..a_pat.0[jc + 1] {
+                let k = a_pat.1[a];
+                for c in c_pat.0[k]..c_pat.0[k + 1] {
+                    product.push((c, a, find(jc, c_pat.1[c])));
+                }
+            }
+        }
+        let (na, nb, nc, ns) = (a_pat.1.len(), b_pat.1.len(), c_pat.1.len(), s_rows.len());
+        Ok(Some(Self {
+            h,
+            a_maps,
+            b_maps,
+            c_maps,
+            minus_identity,
+            product,
+            b_to_s,
+            lu: Lu::new(h, (s_ptr, s_rows))?,
+            real: [BlockValues::new(na, nc), BlockValues::new(na, nc)],
+            cplx: BlockValues::new(na, nc),
+            b_vals: (vec![0.0; nb], vec![c64::new(0.0, 0.0); nb]),
+            s_vals: (vec![0.0; ns], vec![c64::new(0.0, 0.0); ns]),
+            a_pat,
+            c_pat,
+        }))
+    }
+
+    /// Whether `∂g_q/∂w` is exactly `−I` in these values of `J`.
+    fn applies(&self, j: &SparseColMat<usize, f64>) -> bool {
+        self.minus_identity.iter().all(|&q| j.val()[q] == -1.0)
+    }
+
+    /// `A`, `C` into `blocks`, `B` into `b`, and `S = B + C A` into `s`.
+    #[allow(clippy::too_many_arguments)]
+    fn assemble_s<T: Entry>(
+        &self,
+        lambda: T,
+        j: &SparseColMat<usize, f64>,
+        m: &SparseColMat<usize, f64>,
+        blocks: &mut BlockValues<T>,
+        b: &mut [T],
+        s: &mut [T],
+    ) {
+        let (jv, mv) = (j.val(), m.val());
+        assemble(&mut blocks.a, lambda, 1.0, jv, mv, &self.a_maps);
+        assemble(b, lambda, 1.0, jv, mv, &self.b_maps);
+        assemble(&mut blocks.c, lambda, 1.0, jv, mv, &self.c_maps);
+        for v in s.iter_mut() {
+            *v = T::real(0.0);
+        }
+        for &(bp, sp) in &self.b_to_s {
+            s[sp] += b[bp];
+        }
+        for &(cp, ap, sp) in &self.product {
+            s[sp] += blocks.c[cp] * blocks.a[ap];
+        }
+    }
+
+    /// With `x` = `v[..h]`, `z` = `v[h..]` on entry `[r₁; r₂]`: `x ← r₂ + C r₁` (the caller
+    /// then solves `S x = …` in place), using `blocks.c`.
+    fn reduce_rhs<T: Entry>(&self, blocks: &BlockValues<T>, v: &mut [T]) {
+        let (r1, r2) = v.split_at_mut(self.h);
+        let (ptr, rows) = &self.c_pat;
+        for (jc, &x) in r1.iter().enumerate() {
+            for p in ptr[jc]..ptr[jc + 1] {
+                r2[rows[p]] += blocks.c[p] * x;
+            }
+        }
+        // order [S-rhs; r₁] for the solve of the first half
+        r1.swap_with_slice(r2);
+    }
+
+    /// After the solve of `v[..h]` (= x) with `v[h..]` = r₁: `v[h..] ← A x − r₁`.
+    fn expand<T: Entry>(&self, blocks: &BlockValues<T>, v: &mut [T]) {
+        let (x, z) = v.split_at_mut(self.h);
+        for zi in z.iter_mut() {
+            *zi = T::real(0.0) - *zi;
+        }
+        let (ptr, rows) = &self.a_pat;
+        for (jc, &xj) in x.iter().enumerate() {
+            for p in ptr[jc]..ptr[jc + 1] {
+                z[rows[p]] += blocks.a[p] * xj;
+            }
+        }
+    }
+}
+
+/// Which form a factorisation used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Form {
+    None,
+    Full,
+    Reduced,
+}
+
+/// Newton matrices of one Jacobian pattern: the full form (built when first needed) and, for
+/// second-order systems, the reduced form.
+pub(crate) struct NewtonMatrices {
+    n: usize,
+    j_pattern: Pattern,
+    m_pattern: Pattern,
+    full: Option<Full>,
+    reduced: Option<Reduced>,
+    real_form: [Form; 2],
+    cplx_form: Form,
+    cbuf: Vec<c64>,
+}
+
+impl NewtonMatrices {
+    /// Analyse the patterns of `j` and `m` (both `n × n`): the reduced form's symbolic LU if
+    /// the system is second order.
+    pub fn new(
+        j: &SparseColMat<usize, f64>,
+        m: &SparseColMat<usize, f64>,
+    ) -> Result<Self, LinearError> {
+        let n = j.nrows();
+        Ok(Self {
+            n,
+            j_pattern: Pattern::of(j.symbolic()),
+            m_pattern: Pattern::of(m.symbolic()),
+            full: None,
+            reduced: Reduced::new(j, m)?,
+            real_form: [Form::None; 2],
+            cplx_form: Form::None,
             cbuf: vec![c64::new(0.0, 0.0); n],
-            mem,
         })
     }
 
     /// Whether `j` and `m` have the patterns this structure was built for.
     pub fn matches(&self, j: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>) -> bool {
         self.j_pattern.matches(j.symbolic()) && self.m_pattern.matches(m.symbolic())
+    }
+
+    /// Number of stored entries of the matrix factorised by the reduced form (0 without it)
+    /// and of the full form (0 until it is needed).
+    #[cfg(test)]
+    pub fn sizes(&self) -> (usize, usize) {
+        (
+            self.reduced.as_ref().map_or(0, |r| r.lu.nnz()),
+            self.full.as_ref().map_or(0, |f| f.lu.nnz()),
+        )
+    }
+
+    /// The reduced form if it applies to a factorisation with coefficient `mu` of `J`.
+    fn reduced_for(&mut self, mu: f64, j: &SparseColMat<usize, f64>) -> Option<&mut Reduced> {
+        self.reduced.as_mut().filter(|r| mu == 1.0 && r.applies(j))
+    }
+
+    fn full(
+        &mut self,
+        j: &SparseColMat<usize, f64>,
+        m: &SparseColMat<usize, f64>,
+    ) -> Result<&mut Full, LinearError> {
+        if self.full.is_none() {
+            self.full = Some(Full::new(j, m)?);
+        }
+        self.full
+            .as_mut()
+            .ok_or_else(|| LinearError("no full matrix".into()))
     }
 
     /// Factorise `lambda · M + mu · J` into `slot`.
@@ -150,26 +529,29 @@ impl NewtonMatrices {
         m: &SparseColMat<usize, f64>,
     ) -> Result<(), LinearError> {
         let k = slot as usize;
-        self.real_ok[k] = false;
-        self.real_vals.fill(0.0);
-        let (jv, mv) = (j.val(), m.val());
-        for &(q, p) in &self.j_map {
-            self.real_vals[p] += mu * jv[q];
+        self.real_form[k] = Form::None;
+        if let Some(r) = self.reduced_for(mu, j) {
+            let mut blocks = std::mem::replace(&mut r.real[k], BlockValues::new(0, 0));
+            let (mut b, mut s) = (
+                std::mem::take(&mut r.b_vals.0),
+                std::mem::take(&mut r.s_vals.0),
+            );
+            r.assemble_s(lambda, j, m, &mut blocks, &mut b, &mut s);
+            let result = r.lu.factor_real(k, &s);
+            r.real[k] = blocks;
+            r.b_vals.0 = b;
+            r.s_vals.0 = s;
+            result?;
+            self.real_form[k] = Form::Reduced;
+        } else {
+            let f = self.full(j, m)?;
+            assemble(&mut f.real_vals, lambda, mu, j.val(), m.val(), &f.maps);
+            let vals = std::mem::take(&mut f.real_vals);
+            let result = f.lu.factor_real(k, &vals);
+            f.real_vals = vals;
+            result?;
+            self.real_form[k] = Form::Full;
         }
-        for &(q, p) in &self.m_map {
-            self.real_vals[p] += lambda * mv[q];
-        }
-        let mat = SparseColMatRef::new(self.pattern.as_ref(), &self.real_vals);
-        self.symbolic
-            .factorize_numeric_lu(
-                &mut self.real_lu[k],
-                mat,
-                Par::Seq,
-                MemStack::new(&mut self.mem),
-                Default::default(),
-            )
-            .map_err(|e| LinearError(format!("real LU: {e:?}")))?;
-        self.real_ok[k] = true;
         Ok(())
     }
 
@@ -180,62 +562,71 @@ impl NewtonMatrices {
         j: &SparseColMat<usize, f64>,
         m: &SparseColMat<usize, f64>,
     ) -> Result<(), LinearError> {
-        self.cplx_ok = false;
-        self.cplx_vals.fill(c64::new(0.0, 0.0));
-        let (jv, mv) = (j.val(), m.val());
-        for &(q, p) in &self.j_map {
-            self.cplx_vals[p].re += jv[q];
+        self.cplx_form = Form::None;
+        if let Some(r) = self.reduced_for(1.0, j) {
+            let mut blocks = std::mem::replace(&mut r.cplx, BlockValues::new(0, 0));
+            let (mut b, mut s) = (
+                std::mem::take(&mut r.b_vals.1),
+                std::mem::take(&mut r.s_vals.1),
+            );
+            r.assemble_s(lambda, j, m, &mut blocks, &mut b, &mut s);
+            let result = r.lu.factor_complex(&s);
+            r.cplx = blocks;
+            r.b_vals.1 = b;
+            r.s_vals.1 = s;
+            result?;
+            self.cplx_form = Form::Reduced;
+        } else {
+            let f = self.full(j, m)?;
+            assemble(&mut f.cplx_vals, lambda, 1.0, j.val(), m.val(), &f.maps);
+            let vals = std::mem::take(&mut f.cplx_vals);
+            let result = f.lu.factor_complex(&vals);
+            f.cplx_vals = vals;
+            result?;
+            self.cplx_form = Form::Full;
         }
-        for &(q, p) in &self.m_map {
-            self.cplx_vals[p] += lambda * mv[q];
-        }
-        let mat = SparseColMatRef::new(self.pattern.as_ref(), &self.cplx_vals);
-        self.symbolic
-            .factorize_numeric_lu(
-                &mut self.cplx_lu,
-                mat,
-                Par::Seq,
-                MemStack::new(&mut self.mem),
-                Default::default(),
-            )
-            .map_err(|e| LinearError(format!("complex LU: {e:?}")))?;
-        self.cplx_ok = true;
         Ok(())
     }
 
     /// Solve in place with the real factorisation in `slot`.
     pub fn solve_real(&mut self, slot: RealSlot, rhs: &mut [f64]) -> Result<(), LinearError> {
         let k = slot as usize;
-        if !self.real_ok[k] || rhs.len() != self.n {
-            return Err(LinearError("real factorisation not available".into()));
+        if rhs.len() != self.n {
+            return Err(LinearError("wrong right-hand side length".into()));
         }
-        let lu = LuRef::new_unchecked(&self.symbolic, &self.real_lu[k]);
-        let n = self.n;
-        lu.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-        );
+        match (self.real_form[k], &mut self.reduced, &mut self.full) {
+            (Form::Reduced, Some(r), _) => {
+                let blocks = std::mem::replace(&mut r.real[k], BlockValues::new(0, 0));
+                r.reduce_rhs(&blocks, rhs);
+                r.lu.solve_real(k, &mut rhs[..r.h]);
+                r.expand(&blocks, rhs);
+                r.real[k] = blocks;
+            }
+            (Form::Full, _, Some(f)) => f.lu.solve_real(k, rhs),
+            _ => return Err(LinearError("real factorisation not available".into())),
+        }
         Ok(())
     }
 
     /// Solve `(λ M + J)(x + i y) = re + i im` in place with the complex factorisation.
     pub fn solve_complex(&mut self, re: &mut [f64], im: &mut [f64]) -> Result<(), LinearError> {
-        if !self.cplx_ok || re.len() != self.n || im.len() != self.n {
-            return Err(LinearError("complex factorisation not available".into()));
+        if re.len() != self.n || im.len() != self.n {
+            return Err(LinearError("wrong right-hand side length".into()));
         }
         for ((c, &r), &i) in self.cbuf.iter_mut().zip(re.iter()).zip(im.iter()) {
             *c = c64::new(r, i);
         }
-        let lu = LuRef::new_unchecked(&self.symbolic, &self.cplx_lu);
-        let n = self.n;
-        lu.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(&mut self.cbuf, n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-        );
+        match (self.cplx_form, &mut self.reduced, &mut self.full) {
+            (Form::Reduced, Some(r), _) => {
+                let blocks = std::mem::replace(&mut r.cplx, BlockValues::new(0, 0));
+                r.reduce_rhs(&blocks, &mut self.cbuf);
+                r.lu.solve_complex(&mut self.cbuf[..r.h]);
+                r.expand(&blocks, &mut self.cbuf);
+                r.cplx = blocks;
+            }
+            (Form::Full, _, Some(f)) => f.lu.solve_complex(&mut self.cbuf),
+            _ => return Err(LinearError("complex factorisation not available".into())),
+        }
         for ((c, r), i) in self.cbuf.iter().zip(re.iter_mut()).zip(im.iter_mut()) {
             *r = c.re;
             *i = c.im;
@@ -262,26 +653,29 @@ fn lu_threshold(n: usize) -> SupernodalThreshold {
     }
 }
 
-/// Rows of the entries of column `j` of `m`.
-fn col_rows<'a>(m: SymbolicSparseColMatRef<'a, usize>, j: usize) -> &'a [usize] {
-    &m.row_idx()[m.col_range(j)]
-}
-
-/// Sorted union of the patterns of `a`, `b` and the diagonal, as `(col_ptr, row_idx)`.
+/// Sorted union of the patterns of `mats` restricted to `rows × cols` (shifted to start at
+/// 0), plus the diagonal of the `dim × dim` result, as `(col_ptr, row_idx)`.
 fn union_pattern(
-    n: usize,
-    a: SymbolicSparseColMatRef<'_, usize>,
-    b: SymbolicSparseColMatRef<'_, usize>,
-) -> (Vec<usize>, Vec<usize>) {
-    let mut col_ptr = Vec::with_capacity(n + 1);
-    let mut row_idx = Vec::with_capacity(a.compute_nnz() + b.compute_nnz() + n);
+    dim: usize,
+    mats: &[SymbolicSparseColMatRef<'_, usize>],
+    rows: std::ops::Range<usize>,
+    cols: std::ops::Range<usize>,
+) -> Csc {
+    let mut col_ptr = Vec::with_capacity(dim + 1);
+    let mut row_idx = Vec::new();
     let mut col = Vec::new();
     col_ptr.push(0);
-    for j in 0..n {
+    for (jc, c) in cols.enumerate() {
         col.clear();
-        col.extend_from_slice(col_rows(a, j));
-        col.extend_from_slice(col_rows(b, j));
-        col.push(j);
+        for m in mats {
+            col.extend(
+                m.row_idx()[m.col_range(c)]
+                    .iter()
+                    .filter(|r| rows.contains(r))
+                    .map(|r| r - rows.start),
+            );
+        }
+        col.push(jc);
         col.sort_unstable();
         col.dedup();
         row_idx.extend_from_slice(&col);
@@ -290,20 +684,131 @@ fn union_pattern(
     (col_ptr, row_idx)
 }
 
-/// `(storage position, position in the union pattern)` of every entry of `m`.
+/// `(storage position, position in the target pattern)` of every entry of `m` in
+/// `rows × cols` (target indices shifted to start at 0).
 fn entry_map(
     m: SymbolicSparseColMatRef<'_, usize>,
     col_ptr: &[usize],
     row_idx: &[usize],
-) -> Vec<(usize, usize)> {
-    let mut map = Vec::with_capacity(m.compute_nnz());
-    for j in 0..m.ncols() {
-        let union_col = &row_idx[col_ptr[j]..col_ptr[j + 1]];
-        for q in m.col_range(j) {
-            // Every row of `m` is in the union by construction.
-            let pos = union_col.partition_point(|&r| r < m.row_idx()[q]);
-            map.push((q, col_ptr[j] + pos));
+    rows: std::ops::Range<usize>,
+    cols: std::ops::Range<usize>,
+) -> EntryMap {
+    let mut map = Vec::new();
+    for (jc, c) in cols.enumerate() {
+        let target = &row_idx[col_ptr[jc]..col_ptr[jc + 1]];
+        for q in m.col_range(c) {
+            let r = m.row_idx()[q];
+            if rows.contains(&r) {
+                // Every row of `m` is in the union by construction.
+                let pos = target.partition_point(|&x| x < r - rows.start);
+                map.push((q, col_ptr[jc] + pos));
+            }
         }
     }
     map
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::Triplet;
+    use nalgebra::{DMatrix, DVector};
+
+    /// A second-order system's `J` and `M` (`n = 2h`): `∂g_q/∂w = −I·scale`, `∂g_q/∂ẇ = 0`,
+    /// the other blocks sparse with deterministic pseudo-random entries.
+    fn system(h: usize, scale: f64) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 2001) as f64 / 1000.0 - 1.0
+        };
+        let (mut j, mut m) = (Vec::new(), Vec::new());
+        for i in 0..h {
+            j.push(Triplet::new(i, h + i, -scale));
+            m.push(Triplet::new(i, i, 1.0 + 0.1 * next()));
+            m.push(Triplet::new(h + i, h + i, 2.0 + 0.1 * next()));
+            for d in [0usize, 1, 2] {
+                if i + d < h {
+                    j.push(Triplet::new(i, i + d, 0.2 * next()));
+                    j.push(Triplet::new(h + i, i + d, 3.0 * next()));
+                    j.push(Triplet::new(h + i + d, i, 3.0 * next()));
+                    j.push(Triplet::new(h + i, h + i + d, next()));
+                    m.push(Triplet::new(h + i, i + d, 0.1 * next()));
+                    m.push(Triplet::new(h + i + d, h + i, 0.3 * next()));
+                }
+            }
+        }
+        let n = 2 * h;
+        (
+            SparseColMat::try_new_from_triplets(n, n, &j).expect("J"),
+            SparseColMat::try_new_from_triplets(n, n, &m).expect("M"),
+        )
+    }
+
+    fn dense(a: &SparseColMat<usize, f64>) -> DMatrix<f64> {
+        let mut d = DMatrix::zeros(a.nrows(), a.ncols());
+        let s = a.symbolic();
+        for c in 0..a.ncols() {
+            for p in s.col_range(c) {
+                d[(s.row_idx()[p], c)] += a.val()[p];
+            }
+        }
+        d
+    }
+
+    /// Max |(λ M + μ J) x − b| over real solves and |(λ M + J)(x + i y) − (b + i b')| over
+    /// complex ones, relative to |b|.
+    fn residuals(
+        lin: &mut NewtonMatrices,
+        j: &SparseColMat<usize, f64>,
+        m: &SparseColMat<usize, f64>,
+    ) -> f64 {
+        let n = j.nrows();
+        let (jd, md) = (dense(j), dense(m));
+        let b = DVector::from_fn(n, |i, _| (i as f64 * 0.7).sin() + 0.3);
+        let b2 = DVector::from_fn(n, |i, _| (i as f64 * 1.3).cos());
+        let mut worst = 0.0f64;
+        for (lambda, mu) in [(2.3, 1.0), (0.7, 0.0)] {
+            lin.factor_real(RealSlot::Newton, lambda, mu, j, m)
+                .expect("real LU");
+            let mut x = b.as_slice().to_vec();
+            lin.solve_real(RealSlot::Newton, &mut x).expect("solve");
+            let r = (&md * lambda + &jd * mu) * DVector::from_vec(x) - &b;
+            worst = worst.max(r.norm() / b.norm());
+        }
+        let lambda = c64::new(1.7, 0.9);
+        lin.factor_complex(lambda, j, m).expect("complex LU");
+        let (mut x, mut y) = (b.as_slice().to_vec(), b2.as_slice().to_vec());
+        lin.solve_complex(&mut x, &mut y).expect("solve");
+        let (x, y) = (DVector::from_vec(x), DVector::from_vec(y));
+        let re = (&md * lambda.re + &jd) * &x - &md * lambda.im * &y - &b;
+        let im = &md * lambda.im * &x + (&md * lambda.re + &jd) * &y - &b2;
+        worst.max((re.norm() + im.norm()) / b.norm())
+    }
+
+    #[test]
+    fn reduced_and_full_solves_solve_the_newton_systems() {
+        // exact −I: the reduced form (half the dimension) serves μ = 1, the full one μ = 0
+        let (j, m) = system(12, 1.0);
+        let mut lin = NewtonMatrices::new(&j, &m).expect("analysis");
+        assert!(residuals(&mut lin, &j, &m) < 1e-12);
+        let (reduced, full) = lin.sizes();
+        assert!(
+            reduced > 0 && full > 0 && reduced < full / 2,
+            "{reduced} {full}"
+        );
+        // −I off by a factor: the structure does not hold, the full form solves everything
+        let (j, m) = system(12, 1.0 + 1e-9);
+        let mut lin = NewtonMatrices::new(&j, &m).expect("analysis");
+        assert!(residuals(&mut lin, &j, &m) < 1e-12);
+        assert!(lin.sizes().1 > 0);
+        // an odd dimension: no reduced form
+        let odd = SparseColMat::try_new_from_triplets(3, 3, &[Triplet::new(0, 0, 1.0)]).expect("m");
+        assert_eq!(
+            NewtonMatrices::new(&odd, &odd).expect("analysis").sizes().0,
+            0
+        );
+    }
 }
