@@ -501,10 +501,9 @@ impl Snapshot {
     /// pattern, the sequential numeric factorisation only on the values), so replays are
     /// bit-identical.
     pub fn to_vec(&self) -> Vec<f64> {
-        let jac_len = self
-            .jacobian
-            .as_ref()
-            .map_or(0, |(a, b)| 2 * (self.y.len() + 1) + 4 * (a.val().len() + b.val().len()));
+        let jac_len = self.jacobian.as_ref().map_or(0, |(a, b)| {
+            2 * (self.y.len() + 1) + 4 * (a.val().len() + b.val().len())
+        });
         let mut v = Vec::with_capacity(
             6 + History::LEN + 2 * self.y.len() + self.z_prev.len() + self.chart.len() + jac_len,
         );
@@ -614,7 +613,10 @@ fn read_matrix(n: usize, data: &mut &[f64]) -> Option<SparseColMat<usize, f64>> 
     if data.len() < len {
         return None;
     }
-    let ptr: Vec<usize> = data[1..n + 2].iter().map(|&x| count(x)).collect::<Option<_>>()?;
+    let ptr: Vec<usize> = data[1..n + 2]
+        .iter()
+        .map(|&x| count(x))
+        .collect::<Option<_>>()?;
     let rows: Vec<usize> = data[n + 2..n + 2 + nnz]
         .iter()
         .map(|&x| count(x).filter(|&r| r < n))

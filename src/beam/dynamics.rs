@@ -10,8 +10,8 @@
 //! After every accepted step the increments are folded into the rotations, R_n+1 = R(Δc) R_n,
 //! and Δc restarts from 0 (with Δċ = ω, as H(0) = I): rotations of any size, no singularity.
 
-use super::assembly::{BeamModel, BeamState, HELD};
-use super::element::NodalState;
+use super::assembly::{BeamModel, HELD};
+use super::element::{Damping, NodalRates, NodalState, MAX_NODES};
 use crate::radau::{ImplicitSystem, SystemError};
 use crate::rotation::{compose, h_derivative, h_matrix};
 use faer::sparse::{SparseColMat, Triplet};
@@ -24,6 +24,12 @@ pub struct BeamDynamics {
     chart: Vec<Vector3<f64>>,
     /// Reference positions x0.
     x0: Vec<Vector3<f64>>,
+    /// Rayleigh damping of the beam (and, mass-proportional, of the rigid bodies).
+    damping: Damping,
+    /// The nodal quantities of the last decoded (y, ẏ) (kept: no allocation per residual).
+    d: Decoded,
+    /// Node-wise dynamic forces (work buffer of the residual).
+    forces: Vec<[f64; 6]>,
 }
 
 /// Per-node kinematic quantities decoded from (y, ẏ), global components (the positions and
@@ -33,8 +39,61 @@ struct Decoded {
     dc_dot: Vec<Vector3<f64>>,
     v: Vec<Vector3<f64>>,
     omega: Vec<Vector3<f64>>,
+    /// ẍ − g.
     acc: Vec<Vector3<f64>>,
     alpha: Vec<Vector3<f64>>,
+}
+
+/// An element's nodal state and rates, gathered on the stack.
+struct ElementMotion {
+    x: [Vector3<f64>; MAX_NODES],
+    c: [Vector3<f64>; MAX_NODES],
+    v: [Vector3<f64>; MAX_NODES],
+    omega: [Vector3<f64>; MAX_NODES],
+    acc: [Vector3<f64>; MAX_NODES],
+    alpha: [Vector3<f64>; MAX_NODES],
+    n: usize,
+}
+
+impl ElementMotion {
+    fn gather(model: &BeamModel, d: &Decoded, nodes: &[usize]) -> Self {
+        let z = [Vector3::zeros(); MAX_NODES];
+        let mut m = ElementMotion {
+            x: z,
+            c: z,
+            v: z,
+            omega: z,
+            acc: z,
+            alpha: z,
+            n: nodes.len(),
+        };
+        let st = model.state();
+        for (k, &i) in nodes.iter().enumerate() {
+            m.x[k] = st.x[i];
+            m.c[k] = st.c[i];
+            m.v[k] = d.v[i];
+            m.omega[k] = d.omega[i];
+            m.acc[k] = d.acc[i];
+            m.alpha[k] = d.alpha[i];
+        }
+        m
+    }
+
+    fn state(&self) -> NodalState<'_> {
+        NodalState {
+            x: &self.x[..self.n],
+            c: &self.c[..self.n],
+        }
+    }
+
+    fn rates(&self) -> NodalRates<'_> {
+        NodalRates {
+            v: &self.v[..self.n],
+            omega: &self.omega[..self.n],
+            acc: &self.acc[..self.n],
+            alpha: &self.alpha[..self.n],
+        }
+    }
 }
 
 impl BeamDynamics {
@@ -42,7 +101,29 @@ impl BeamDynamics {
     pub fn new(model: BeamModel) -> Self {
         let chart = model.state().c.clone();
         let x0 = model.geometry().nodes.clone();
-        BeamDynamics { model, chart, x0 }
+        let nodes = x0.len();
+        let zeros = vec![Vector3::zeros(); nodes];
+        let d = Decoded {
+            dc: zeros.clone(),
+            dc_dot: zeros.clone(),
+            v: zeros.clone(),
+            omega: zeros.clone(),
+            acc: zeros.clone(),
+            alpha: zeros,
+        };
+        BeamDynamics {
+            model,
+            chart,
+            x0,
+            damping: Damping::default(),
+            d,
+            forces: vec![[0.0; 6]; nodes],
+        }
+    }
+
+    /// Sets the Rayleigh damping (see [`Damping`]).
+    pub fn set_damping(&mut self, damping: Damping) {
+        self.damping = damping;
     }
 
     /// The model (its state is that of the last decoded y).
@@ -75,95 +156,99 @@ impl BeamDynamics {
         y
     }
 
-    /// Sets the model state from y (positions and rotations) and returns all nodal
-    /// kinematic quantities.
-    fn decode(&mut self, y: &[f64], ydot: &[f64]) -> Decoded {
+    /// Sets the model state from y (positions and rotations) and all nodal kinematic
+    /// quantities in `self.d` from (y, ẏ).
+    fn decode(&mut self, y: &[f64], ydot: &[f64]) {
         let n = self.n();
-        let nodes = self.x0.len();
+        let gravity = self.model.gravity;
+        let Self {
+            model,
+            chart,
+            x0,
+            d,
+            ..
+        } = self;
+        let free = &model.free;
         let get = |v: &[f64], node: usize, off: usize, base: usize| -> Vector3<f64> {
             let mut out = Vector3::zeros();
             for a in 0..3 {
-                let f = self.model.free[node][off + a];
+                let f = free[node][off + a];
                 if f != HELD {
                     out[a] = v[base + f];
                 }
             }
             out
         };
-        let mut state = BeamState {
-            x: Vec::with_capacity(nodes),
-            c: Vec::with_capacity(nodes),
-        };
-        let mut d = Decoded {
-            dc: Vec::with_capacity(nodes),
-            dc_dot: Vec::with_capacity(nodes),
-            v: Vec::with_capacity(nodes),
-            omega: Vec::with_capacity(nodes),
-            acc: Vec::with_capacity(nodes),
-            alpha: Vec::with_capacity(nodes),
-        };
-        for node in 0..nodes {
-            let b = self.model.basis[node];
+        let mut x = Vec::with_capacity(x0.len());
+        let mut c = Vec::with_capacity(x0.len());
+        for node in 0..x0.len() {
+            let b = model.basis[node];
             let dc = b * get(y, node, 3, 0);
-            state.x.push(self.x0[node] + get(y, node, 0, 0));
-            state.c.push(compose(&dc, &self.chart[node]));
-            d.dc.push(dc);
-            d.dc_dot.push(b * get(ydot, node, 3, 0));
-            d.v.push(get(y, node, 0, n));
-            d.omega.push(b * get(y, node, 3, n));
-            d.acc.push(get(ydot, node, 0, n));
-            d.alpha.push(b * get(ydot, node, 3, n));
+            x.push(x0[node] + get(y, node, 0, 0));
+            c.push(compose(&dc, &chart[node]));
+            d.dc[node] = dc;
+            d.dc_dot[node] = b * get(ydot, node, 3, 0);
+            d.v[node] = get(y, node, 0, n);
+            d.omega[node] = b * get(y, node, 3, n);
+            d.acc[node] = get(ydot, node, 0, n) - gravity;
+            d.alpha[node] = b * get(ydot, node, 3, n);
         }
-        self.model.set_state(state);
-        d
+        model.set_state(super::assembly::BeamState { x, c });
     }
 
-    /// Node-wise dynamic forces M a + gyroscopic + f_int − f_ext (global components).
-    fn dynamic_forces(&self, d: &Decoded) -> Vec<[f64; 6]> {
-        let nodes = self.x0.len();
-        let mut out = vec![[0.0; 6]; nodes];
-        for (e, el) in self.model.elements.iter().enumerate() {
-            let idx = &self.model.geometry.elements[e].nodes;
-            let (x, c) = self.model.element_state(e);
-            let st = NodalState { x: &x, c: &c };
-            let pick = |v: &[Vector3<f64>]| idx.iter().map(|&i| v[i]).collect::<Vec<_>>();
-            let acc: Vec<_> = idx.iter().map(|&i| d.acc[i] - self.model.gravity).collect();
-            let fi = el.inertial_forces(st, &pick(&d.omega), &acc, &pick(&d.alpha));
-            let fs = el.internal_forces(st);
+    /// Node-wise dynamic forces M a + gyroscopic + damping + f_int − f_ext (global
+    /// components) of the decoded state, into `self.forces`.
+    fn dynamic_forces(&mut self) {
+        let Self {
+            model,
+            x0,
+            damping,
+            d,
+            forces,
+            ..
+        } = self;
+        for f in forces.iter_mut() {
+            *f = [0.0; 6];
+        }
+        let mut fe = [0.0; 6 * MAX_NODES];
+        for (e, el) in model.elements.iter().enumerate() {
+            let idx = &model.geometry.elements[e].nodes;
+            let m = ElementMotion::gather(model, d, idx);
+            el.dynamic_forces(m.state(), &m.rates(), *damping, &mut fe);
             for (k, &node) in idx.iter().enumerate() {
                 for a in 0..6 {
-                    out[node][a] += fi[6 * k + a] + fs[6 * k + a];
+                    forces[node][a] += fe[6 * k + a];
                 }
             }
         }
-        for b in &self.model.bodies {
+        let alpha_m = damping.mass;
+        for b in &model.bodies {
             let n = b.node;
             let f = b.forces(
-                &self.model.state().c[n],
+                &model.state().c[n],
                 &d.omega[n],
-                &(d.acc[n] - self.model.gravity),
-                &d.alpha[n],
+                &(d.acc[n] + d.v[n] * alpha_m),
+                &(d.alpha[n] + d.omega[n] * alpha_m),
             );
             for a in 0..6 {
-                out[n][a] += f[a];
+                forces[n][a] += f[a];
             }
         }
-        for sp in &self.model.springs {
+        for sp in &model.springs {
             let n = sp.node;
-            let st = self.model.state();
-            let u = st.x[n] - self.x0[n];
+            let st = model.state();
+            let u = st.x[n] - x0[n];
             let f = sp.forces(&u, &st.c[n], &d.v[n], &d.omega[n]);
             for a in 0..6 {
-                out[n][a] += f[a];
+                forces[n][a] += f[a];
             }
         }
-        let (fext, _) = self.model.external();
-        for (o, f) in out.iter_mut().zip(&fext) {
+        let (fext, _) = model.external();
+        for (o, f) in forces.iter_mut().zip(&fext) {
             for a in 0..6 {
                 o[a] -= f[a];
             }
         }
-        out
     }
 }
 
@@ -208,8 +293,9 @@ impl ImplicitSystem for BeamDynamics {
         out: &mut [f64],
     ) -> Result<(), SystemError> {
         let n = self.n();
-        let d = self.decode(y, ydot);
+        self.decode(y, ydot);
         out.fill(0.0);
+        let d = &self.d;
         for node in 0..self.x0.len() {
             let b = self.model.basis[node];
             // kinematics: u̇ − v and H(Δc) Δċ − ω, in the node's dof basis
@@ -236,8 +322,8 @@ impl ImplicitSystem for BeamDynamics {
                 }
             }
         }
-        let forces = self.dynamic_forces(&d);
-        for (node, f) in forces.iter().enumerate() {
+        self.dynamic_forces();
+        for (node, f) in self.forces.iter().enumerate() {
             self.model.scatter(node, f, &mut out[n..]);
         }
         if out.iter().any(|v| !v.is_finite()) {
@@ -255,34 +341,30 @@ impl ImplicitSystem for BeamDynamics {
         dg_dydot: &mut SparseColMat<usize, f64>,
     ) -> Result<(), SystemError> {
         let n = self.n();
-        let d = self.decode(y, ydot);
-        let free = self.model.free.clone();
-        let basis = self.model.basis.clone();
+        self.decode(y, ydot);
+        let d = &self.d;
+        let free = &self.model.free;
+        let basis = &self.model.basis;
         let id = Matrix3::identity();
         let (mut jy, mut jyd) = (Vec::new(), Vec::new());
         for (node, &b) in basis.iter().enumerate() {
             let h = h_matrix(&d.dc[node]);
             // kinematics, translations: ∂/∂u̇ = I, ∂/∂v = −I
-            push3(&mut jyd, &free, (node, 0, 0), (node, 0, 0), &id, &id, &id);
-            push3(&mut jy, &free, (node, 0, 0), (node, 0, n), &id, &id, &(-id));
+            push3(&mut jyd, free, (node, 0, 0), (node, 0, 0), &id, &id, &id);
+            push3(&mut jy, free, (node, 0, 0), (node, 0, n), &id, &id, &(-id));
             // rotations: ∂/∂Δċ = H, ∂/∂Δc = ∂(H Δċ)/∂Δc, ∂/∂ω = −I
-            push3(&mut jyd, &free, (node, 3, 0), (node, 3, 0), &b, &b, &h);
+            push3(&mut jyd, free, (node, 3, 0), (node, 3, 0), &b, &b, &h);
             let dh = h_derivative(&d.dc[node], &d.dc_dot[node]);
-            push3(&mut jy, &free, (node, 3, 0), (node, 3, 0), &b, &b, &dh);
-            push3(&mut jy, &free, (node, 3, 0), (node, 3, n), &b, &b, &(-id));
+            push3(&mut jy, free, (node, 3, 0), (node, 3, 0), &b, &b, &dh);
+            // bᵀ (−I) b = −I exactly (the integrator's reduced solve relies on it)
+            push3(&mut jy, free, (node, 3, 0), (node, 3, n), &id, &id, &(-id));
         }
-        // dynamics: mass (∂/∂[v̇, ω̇]), stiffness and inertia derivatives (∂/∂u, ∂/∂Δc via
-        // the spatial increments δθ = H(Δc) δΔc), gyroscopic ∂/∂ω
+        // dynamics: mass (∂/∂[v̇, ω̇]), stiffness, inertia and damping derivatives (∂/∂u,
+        // ∂/∂Δc via the spatial increments δθ = H(Δc) δΔc), gyroscopic and damping ∂/∂[v, ω]
         for (e, el) in self.model.elements.iter().enumerate() {
             let idx = &self.model.geometry.elements[e].nodes;
-            let (x, c) = self.model.element_state(e);
-            let st = NodalState { x: &x, c: &c };
-            let pick = |v: &[Vector3<f64>]| idx.iter().map(|&i| v[i]).collect::<Vec<_>>();
-            let a: Vec<_> = idx.iter().map(|&i| d.acc[i] - self.model.gravity).collect();
-            let (w, al) = (pick(&d.omega), pick(&d.alpha));
-            let mass = el.mass_matrix(st);
-            let (_, kt) = el.internal_forces_and_tangent(st);
-            let (i_theta, i_omega) = el.inertia_tangent(st, &w, &a, &al);
+            let m = ElementMotion::gather(&self.model, d, idx);
+            let t = el.dynamic_tangent(m.state(), &m.rates(), self.damping);
             let blk = |m: &DMatrix<f64>, r: usize, c: usize| -> Matrix3<f64> {
                 Matrix3::from_fn(|i, j| m[(r + i, c + j)])
             };
@@ -292,98 +374,104 @@ impl ImplicitSystem for BeamDynamics {
                     let hc = h_matrix(&d.dc[nc]);
                     for (ro, rb) in [(0, id), (3, br)] {
                         let r = 6 * kr + ro;
+                        let (c_t, c_r) = (6 * kc, 6 * kc + 3);
+                        let row = (nr, ro, n);
                         // mass: columns v̇ (identity basis) and ω̇ (basis bc)
                         push3(
                             &mut jyd,
-                            &free,
-                            (nr, ro, n),
+                            free,
+                            row,
                             (nc, 0, n),
                             &rb,
                             &id,
-                            &blk(&mass, r, 6 * kc),
+                            &blk(&t.mass, r, c_t),
                         );
                         push3(
                             &mut jyd,
-                            &free,
-                            (nr, ro, n),
+                            free,
+                            row,
                             (nc, 3, n),
                             &rb,
                             &bc,
-                            &blk(&mass, r, 6 * kc + 3),
+                            &blk(&t.mass, r, c_r),
                         );
-                        // stiffness: ∂/∂u and ∂/∂θ · H(Δc)
+                        // positions: ∂/∂u and ∂/∂θ · H(Δc)
                         push3(
                             &mut jy,
-                            &free,
-                            (nr, ro, n),
+                            free,
+                            row,
                             (nc, 0, 0),
                             &rb,
                             &id,
-                            &blk(&kt, r, 6 * kc),
+                            &blk(&t.position, r, c_t),
                         );
-                        let k_theta = blk(&kt, r, 6 * kc + 3) + blk(&i_theta, r, 3 * kc);
+                        let k_theta = blk(&t.position, r, c_r) * hc;
+                        push3(&mut jy, free, row, (nc, 3, 0), &rb, &bc, &k_theta);
+                        // rates: ∂/∂v and ∂/∂ω
                         push3(
                             &mut jy,
-                            &free,
-                            (nr, ro, n),
-                            (nc, 3, 0),
+                            free,
+                            row,
+                            (nc, 0, n),
                             &rb,
-                            &bc,
-                            &(k_theta * hc),
+                            &id,
+                            &blk(&t.velocity, r, c_t),
                         );
                         push3(
                             &mut jy,
-                            &free,
-                            (nr, ro, n),
+                            free,
+                            row,
                             (nc, 3, n),
                             &rb,
                             &bc,
-                            &blk(&i_omega, r, 3 * kc),
+                            &blk(&t.velocity, r, c_r),
                         );
                     }
                 }
             }
         }
+        let alpha_m = self.damping.mass;
         for b in &self.model.bodies {
             let nd = b.node;
             let (bb, hc) = (basis[nd], h_matrix(&d.dc[nd]));
             let c = self.model.state().c[nd];
             let mass = b.mass_block(&c);
-            let acc = d.acc[nd] - self.model.gravity;
-            let (dt, dw) = b.tangents(&c, &d.omega[nd], &acc, &d.alpha[nd]);
+            let (acc, alpha) = (
+                d.acc[nd] + d.v[nd] * alpha_m,
+                d.alpha[nd] + d.omega[nd] * alpha_m,
+            );
+            let (dt, dw) = b.tangents(&c, &d.omega[nd], &acc, &alpha);
             for (ro, rb) in [(0, id), (3, bb)] {
                 let m3 = |m: &nalgebra::Matrix6<f64>, c0: usize| {
                     Matrix3::from_fn(|i, j| m[(ro + i, c0 + j)])
                 };
-                push3(
-                    &mut jyd,
-                    &free,
-                    (nd, ro, n),
-                    (nd, 0, n),
-                    &rb,
-                    &id,
-                    &m3(&mass, 0),
-                );
-                push3(
-                    &mut jyd,
-                    &free,
-                    (nd, ro, n),
-                    (nd, 3, n),
-                    &rb,
-                    &bb,
-                    &m3(&mass, 3),
-                );
+                let row = (nd, ro, n);
+                push3(&mut jyd, free, row, (nd, 0, n), &rb, &id, &m3(&mass, 0));
+                push3(&mut jyd, free, row, (nd, 3, n), &rb, &bb, &m3(&mass, 3));
                 let t3 = |m: &nalgebra::SMatrix<f64, 6, 3>| Matrix3::from_fn(|i, j| m[(ro + i, j)]);
-                push3(
-                    &mut jy,
-                    &free,
-                    (nd, ro, n),
-                    (nd, 3, 0),
-                    &rb,
-                    &bb,
-                    &(t3(&dt) * hc),
-                );
-                push3(&mut jy, &free, (nd, ro, n), (nd, 3, n), &rb, &bb, &t3(&dw));
+                push3(&mut jy, free, row, (nd, 3, 0), &rb, &bb, &(t3(&dt) * hc));
+                push3(&mut jy, free, row, (nd, 3, n), &rb, &bb, &t3(&dw));
+                if alpha_m != 0.0 {
+                    // mass-proportional damping α M [v; ω]
+                    push3(
+                        &mut jy,
+                        free,
+                        row,
+                        (nd, 0, n),
+                        &rb,
+                        &id,
+                        &(m3(&mass, 0) * alpha_m),
+                    );
+                    push3(
+                        &mut jy,
+                        free,
+                        row,
+                        (nd, 3, n),
+                        &rb,
+                        &bb,
+                        &(m3(&mass, 3) * alpha_m),
+                    );
+                }
             }
         }
         for sp in &self.model.springs {
@@ -391,42 +479,19 @@ impl ImplicitSystem for BeamDynamics {
             let (bb, hc) = (basis[nd], h_matrix(&d.dc[nd]));
             let diag = |v: &[f64]| Matrix3::from_diagonal(&Vector3::new(v[0], v[1], v[2]));
             let (k, c) = (&sp.stiffness, &sp.damping);
+            let (trans, rot) = ((nd, 0, n), (nd, 3, n));
+            push3(&mut jy, free, trans, (nd, 0, 0), &id, &id, &diag(&k[..3]));
+            push3(&mut jy, free, trans, (nd, 0, n), &id, &id, &diag(&c[..3]));
             push3(
                 &mut jy,
-                &free,
-                (nd, 0, n),
-                (nd, 0, 0),
-                &id,
-                &id,
-                &diag(&k[..3]),
-            );
-            push3(
-                &mut jy,
-                &free,
-                (nd, 0, n),
-                (nd, 0, n),
-                &id,
-                &id,
-                &diag(&c[..3]),
-            );
-            push3(
-                &mut jy,
-                &free,
-                (nd, 3, n),
+                free,
+                rot,
                 (nd, 3, 0),
                 &bb,
                 &bb,
                 &(diag(&k[3..]) * hc),
             );
-            push3(
-                &mut jy,
-                &free,
-                (nd, 3, n),
-                (nd, 3, n),
-                &bb,
-                &bb,
-                &diag(&c[3..]),
-            );
+            push3(&mut jy, free, rot, (nd, 3, n), &bb, &bb, &diag(&c[3..]));
         }
         let dim = 2 * n;
         *dg_dy = SparseColMat::try_new_from_triplets(dim, dim, &jy)

@@ -26,7 +26,7 @@
 
 use crate::rotation::{compose, h_matrix, relative, rotation_matrix};
 use nalgebra::{DMatrix, Matrix3, Matrix6, RealField, Vector3, Vector6};
-use num_dual::Dual64;
+use num_dual::{Dual64, DualSVec64};
 
 /// Gauss–Legendre points and weights on [−1, 1] for 1 to 9 points.
 pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
@@ -132,6 +132,37 @@ pub struct NodalState<'a> {
     pub c: &'a [Vector3<f64>],
 }
 
+/// Nodal rates of an element's nodes, element-local order, inertial components.
+#[derive(Clone, Copy, Debug)]
+pub struct NodalRates<'a> {
+    /// Velocities ẋ_i.
+    pub v: &'a [Vector3<f64>],
+    /// Spatial angular velocities ω_i.
+    pub omega: &'a [Vector3<f64>],
+    /// Accelerations ẍ_i minus the gravitational acceleration (gravity acts as ẍ − g).
+    pub acc: &'a [Vector3<f64>],
+    /// Angular accelerations ω̇_i.
+    pub alpha: &'a [Vector3<f64>],
+}
+
+/// Rayleigh damping coefficients: damping forces β K_m(q) q̇ + α M(q) q̇.
+///
+/// The stiffness-proportional part is the strain-rate form: sectional damping loads
+/// β C* ε̇ (ε̇ = d/dt [e*; κ*], the material strain rates) in the virtual work of the internal
+/// forces, i.e. β times the material part of the tangent stiffness applied to the nodal
+/// velocities. It is objective: ε̇ = 0 in any rigid motion (a spinning or translating beam
+/// is not damped), unlike β K(q) q̇ with the full tangent, whose geometric part would damp a
+/// rigidly rotating prestressed beam. The mass-proportional part α M [v; ω] (the consistent
+/// mass of eq. 37, rigid bodies included) damps rigid-body motion too, as Rayleigh damping
+/// does.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Damping {
+    /// β (s).
+    pub stiffness: f64,
+    /// α (1/s).
+    pub mass: f64,
+}
+
 /// Kinematic and static quantities at a point of the element.
 #[derive(Clone, Debug)]
 pub struct SectionState<T: RealField + Copy> {
@@ -145,6 +176,36 @@ pub struct SectionState<T: RealField + Copy> {
     pub strain: Vector6<T>,
     /// Sectional loads [N*; M*] = C* strain, in the section frame.
     pub loads: Vector6<T>,
+}
+
+/// Derivatives of an element's dynamic forces (6n rows, element-local node order).
+#[derive(Clone, Debug)]
+pub struct DynamicTangent {
+    /// ∂F/∂(δx_j, δθ_j), 6n × 6n: stiffness, inertia and damping at fixed rates (δθ_j spatial
+    /// rotation increments, R_j ← exp(δθ̃_j) R_j). Of the damping forces only the dependence
+    /// through the frame and x′ at fixed strain rates is included (the second derivative of
+    /// the strains along the velocity is left out of this Newton matrix).
+    pub position: DMatrix<f64>,
+    /// ∂F/∂(v_j, ω_j), 6n × 6n: gyroscopic terms and damping.
+    pub velocity: DMatrix<f64>,
+    /// ∂F/∂(ẍ_j, ω̇_j), 6n × 6n: the consistent mass matrix.
+    pub mass: DMatrix<f64>,
+}
+
+/// Most nodes of an element (Lagrange order ≤ 8, checked by the model file).
+pub const MAX_NODES: usize = 9;
+
+/// Per-node (or per-Gauss-point) vectors of an element, on the stack.
+type Nodal<T> = [Vector3<T>; MAX_NODES];
+
+/// Dual numbers with the 6 derivative directions of one node (δx_j, δθ_j) or (v_j, ω_j).
+type D6 = DualSVec64<6>;
+
+/// The Jelenić–Crisfield construction for a configuration: the reference rotation Λ_r (its
+/// matrix) and the local parameters l_i = WM(Λ_rᵀ Λ_i).
+struct Interpolation<T: RealField + Copy> {
+    frame_r: Matrix3<T>,
+    local: Nodal<T>,
 }
 
 /// A beam element: reference geometry, section stiffness, quadrature.
@@ -167,20 +228,64 @@ pub struct BeamElement {
     stiffness: Matrix6<f64>,
     /// Sectional mass M* = [[m I, η̃*ᵀ], [η̃*, ι*]] (eq. 24), section frame.
     mass: Matrix6<f64>,
+    /// η* (first moment of mass) and ι* (inertia) of M*.
+    eta_star: Vector3<f64>,
+    iota_star: Matrix3<f64>,
 }
 
 fn k<T: RealField + Copy>(x: f64) -> T {
     nalgebra::convert(x)
 }
 
-fn lift(v: &Vector3<f64>) -> Vector3<Dual64> {
-    v.map(Dual64::from_re)
+/// `m v` for a constant matrix `m`.
+fn mul3<T: RealField + Copy>(m: &Matrix3<f64>, v: &Vector3<T>) -> Vector3<T> {
+    Vector3::from_fn(|i, _| v[0] * k(m[(i, 0)]) + v[1] * k(m[(i, 1)]) + v[2] * k(m[(i, 2)]))
+}
+
+/// `m v` for a constant 6 × 6 matrix `m`.
+fn mul6<T: RealField + Copy>(m: &Matrix6<f64>, v: &Vector6<T>) -> Vector6<T> {
+    Vector6::from_fn(|i, _| (0..6).fold(T::zero(), |acc, j| acc + v[j] * k(m[(i, j)])))
+}
+
+/// The 6 derivatives of a dual number (zero when it carries none).
+fn eps6(v: &D6) -> [f64; 6] {
+    v.eps.0.map_or([0.0; 6], |e| e.into())
+}
+
+/// Node `j`'s 6 directions seeded: positions `x_j + δx` and rotations `exp(δθ̃) R_j`.
+fn seeded_state(x: &[Vector3<f64>], c: &[Vector3<f64>], j: usize) -> (Nodal<D6>, Nodal<D6>) {
+    let mut xs = [Vector3::zeros(); MAX_NODES];
+    let mut cs = [Vector3::zeros(); MAX_NODES];
+    for i in 0..x.len() {
+        xs[i] = x[i].map(D6::from_re);
+        cs[i] = c[i].map(D6::from_re);
+    }
+    let mut d = Vector3::<D6>::zeros();
+    for a in 0..3 {
+        xs[j][a] = xs[j][a].derivative(a);
+        d[a] = d[a].derivative(3 + a);
+    }
+    // R(δθ) R(c_j): d/dδθ at 0 is the spatial increment (H(0) = I)
+    cs[j] = compose(&d, &cs[j]);
+    (xs, cs)
+}
+
+/// `v` in another scalar type, on the stack.
+fn lifted<T: RealField + Copy>(v: &[Vector3<f64>]) -> Nodal<T> {
+    let mut out = [Vector3::zeros(); MAX_NODES];
+    for (o, x) in out.iter_mut().zip(v) {
+        *o = x.map(k::<T>);
+    }
+    out
 }
 
 impl BeamElement {
     /// An element of Lagrange `order` with reference node positions `x0`, reference frames
     /// `frames` (columns b1, b2, b3), arc length `length`, section stiffness C* and sectional
     /// mass M*.
+    ///
+    /// # Panics
+    /// With more than [`MAX_NODES`] nodes.
     pub fn new(
         x0: &[Vector3<f64>],
         frames: &[Matrix3<f64>],
@@ -188,6 +293,10 @@ impl BeamElement {
         section: (Matrix6<f64>, Matrix6<f64>),
         quadrature: Quadrature,
     ) -> Self {
+        assert!(
+            x0.len() <= MAX_NODES,
+            "at most {MAX_NODES} nodes per element"
+        );
         let (stiffness, mass) = section;
         let order = x0.len() - 1;
         let ref_params: Vec<Vector3<f64>> =
@@ -216,14 +325,15 @@ impl BeamElement {
             eps0: Vec::new(),
             stiffness,
             mass,
+            eta_star: crate::rotation::axial(&mass.fixed_view::<3, 3>(3, 0).into_owned()),
+            iota_star: mass.fixed_view::<3, 3>(3, 3).into_owned(),
         };
         let zero = vec![Vector3::zeros(); x0.len()];
-        let eps0 = (0..el.gauss.len())
-            .map(|g| {
-                let gp = &el.gauss[g];
-                el.raw_state(x0, &el.local_params(&zero), &gp.n, &gp.dn)
-                    .strain
-            })
+        let ip = el.interpolation(&zero);
+        let eps0 = el
+            .gauss
+            .iter()
+            .map(|gp| el.raw_state(x0, &ip, &gp.n, &gp.dn).strain)
             .collect();
         el.eps0 = eps0;
         el
@@ -239,15 +349,14 @@ impl BeamElement {
         &self.stiffness
     }
 
-    /// WM parameters of the reference rotation Λ_r and of the local rotations l_i = Λ_rᵀΛ_i,
-    /// for nodal rotations `c` (R_i) — the Jelenić–Crisfield construction.
-    fn local_params<T: RealField + Copy>(&self, c: &[Vector3<T>]) -> (Vector3<T>, Vec<Vector3<T>>) {
-        let lam: Vec<Vector3<T>> = c
-            .iter()
-            .zip(&self.ref_params)
-            .map(|(ci, p0)| compose(ci, &p0.map(k::<T>)))
-            .collect();
-        let n = lam.len();
+    /// The reference rotation Λ_r and the local rotations l_i = Λ_rᵀΛ_i for nodal rotations
+    /// `c` (R_i) — the Jelenić–Crisfield construction.
+    fn interpolation<T: RealField + Copy>(&self, c: &[Vector3<T>]) -> Interpolation<T> {
+        let n = c.len();
+        let mut lam: Nodal<T> = [Vector3::zeros(); MAX_NODES];
+        for ((l, ci), p0) in lam.iter_mut().zip(c).zip(&self.ref_params) {
+            *l = compose(ci, &p0.map(k::<T>));
+        }
         let reference = if n % 2 == 1 {
             lam[n / 2]
         } else {
@@ -257,19 +366,24 @@ impl BeamElement {
             let half = phi / (T::one() + (T::one() + phi.norm_squared() / k(16.0)).sqrt());
             compose(&lam[i], &half)
         };
-        let local = lam.iter().map(|l| relative(&reference, l)).collect();
-        (reference, local)
+        let mut local = [Vector3::zeros(); MAX_NODES];
+        for (l, la) in local.iter_mut().zip(&lam[..n]) {
+            *l = relative(&reference, la);
+        }
+        Interpolation {
+            frame_r: rotation_matrix(&reference),
+            local,
+        }
     }
 
     /// Interpolated state (without subtracting the reference strains and without loads).
     fn raw_state<T: RealField + Copy>(
         &self,
         x: &[Vector3<T>],
-        params: &(Vector3<T>, Vec<Vector3<T>>),
+        ip: &Interpolation<T>,
         n: &[f64],
         dn: &[f64],
     ) -> SectionState<T> {
-        let (reference, local) = params;
         let mut pos = Vector3::zeros();
         let mut dpos = Vector3::zeros();
         let mut l = Vector3::zeros();
@@ -278,10 +392,10 @@ impl BeamElement {
             let (ni, di) = (k::<T>(n[i]), k::<T>(dn[i]));
             pos += x[i] * ni;
             dpos += x[i] * di;
-            l += local[i] * ni;
-            dl += local[i] * di;
+            l += ip.local[i] * ni;
+            dl += ip.local[i] * di;
         }
-        let frame = rotation_matrix(reference) * rotation_matrix(&l);
+        let frame = ip.frame_r * rotation_matrix(&l);
         let e = frame.transpose() * dpos - Vector3::x();
         let kappa = h_matrix(&l).transpose() * dl;
         SectionState {
@@ -296,120 +410,136 @@ impl BeamElement {
     fn state_at<T: RealField + Copy>(
         &self,
         x: &[Vector3<T>],
-        params: &(Vector3<T>, Vec<Vector3<T>>),
+        ip: &Interpolation<T>,
         n: &[f64],
         dn: &[f64],
         eps0: &Vector6<f64>,
     ) -> SectionState<T> {
-        let mut s = self.raw_state(x, params, n, dn);
+        let mut s = self.raw_state(x, ip, n, dn);
         s.strain -= eps0.map(k::<T>);
-        s.loads = self.stiffness.map(k::<T>) * s.strain;
+        s.loads = mul6(&self.stiffness, &s.strain);
         s
     }
 
-    /// Internal forces f = [f_0^x, f_0^ψ, f_1^x, …] (6 per node) for positions and rotations
-    /// in any scalar type.
-    fn forces_generic<T: RealField + Copy>(&self, x: &[Vector3<T>], c: &[Vector3<T>]) -> Vec<T> {
-        let params = self.local_params(c);
-        let mut f = vec![T::zero(); 6 * x.len()];
-        for (gp, eps0) in self.gauss.iter().zip(&self.eps0) {
-            let s = self.state_at(x, &params, &gp.n, &gp.dn, eps0);
+    /// Adds to `out` (6 per node) the internal forces of the Galerkin weak form,
+    /// f_i^x = ∫ N_i′ n ds, f_i^ψ = ∫ (N_i′ m − N_i x′ × n) ds, with [N*; M*] = C* strain plus
+    /// `extra[g]` (section frame) at Gauss point g; `strains`, if given, receives the strains.
+    fn add_internal_forces<T: RealField + Copy>(
+        &self,
+        x: &[Vector3<T>],
+        ip: &Interpolation<T>,
+        extra: Option<&[Vector6<f64>]>,
+        mut strains: Option<&mut [Vector6<T>]>,
+        out: &mut [T],
+    ) {
+        for (g, (gp, eps0)) in self.gauss.iter().zip(&self.eps0).enumerate() {
+            let mut s = self.state_at(x, ip, &gp.n, &gp.dn, eps0);
+            if let Some(d) = extra {
+                s.loads += d[g].map(k::<T>);
+            }
+            if let Some(st) = strains.as_deref_mut() {
+                st[g] = s.strain;
+            }
             let nf = s.frame * s.loads.fixed_rows::<3>(0);
             let mf = s.frame * s.loads.fixed_rows::<3>(3);
-            let moment_arm = s.dx.cross(&nf);
-            let w = k::<T>(gp.weight);
-            for i in 0..x.len() {
-                let (ni, di) = (k::<T>(gp.n[i]) * w, k::<T>(gp.dn[i]) * w);
-                for a in 0..3 {
-                    f[6 * i + a] += nf[a] * di;
-                    f[6 * i + 3 + a] += mf[a] * di - moment_arm[a] * ni;
-                }
-            }
+            add_nodal_forces(gp, &s.dx, &nf, &mf, x.len(), out);
         }
-        f
     }
 
     /// Internal forces at a nodal state.
     pub fn internal_forces(&self, s: NodalState<'_>) -> Vec<f64> {
-        self.forces_generic(s.x, s.c)
+        let mut f = vec![0.0; 6 * s.x.len()];
+        let ip = self.interpolation(s.c);
+        self.add_internal_forces(s.x, &ip, None, None, &mut f);
+        f
     }
 
     /// Internal forces and their tangent ∂f/∂(δx_j, δθ_j) (6n × 6n), δθ_j spatial rotation
-    /// increments (R_j ← exp(δθ̃_j) R_j).
+    /// increments (R_j ← exp(δθ̃_j) R_j), by forward-mode differentiation (one pass per node
+    /// with the node's 6 directions).
     pub fn internal_forces_and_tangent(&self, s: NodalState<'_>) -> (Vec<f64>, DMatrix<f64>) {
-        let n = s.x.len();
         let f = self.internal_forces(s);
-        let mut kt = DMatrix::zeros(6 * n, 6 * n);
-        let xs: Vec<Vector3<Dual64>> = s.x.iter().map(lift).collect();
-        let cs: Vec<Vector3<Dual64>> = s.c.iter().map(lift).collect();
-        for j in 0..n {
-            for a in 0..6 {
-                let (mut xd, mut cd) = (xs.clone(), cs.clone());
-                if a < 3 {
-                    xd[j][a].eps = 1.0;
-                } else {
-                    let mut d = Vector3::<Dual64>::zeros();
-                    d[a - 3].eps = 1.0;
-                    // R(ε e_a) R(c_j): d/dε at 0 is the spatial increment e_a (H(0) = I)
-                    cd[j] = compose(&d, &cd[j]);
-                }
-                let col = self.forces_generic(&xd, &cd);
-                for (r, v) in col.iter().enumerate() {
-                    kt[(r, 6 * j + a)] = v.eps;
-                }
-            }
-        }
+        let kt = self.position_columns(s, |xs, ip, out| {
+            self.add_internal_forces(xs, ip, None, None, out);
+        });
         (f, kt)
     }
 
-    /// Inertial forces ∫ N_i [f_I; m_I] ds (6 per node) for nodal accelerations `acc` (ẍ_i),
-    /// angular velocities `omega` and angular accelerations `alpha` (spatial), with
-    /// (from ḣ and ġ + ẋ × h of eq. 31, h = m ẋ + ω × η, g = η × ẋ + ι ω):
+    /// The 6n × 6n matrix of derivatives of `eval` (which adds 6n forces for seeded nodal
+    /// positions and rotations) with respect to (δx_j, δθ_j), one dual pass per node.
+    fn position_columns(
+        &self,
+        s: NodalState<'_>,
+        mut eval: impl FnMut(&[Vector3<D6>], &Interpolation<D6>, &mut [D6]),
+    ) -> DMatrix<f64> {
+        let n = s.x.len();
+        let mut out = DMatrix::zeros(6 * n, 6 * n);
+        let mut f = vec![D6::from_re(0.0); 6 * n];
+        for j in 0..n {
+            let (xs, cs) = seeded_state(s.x, s.c, j);
+            let ip = self.interpolation(&cs[..n]);
+            f.fill(D6::from_re(0.0));
+            eval(&xs[..n], &ip, &mut f);
+            for (r, v) in f.iter().enumerate() {
+                for (a, d) in eps6(v).into_iter().enumerate() {
+                    out[(r, 6 * j + a)] = d;
+                }
+            }
+        }
+        out
+    }
+
+    /// Adds to `out` the inertial forces ∫ N_i [f_I; m_I] ds (6 per node) for nodal
+    /// accelerations `acc` (ẍ_i), angular velocities `omega` and angular accelerations `alpha`
+    /// (spatial), with (from ḣ and ġ + ẋ × h of eq. 31, h = m ẋ + ω × η, g = η × ẋ + ι ω):
     ///   f_I = m ẍ − η̃ ω̇ + ω̃ ω̃ η,   m_I = η̃ ẍ + ι ω̇ + ω̃ ι ω,
     /// η = Λ η*, ι = Λ ι* Λᵀ (eq. 38). Accelerations and angular velocities are interpolated
     /// with the shape functions (eq. 33, 37).
-    fn inertia_generic<T: RealField + Copy>(
+    fn add_inertial_forces<T: RealField + Copy>(
         &self,
-        x: &[Vector3<T>],
-        c: &[Vector3<T>],
+        ip: &Interpolation<T>,
         omega: &[Vector3<T>],
         acc: &[Vector3<T>],
         alpha: &[Vector3<T>],
-    ) -> Vec<T> {
-        let params = self.local_params(c);
+        out: &mut [T],
+    ) {
+        let nodes = self.nodes();
         let m = k::<T>(self.mass[(0, 0)]);
-        let eta_star =
-            crate::rotation::axial(&self.mass.fixed_view::<3, 3>(3, 0).into_owned()).map(k::<T>);
-        let iota_star = self.mass.fixed_view::<3, 3>(3, 3).into_owned().map(k::<T>);
-        let mut f = vec![T::zero(); 6 * x.len()];
+        let eta_star = self.eta_star.map(k::<T>);
         for gp in &self.mass_gauss {
-            let s = self.raw_state(x, &params, &gp.n, &gp.dn);
-            let (mut w, mut a, mut al) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
-            for i in 0..x.len() {
+            let (mut l, mut w, mut a, mut al) = (
+                Vector3::zeros(),
+                Vector3::zeros(),
+                Vector3::zeros(),
+                Vector3::zeros(),
+            );
+            for i in 0..nodes {
                 let ni = k::<T>(gp.n[i]);
+                l += ip.local[i] * ni;
                 w += omega[i] * ni;
                 a += acc[i] * ni;
                 al += alpha[i] * ni;
             }
-            let eta = s.frame * eta_star;
-            let iota = s.frame * iota_star * s.frame.transpose();
+            let frame = ip.frame_r * rotation_matrix(&l);
+            let eta = frame * eta_star;
+            // ι v = Λ ι* Λᵀ v
+            let iota = |v: &Vector3<T>| frame * mul3(&self.iota_star, &(frame.transpose() * v));
             // −η̃ ω̇ = −η × ω̇ = ω̇ × η
             let fi = a * m + al.cross(&eta) + w.cross(&w.cross(&eta));
-            let mi = eta.cross(&a) + iota * al + w.cross(&(iota * w));
+            let mi = eta.cross(&a) + iota(&al) + w.cross(&iota(&w));
             let wt = k::<T>(gp.weight);
-            for i in 0..x.len() {
+            for i in 0..nodes {
                 let ni = k::<T>(gp.n[i]) * wt;
                 for d in 0..3 {
-                    f[6 * i + d] += fi[d] * ni;
-                    f[6 * i + 3 + d] += mi[d] * ni;
+                    out[6 * i + d] += fi[d] * ni;
+                    out[6 * i + 3 + d] += mi[d] * ni;
                 }
             }
         }
-        f
     }
 
     /// Inertial forces at a state with nodal angular velocities `omega`, accelerations `acc`
-    /// and angular accelerations `alpha` (see `inertia_generic`).
+    /// and angular accelerations `alpha` (see `add_inertial_forces`).
     pub fn inertial_forces(
         &self,
         s: NodalState<'_>,
@@ -417,13 +547,15 @@ impl BeamElement {
         acc: &[Vector3<f64>],
         alpha: &[Vector3<f64>],
     ) -> Vec<f64> {
-        self.inertia_generic(s.x, s.c, omega, acc, alpha)
+        let mut f = vec![0.0; 6 * s.x.len()];
+        let ip = self.interpolation(s.c);
+        self.add_inertial_forces(&ip, omega, acc, alpha, &mut f);
+        f
     }
 
     /// Derivatives of the inertial forces with respect to the nodal spatial rotation
     /// increments δθ_j (R_j ← exp(δθ̃_j) R_j: η and ι turn with the section) and to the nodal
-    /// angular velocities ω_j, both 6n × 3n, by forward-mode differentiation of
-    /// `inertia_generic`.
+    /// angular velocities ω_j, both 6n × 3n, by forward-mode differentiation.
     pub fn inertia_tangent(
         &self,
         s: NodalState<'_>,
@@ -432,55 +564,200 @@ impl BeamElement {
         alpha: &[Vector3<f64>],
     ) -> (DMatrix<f64>, DMatrix<f64>) {
         let n = s.x.len();
-        let lift_all = |v: &[Vector3<f64>]| v.iter().map(lift).collect::<Vec<_>>();
-        let (xs, cs, ws, accs, als) = (
-            lift_all(s.x),
-            lift_all(s.c),
-            lift_all(omega),
-            lift_all(acc),
-            lift_all(alpha),
-        );
-        let mut d_theta = DMatrix::zeros(6 * n, 3 * n);
-        let mut d_omega = DMatrix::zeros(6 * n, 3 * n);
+        let (w, a, al) = (lifted(omega), lifted(acc), lifted(alpha));
+        let pos = self.position_columns(s, |_, ip, out| {
+            self.add_inertial_forces(ip, &w[..n], &a[..n], &al[..n], out);
+        });
+        let vel = self.gyroscopic_columns(s, omega, acc, alpha);
+        let theta_cols = |m: &DMatrix<f64>| {
+            DMatrix::from_fn(6 * n, 3 * n, |r, c| m[(r, 6 * (c / 3) + 3 + c % 3)])
+        };
+        (theta_cols(&pos), theta_cols(&vel))
+    }
+
+    /// ∂(inertial forces)/∂(v_j, ω_j), 6n × 6n (the v columns are zero), one dual pass per
+    /// node seeding ω_j.
+    fn gyroscopic_columns(
+        &self,
+        s: NodalState<'_>,
+        omega: &[Vector3<f64>],
+        acc: &[Vector3<f64>],
+        alpha: &[Vector3<f64>],
+    ) -> DMatrix<f64> {
+        let n = s.x.len();
+        let cs: Nodal<D6> = lifted(s.c);
+        let ip = self.interpolation(&cs[..n]);
+        let (a, al) = (lifted::<D6>(acc), lifted::<D6>(alpha));
+        let mut out = DMatrix::zeros(6 * n, 6 * n);
+        let mut f = vec![D6::from_re(0.0); 6 * n];
         for j in 0..n {
-            for a in 0..3 {
-                let mut d = Vector3::<Dual64>::zeros();
-                d[a].eps = 1.0;
-                let mut cd = cs.clone();
-                cd[j] = compose(&d, &cd[j]);
-                let col = self.inertia_generic(&xs, &cd, &ws, &accs, &als);
-                for (r, v) in col.iter().enumerate() {
-                    d_theta[(r, 3 * j + a)] = v.eps;
-                }
-                let mut wd = ws.clone();
-                wd[j][a].eps = 1.0;
-                let col = self.inertia_generic(&xs, &cs, &wd, &accs, &als);
-                for (r, v) in col.iter().enumerate() {
-                    d_omega[(r, 3 * j + a)] = v.eps;
+            let mut w: Nodal<D6> = lifted(omega);
+            for b in 0..3 {
+                w[j][b] = w[j][b].derivative(3 + b);
+            }
+            f.fill(D6::from_re(0.0));
+            self.add_inertial_forces(&ip, &w[..n], &a[..n], &al[..n], &mut f);
+            for (r, v) in f.iter().enumerate() {
+                for (b, d) in eps6(v).into_iter().enumerate() {
+                    out[(r, 6 * j + b)] = d;
                 }
             }
         }
-        (d_theta, d_omega)
+        out
+    }
+
+    /// Material strain rates ε̇ = d/dt [e*; κ*] at the stiffness Gauss points for nodal
+    /// velocities v_i and spatial angular velocities ω_i: the directional derivative of the
+    /// strains along (v_i, ω_i) (R_i ← exp(t ω̃_i) R_i), by one dual-number evaluation. The
+    /// strains are objective, so ε̇ = 0 in any rigid motion.
+    fn strain_rates(&self, s: NodalState<'_>, r: &NodalRates<'_>) -> [Vector6<f64>; MAX_NODES] {
+        let n = s.x.len();
+        let mut xs = [Vector3::<Dual64>::zeros(); MAX_NODES];
+        let mut cs = [Vector3::<Dual64>::zeros(); MAX_NODES];
+        for i in 0..n {
+            xs[i] = Vector3::from_fn(|a, _| Dual64::new(s.x[i][a], r.v[i][a]));
+            let w = Vector3::from_fn(|a, _| Dual64::new(0.0, r.omega[i][a]));
+            cs[i] = compose(&w, &s.c[i].map(Dual64::from_re));
+        }
+        let ip = self.interpolation(&cs[..n]);
+        let mut out = [Vector6::zeros(); MAX_NODES];
+        for (o, gp) in out.iter_mut().zip(&self.gauss) {
+            *o = self
+                .raw_state(&xs[..n], &ip, &gp.n, &gp.dn)
+                .strain
+                .map(|d| d.eps);
+        }
+        out
+    }
+
+    /// Damping loads β C* ε̇ at the stiffness Gauss points (section frame), `None` without
+    /// stiffness-proportional damping.
+    fn damping_loads(
+        &self,
+        s: NodalState<'_>,
+        r: &NodalRates<'_>,
+        d: Damping,
+    ) -> Option<[Vector6<f64>; MAX_NODES]> {
+        (d.stiffness != 0.0).then(|| {
+            self.strain_rates(s, r)
+                .map(|e| self.stiffness * e * d.stiffness)
+        })
+    }
+
+    /// Accelerations with the mass-proportional damping folded in: α M [v; ω] is the inertial
+    /// force of the accelerations (α v, α ω) without gyroscopic terms.
+    fn damped_accelerations(r: &NodalRates<'_>, d: Damping) -> (Nodal<f64>, Nodal<f64>) {
+        let mut acc = [Vector3::zeros(); MAX_NODES];
+        let mut alpha = [Vector3::zeros(); MAX_NODES];
+        for i in 0..r.acc.len() {
+            acc[i] = r.acc[i] + r.v[i] * d.mass;
+            alpha[i] = r.alpha[i] + r.omega[i] * d.mass;
+        }
+        (acc, alpha)
+    }
+
+    /// The element's part of the dynamic residual, 6 per node written to `out`: internal,
+    /// damping and inertial forces (Wang 2015 eq. 32–33, 37–38).
+    pub fn dynamic_forces(
+        &self,
+        s: NodalState<'_>,
+        r: &NodalRates<'_>,
+        d: Damping,
+        out: &mut [f64],
+    ) {
+        let n = s.x.len();
+        out[..6 * n].fill(0.0);
+        let ip = self.interpolation(s.c);
+        let extra = self.damping_loads(s, r, d);
+        self.add_internal_forces(s.x, &ip, extra.as_ref().map(|e| &e[..]), None, out);
+        let (acc, alpha) = Self::damped_accelerations(r, d);
+        self.add_inertial_forces(&ip, r.omega, &acc[..n], &alpha[..n], out);
+    }
+
+    /// Derivatives of [`dynamic_forces`](Self::dynamic_forces) (see [`DynamicTangent`]).
+    pub fn dynamic_tangent(
+        &self,
+        s: NodalState<'_>,
+        r: &NodalRates<'_>,
+        d: Damping,
+    ) -> DynamicTangent {
+        let n = s.x.len();
+        let ng = self.gauss.len();
+        let extra = self.damping_loads(s, r, d);
+        let (acc, alpha) = Self::damped_accelerations(r, d);
+        let (w, a, al) = (
+            lifted::<D6>(r.omega),
+            lifted::<D6>(&acc[..n]),
+            lifted::<D6>(&alpha[..n]),
+        );
+        // strain derivatives ∂ε_g/∂(δx_j, δθ_j) for the stiffness-proportional damping
+        let mut de = vec![[[0.0; 6]; 6]; ng * n];
+        let mut node = 0;
+        let position = self.position_columns(s, |xs, ip, out| {
+            let mut strains = [Vector6::zeros(); MAX_NODES];
+            self.add_internal_forces(
+                xs,
+                ip,
+                extra.as_ref().map(|e| &e[..]),
+                Some(&mut strains),
+                out,
+            );
+            self.add_inertial_forces(ip, &w[..n], &a[..n], &al[..n], out);
+            for g in 0..ng {
+                for (row, v) in strains[g].iter().enumerate() {
+                    de[g * n + node][row] = eps6(v);
+                }
+            }
+            node += 1;
+        });
+        let mass = self.mass_matrix(s);
+        let mut velocity = self.gyroscopic_columns(s, r.omega, &acc[..n], &alpha[..n]);
+        if d.mass != 0.0 {
+            velocity += &mass * d.mass;
+        }
+        if d.stiffness != 0.0 {
+            // ∂(damping forces)/∂(v_j, ω_j): the nodal forces of β C* ∂ε_g/∂(x_j, θ_j)
+            let ip = self.interpolation(s.c);
+            for (g, gp) in self.gauss.iter().enumerate() {
+                let st = self.raw_state(s.x, &ip, &gp.n, &gp.dn);
+                for j in 0..n {
+                    for dir in 0..6 {
+                        let e = Vector6::from_fn(|row, _| de[g * n + j][row][dir]);
+                        let loads = self.stiffness * e * d.stiffness;
+                        let nf = st.frame * loads.fixed_rows::<3>(0);
+                        let mf = st.frame * loads.fixed_rows::<3>(3);
+                        let mut col = [0.0; 6 * MAX_NODES];
+                        add_nodal_forces(gp, &st.dx, &nf, &mf, n, &mut col);
+                        for (rr, v) in col[..6 * n].iter().enumerate() {
+                            velocity[(rr, 6 * j + dir)] += v;
+                        }
+                    }
+                }
+            }
+        }
+        DynamicTangent {
+            position,
+            velocity,
+            mass,
+        }
     }
 
     /// The consistent mass matrix ∂f_I/∂[ẍ_j; ω̇_j] = ∫ N_i N_j [[m I, η̃ᵀ], [η̃, ι]] ds
     /// (eq. 37), spatial.
     pub fn mass_matrix(&self, s: NodalState<'_>) -> DMatrix<f64> {
         let n = s.x.len();
-        let params = self.local_params(s.c);
-        let eta_star = crate::rotation::axial(&self.mass.fixed_view::<3, 3>(3, 0).into_owned());
-        let iota_star = self.mass.fixed_view::<3, 3>(3, 3).into_owned();
+        let ip = self.interpolation(s.c);
         let mut out = DMatrix::zeros(6 * n, 6 * n);
         for gp in &self.mass_gauss {
-            let st = self.raw_state(s.x, &params, &gp.n, &gp.dn);
-            let et = crate::rotation::skew(&(st.frame * eta_star));
+            let st = self.raw_state(s.x, &ip, &gp.n, &gp.dn);
+            let et = crate::rotation::skew(&(st.frame * self.eta_star));
             let mut ms = Matrix6::zeros();
             ms.fixed_view_mut::<3, 3>(0, 0)
                 .copy_from(&(Matrix3::identity() * self.mass[(0, 0)]));
             ms.fixed_view_mut::<3, 3>(0, 3).copy_from(&et.transpose());
             ms.fixed_view_mut::<3, 3>(3, 0).copy_from(&et);
             ms.fixed_view_mut::<3, 3>(3, 3)
-                .copy_from(&(st.frame * iota_star * st.frame.transpose()));
+                .copy_from(&(st.frame * self.iota_star * st.frame.transpose()));
             for i in 0..n {
                 for j in 0..n {
                     let w = gp.weight * gp.n[i] * gp.n[j];
@@ -511,9 +788,30 @@ impl BeamElement {
         let dn: Vec<f64> = d.iter().map(|v| v / self.jacobian).collect();
         let zero = vec![Vector3::zeros(); self.x0.len()];
         let eps0 = self
-            .raw_state(&self.x0, &self.local_params(&zero), &n, &dn)
+            .raw_state(&self.x0, &self.interpolation(&zero), &n, &dn)
             .strain;
-        self.state_at(s.x, &self.local_params(s.c), &n, &dn, &eps0)
+        self.state_at(s.x, &self.interpolation(s.c), &n, &dn, &eps0)
+    }
+}
+
+/// Adds the nodal forces of the spatial section force `nf` and moment `mf` at Gauss point
+/// `gp` (with x′ = `dx`): f_i^x += w N_i′ n, f_i^ψ += w (N_i′ m − N_i x′ × n).
+fn add_nodal_forces<T: RealField + Copy>(
+    gp: &GaussPoint,
+    dx: &Vector3<T>,
+    nf: &Vector3<T>,
+    mf: &Vector3<T>,
+    nodes: usize,
+    out: &mut [T],
+) {
+    let moment_arm = dx.cross(nf);
+    let w = k::<T>(gp.weight);
+    for i in 0..nodes {
+        let (ni, di) = (k::<T>(gp.n[i]) * w, k::<T>(gp.dn[i]) * w);
+        for a in 0..3 {
+            out[6 * i + a] += nf[a] * di;
+            out[6 * i + 3 + a] += mf[a] * di - moment_arm[a] * ni;
+        }
     }
 }
 
@@ -521,6 +819,7 @@ impl BeamElement {
 mod tests {
     use super::*;
     use crate::rotation::{from_rotation_vector, rotation_matrix};
+    use nalgebra::DVector;
 
     /// A tiny deterministic generator (xorshift64*) for reproducible random states.
     struct Rng(u64);
@@ -660,6 +959,144 @@ mod tests {
             let err = (&kt - &fd).norm() / kt.norm();
             assert!(err < 1e-6, "{q:?}: relative error {err}");
         }
+    }
+
+    /// Random nodal rates of a 4-node element.
+    fn random_rates(rng: &mut Rng) -> [Vec<Vector3<f64>>; 4] {
+        let mut v = || (0..4).map(|_| rng.vec(1.5)).collect::<Vec<_>>();
+        [v(), v(), v(), v()]
+    }
+
+    #[test]
+    fn dynamic_tangent_matches_finite_differences() {
+        // relative error < 1e-6 per block; with stiffness damping only the rate columns are
+        // exact (the position columns leave out ∂ε̇/∂q, see DynamicTangent)
+        let (el, x0) = curved_element(Quadrature::Reduced);
+        let mut rng = Rng(99);
+        let x: Vec<Vector3<f64>> = x0.iter().map(|p| p + rng.vec(0.1)).collect();
+        let c: Vec<Vector3<f64>> = (0..4)
+            .map(|_| from_rotation_vector(&rng.vec(0.6)))
+            .collect();
+        let [v, w, acc, al] = random_rates(&mut rng);
+        for damping in [
+            Damping {
+                stiffness: 0.0,
+                mass: 0.3,
+            },
+            Damping {
+                stiffness: 0.02,
+                mass: 0.0,
+            },
+        ] {
+            let f = |x: &[Vector3<f64>], c: &[Vector3<f64>], r: [&[Vector3<f64>]; 4]| {
+                let mut out = vec![0.0; 24];
+                let rates = NodalRates {
+                    v: r[0],
+                    omega: r[1],
+                    acc: r[2],
+                    alpha: r[3],
+                };
+                el.dynamic_forces(NodalState { x, c }, &rates, damping, &mut out);
+                out
+            };
+            let rates = NodalRates {
+                v: &v,
+                omega: &w,
+                acc: &acc,
+                alpha: &al,
+            };
+            let t = el.dynamic_tangent(NodalState { x: &x, c: &c }, &rates, damping);
+            let h = 1e-6;
+            let (mut fd_pos, mut fd_vel, mut fd_mass) = (
+                DMatrix::zeros(24, 24),
+                DMatrix::zeros(24, 24),
+                DMatrix::zeros(24, 24),
+            );
+            for j in 0..4 {
+                for a in 0..6 {
+                    let (col, comp) = (6 * j + a, a % 3);
+                    let diff = |fp: Vec<f64>, fm: Vec<f64>| {
+                        DVector::from_fn(24, |r, _| (fp[r] - fm[r]) / (2.0 * h))
+                    };
+                    let pos = |sgn: f64| {
+                        let (mut xp, mut cp) = (x.clone(), c.clone());
+                        if a < 3 {
+                            xp[j][comp] += sgn * h;
+                        } else {
+                            let mut d = Vector3::zeros();
+                            d[comp] = sgn * h;
+                            cp[j] = compose(&from_rotation_vector(&d), &cp[j]);
+                        }
+                        f(&xp, &cp, [&v, &w, &acc, &al])
+                    };
+                    fd_pos.set_column(col, &diff(pos(1.0), pos(-1.0)));
+                    let rate = |sgn: f64, second: bool| {
+                        let (mut p, mut q) = if second {
+                            (acc.clone(), al.clone())
+                        } else {
+                            (v.clone(), w.clone())
+                        };
+                        if a < 3 {
+                            p[j][comp] += sgn * h;
+                        } else {
+                            q[j][comp] += sgn * h;
+                        }
+                        if second {
+                            f(&x, &c, [&v, &w, &p, &q])
+                        } else {
+                            f(&x, &c, [&p, &q, &acc, &al])
+                        }
+                    };
+                    fd_vel.set_column(col, &diff(rate(1.0, false), rate(-1.0, false)));
+                    fd_mass.set_column(col, &diff(rate(1.0, true), rate(-1.0, true)));
+                }
+            }
+            let rel = |a: &DMatrix<f64>, b: &DMatrix<f64>| (a - b).norm() / b.norm();
+            assert!(rel(&t.velocity, &fd_vel) < 1e-6, "{damping:?}: velocity");
+            assert!(rel(&t.mass, &fd_mass) < 1e-6, "{damping:?}: mass");
+            if damping.stiffness == 0.0 {
+                assert!(rel(&t.position, &fd_pos) < 1e-6, "{damping:?}: position");
+            }
+        }
+    }
+
+    #[test]
+    fn strain_rates_vanish_in_rigid_motion() {
+        // deformed element moving rigidly: v_i = V + Ω × x_i, ω_i = Ω gives ε̇ = 0 (to
+        // round-off), so stiffness-proportional damping does not act; a deformation rate does
+        let (el, x0) = curved_element(Quadrature::Reduced);
+        let mut rng = Rng(5);
+        let x: Vec<Vector3<f64>> = x0.iter().map(|p| p + rng.vec(0.1)).collect();
+        let c: Vec<Vector3<f64>> = (0..4)
+            .map(|_| from_rotation_vector(&rng.vec(0.6)))
+            .collect();
+        let (vel, spin) = (Vector3::new(0.3, -2.0, 1.1), Vector3::new(4.0, -1.5, 2.5));
+        let v: Vec<_> = x.iter().map(|p| vel + spin.cross(p)).collect();
+        let w = vec![spin; 4];
+        let zero = vec![Vector3::zeros(); 4];
+        let st = NodalState { x: &x, c: &c };
+        let rigid = el.strain_rates(
+            st,
+            &NodalRates {
+                v: &v,
+                omega: &w,
+                acc: &zero,
+                alpha: &zero,
+            },
+        );
+        let [vd, wd, _, _] = random_rates(&mut rng);
+        let deforming = el.strain_rates(
+            st,
+            &NodalRates {
+                v: &vd,
+                omega: &wd,
+                acc: &zero,
+                alpha: &zero,
+            },
+        );
+        let norm = |e: &[Vector6<f64>]| e[..el.gauss.len()].iter().map(|v| v.norm()).sum::<f64>();
+        assert!(norm(&deforming) > 0.1);
+        assert!(norm(&rigid) < 1e-11 * norm(&deforming), "{}", norm(&rigid));
     }
 
     #[test]

@@ -796,7 +796,10 @@ fn radau_serialised_snapshot_is_checked() -> Res {
     let v = snap.to_vec();
     // Every truncation and any extra number is rejected, as are out-of-range counts.
     for len in 0..v.len() {
-        assert!(Snapshot::from_slice(&v[..len]).is_err(), "truncated to {len}");
+        assert!(
+            Snapshot::from_slice(&v[..len]).is_err(),
+            "truncated to {len}"
+        );
     }
     let mut longer = v.clone();
     longer.push(0.0);
