@@ -4,9 +4,11 @@
 //! - `example1`: the paper's example 1 (fmu/LayeredCantilever) over 20 ms (dt = 1e-5, 2000
 //!   Radau IIA(2) steps, communication step 0.1 ms).
 //! - `rotor`: a rotor-like shaft (steel Ø 20 mm, L = 1 m, 6 cubic elements, a 5 kg disk at
-//!   mid-span, 6-dof springs to the ground at both ends), Radau IIA(3), 1 s at dt = 1e-4 with a
-//!   disk force 100 sin(20πt) N for t ≤ 0.05 s set as an input at every 1 ms communication
-//!   point.
+//!   mid-span, 6-dof springs to the ground at both ends, not spinning), Radau IIA(3), 1 s at
+//!   dt = 1e-4 with a disk force 100 sin(20πt) N for t ≤ 0.05 s set as an input at every 1 ms
+//!   communication point; then with light stiffness-proportional damping, fixed and adaptive
+//!   steps against a dt/4 reference (accuracy: max |Δu3| / max |u3| of the disk at the 1 ms
+//!   points).
 //! - `scaling`: µs per step of a cantilever as the number of cubic elements grows.
 
 use beamfmu::model;
@@ -151,13 +153,19 @@ fn rotor_run(label: &str, solver: &str) -> Vec<f64> {
 }
 
 fn rotor_runs() {
-    let fixed = rotor_run(
+    rotor_run(
         "rotor-like, radau3, dt 1e-4, 1 s",
         "integrator = \"radau3\"\ndt = 1.0e-4",
     );
+    // Adaptive steps against fixed ones need damping: the force, held over each 1 ms
+    // communication step, jumps 50 times and excites every mode; undamped, the high modes ring
+    // for the whole second and an error-controlled integrator must resolve them (dt = 1e-4
+    // damps those above ~1e4 rad/s numerically). β = 1e-5 s gives ζ = 6e-4 at the 20 Hz whirl
+    // and 5 % at 1e4 rad/s.
+    let damped = "damping = { stiffness = 1.0e-5 }\nintegrator = \"radau3\"";
     let fine = rotor_run(
-        "  reference: radau3, dt 2.5e-5",
-        "integrator = \"radau3\"\ndt = 2.5e-5",
+        "rotor-like, β = 1e-5, reference: radau3, dt 2.5e-5",
+        &format!("{damped}\ndt = 2.5e-5"),
     );
     let scale = fine.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let dev = |a: &[f64]| {
@@ -166,10 +174,18 @@ fn rotor_runs() {
             .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
             / scale
     };
-    println!(
-        "  max|u3 − u3_ref| / max|u3_ref|: dt 1e-4 {:.2e}",
-        dev(&fixed)
+    let fixed = rotor_run(
+        "rotor-like, β = 1e-5, radau3, dt 1e-4",
+        &format!("{damped}\ndt = 1.0e-4"),
     );
+    println!("  max|u3 − u3_ref| / max|u3_ref| = {:.2e}", dev(&fixed));
+    for (tol, atol) in [(1e-4, 1e-6), (1e-6, 1e-8)] {
+        let adaptive = rotor_run(
+            &format!("rotor-like, β = 1e-5, radau3, adaptive, tolerance {tol:e}, atol {atol:e}"),
+            &format!("{damped}\nadaptive = true\ntolerance = {tol:e}\natol = {atol:e}"),
+        );
+        println!("  max|u3 − u3_ref| / max|u3_ref| = {:.2e}", dev(&adaptive));
+    }
 }
 
 fn scaling() {

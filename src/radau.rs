@@ -91,7 +91,8 @@
 //! `M ẏ₀` replaced by `f(t₀, y₀ + err) = −g(t₀, y₀ + err, 0)` (this uses the affine dependence of
 //! `g` on `ẏ`).
 //!
-//! `‖err‖` is the RMS norm weighted by `atol' + rtol' max(|y₀|, |y₁|)`. The estimate is
+//! `‖err‖` is the RMS norm weighted by `atol' + rtol' max(|y₀|, |y₁|)`, the magnitudes
+//! `|y|` as the system defines them ([`ImplicitSystem::magnitudes`], componentwise by default). The estimate is
 //! `O(h^{s+1})` while the local error is `O(h^{2s})`; following RADAU5 the user tolerances are
 //! calibrated as `rtol' = 0.1 rtol^{(s+1)/(2s)}` (`rtol^{2/3}` for 3 stages, `rtol^{3/4}` for 2),
 //! `atol' = rtol' atol/rtol`, which makes the local error per step of the order of the requested
@@ -197,6 +198,17 @@ pub trait ImplicitSystem {
         dg_dy: &mut SparseColMat<usize, f64>,
         dg_dydot: &mut SparseColMat<usize, f64>,
     ) -> Result<(), SystemError>;
+
+    /// Magnitudes `|y|ᵢ` against which the relative tolerance is applied, in the error
+    /// estimate and the Newton stopping test (weights `atol' + rtol' |y|ᵢ`). Default: `|yᵢ|`.
+    /// A system whose components form physical groups may return a group's size for each of
+    /// its members (e.g. the largest displacement for every displacement), so that errors are
+    /// judged against the size of the whole response rather than of each component.
+    fn magnitudes(&self, y: &[f64], out: &mut [f64]) {
+        for (o, v) in out.iter_mut().zip(y) {
+            *o = v.abs();
+        }
+    }
 
     /// Called after every accepted step at time `t`. The system may re-parametrise its state
     /// (e.g. fold incremental rotations into its reference, `Δc → 0`) and rewrite `y` and `ẏ`
@@ -1241,8 +1253,9 @@ impl<S: ImplicitSystem> Integrator<S> {
             self.factor(h_mat)?;
         }
         self.starting_values(h);
-        for (w, y) in self.work.scale.iter_mut().zip(&self.y) {
-            *w = self.atol + self.rtol * y.abs();
+        self.system.magnitudes(&self.y, &mut self.work.e1);
+        for (w, m) in self.work.scale.iter_mut().zip(&self.work.e1) {
+            *w = self.atol + self.rtol * m;
         }
         let kmax = self.opts.max_newton_iter;
         let mut eta = self.hist.eta.max(f64::EPSILON).powf(0.8);
@@ -1467,9 +1480,14 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
         let lin = self.lin.as_mut().ok_or("no matrices")?;
         lin.solve_real(slot, &mut w.e3).map_err(|e| e.0)?;
-        for (k, sc) in w.scale.iter_mut().enumerate() {
-            let y1 = self.y[k] + w.z[last + k];
-            *sc = self.atol + self.rtol * self.y[k].abs().max(y1.abs());
+        // weights from the larger magnitude at y₀ (e1) and at y₁ = y₀ + Z_s (into scale)
+        self.system.magnitudes(&self.y, &mut w.e1);
+        for (k, y1) in w.ys.iter_mut().enumerate() {
+            *y1 = self.y[k] + w.z[last + k];
+        }
+        self.system.magnitudes(&w.ys, &mut w.scale);
+        for (sc, m0) in w.scale.iter_mut().zip(&w.e1) {
+            *sc = self.atol + self.rtol * sc.max(*m0);
         }
         let mut err = wrms(&w.e3, &w.scale);
         if err >= 1.0 && (self.hist.first || self.hist.last_rejected) {

@@ -7,12 +7,16 @@
 //! from the previous equilibrium (load continued from the previous inputs to the new ones,
 //! with automatic step cutting). `analysis = "dynamic"`: Radau IIA (2 or 3 stages) with the
 //! fixed internal step dt: a step of h takes ⌈h/dt⌉ equal sub-steps, starting at rest with
-//! the loads at their input values (applied suddenly at t = 0). On failure the state is left
-//! at the previous point.
+//! the loads at their input values (applied suddenly at t = 0); with `adaptive = true` the
+//! steps are error-controlled instead and still land exactly on t + h. The integrator keeps
+//! its Jacobian across steps and communication points; the state (and its serialized form)
+//! carries it, with the step-size history. On failure the state is left at the previous
+//! point.
 
 use crate::beam::assembly::{BeamModel, BeamState};
 use crate::beam::build::build;
 use crate::beam::dynamics::BeamDynamics;
+use crate::beam::element::Damping;
 use crate::beam::equilibrium::{evaluation, newton};
 use crate::beam::output::OutputTracker;
 use crate::model::{Analysis, Integrator as Scheme, Model, ModelError};
@@ -105,26 +109,18 @@ impl Simulation {
         let (engine, integrator) = match analysis {
             Analysis::Static => (Engine::Static(Box::new(beam.model)), None),
             Analysis::Dynamic => {
-                if !dt.is_finite() {
+                if !dt.is_finite() && !model.solver.adaptive {
                     return Err(model.error(
                         "solver.dt",
-                        "a dynamic analysis needs the internal step dt > 0",
+                        "a dynamic analysis needs the internal step dt > 0 (or adaptive = true)",
                     ));
                 }
                 tracker = tracker.dynamic();
                 let mut system = BeamDynamics::new(beam.model);
+                system.set_damping(damping(&model.solver.damping));
                 set_loads(system.model_mut(), &beam.loads, &inputs);
                 let y0 = system.rest_state();
-                let options = Options {
-                    stages: match model.solver.integrator {
-                        Scheme::Radau2 => Stages::Two,
-                        Scheme::Radau3 => Stages::Three,
-                    },
-                    mode: StepMode::Fixed { h: dt },
-                    rtol: model.solver.tolerance,
-                    atol: model.solver.tolerance,
-                    ..Default::default()
-                };
+                let options = integrator_options(&model.solver);
                 let integ = Integrator::new(system, 0.0, &y0, options).map_err(|e| {
                     model.error("solver", format!("cannot start the integration: {e}"))
                 })?;
@@ -573,6 +569,46 @@ impl Simulation {
         self.state.solved_inputs = solved;
         self.apply_state();
         Ok(())
+    }
+}
+
+/// Re-evaluate the Jacobian after an accepted step when Newton's contraction rate exceeded
+/// this. RADAU5's default (0.001) suits cheap Jacobians; it advises about 0.1 for costly
+/// ones, and a beam Jacobian (with its refactorisation) costs about as much as 50–100
+/// residuals. Example 1 (2000 steps, instructions counted with callgrind): 0.001 → 490
+/// Jacobians, 5.6e9 instructions; 0.01 → 204, 3.5e9; 0.03 → 127, 3.15e9; 0.1 → 106, 3.14e9
+/// but 100 Newton failures (retries after a fresh Jacobian) instead of 62.
+const JACOBIAN_REUSE_THETA: f64 = 0.03;
+
+/// The Radau IIA options of a model's `[solver]`: fixed steps `dt`, or with `adaptive` error
+/// control under `tolerance` (relative) and `atol` (absolute, default `tolerance`) between
+/// `dt_min` and `dt_max`, starting with `dt` if given.
+fn integrator_options(s: &crate::model::Solver) -> Options {
+    let defaults = Options::default();
+    Options {
+        stages: match s.integrator {
+            Scheme::Radau2 => Stages::Two,
+            Scheme::Radau3 => Stages::Three,
+        },
+        mode: match (s.adaptive, s.dt) {
+            (false, Some(h)) => StepMode::Fixed { h },
+            _ => StepMode::Adaptive,
+        },
+        rtol: s.tolerance,
+        atol: s.atol.unwrap_or(s.tolerance),
+        h_init: if s.adaptive { s.dt.unwrap_or(0.0) } else { 0.0 },
+        h_min: s.dt_min.unwrap_or(defaults.h_min),
+        h_max: s.dt_max.unwrap_or(defaults.h_max),
+        jacobian_reuse_theta: JACOBIAN_REUSE_THETA,
+        ..defaults
+    }
+}
+
+/// The element damping of the model's `[solver] damping`.
+fn damping(d: &crate::model::RayleighDamping) -> Damping {
+    Damping {
+        stiffness: d.stiffness,
+        mass: d.mass,
     }
 }
 

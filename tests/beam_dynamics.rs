@@ -275,3 +275,102 @@ fn a_ground_spring_adds_to_the_tip_stiffness() {
         sim.outputs()[i]
     );
 }
+
+/// The steel cantilever of [`steel_cantilever`] (L = 1 m, h = 1 cm, 5 cubic elements) with a
+/// tip load input and `solver` as its `[solver]` table.
+fn steel_with_tip_load(solver: &str) -> Simulation {
+    let text = steel_cantilever(1.0, 0.01, 5).replace(
+        "[solver]\ndt = 1.0e-4",
+        &format!(
+            "[[load]]\nname = \"tip\"\nat = \"tip\"\nforce = [0.0, 0.0, 0.0]\n[solver]\n{solver}"
+        ),
+    );
+    let m = model::parse(&text, "test.toml", Path::new(".")).expect("model");
+    Simulation::from_model(&m).expect("simulation")
+}
+
+fn index_of(names: &[String], name: &str) -> usize {
+    names.iter().position(|n| n == name).expect(name)
+}
+
+/// Peak-to-peak amplitudes of the oscillation in `u` (sampled every `dt`): each maximum
+/// minus the following minimum, extrema refined by a parabola through three samples.
+fn peak_to_peak(u: &[f64]) -> Vec<f64> {
+    let refine = |i: usize| {
+        let (a, b, c) = (u[i - 1], u[i], u[i + 1]);
+        let den = a - 2.0 * b + c;
+        if den == 0.0 {
+            b
+        } else {
+            b - (a - c) * (a - c) / (8.0 * den)
+        }
+    };
+    let mut out = Vec::new();
+    let mut last_max = None;
+    for i in 1..u.len() - 1 {
+        if u[i] > u[i - 1] && u[i] >= u[i + 1] {
+            last_max = Some(refine(i));
+        } else if u[i] < u[i - 1] && u[i] <= u[i + 1] {
+            if let Some(m) = last_max.take() {
+                out.push(m - refine(i));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn rayleigh_damping_gives_its_modal_damping_ratio() {
+    // ζ₁ = β ω₁/2 + α/(2ω₁) (Rayleigh damping of the first bending mode; ω₁ from the
+    // eigen-solve of the same model). The tip is driven at ω₁ for 8 periods (a 0.05 N force
+    // held over each 1 ms step: a small, linear response, almost pure first mode), then
+    // released; the logarithmic decrement δ of the peak-to-peak amplitude over the next 11
+    // periods (least-squares slope of ln A_k) gives ζ = δ/√(4π² + δ²). Within 0.1 % of ζ₁
+    // (measured: 5e-5; what is left of the second mode, 6.3 ω₁, perturbs the peaks).
+    let text = steel_cantilever(1.0, 0.01, 5);
+    let m = model::parse(&text, "test.toml", Path::new(".")).expect("model");
+    let omega = 2.0 * PI * natural_frequencies(&build(&m).expect("beam").model).expect("modes")[0];
+    let dt = 1e-3;
+    for (beta, alpha) in [(2e-4, 0.0), (0.0, 1.0), (1e-4, 0.5)] {
+        let mut sim = steel_with_tip_load(&format!(
+            "integrator = \"radau3\"\ndt = {dt:e}\ndamping = {{ stiffness = {beta:e}, mass = {alpha:e} }}"
+        ));
+        let (f3, u3) = (
+            index_of(&sim.input_names(), "tip.F[3]"),
+            index_of(&sim.output_names(), "tip.u[3]"),
+        );
+        let period = 2.0 * PI / omega;
+        let (drive, free) = ((8.0 * period / dt) as usize, (12.5 * period / dt) as usize);
+        let mut u = Vec::with_capacity(free);
+        for k in 0..drive + free {
+            let force = if k < drive {
+                0.05 * (omega * k as f64 * dt).sin()
+            } else {
+                0.0
+            };
+            sim.set_input(f3, force);
+            sim.advance(dt).expect("step");
+            if k >= drive {
+                u.push(sim.outputs()[u3]);
+            }
+        }
+        let amp = peak_to_peak(&u);
+        assert!(amp.len() >= 11, "{} cycles", amp.len());
+        let amp = &amp[..11];
+        let n = amp.len() as f64;
+        let (sx, sy) = (n * (n - 1.0) / 2.0, amp.iter().map(|a| a.ln()).sum::<f64>());
+        let sxx = (0..amp.len()).map(|k| (k * k) as f64).sum::<f64>();
+        let sxy = amp
+            .iter()
+            .enumerate()
+            .map(|(k, a)| k as f64 * a.ln())
+            .sum::<f64>();
+        let delta = -(n * sxy - sx * sy) / (n * sxx - sx * sx);
+        let zeta = delta / (4.0 * PI * PI + delta * delta).sqrt();
+        let expect = beta * omega / 2.0 + alpha / (2.0 * omega);
+        assert!(
+            (zeta / expect - 1.0).abs() < 1e-3,
+            "β = {beta}, α = {alpha}: ζ = {zeta:.5} vs {expect:.5} (ω₁ = {omega:.3})"
+        );
+    }
+}

@@ -501,6 +501,42 @@ impl ImplicitSystem for BeamDynamics {
         Ok(())
     }
 
+    /// Magnitudes by group: every translation gets the largest nodal displacement `U`, every
+    /// velocity the largest nodal speed `V`, the rotations and angular velocities `U/L` and
+    /// `V/L` (`L` the beam's length): errors are judged against the size of the beam's
+    /// response, not of each dof (a small high-frequency ripple of one node, or a rotation
+    /// increment Δc ≈ 0, is not resolved more finely than the tolerance relative to it).
+    fn magnitudes(&self, y: &[f64], out: &mut [f64]) {
+        let n = self.n();
+        let length = self.model.geometry().length.max(f64::MIN_POSITIVE);
+        let (mut u, mut v) = (0.0f64, 0.0f64);
+        for free in &self.model.free {
+            let trans = |base: usize| {
+                let sq: f64 = free[..3]
+                    .iter()
+                    .filter(|&&f| f != HELD)
+                    .map(|&f| y[base + f] * y[base + f])
+                    .sum();
+                sq.sqrt()
+            };
+            u = u.max(trans(0));
+            v = v.max(trans(n));
+        }
+        for free in &self.model.free {
+            for (a, &f) in free.iter().enumerate() {
+                if f != HELD {
+                    let (q, w) = if a < 3 {
+                        (u, v)
+                    } else {
+                        (u / length, v / length)
+                    };
+                    out[f] = q;
+                    out[n + f] = w;
+                }
+            }
+        }
+    }
+
     fn accept(&mut self, _t: f64, y: &mut [f64], ydot: &mut [f64]) {
         let n = self.n();
         self.decode(y, ydot);

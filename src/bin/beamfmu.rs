@@ -221,7 +221,13 @@ fn simulate_command(
     model.solver.analysis = model::Analysis::Dynamic;
     let mut sim = Simulation::from_model(&model).map_err(|e| e.to_string())?;
     let t_end = t_end.unwrap_or(1.0);
-    let step = interval.unwrap_or_else(|| sim.dt() * (t_end / (1000.0 * sim.dt())).ceil().max(1.0));
+    // adaptive steps without a dt: 1000 intervals
+    let unit = if sim.dt().is_finite() {
+        sim.dt()
+    } else {
+        t_end / 1000.0
+    };
+    let step = interval.unwrap_or_else(|| unit * (t_end / (1000.0 * unit)).ceil().max(1.0));
     if !(step.is_finite() && step > 0.0 && t_end.is_finite() && t_end >= 0.0) {
         return Err(format!(
             "--interval must be > 0 and --t-end ≥ 0 (got {step} and {t_end})"

@@ -888,6 +888,7 @@ impl Instance {
                 )));
             }
             let clock = std::time::Instant::now();
+            let steps_before = s.sim.steps_taken();
             match s.sim.advance(h) {
                 Ok(()) => {
                     s.outputs_stale = false;
@@ -895,7 +896,7 @@ impl Instance {
                     s.last_successful_time = s.time;
                     s.last_step = Fmi2Status::Ok;
                     if s.logger.is_enabled("logSolver") {
-                        let n = (h / s.sim.dt()).ceil().max(1.0);
+                        let n = s.sim.steps_taken() - steps_before;
                         s.log(
                             Fmi2Status::Ok,
                             "logSolver",

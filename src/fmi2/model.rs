@@ -24,10 +24,15 @@ pub trait CoSimModel {
     fn set_input(&mut self, i: usize, v: f64);
     /// Outputs at the current time.
     fn outputs(&self) -> &[f64];
-    /// Internal step (s): `advance(h)` takes `ceil(h / dt)` equal sub-steps.
+    /// Internal step (s): `advance(h)` takes `ceil(h / dt)` equal sub-steps (fixed steps; ∞
+    /// for static or adaptive models without `dt`).
     fn dt(&self) -> f64;
     /// Advances by `h` > 0 with the inputs held; on error the state is unchanged.
     fn advance(&mut self, h: f64) -> Result<(), String>;
+    /// Internal steps taken so far (for the solver log; fixed or adaptive); 0 by default.
+    fn steps_taken(&self) -> usize {
+        0
+    }
     /// Recomputes the outputs at the current time after inputs changed (outputs with
     /// feedthrough); on error the state is unchanged. Nothing to do by default.
     fn update_outputs(&mut self) -> Result<(), String> {

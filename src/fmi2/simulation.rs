@@ -56,6 +56,9 @@ impl CoSimModel for Simulation {
     fn advance(&mut self, h: f64) -> Result<(), String> {
         Simulation::advance(self, h).map_err(|e| e.to_string())
     }
+    fn steps_taken(&self) -> usize {
+        self.counters().map_or(0, |c| c.steps)
+    }
     fn update_outputs(&mut self) -> Result<(), String> {
         Simulation::update_feedthrough(self).map_err(|e| e.to_string())
     }

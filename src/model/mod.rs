@@ -51,8 +51,9 @@ mod validate;
 
 pub use error::ModelError;
 pub use parts::{
-    Analysis, Beam, DistributedLoad, Dof, Fixity, Integrator, Load, ReferenceLine, RigidBody,
-    Section, SectionSource, Sensor, Solver, Spring, Station, StrainPoint, Support, Twist,
+    Analysis, Beam, DistributedLoad, Dof, Fixity, Integrator, Load, RayleighDamping, ReferenceLine,
+    RigidBody, Section, SectionSource, Sensor, Solver, Spring, Station, StrainPoint, Support,
+    Twist,
 };
 pub use properties::from_matrices;
 

@@ -323,4 +323,24 @@ pub struct Solver {
     pub tolerance: f64,
     /// Gravitational acceleration (m/s², inertial).
     pub gravity: [f64; 3],
+    /// Error-controlled steps (dynamic analysis); `dt` is then the first step, if given.
+    pub adaptive: bool,
+    /// Absolute tolerance of the adaptive error control, > 0 (default: `tolerance`).
+    pub atol: Option<f64>,
+    /// Smallest and largest adaptive step (s), `0 < dt_min < dt_max`.
+    pub dt_min: Option<f64>,
+    /// See `dt_min`.
+    pub dt_max: Option<f64>,
+    /// Rayleigh damping.
+    pub damping: RayleighDamping,
+}
+
+/// `[solver] damping`: damping forces β K_m(q) q̇ + α M q̇ (β, α ≥ 0; see
+/// `crate::beam::element::Damping` for the objective strain-rate form of the β term).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RayleighDamping {
+    /// β (s), stiffness-proportional.
+    pub stiffness: f64,
+    /// α (1/s), mass-proportional.
+    pub mass: f64,
 }

@@ -473,6 +473,30 @@ pub(crate) struct SolverEntry {
     /// Gravitational acceleration (m/s², inertial frame), default none.
     #[serde(default)]
     pub gravity: [f64; 3],
+    /// Error-controlled time steps instead of the fixed `dt`.
+    #[serde(default)]
+    pub adaptive: bool,
+    /// Absolute tolerance of the adaptive error control (default: `tolerance`).
+    pub atol: Option<f64>,
+    /// Smallest adaptive step (s).
+    pub dt_min: Option<f64>,
+    /// Largest adaptive step (s).
+    pub dt_max: Option<f64>,
+    /// Rayleigh damping, default none.
+    #[serde(default)]
+    pub damping: DampingEntry,
+}
+
+/// `[solver] damping = { stiffness = β, mass = α }`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct DampingEntry {
+    /// β (s).
+    #[serde(default)]
+    pub stiffness: f64,
+    /// α (1/s).
+    #[serde(default)]
+    pub mass: f64,
 }
 
 fn default_tolerance() -> f64 {
@@ -487,6 +511,11 @@ impl Default for SolverEntry {
             dt: None,
             tolerance: default_tolerance(),
             gravity: [0.0; 3],
+            adaptive: false,
+            atol: None,
+            dt_min: None,
+            dt_max: None,
+            damping: DampingEntry::default(),
         }
     }
 }

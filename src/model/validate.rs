@@ -6,7 +6,7 @@
 
 use super::error::{Checked, Fault};
 use super::names::{check_fmu_variables, check_identifier, check_unique};
-use super::parts::{Fixity, ReferenceLine, Solver};
+use super::parts::{Fixity, RayleighDamping, ReferenceLine, Solver};
 use super::schema::{BeamEntry, FixEntry, FixKind, ModelFile, SolverEntry, SupportEntry};
 use nalgebra::Vector3;
 
@@ -229,7 +229,8 @@ pub(crate) fn fixity(key: &str, s: &SupportEntry) -> Checked<Fixity> {
     }
 }
 
-/// `dt > 0`, `0 < tolerance < 1`.
+/// `dt > 0`, `0 < tolerance < 1`; `atol`, `dt_min < dt_max` positive and only with
+/// `adaptive`; damping coefficients ≥ 0.
 pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
     if let Some(dt) = s.dt {
         positive("solver.dt".to_string(), dt)?;
@@ -240,11 +241,47 @@ pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
             format!("must be in (0, 1), got {}", s.tolerance),
         ));
     }
+    let adaptive_only = [("atol", s.atol), ("dt_min", s.dt_min), ("dt_max", s.dt_max)];
+    for (key, value) in adaptive_only {
+        if let Some(v) = value {
+            if !s.adaptive {
+                return Err(Fault::new(
+                    format!("solver.{key}"),
+                    "applies to adaptive steps only: set `adaptive = true`",
+                ));
+            }
+            positive(format!("solver.{key}"), v)?;
+        }
+    }
+    if let (Some(lo), Some(hi)) = (s.dt_min, s.dt_max) {
+        if lo >= hi {
+            return Err(Fault::new(
+                "solver.dt_max",
+                format!("must be > dt_min = {lo}, got {hi}"),
+            ));
+        }
+    }
+    for (key, v) in [("stiffness", s.damping.stiffness), ("mass", s.damping.mass)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(Fault::new(
+                format!("solver.damping.{key}"),
+                format!("must be ≥ 0, got {v}"),
+            ));
+        }
+    }
     Ok(Solver {
         analysis: s.analysis,
         integrator: s.integrator,
         dt: s.dt,
         tolerance: s.tolerance,
         gravity: s.gravity,
+        adaptive: s.adaptive,
+        atol: s.atol,
+        dt_min: s.dt_min,
+        dt_max: s.dt_max,
+        damping: RayleighDamping {
+            stiffness: s.damping.stiffness,
+            mass: s.damping.mass,
+        },
     })
 }
