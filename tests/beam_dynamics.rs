@@ -374,3 +374,62 @@ fn rayleigh_damping_gives_its_modal_damping_ratio() {
         );
     }
 }
+
+#[test]
+fn adaptive_steps_follow_fixed_steps_and_replay_bit_identically() {
+    // A sudden 0.5 N tip load on the lightly damped steel cantilever (β = 1e-4: the high
+    // modes it excites decay), tip u3 at 5 ms communication points over 0.3 s. Reference:
+    // Radau IIA(3) at dt = 2e-5. Adaptive steps under tolerance 1e-6, atol 1e-9: 3 stages
+    // (RADAU5 estimator) within 2e-6 of the reference peak (measured 2.0e-7) in under a
+    // quarter of the steps of the fixed dt = 1e-4 run (measured 501 vs 3000); 2 stages (the
+    // embedded estimator of radau/tableau.rs) within 2e-5 (measured 1.8e-6) in fewer steps
+    // (measured 2062).
+    let damping = "damping = { stiffness = 1.0e-4 }";
+    let run = |solver: &str| {
+        let mut sim = steel_with_tip_load(&format!("{damping}\n{solver}"));
+        let (f3, u3) = (
+            index_of(&sim.input_names(), "tip.F[3]"),
+            index_of(&sim.output_names(), "tip.u[3]"),
+        );
+        sim.set_input(f3, 0.5);
+        let u: Vec<f64> = (0..60)
+            .map(|_| {
+                sim.advance(5e-3).expect("step");
+                sim.outputs()[u3]
+            })
+            .collect();
+        (u, sim)
+    };
+    let (reference, _) = run("integrator = \"radau3\"\ndt = 2.0e-5");
+    let (_, fixed) = run("integrator = \"radau3\"\ndt = 1.0e-4");
+    let fixed_steps = fixed.counters().expect("dynamic").steps;
+    for (integrator, bound, fewer) in [("radau3", 2e-6, 4), ("radau2", 2e-5, 1)] {
+        let solver = format!(
+            "integrator = \"{integrator}\"\nadaptive = true\ntolerance = 1.0e-6\natol = 1.0e-9"
+        );
+        let (u, sim) = run(&solver);
+        let c = sim.counters().expect("dynamic");
+        let dev = max_rel_diff(&reference, &u);
+        assert!(dev < bound, "{integrator}: deviation {dev:e}, {c:?}");
+        assert!(c.steps * fewer < fixed_steps, "{integrator}: {c:?}");
+        // rollback and serialization replay the error-controlled steps bit for bit
+        let mut sim = steel_with_tip_load(&format!("{damping}\n{solver}"));
+        sim.set_input(index_of(&sim.input_names(), "tip.F[3]"), 0.5);
+        sim.advance(0.02).expect("step");
+        let (saved, bytes) = (sim.snapshot(), sim.state_to_bytes());
+        let replay = |s: &mut Simulation| -> Vec<u64> {
+            (0..3)
+                .flat_map(|_| {
+                    s.advance(7e-3).expect("step");
+                    s.outputs().iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+                })
+                .collect()
+        };
+        let first = replay(&mut sim);
+        sim.restore(&saved);
+        assert_eq!(replay(&mut sim), first, "{integrator}: rollback");
+        let mut other = steel_with_tip_load(&format!("{damping}\n{solver}"));
+        other.state_from_bytes(&bytes).expect("restore");
+        assert_eq!(replay(&mut other), first, "{integrator}: serialization");
+    }
+}

@@ -663,3 +663,46 @@ fn rigid_bodies_and_distributed_loads_are_checked() {
         "positive length",
     );
 }
+
+#[test]
+fn adaptive_steps_and_damping_keys() {
+    // accepted: adaptive steps without dt, with atol and step bounds; Rayleigh damping
+    let text = edited(
+        "dt = 1.0e-5",
+        "adaptive = true\natol = 1e-9\ndt_min = 1e-12\ndt_max = 1e-3\ndamping = { stiffness = 1e-5, mass = 0.5 }",
+    );
+    let m = parse_text(&text).expect("model");
+    assert!(m.solver.adaptive && m.solver.dt.is_none());
+    assert_eq!((m.solver.atol, m.solver.dt_max), (Some(1e-9), Some(1e-3)));
+    assert_eq!(
+        (m.solver.damping.stiffness, m.solver.damping.mass),
+        (1e-5, 0.5)
+    );
+    // rejected, each at its key
+    let text = edited("dt = 1.0e-5", "dt = 1.0e-5\natol = 1e-9");
+    assert_error(&text, "atol =", "solver.atol", "adaptive = true");
+    let text = edited("dt = 1.0e-5", "adaptive = true\ndt_min = -1.0");
+    assert_error(&text, "dt_min =", "solver.dt_min", "must be > 0");
+    let text = edited(
+        "dt = 1.0e-5",
+        "adaptive = true\ndt_min = 1e-3\ndt_max = 1e-4",
+    );
+    assert_error(&text, "dt_max =", "solver.dt_max", "must be > dt_min");
+    let text = edited(
+        "dt = 1.0e-5",
+        "dt = 1.0e-5\ndamping = { stiffness = -1e-5 }",
+    );
+    assert_error(
+        &text,
+        "damping =",
+        "solver.damping.stiffness",
+        "must be ≥ 0",
+    );
+    let text = edited("dt = 1.0e-5", "dt = 1.0e-5\ndamping = { stiff = 1e-5 }");
+    assert_error(
+        &text,
+        "damping =",
+        "solver.damping.stiff",
+        "unknown field `stiff`",
+    );
+}
