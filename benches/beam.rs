@@ -192,7 +192,10 @@ fn scaling() {
     println!("{:>9} {:>8} {:>12}", "elements", "dofs", "µs/step");
     for elements in [10, 100, 1000] {
         let mut sim = parse(&cantilever(elements));
-        let steps = if elements >= 1000 { 20 } else { 200 };
+        let steps = if elements >= 1000 { 50 } else { 200 };
+        // the first communication step carries the set-up (symbolic analysis, first
+        // Jacobian and factorisations): not timed
+        sim.advance(1e-4).expect("step");
         let t = Instant::now();
         // communication step of 10 internal steps, as an FMU master would call it
         for _ in 0..steps / 10 {

@@ -30,6 +30,62 @@ pub struct BeamDynamics {
     d: Decoded,
     /// Node-wise dynamic forces (work buffer of the residual).
     forces: Vec<[f64; 6]>,
+    /// Assembly of ∂g/∂y and ∂g/∂ẏ from their triplets.
+    assembly: [Assembly; 2],
+}
+
+/// A sparse matrix assembled from triplets, with where each triplet went: a later triplet
+/// list with the same (row, column) sequence into a matrix of the same pattern is assembled
+/// by a scatter, without sorting. The values are always summed in triplet order, so both
+/// paths give the same bits.
+#[derive(Default)]
+struct Assembly {
+    keys: Vec<(usize, usize)>,
+    positions: Vec<usize>,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+}
+
+impl Assembly {
+    /// `into` ← the `dim × dim` matrix of `triplets` (duplicates summed).
+    fn assemble(
+        &mut self,
+        dim: usize,
+        triplets: &[Triplet<usize, usize, f64>],
+        into: &mut SparseColMat<usize, f64>,
+    ) -> Result<(), SystemError> {
+        let same = into.nrows() == dim
+            && into.symbolic().col_nnz().is_none()
+            && into.symbolic().col_ptr() == self.col_ptr
+            && into.symbolic().row_idx() == self.row_idx
+            && self.keys.len() == triplets.len()
+            && self
+                .keys
+                .iter()
+                .zip(triplets)
+                .all(|(&(r, c), t)| r == t.row && c == t.col);
+        if !same {
+            *into = SparseColMat::try_new_from_triplets(dim, dim, triplets)
+                .map_err(|e| SystemError::new(format!("Jacobian assembly: {e:?}")))?;
+            let sym = into.symbolic();
+            self.keys = triplets.iter().map(|t| (t.row, t.col)).collect();
+            self.positions = triplets
+                .iter()
+                .map(|t| {
+                    let range = sym.col_range(t.col);
+                    range.start + sym.row_idx()[range].partition_point(|&r| r < t.row)
+                })
+                .collect();
+            self.col_ptr = sym.col_ptr().to_vec();
+            self.row_idx = sym.row_idx().to_vec();
+        }
+        let vals = into.val_mut();
+        vals.fill(0.0);
+        for (&p, t) in self.positions.iter().zip(triplets) {
+            vals[p] += t.val;
+        }
+        Ok(())
+    }
 }
 
 /// Per-node kinematic quantities decoded from (y, ẏ), global components (the positions and
@@ -118,6 +174,7 @@ impl BeamDynamics {
             damping: Damping::default(),
             d,
             forces: vec![[0.0; 6]; nodes],
+            assembly: Default::default(),
         }
     }
 
@@ -494,11 +551,8 @@ impl ImplicitSystem for BeamDynamics {
             push3(&mut jy, free, rot, (nd, 3, n), &bb, &bb, &diag(&c[3..]));
         }
         let dim = 2 * n;
-        *dg_dy = SparseColMat::try_new_from_triplets(dim, dim, &jy)
-            .map_err(|e| SystemError::new(format!("Jacobian assembly: {e:?}")))?;
-        *dg_dydot = SparseColMat::try_new_from_triplets(dim, dim, &jyd)
-            .map_err(|e| SystemError::new(format!("mass assembly: {e:?}")))?;
-        Ok(())
+        self.assembly[0].assemble(dim, &jy, dg_dy)?;
+        self.assembly[1].assemble(dim, &jyd, dg_dydot)
     }
 
     /// Magnitudes by group: every translation gets the largest nodal displacement `U`, every

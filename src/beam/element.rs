@@ -568,38 +568,41 @@ impl BeamElement {
         let pos = self.position_columns(s, |_, ip, out| {
             self.add_inertial_forces(ip, &w[..n], &a[..n], &al[..n], out);
         });
-        let vel = self.gyroscopic_columns(s, omega, acc, alpha);
+        let vel = self.gyroscopic_columns(s, omega);
         let theta_cols = |m: &DMatrix<f64>| {
             DMatrix::from_fn(6 * n, 3 * n, |r, c| m[(r, 6 * (c / 3) + 3 + c % 3)])
         };
         (theta_cols(&pos), theta_cols(&vel))
     }
 
-    /// ∂(inertial forces)/∂(v_j, ω_j), 6n × 6n (the v columns are zero), one dual pass per
-    /// node seeding ω_j.
-    fn gyroscopic_columns(
-        &self,
-        s: NodalState<'_>,
-        omega: &[Vector3<f64>],
-        acc: &[Vector3<f64>],
-        alpha: &[Vector3<f64>],
-    ) -> DMatrix<f64> {
+    /// ∂(inertial forces)/∂(v_j, ω_j), 6n × 6n (the v columns are zero), in closed form: with
+    /// ω = Σ N_j ω_j, δ(ω̃ω̃η) = −((ω × η)~ + ω̃ η̃) δω and δ(ω̃ιω) = (ω̃ι − (ιω)~) δω, so
+    /// ∂F_i/∂ω_j = ∫ N_i N_j [−(ω × η)~ − ω̃η̃; ω̃ι − (ιω)~] ds (the accelerations enter
+    /// linearly and do not contribute).
+    fn gyroscopic_columns(&self, s: NodalState<'_>, omega: &[Vector3<f64>]) -> DMatrix<f64> {
+        use crate::rotation::skew;
         let n = s.x.len();
-        let cs: Nodal<D6> = lifted(s.c);
-        let ip = self.interpolation(&cs[..n]);
-        let (a, al) = (lifted::<D6>(acc), lifted::<D6>(alpha));
+        let ip = self.interpolation(s.c);
         let mut out = DMatrix::zeros(6 * n, 6 * n);
-        let mut f = vec![D6::from_re(0.0); 6 * n];
-        for j in 0..n {
-            let mut w: Nodal<D6> = lifted(omega);
-            for b in 0..3 {
-                w[j][b] = w[j][b].derivative(3 + b);
+        for gp in &self.mass_gauss {
+            let (mut l, mut w) = (Vector3::zeros(), Vector3::zeros());
+            for i in 0..n {
+                l += ip.local[i] * gp.n[i];
+                w += omega[i] * gp.n[i];
             }
-            f.fill(D6::from_re(0.0));
-            self.add_inertial_forces(&ip, &w[..n], &a[..n], &al[..n], &mut f);
-            for (r, v) in f.iter().enumerate() {
-                for (b, d) in eps6(v).into_iter().enumerate() {
-                    out[(r, 6 * j + b)] = d;
+            let frame = ip.frame_r * rotation_matrix(&l);
+            let eta = frame * self.eta_star;
+            let iota = frame * self.iota_star * frame.transpose();
+            let wt = skew(&w);
+            let df = -skew(&w.cross(&eta)) - wt * skew(&eta);
+            let dm = wt * iota - skew(&(iota * w));
+            for i in 0..n {
+                for j in 0..n {
+                    let c = gp.weight * gp.n[i] * gp.n[j];
+                    let mut f = out.view_mut((6 * i, 6 * j + 3), (3, 3));
+                    f += df * c;
+                    let mut m = out.view_mut((6 * i + 3, 6 * j + 3), (3, 3));
+                    m += dm * c;
                 }
             }
         }
@@ -711,7 +714,7 @@ impl BeamElement {
             node += 1;
         });
         let mass = self.mass_matrix(s);
-        let mut velocity = self.gyroscopic_columns(s, r.omega, &acc[..n], &alpha[..n]);
+        let mut velocity = self.gyroscopic_columns(s, r.omega);
         if d.mass != 0.0 {
             velocity += &mass * d.mass;
         }
