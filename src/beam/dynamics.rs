@@ -510,24 +510,10 @@ impl ImplicitSystem for BeamDynamics {
                 push3(&mut jy, free, row, (nd, 3, n), &rb, &bb, &t3(&dw));
                 if alpha_m != 0.0 {
                     // mass-proportional damping α M [v; ω]
-                    push3(
-                        &mut jy,
-                        free,
-                        row,
-                        (nd, 0, n),
-                        &rb,
-                        &id,
-                        &(m3(&mass, 0) * alpha_m),
-                    );
-                    push3(
-                        &mut jy,
-                        free,
-                        row,
-                        (nd, 3, n),
-                        &rb,
-                        &bb,
-                        &(m3(&mass, 3) * alpha_m),
-                    );
+                    for (off, cb) in [(0, id), (3, bb)] {
+                        let damp = m3(&mass, off) * alpha_m;
+                        push3(&mut jy, free, row, (nd, off, n), &rb, &cb, &damp);
+                    }
                 }
             }
         }

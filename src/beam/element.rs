@@ -586,9 +586,9 @@ impl BeamElement {
         let mut out = DMatrix::zeros(6 * n, 6 * n);
         for gp in &self.mass_gauss {
             let (mut l, mut w) = (Vector3::zeros(), Vector3::zeros());
-            for i in 0..n {
-                l += ip.local[i] * gp.n[i];
-                w += omega[i] * gp.n[i];
+            for ((li, wi), ni) in ip.local.iter().zip(omega).zip(&gp.n) {
+                l += li * *ni;
+                w += wi * *ni;
             }
             let frame = ip.frame_r * rotation_matrix(&l);
             let eta = frame * self.eta_star;
@@ -933,10 +933,7 @@ mod tests {
         for q in [Quadrature::Reduced, Quadrature::Full] {
             let (el, x0) = curved_element(q);
             let mut rng = Rng(0x1234_5678_9abc_def1);
-            let x: Vec<Vector3<f64>> = x0.iter().map(|p| p + rng.vec(0.2)).collect();
-            let c: Vec<Vector3<f64>> = (0..4)
-                .map(|_| from_rotation_vector(&rng.vec(0.8)))
-                .collect();
+            let (x, c) = deformed(&mut rng, &x0, 0.2, 0.8);
             let (_, kt) = el.internal_forces_and_tangent(NodalState { x: &x, c: &c });
             let h = 1e-6;
             let mut fd = DMatrix::zeros(24, 24);
@@ -964,6 +961,21 @@ mod tests {
         }
     }
 
+    /// A random deformed state of the 4-node element with reference positions `x0`: positions
+    /// moved by up to `dx`, rotations of up to `angle` rad.
+    fn deformed(
+        rng: &mut Rng,
+        x0: &[Vector3<f64>],
+        dx: f64,
+        angle: f64,
+    ) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
+        let x = x0.iter().map(|p| p + rng.vec(dx)).collect();
+        let c = (0..4)
+            .map(|_| from_rotation_vector(&rng.vec(angle)))
+            .collect();
+        (x, c)
+    }
+
     /// Random nodal rates of a 4-node element.
     fn random_rates(rng: &mut Rng) -> [Vec<Vector3<f64>>; 4] {
         let mut v = || (0..4).map(|_| rng.vec(1.5)).collect::<Vec<_>>();
@@ -976,10 +988,7 @@ mod tests {
         // exact (the position columns leave out ∂ε̇/∂q, see DynamicTangent)
         let (el, x0) = curved_element(Quadrature::Reduced);
         let mut rng = Rng(99);
-        let x: Vec<Vector3<f64>> = x0.iter().map(|p| p + rng.vec(0.1)).collect();
-        let c: Vec<Vector3<f64>> = (0..4)
-            .map(|_| from_rotation_vector(&rng.vec(0.6)))
-            .collect();
+        let (x, c) = deformed(&mut rng, &x0, 0.1, 0.6);
         let [v, w, acc, al] = random_rates(&mut rng);
         for damping in [
             Damping {
@@ -1069,10 +1078,7 @@ mod tests {
         // round-off), so stiffness-proportional damping does not act; a deformation rate does
         let (el, x0) = curved_element(Quadrature::Reduced);
         let mut rng = Rng(5);
-        let x: Vec<Vector3<f64>> = x0.iter().map(|p| p + rng.vec(0.1)).collect();
-        let c: Vec<Vector3<f64>> = (0..4)
-            .map(|_| from_rotation_vector(&rng.vec(0.6)))
-            .collect();
+        let (x, c) = deformed(&mut rng, &x0, 0.1, 0.6);
         let (vel, spin) = (Vector3::new(0.3, -2.0, 1.1), Vector3::new(4.0, -1.5, 2.5));
         let v: Vec<_> = x.iter().map(|p| vel + spin.cross(p)).collect();
         let w = vec![spin; 4];
@@ -1106,10 +1112,7 @@ mod tests {
     fn inertial_forces_are_linear_in_the_accelerations_through_the_mass_matrix() {
         let (el, x0) = curved_element(Quadrature::Full);
         let mut rng = Rng(7);
-        let x: Vec<Vector3<f64>> = x0.iter().map(|p| p + rng.vec(0.1)).collect();
-        let c: Vec<Vector3<f64>> = (0..4)
-            .map(|_| from_rotation_vector(&rng.vec(0.6)))
-            .collect();
+        let (x, c) = deformed(&mut rng, &x0, 0.1, 0.6);
         let st = NodalState { x: &x, c: &c };
         let zero = vec![Vector3::zeros(); 4];
         let acc: Vec<Vector3<f64>> = (0..4).map(|_| rng.vec(2.0)).collect();
@@ -1168,10 +1171,7 @@ mod tests {
     fn strains_are_objective_under_rigid_motion() {
         let (el, x0) = curved_element(Quadrature::Reduced);
         let mut rng = Rng(42);
-        let x: Vec<Vector3<f64>> = x0.iter().map(|p| p + rng.vec(0.1)).collect();
-        let c: Vec<Vector3<f64>> = (0..4)
-            .map(|_| from_rotation_vector(&rng.vec(0.5)))
-            .collect();
+        let (x, c) = deformed(&mut rng, &x0, 0.1, 0.5);
         // superpose a large rigid rotation Q (2.5 rad) and a translation
         let q_par = from_rotation_vector(&Vector3::new(1.0, -2.0, 0.7).normalize().scale(2.5));
         let q = rotation_matrix(&q_par);

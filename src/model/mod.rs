@@ -34,7 +34,12 @@
 //!   node's section frame as `[I1, I2, I3]` or 3×3, `offset` of the mass centre);
 //! - `[[spring]]` (name, `at` a node, `stiffness` and `damping` of u1, u2, u3, θ1, θ2, θ3 to
 //!   the ground, inertial components);
-//! - `[solver] gravity = [g1, g2, g3]` (m/s², inertial; acts on the beam and rigid bodies).
+//! - `[solver] gravity = [g1, g2, g3]` (m/s², inertial; acts on the beam and rigid bodies);
+//! - `[solver] adaptive = true` (error-controlled Radau steps; `tolerance` relative, `atol`
+//!   absolute, default `tolerance`; optional `dt` as the first step, `dt_min`, `dt_max`;
+//!   `atol`, `dt_min`, `dt_max` only with `adaptive`);
+//! - `[solver] damping = { stiffness = β, mass = α }` (Rayleigh damping, β, α ≥ 0; see
+//!   `crate::beam::element::Damping`).
 
 mod attach;
 mod build;

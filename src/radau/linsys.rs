@@ -50,6 +50,7 @@ use faer::sparse::linalg::lu::{
 };
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
+use faer::traits::ComplexField;
 use faer::{Conj, MatMut, Par};
 use std::ops::{Add, AddAssign, Mul, Sub};
 
@@ -143,7 +144,6 @@ struct Maps {
 /// One symbolic LU, the numeric factors of the two real slots and the complex one, and the
 /// workspace.
 struct Lu {
-    n: usize,
     pattern: SymbolicSparseColMat<usize>,
     symbolic: SymbolicLu<usize>,
     real_lu: [NumericLu<usize, f64>; 2],
@@ -169,7 +169,6 @@ impl Lu {
         ]);
         let mem = MemBuffer::try_new(req).map_err(|_| LinearError("out of memory".into()))?;
         Ok(Self {
-            n,
             pattern,
             symbolic,
             real_lu: [NumericLu::new(), NumericLu::new()],
@@ -184,52 +183,53 @@ impl Lu {
     }
 
     fn factor_real(&mut self, k: usize, vals: &[f64]) -> Result<(), LinearError> {
-        let mat = SparseColMatRef::new(self.pattern.as_ref(), vals);
-        self.symbolic
-            .factorize_numeric_lu(
-                &mut self.real_lu[k],
-                mat,
-                Par::Seq,
-                MemStack::new(&mut self.mem),
-                Default::default(),
-            )
-            .map(|_| ())
-            .map_err(|e| LinearError(format!("real LU: {e:?}")))
+        let (symbolic, pattern) = (&self.symbolic, self.pattern.as_ref());
+        numeric_lu(symbolic, pattern, vals, &mut self.real_lu[k], &mut self.mem)
     }
 
     fn factor_complex(&mut self, vals: &[c64]) -> Result<(), LinearError> {
-        let mat = SparseColMatRef::new(self.pattern.as_ref(), vals);
-        self.symbolic
-            .factorize_numeric_lu(
-                &mut self.cplx_lu,
-                mat,
-                Par::Seq,
-                MemStack::new(&mut self.mem),
-                Default::default(),
-            )
-            .map(|_| ())
-            .map_err(|e| LinearError(format!("complex LU: {e:?}")))
+        let (symbolic, pattern) = (&self.symbolic, self.pattern.as_ref());
+        numeric_lu(symbolic, pattern, vals, &mut self.cplx_lu, &mut self.mem)
     }
 
     fn solve_real(&mut self, k: usize, rhs: &mut [f64]) {
-        let lu = LuRef::new_unchecked(&self.symbolic, &self.real_lu[k]);
-        lu.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, self.n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-        );
+        solve_lu(&self.symbolic, &self.real_lu[k], rhs, &mut self.mem);
     }
 
     fn solve_complex(&mut self, rhs: &mut [c64]) {
-        let lu = LuRef::new_unchecked(&self.symbolic, &self.cplx_lu);
-        lu.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, self.n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-        );
+        solve_lu(&self.symbolic, &self.cplx_lu, rhs, &mut self.mem);
     }
+}
+
+/// Numeric LU of the matrix of `pattern` with `vals` into `lu` (sequential).
+fn numeric_lu<T: ComplexField>(
+    symbolic: &SymbolicLu<usize>,
+    pattern: SymbolicSparseColMatRef<'_, usize>,
+    vals: &[T],
+    lu: &mut NumericLu<usize, T>,
+    mem: &mut MemBuffer,
+) -> Result<(), LinearError> {
+    let mat = SparseColMatRef::new(pattern, vals);
+    symbolic
+        .factorize_numeric_lu(lu, mat, Par::Seq, MemStack::new(mem), Default::default())
+        .map(|_| ())
+        .map_err(|e| LinearError(format!("LU: {e:?}")))
+}
+
+/// Solve in place with the factors `lu` (sequential).
+fn solve_lu<T: ComplexField>(
+    symbolic: &SymbolicLu<usize>,
+    lu: &NumericLu<usize, T>,
+    rhs: &mut [T],
+    mem: &mut MemBuffer,
+) {
+    let n = rhs.len();
+    LuRef::new_unchecked(symbolic, lu).solve_in_place_with_conj(
+        Conj::No,
+        MatMut::from_column_major_slice_mut(rhs, n, 1),
+        Par::Seq,
+        MemStack::new(mem),
+    );
 }
 
 /// The full `n × n` Newton matrix on the union pattern.
