@@ -47,7 +47,12 @@
 //!   from, until }` on loads, distributed loads and revolutes: a dimensionless factor
 //!   ([`crate::time_law`]), zero outside (from, until]; the inputs are its amplitude;
 //! - `[initial]` (`static_equilibrium`, `velocity`, `spin = { axis, rate, point }`): initial
-//!   conditions of a dynamic analysis (default: at rest in the reference configuration).
+//!   conditions of a dynamic analysis (default: at rest in the reference configuration);
+//! - `[solver] adaptive = true` (error-controlled Radau steps; `tolerance` relative, `atol`
+//!   absolute, default `tolerance`; optional `dt` as the first step, `dt_min`, `dt_max`;
+//!   `atol`, `dt_min`, `dt_max` only with `adaptive`);
+//! - `[solver] damping = { stiffness = β, mass = α }` (Rayleigh damping, β, α ≥ 0; see
+//!   `crate::beam::element::Damping`).
 //!
 //! A second kind of model file describes a controller FMU: `[model]` and `[controller]`
 //! (`controller`, [`parse_controller`]).
