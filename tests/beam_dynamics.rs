@@ -133,21 +133,38 @@ fn paper_example_1_converges_in_dt_and_in_elements() {
 
 #[test]
 fn dynamic_rollback_and_serialization_are_bit_identical() {
+    // The integrator keeps its Jacobian across communication steps; the state carries it, so
+    // a replay (in the same simulation or from bytes in another one) evaluates no extra
+    // Jacobian and gives the same bits. Several save points, as whether the Jacobian is due
+    // for re-evaluation varies from step to step.
     let m = model::load(Path::new("fmu/LayeredCantilever/model.toml")).expect("model");
     let mut sim = Simulation::from_model(&m).expect("simulation");
-    sim.advance(2e-4).expect("step");
-    let saved = sim.snapshot();
-    let bytes = sim.state_to_bytes();
-    sim.advance(3e-4).expect("step");
-    let first = sim.outputs().to_vec();
-    sim.restore(&saved);
-    sim.advance(3e-4).expect("step");
-    assert_eq!(sim.outputs(), &first[..]);
-    let mut other = Simulation::from_model(&m).expect("simulation");
-    other.state_from_bytes(&bytes).expect("restore");
-    other.advance(3e-4).expect("step");
-    assert_eq!(other.outputs(), &first[..]);
-    assert!(other.state_from_bytes(&bytes[..bytes.len() - 16]).is_err());
+    let jacobians = |s: &Simulation| s.counters().expect("dynamic").jacobians;
+    for _ in 0..4 {
+        sim.advance(1e-4).expect("step");
+        let saved = sim.snapshot();
+        let bytes = sim.state_to_bytes();
+        let before = jacobians(&sim);
+        sim.advance(3e-4).expect("step");
+        let used = jacobians(&sim) - before;
+        let first = sim.outputs().to_vec();
+        sim.restore(&saved);
+        let before = jacobians(&sim);
+        sim.advance(3e-4).expect("step");
+        assert_eq!(sim.outputs(), &first[..]);
+        assert_eq!(jacobians(&sim) - before, used);
+        let mut other = Simulation::from_model(&m).expect("simulation");
+        other.state_from_bytes(&bytes).expect("restore");
+        let before = jacobians(&other);
+        other.advance(3e-4).expect("step");
+        assert_eq!(other.outputs(), &first[..]);
+        assert_eq!(jacobians(&other) - before, used);
+        assert!(other.state_from_bytes(&bytes[..bytes.len() - 16]).is_err());
+        sim.restore(&saved);
+    }
+    // fewer Jacobians than steps: they are reused across steps and communication points
+    let c = sim.counters().expect("dynamic");
+    assert!(c.jacobians < c.steps / 2, "{c:?}");
 }
 
 /// A cantilever along i1 (EI = 100, m = `m` per length, L = 1, 8 cubic elements) with extra
@@ -257,4 +274,162 @@ fn a_ground_spring_adds_to_the_tip_stiffness() {
         "{}",
         sim.outputs()[i]
     );
+}
+
+/// The steel cantilever of [`steel_cantilever`] (L = 1 m, h = 1 cm, 5 cubic elements) with a
+/// tip load input and `solver` as its `[solver]` table.
+fn steel_with_tip_load(solver: &str) -> Simulation {
+    let text = steel_cantilever(1.0, 0.01, 5).replace(
+        "[solver]\ndt = 1.0e-4",
+        &format!(
+            "[[load]]\nname = \"tip\"\nat = \"tip\"\nforce = [0.0, 0.0, 0.0]\n[solver]\n{solver}"
+        ),
+    );
+    let m = model::parse(&text, "test.toml", Path::new(".")).expect("model");
+    Simulation::from_model(&m).expect("simulation")
+}
+
+fn index_of(names: &[String], name: &str) -> usize {
+    names.iter().position(|n| n == name).expect(name)
+}
+
+/// Peak-to-peak amplitudes of the oscillation in `u` (sampled every `dt`): each maximum
+/// minus the following minimum, extrema refined by a parabola through three samples.
+fn peak_to_peak(u: &[f64]) -> Vec<f64> {
+    let refine = |i: usize| {
+        let (a, b, c) = (u[i - 1], u[i], u[i + 1]);
+        let den = a - 2.0 * b + c;
+        if den == 0.0 {
+            b
+        } else {
+            b - (a - c) * (a - c) / (8.0 * den)
+        }
+    };
+    let mut out = Vec::new();
+    let mut last_max = None;
+    for i in 1..u.len() - 1 {
+        if u[i] > u[i - 1] && u[i] >= u[i + 1] {
+            last_max = Some(refine(i));
+        } else if u[i] < u[i - 1] && u[i] <= u[i + 1] {
+            if let Some(m) = last_max.take() {
+                out.push(m - refine(i));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn rayleigh_damping_gives_its_modal_damping_ratio() {
+    // ζ₁ = β ω₁/2 + α/(2ω₁) (Rayleigh damping of the first bending mode; ω₁ from the
+    // eigen-solve of the same model). The tip is driven at ω₁ for 8 periods (a 0.05 N force
+    // held over each 1 ms step: a small, linear response, almost pure first mode), then
+    // released; the logarithmic decrement δ of the peak-to-peak amplitude over the next 11
+    // periods (least-squares slope of ln A_k) gives ζ = δ/√(4π² + δ²). Within 0.1 % of ζ₁
+    // (measured: 5e-5; what is left of the second mode, 6.3 ω₁, perturbs the peaks).
+    let text = steel_cantilever(1.0, 0.01, 5);
+    let m = model::parse(&text, "test.toml", Path::new(".")).expect("model");
+    let omega = 2.0 * PI * natural_frequencies(&build(&m).expect("beam").model).expect("modes")[0];
+    let dt = 1e-3;
+    for (beta, alpha) in [(2e-4, 0.0), (0.0, 1.0), (1e-4, 0.5)] {
+        let mut sim = steel_with_tip_load(&format!(
+            "integrator = \"radau3\"\ndt = {dt:e}\ndamping = {{ stiffness = {beta:e}, mass = {alpha:e} }}"
+        ));
+        let (f3, u3) = (
+            index_of(&sim.input_names(), "tip.F[3]"),
+            index_of(&sim.output_names(), "tip.u[3]"),
+        );
+        let period = 2.0 * PI / omega;
+        let (drive, free) = ((8.0 * period / dt) as usize, (12.5 * period / dt) as usize);
+        let mut u = Vec::with_capacity(free);
+        for k in 0..drive + free {
+            let force = if k < drive {
+                0.05 * (omega * k as f64 * dt).sin()
+            } else {
+                0.0
+            };
+            sim.set_input(f3, force);
+            sim.advance(dt).expect("step");
+            if k >= drive {
+                u.push(sim.outputs()[u3]);
+            }
+        }
+        let amp = peak_to_peak(&u);
+        assert!(amp.len() >= 11, "{} cycles", amp.len());
+        let amp = &amp[..11];
+        let n = amp.len() as f64;
+        let (sx, sy) = (n * (n - 1.0) / 2.0, amp.iter().map(|a| a.ln()).sum::<f64>());
+        let sxx = (0..amp.len()).map(|k| (k * k) as f64).sum::<f64>();
+        let sxy = amp
+            .iter()
+            .enumerate()
+            .map(|(k, a)| k as f64 * a.ln())
+            .sum::<f64>();
+        let delta = -(n * sxy - sx * sy) / (n * sxx - sx * sx);
+        let zeta = delta / (4.0 * PI * PI + delta * delta).sqrt();
+        let expect = beta * omega / 2.0 + alpha / (2.0 * omega);
+        assert!(
+            (zeta / expect - 1.0).abs() < 1e-3,
+            "β = {beta}, α = {alpha}: ζ = {zeta:.5} vs {expect:.5} (ω₁ = {omega:.3})"
+        );
+    }
+}
+
+#[test]
+fn adaptive_steps_follow_fixed_steps_and_replay_bit_identically() {
+    // A sudden 0.5 N tip load on the lightly damped steel cantilever (β = 1e-4: the high
+    // modes it excites decay), tip u3 at 5 ms communication points over 0.3 s. Reference:
+    // Radau IIA(3) at dt = 2e-5. Adaptive steps under tolerance 1e-6, atol 1e-9: 3 stages
+    // (RADAU5 estimator) within 2e-6 of the reference peak (measured 2.0e-7) in under a
+    // quarter of the steps of the fixed dt = 1e-4 run (measured 501 vs 3000); 2 stages (the
+    // embedded estimator of radau/tableau.rs) within 2e-5 (measured 1.8e-6) in fewer steps
+    // (measured 2062).
+    let damping = "damping = { stiffness = 1.0e-4 }";
+    let run = |solver: &str| {
+        let mut sim = steel_with_tip_load(&format!("{damping}\n{solver}"));
+        let (f3, u3) = (
+            index_of(&sim.input_names(), "tip.F[3]"),
+            index_of(&sim.output_names(), "tip.u[3]"),
+        );
+        sim.set_input(f3, 0.5);
+        let u: Vec<f64> = (0..60)
+            .map(|_| {
+                sim.advance(5e-3).expect("step");
+                sim.outputs()[u3]
+            })
+            .collect();
+        (u, sim)
+    };
+    let (reference, _) = run("integrator = \"radau3\"\ndt = 2.0e-5");
+    let (_, fixed) = run("integrator = \"radau3\"\ndt = 1.0e-4");
+    let fixed_steps = fixed.counters().expect("dynamic").steps;
+    for (integrator, bound, fewer) in [("radau3", 2e-6, 4), ("radau2", 2e-5, 1)] {
+        let solver = format!(
+            "integrator = \"{integrator}\"\nadaptive = true\ntolerance = 1.0e-6\natol = 1.0e-9"
+        );
+        let (u, sim) = run(&solver);
+        let c = sim.counters().expect("dynamic");
+        let dev = max_rel_diff(&reference, &u);
+        assert!(dev < bound, "{integrator}: deviation {dev:e}, {c:?}");
+        assert!(c.steps * fewer < fixed_steps, "{integrator}: {c:?}");
+        // rollback and serialization replay the error-controlled steps bit for bit
+        let mut sim = steel_with_tip_load(&format!("{damping}\n{solver}"));
+        sim.set_input(index_of(&sim.input_names(), "tip.F[3]"), 0.5);
+        sim.advance(0.02).expect("step");
+        let (saved, bytes) = (sim.snapshot(), sim.state_to_bytes());
+        let replay = |s: &mut Simulation| -> Vec<u64> {
+            (0..3)
+                .flat_map(|_| {
+                    s.advance(7e-3).expect("step");
+                    s.outputs().iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+                })
+                .collect()
+        };
+        let first = replay(&mut sim);
+        sim.restore(&saved);
+        assert_eq!(replay(&mut sim), first, "{integrator}: rollback");
+        let mut other = steel_with_tip_load(&format!("{damping}\n{solver}"));
+        other.state_from_bytes(&bytes).expect("restore");
+        assert_eq!(replay(&mut other), first, "{integrator}: serialization");
+    }
 }

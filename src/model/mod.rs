@@ -47,7 +47,12 @@
 //!   from, until }` on loads, distributed loads and revolutes: a dimensionless factor
 //!   ([`crate::time_law`]), zero outside (from, until]; the inputs are its amplitude;
 //! - `[initial]` (`static_equilibrium`, `velocity`, `spin = { axis, rate, point }`): initial
-//!   conditions of a dynamic analysis (default: at rest in the reference configuration).
+//!   conditions of a dynamic analysis (default: at rest in the reference configuration);
+//! - `[solver] adaptive = true` (error-controlled Radau steps; `tolerance` relative, `atol`
+//!   absolute, default `tolerance`; optional `dt` as the first step, `dt_min`, `dt_max`;
+//!   `atol`, `dt_min`, `dt_max` only with `adaptive`);
+//! - `[solver] damping = { stiffness = β, mass = α }` (Rayleigh damping, β, α ≥ 0; see
+//!   `crate::beam::element::Damping`).
 //!
 //! A second kind of model file describes a controller FMU: `[model]` and `[controller]`
 //! (`controller`, [`parse_controller`]).
@@ -70,9 +75,9 @@ mod validate;
 pub use controller::{is_controller, parse_controller, Controller};
 pub use error::ModelError;
 pub use parts::{
-    Analysis, Beam, DistributedLoad, Dof, Fixity, Initial, Integrator, Load, Node, ReferenceLine,
-    Revolute, RevoluteDrive, RigidBody, Section, SectionSource, Sensor, Solver, Spin, Spring,
-    Station, StrainPoint, Support, Twist,
+    Analysis, Beam, DistributedLoad, Dof, Fixity, Initial, Integrator, Load, Node, RayleighDamping,
+    ReferenceLine, Revolute, RevoluteDrive, RigidBody, Section, SectionSource, Sensor, Solver,
+    Spin, Spring, Station, StrainPoint, Support, Twist,
 };
 pub use properties::from_matrices;
 
