@@ -133,6 +133,7 @@ use faer::c64;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use linsys::{NewtonMatrices, RealSlot};
 use std::fmt;
+use std::time::Instant;
 pub use tableau::Stages;
 use tableau::{Small, Tableau};
 
@@ -215,6 +216,26 @@ pub trait ImplicitSystem {
     /// in the new chart; the integrator continues from them. Default: nothing.
     fn accept(&mut self, _t: f64, _y: &mut [f64], _ydot: &mut [f64]) {}
 
+    /// Called right after the integrator evaluated its Newton Jacobians with
+    /// [`jacobians`](Self::jacobians): the point just decoded is the linearisation point of
+    /// the Newton matrices (for [`stage_basis`](Self::stage_basis); part of the chart state).
+    /// Default: nothing.
+    fn keep_linearisation(&mut self) {}
+
+    /// Called right after the residual of Newton stage `stage` (at most 3): prepare a local
+    /// change of basis `P` (orthogonal) under which the stage's Newton matrix is close to the
+    /// one at the linearisation point, `∂G/∂Z ≈ P N Pᵀ`; the iteration then solves with
+    /// `Pᵀ G` and maps its increment back by `P`. A beam rotates each node's blocks by the
+    /// node's rotation since the linearisation point: the simplified Newton matrix stays valid
+    /// under large rigid rotations, which turn the directions of the stiff axial and shear
+    /// terms. Returns `false` for the identity (default).
+    fn stage_basis(&mut self, _stage: usize) -> bool {
+        false
+    }
+
+    /// `v ← P v` (or `Pᵀ v` with `transpose`) for the basis prepared for `stage`.
+    fn apply_stage_basis(&self, _stage: usize, _v: &mut [f64], _transpose: bool) {}
+
     /// Append the chart state that [`accept`](Self::accept) modifies (e.g. reference rotations)
     /// to `out`, for [`Integrator::save`]. Default: nothing.
     fn save_chart(&self, _out: &mut Vec<f64>) {}
@@ -281,6 +302,9 @@ pub struct Options {
     pub refactor_on_advance: bool,
     /// Maximum number of step attempts per `advance_to`.
     pub max_steps: usize,
+    /// When Newton contracts too slowly or diverges, re-evaluate the Jacobian once at the
+    /// current iterate and go on iterating (instead of giving the attempt up at once).
+    pub refresh_in_step: bool,
 }
 
 impl Default for Options {
@@ -303,13 +327,15 @@ impl Default for Options {
             keep_step_band: (1.0, 1.2),
             extrapolate: true,
             refactor_on_advance: false,
-            max_steps: 10_000_000,
+            max_steps: 1_000_000,
+            refresh_in_step: true,
         }
     }
 }
 
-/// Work counters (cumulative; [`Integrator::reset_counters`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// Work counters (cumulative; [`Integrator::reset_counters`]), the figures RADAU5 and
+/// scipy's `solve_ivp` report, with the wall time of each kind of work in [`Counters::time`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Counters {
     /// Accepted steps.
     pub steps: usize,
@@ -329,6 +355,28 @@ pub struct Counters {
     pub lu_complex: usize,
     /// Symbolic LU analyses (pattern changes).
     pub symbolic: usize,
+    /// Solves with the factored matrices (one per real or complex block solve).
+    pub linear_solves: usize,
+    /// Where the wall time went.
+    pub time: Timings,
+}
+
+/// Wall time (s) spent in each kind of work of the integrator.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// The system's residual `g(t, y, ẏ)`.
+    pub residual: f64,
+    /// The system's Jacobians `∂g/∂y`, `∂g/∂ẏ` (and the pattern update).
+    pub jacobian: f64,
+    /// Numeric LU factorisations.
+    pub factor: f64,
+    /// Triangular solves.
+    pub solve: f64,
+}
+
+/// Seconds since `start`.
+fn since(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64()
 }
 
 /// Integrator errors.
@@ -345,10 +393,15 @@ pub enum Error {
         /// Reason of the last failure.
         reason: String,
     },
-    /// [`Options::max_steps`] attempts were not enough to reach the end time.
+    /// Reaching the end time would take more than [`Options::max_steps`] step attempts
+    /// (fixed steps: refused before the first step).
     TooManySteps {
         /// Time reached.
         t: f64,
+        /// Steps needed (fixed steps) or attempted.
+        steps: f64,
+        /// The limit.
+        limit: usize,
     },
     /// Sparse linear algebra failure that no smaller step can cure.
     Linear(String),
@@ -363,7 +416,10 @@ impl fmt::Display for Error {
             Error::StepFailed { t, h, reason } => {
                 write!(f, "step failed at t = {t} with h = {h:e} < h_min: {reason}")
             }
-            Error::TooManySteps { t } => write!(f, "too many steps (t = {t})"),
+            Error::TooManySteps { t, steps, limit } => write!(
+                f,
+                "{steps} internal steps exceed the limit of {limit} per call (t = {t})"
+            ),
             Error::Linear(m) => write!(f, "linear algebra: {m}"),
             Error::Invalid(m) => write!(f, "invalid input: {m}"),
         }
@@ -397,7 +453,8 @@ struct History {
     last_rejected: bool,
     /// Evaluate the Jacobian at the start of the next attempt.
     need_jac: bool,
-    /// The cached Jacobian was evaluated at the current `(t, y, ẏ)`.
+    /// The cached Jacobian is fresh: evaluated at the current `(t, y, ẏ)` or at a Newton
+    /// iterate of the attempt from it (re-evaluating it would not help a retry).
     jac_current: bool,
     /// Step size of the stored stage increments (extrapolation), 0 = none.
     h_prev: f64,
@@ -678,6 +735,8 @@ struct Work {
     e1: Vec<f64>,
     e2: Vec<f64>,
     e3: Vec<f64>,
+    /// Per stage: the system prepared a change of basis ([`ImplicitSystem::stage_basis`]).
+    rotated: [bool; 3],
 }
 
 impl Work {
@@ -692,6 +751,7 @@ impl Work {
             e1: vec![0.0; n],
             e2: vec![0.0; n],
             e3: vec![0.0; n],
+            rotated: [false; 3],
         }
     }
 }
@@ -741,6 +801,26 @@ fn sp_mul(a: &SparseColMat<usize, f64>, x: &[f64], out: &mut [f64]) {
         }
     }
 }
+
+/// Newton weights of the velocities `w` of a second-order system `y = [q; w]`: at least the
+/// weight of their position over `h`, `s_w ← max(s_w, s_q/h)`. A velocity error `δw` moves the
+/// next step's positions by `h δw`, so `s_q/h` is the velocity accuracy that the position
+/// tolerance asks for; without it, the velocities of stiff modes (`ωh ≫ 1`, damped by the
+/// L-stable method, `w ≈ λ q` with `λ ~ 1/h`) would demand position increments `1/(ωh)` below
+/// the tolerance, and simplified Newton would stall on round-off-level nonlinearities of those
+/// modes. RADAU5 scales its index-2 components by `1/h` for the same reason (Hairer & Wanner,
+/// *Solving ODEs II*, §VII.3–4). Only the Newton stopping test uses these weights.
+fn velocity_weights(scale: &mut [f64], h: f64) {
+    let half = scale.len() / 2;
+    let (q, w) = scale.split_at_mut(half);
+    for (sw, sq) in w.iter_mut().zip(q.iter()) {
+        *sw = sw.max(sq / h);
+    }
+}
+
+/// The most halvings of a fixed step on Newton failures (`h/2¹²`) before the step is reported
+/// failed ([`Error::StepFailed`]): a step that needs more is not a question of its size.
+const MAX_STEP_CUTS: i32 = 12;
 
 /// Weighted RMS norm `√(Σ (vᵢ/wᵢ)² / len)` over a vector made of blocks of `w.len()`.
 fn wrms(v: &[f64], w: &[f64]) -> f64 {
@@ -1001,6 +1081,13 @@ impl<S: ImplicitSystem> Integrator<S> {
                 let t_start = self.t;
                 let span = t_end - t_start;
                 let count = ((span / h) - 1e-9).ceil().max(1.0);
+                if count > self.opts.max_steps as f64 {
+                    return Err(Error::TooManySteps {
+                        t: self.t,
+                        steps: count,
+                        limit: self.opts.max_steps,
+                    });
+                }
                 let hh = span / count;
                 let count = count as usize;
                 for i in 0..count {
@@ -1034,29 +1121,35 @@ impl<S: ImplicitSystem> Integrator<S> {
     // Step drivers
     // ----------------------------------------------------------------------------------------
 
-    /// Cover `[t, target]` starting with one step of `h`; halve on Newton failure.
+    /// Cover `[t, target]` starting with one step of `h`; halve on Newton failure (after a
+    /// fresh Jacobian did not help), at most [`MAX_STEP_CUTS`] times below `h`, and double
+    /// again after each accepted sub-step, back to `h`: a hard spot costs a few sub-steps,
+    /// not the rest of the interval.
     fn fixed_step(&mut self, h: f64, target: f64) -> Result<(), Error> {
         let mut hh = h;
         let mut first_try = true;
         let mut attempts = 0usize;
         while self.t < target {
             let remaining = target - self.t;
-            let (h_try, t_to) = if first_try {
-                (h, target)
-            } else if hh >= remaining * (1.0 - 1e-12) {
+            let (h_try, t_to) = if first_try || hh >= remaining * (1.0 - 1e-12) {
                 (remaining, target)
             } else {
                 (hh, self.t + hh)
             };
+            let h_try = if first_try { h } else { h_try };
             attempts += 1;
             if attempts > self.opts.max_steps {
-                return Err(Error::TooManySteps { t: self.t });
+                return Err(Error::TooManySteps {
+                    t: self.t,
+                    steps: attempts as f64,
+                    limit: self.opts.max_steps,
+                });
             }
             match self.newton(h_try) {
                 Ok(conv) => {
                     self.accept_step(h_try, t_to, &conv);
                     first_try = false;
-                    hh = h_try;
+                    hh = (2.0 * h_try).min(h);
                 }
                 Err(Failure::Hard(e)) => return Err(e),
                 Err(Failure::Soft { reason, .. }) => {
@@ -1069,7 +1162,7 @@ impl<S: ImplicitSystem> Integrator<S> {
                     } else {
                         self.hist.need_jac = true;
                     }
-                    if hh < self.opts.h_min {
+                    if hh < self.opts.h_min || hh < h * 0.5f64.powi(MAX_STEP_CUTS) {
                         return Err(Error::StepFailed {
                             t: self.t,
                             h: hh,
@@ -1091,7 +1184,11 @@ impl<S: ImplicitSystem> Integrator<S> {
         while self.t < t_end {
             attempts += 1;
             if attempts > self.opts.max_steps {
-                return Err(Error::TooManySteps { t: self.t });
+                return Err(Error::TooManySteps {
+                    t: self.t,
+                    steps: attempts as f64,
+                    limit: self.opts.max_steps,
+                });
             }
             let h_plan = self.hist.h.min(self.opts.h_max);
             let (h, t_to) = self.distribute(h_plan, t_end);
@@ -1265,11 +1362,18 @@ impl<S: ImplicitSystem> Integrator<S> {
         for (w, m) in self.work.scale.iter_mut().zip(&self.work.e1) {
             *w = self.atol + self.rtol * m;
         }
+        if self.lin.as_ref().is_some_and(|l| l.second_order()) {
+            velocity_weights(&mut self.work.scale, h);
+        }
         let kmax = self.opts.max_newton_iter;
         let mut eta = self.hist.eta.max(f64::EPSILON).powf(0.8);
         let mut theta = self.hist.theta;
         let mut prev_norm = 0.0;
-        for it in 1..=kmax {
+        let mut refreshed = false;
+        let (mut it, mut total) = (0, 0);
+        while it < kmax {
+            it += 1;
+            total += 1;
             self.stage_derivatives(h);
             self.stage_residuals(h)?;
             self.newton_increment()?;
@@ -1278,6 +1382,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             if !norm.is_finite() {
                 return Err(soft(0.5, "non-finite Newton increment"));
             }
+            let mut slow = None;
             if it > 1 {
                 theta = if prev_norm > 0.0 {
                     norm / prev_norm
@@ -1285,21 +1390,36 @@ impl<S: ImplicitSystem> Integrator<S> {
                     0.0
                 };
                 if theta >= 0.99 {
-                    return Err(soft(0.5, format!("Newton diverges (θ = {theta:.3})")));
-                }
-                eta = theta / (1.0 - theta);
-                if it < kmax {
+                    slow = Some(soft(0.5, format!("Newton diverges (θ = {theta:.3})")));
+                } else {
+                    eta = theta / (1.0 - theta);
                     let predicted = eta * norm * theta.powi((kmax - 1 - it) as i32) / self.kappa;
-                    if predicted >= 1.0 {
+                    if it < kmax && predicted >= 1.0 {
                         let q = predicted.clamp(1e-4, 20.0);
                         let factor =
                             (0.8 * q.powf(-1.0 / (4.0 + (kmax - 1 - it) as f64))).clamp(0.1, 0.9);
-                        return Err(soft(
+                        slow = Some(soft(
                             factor,
                             format!("Newton converges too slowly (θ = {theta:.3})"),
                         ));
                     }
                 }
+            }
+            if let Some(failure) = slow {
+                if refreshed || !self.opts.refresh_in_step {
+                    return Err(failure);
+                }
+                // Keep a contracting increment; then linearise again where the iterate is.
+                if theta < 1.0 {
+                    for (z, d) in self.work.z.iter_mut().zip(&self.work.dz) {
+                        *z += d;
+                    }
+                }
+                self.refresh_at_iterate(h)?;
+                refreshed = true;
+                (it, prev_norm) = (0, 0.0);
+                eta = eta.max(f64::EPSILON).powf(0.8);
+                continue;
             }
             for (z, d) in self.work.z.iter_mut().zip(&self.work.dz) {
                 *z += d;
@@ -1307,7 +1427,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             if eta * norm <= self.kappa {
                 self.stage_derivatives(h);
                 return Ok(Converged {
-                    iterations: it,
+                    iterations: total,
                     eta,
                     theta,
                 });
@@ -1316,8 +1436,39 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
         Err(soft(
             0.5,
-            format!("no Newton convergence in {kmax} iterations"),
+            format!("no Newton convergence in {total} iterations"),
         ))
+    }
+
+    /// Re-evaluate `J`, `M` at the current Newton iterate of the last stage,
+    /// `(t₀ + h, y₀ + Z_s, K_s)` (`c_s = 1`), and refactor: the simplified Newton iteration
+    /// may use any fixed matrix close to the stage equations' derivative, and the end of the
+    /// step is where a step that moves the linearisation point far (large rotations of a
+    /// beam turn the directions of its stiff axial and shear terms) converges from, and
+    /// where the next step starts.
+    fn refresh_at_iterate(&mut self, h: f64) -> Result<(), Failure> {
+        let n = self.n;
+        let last = (self.tab.s - 1) * n;
+        self.stage_derivatives(h);
+        for k in 0..n {
+            self.work.ys[k] = self.y[k] + self.work.z[last + k];
+        }
+        self.counters.jacobians += 1;
+        let clock = Instant::now();
+        let r = self.system.jacobians(
+            self.t + h,
+            &self.work.ys,
+            &self.work.k[last..last + n],
+            &mut self.jy,
+            &mut self.jyd,
+        );
+        self.system.keep_linearisation();
+        self.counters.time.jacobian += since(clock);
+        r.map_err(|e| soft(0.5, format!("Jacobian at the Newton iterate: {e}")))?;
+        self.update_pattern()?;
+        self.hist.need_jac = false;
+        self.hist.jac_current = true;
+        self.factor(h)
     }
 
     /// Newton starting values in `work.z`.
@@ -1355,14 +1506,16 @@ impl<S: ImplicitSystem> Integrator<S> {
             }
             let range = i * n..(i + 1) * n;
             self.counters.residuals += 1;
-            self.system
-                .residual(
-                    self.t + self.tab.c[i] * h,
-                    &self.work.ys,
-                    &self.work.k[range.clone()],
-                    &mut self.work.g[range.clone()],
-                )
-                .map_err(|e| soft(0.5, format!("residual: {e}")))?;
+            let clock = Instant::now();
+            let r = self.system.residual(
+                self.t + self.tab.c[i] * h,
+                &self.work.ys,
+                &self.work.k[range.clone()],
+                &mut self.work.g[range.clone()],
+            );
+            self.counters.time.residual += since(clock);
+            r.map_err(|e| soft(0.5, format!("residual: {e}")))?;
+            self.work.rotated[i] = self.system.stage_basis(i);
             if self.work.g[range].iter().any(|v| !v.is_finite()) {
                 return Err(soft(0.5, "non-finite residual"));
             }
@@ -1374,22 +1527,36 @@ impl<S: ImplicitSystem> Integrator<S> {
     fn newton_increment(&mut self) -> Result<(), Failure> {
         let n = self.n;
         let w = &mut self.work;
-        // R = −(T⁻¹ ⊗ I) G into dz.
+        // G_i ← P_iᵀ G_i (stage bases), then R = −(T⁻¹ ⊗ I) G into dz.
+        for (i, gi) in w.g.chunks_exact_mut(n).enumerate() {
+            if w.rotated[i] {
+                self.system.apply_stage_basis(i, gi, true);
+            }
+        }
         combine(&mut w.dz, &self.tab.t_inv, &w.g, n, -1.0);
         let lin = self
             .lin
             .as_mut()
             .ok_or_else(|| Failure::Hard(Error::Linear("no matrices".into())))?;
         let fc = self.tab.first_complex;
+        let clock = Instant::now();
         if self.tab.gamma.is_some() {
+            self.counters.linear_solves += 1;
             lin.solve_real(RealSlot::Newton, &mut w.dz[..n])
                 .map_err(hard)?;
         }
         let (re, im) = w.dz[fc * n..(fc + 2) * n].split_at_mut(n);
+        self.counters.linear_solves += 1;
         lin.solve_complex(re, im).map_err(hard)?;
-        // ΔZ = (T ⊗ I) ΔW, using g as scratch.
+        self.counters.time.solve += since(clock);
+        // ΔZ = (T ⊗ I) ΔW, using g as scratch; ΔZ_i ← P_i ΔZ_i.
         w.g.copy_from_slice(&w.dz);
         combine(&mut w.dz, &self.tab.t, &w.g, n, 1.0);
+        for (i, zi) in w.dz.chunks_exact_mut(n).enumerate() {
+            if w.rotated[i] {
+                self.system.apply_stage_basis(i, zi, false);
+            }
+        }
         Ok(())
     }
 
@@ -1400,9 +1567,13 @@ impl<S: ImplicitSystem> Integrator<S> {
     /// Evaluate `J`, `M` at the current point.
     fn evaluate_jacobian(&mut self) -> Result<(), Failure> {
         self.counters.jacobians += 1;
-        self.system
-            .jacobians(self.t, &self.y, &self.ydot, &mut self.jy, &mut self.jyd)
-            .map_err(|e| Failure::Hard(Error::System(e)))?;
+        let clock = Instant::now();
+        let r = self
+            .system
+            .jacobians(self.t, &self.y, &self.ydot, &mut self.jy, &mut self.jyd);
+        self.system.keep_linearisation();
+        self.counters.time.jacobian += since(clock);
+        r.map_err(|e| Failure::Hard(Error::System(e)))?;
         self.update_pattern()?;
         self.factors_valid = false;
         self.hist.need_jac = false;
@@ -1439,6 +1610,14 @@ impl<S: ImplicitSystem> Integrator<S> {
 
     /// Factorise the Newton matrices (and the `s = 2` estimator filter) for step `h`.
     fn factor(&mut self, h: f64) -> Result<(), Failure> {
+        let clock = Instant::now();
+        let r = self.factor_matrices(h);
+        self.counters.time.factor += since(clock);
+        r
+    }
+
+    /// [`factor`](Self::factor) without the clock.
+    fn factor_matrices(&mut self, h: f64) -> Result<(), Failure> {
         self.factors_valid = false;
         let lin = self
             .lin
@@ -1487,7 +1666,10 @@ impl<S: ImplicitSystem> Integrator<S> {
             *a += b;
         }
         let lin = self.lin.as_mut().ok_or("no matrices")?;
-        lin.solve_real(slot, &mut w.e3).map_err(|e| e.0)?;
+        // the filter solve in the last stage's basis, as the Newton solves
+        let basis = w.rotated[s - 1].then_some(s - 1);
+        self.counters.linear_solves += 1;
+        solve_in_basis(lin, &self.system, basis, slot, &mut w.e3)?;
         // weights from the larger magnitude at y₀ (e1) and at y₁ = y₀ + Z_s (into scale)
         self.system.magnitudes(&self.y, &mut w.e1);
         for (k, y1) in w.ys.iter_mut().enumerate() {
@@ -1513,7 +1695,8 @@ impl<S: ImplicitSystem> Integrator<S> {
                 for (a, b) in w.e3.iter_mut().zip(&w.e2) {
                     *a = b - *a;
                 }
-                lin.solve_real(slot, &mut w.e3).map_err(|e| e.0)?;
+                self.counters.linear_solves += 1;
+                solve_in_basis(lin, &self.system, basis, slot, &mut w.e3)?;
                 let second = wrms(&w.e3, &w.scale);
                 if second.is_finite() {
                     err = second;
@@ -1567,6 +1750,24 @@ impl<S: ImplicitSystem> Integrator<S> {
         self.hist.jac_current = false;
         Ok(())
     }
+}
+
+/// `v ← P (λM + J)⁻¹ Pᵀ v` with the stage basis `P` of `basis` (identity for `None`).
+fn solve_in_basis<S: ImplicitSystem>(
+    lin: &mut NewtonMatrices,
+    system: &S,
+    basis: Option<usize>,
+    slot: RealSlot,
+    v: &mut [f64],
+) -> Result<(), String> {
+    if let Some(i) = basis {
+        system.apply_stage_basis(i, v, true);
+    }
+    lin.solve_real(slot, v).map_err(|e| e.0)?;
+    if let Some(i) = basis {
+        system.apply_stage_basis(i, v, false);
+    }
+    Ok(())
 }
 
 fn soft(factor: f64, reason: impl Into<String>) -> Failure {

@@ -42,6 +42,38 @@ impl fmt::Display for SimulationError {
 
 impl std::error::Error for SimulationError {}
 
+/// Solver statistics of a dynamic run, as RADAU5 and scipy's `solve_ivp` report them, with
+/// the wall time of each kind of work.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Statistics {
+    /// The integrator's counters and timings.
+    pub counters: Counters,
+    /// Wall time (s) spent computing the outputs after each step.
+    pub output_time: f64,
+}
+
+impl fmt::Display for Statistics {
+    /// One `name: value` line per figure.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let c = &self.counters;
+        let t = &c.time;
+        writeln!(f, "steps accepted: {}", c.steps)?;
+        writeln!(f, "steps rejected: {}", c.rejected)?;
+        writeln!(f, "step cuts (Newton failures): {}", c.newton_failures)?;
+        writeln!(f, "newton iterations: {}", c.newton_iterations)?;
+        writeln!(f, "residual evaluations: {}", c.residuals)?;
+        writeln!(f, "jacobian evaluations: {}", c.jacobians)?;
+        writeln!(f, "lu factorisations: {}", c.lu_real + c.lu_complex)?;
+        writeln!(f, "  real: {}, complex: {}", c.lu_real, c.lu_complex)?;
+        writeln!(f, "linear solves: {}", c.linear_solves)?;
+        writeln!(f, "time residual (s): {:.6}", t.residual)?;
+        writeln!(f, "time jacobian (s): {:.6}", t.jacobian)?;
+        writeln!(f, "time factor (s): {:.6}", t.factor)?;
+        writeln!(f, "time solve (s): {:.6}", t.solve)?;
+        write!(f, "time output (s): {:.6}", self.output_time)
+    }
+}
+
 /// Everything that evolves: the beam state, the inputs, the time and the outputs.
 #[derive(Clone, Debug)]
 pub struct SimulationState {
@@ -77,6 +109,8 @@ pub struct Simulation {
     /// A tunable parameter that changes the equilibrium was set since the last solve
     /// (statics: the next step solves even if the inputs are unchanged).
     resolve: bool,
+    /// Wall time (s) spent in [`Simulation::record`] (statistics only).
+    output_time: f64,
 }
 
 /// Format of the serialized state: magic with the version in its last byte, then
@@ -172,6 +206,7 @@ impl Simulation {
                 solved_inputs: zero,
             },
             resolve: false,
+            output_time: 0.0,
         };
         sim.record();
         Ok(sim)
@@ -232,6 +267,14 @@ impl Simulation {
         }
     }
 
+    /// The solver statistics so far (dynamic analysis), for `--stats` and `logStatistics`.
+    pub fn statistics(&self) -> Option<Statistics> {
+        self.counters().map(|counters| Statistics {
+            counters,
+            output_time: self.output_time,
+        })
+    }
+
     /// Advances by `h` ≥ 0. On error the state is unchanged.
     pub fn advance(&mut self, h: f64) -> Result<(), SimulationError> {
         if !(h.is_finite() && h >= 0.0) {
@@ -279,6 +322,7 @@ impl Simulation {
 
     /// Outputs of the dynamic state (positions from y, rates and reactions from y and ẏ).
     fn record(&mut self) {
+        let clock = std::time::Instant::now();
         if let Engine::Dynamic(integ) = &mut self.engine {
             let (t, y) = (integ.t(), integ.y().to_vec());
             let ydot = integ.ydot().to_vec();
@@ -286,6 +330,7 @@ impl Simulation {
             self.state.outputs = dynamic_outputs(system, &mut self.state.tracker, t, &y, &ydot);
             self.state.beam = system.model().state().clone();
         }
+        self.output_time += clock.elapsed().as_secs_f64();
     }
 
     /// Per output: whether it depends directly on the inputs. Static analysis: all of them.

@@ -180,9 +180,13 @@ fn dynamic_reaction_follows_the_momentum_balance() {
     assert!(peak > 0.3 * f_tip.norm(), "peak reaction {peak}");
     let mut worst_fd: f64 = 0.0;
     for (k, (dp, r)) in rates.iter().enumerate() {
+        // the balance is the Newton residual of the momentum rows: the accelerations are the
+        // stage derivatives K = A⁻¹Z/h, converged with velocity weights s_q/h (radau.rs,
+        // velocity_weights), within κ s_q/h² per component: measured ≤ 5.1e-6 |F| at
+        // tolerance 1e-8 (1e-7 before those weights, which cost twice the Newton work)
         let balance = f_tip + r - dp;
         assert!(
-            balance.norm() <= 1e-6 * f_tip.norm(),
+            balance.norm() <= 1e-5 * f_tip.norm(),
             "step {k}: F + R − dP/dt = {balance} (dP/dt = {dp}, R = {r})"
         );
         if k > 0 && k + 1 < momentum.len() {

@@ -15,7 +15,7 @@
 use super::assembly::{BeamModel, HELD};
 use super::element::{Damping, NodalRates, NodalState, MAX_NODES};
 use crate::radau::{ImplicitSystem, SystemError};
-use crate::rotation::{compose, h_derivative, h_matrix};
+use crate::rotation::{compose, h_derivative, h_matrix, rotation_matrix};
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -34,6 +34,51 @@ pub struct BeamDynamics {
     forces: Vec<[f64; 6]>,
     /// Assembly of ∂g/∂y and ∂g/∂ẏ from their triplets.
     assembly: [Assembly; 2],
+    /// The integrator's Newton bases ([`ImplicitSystem::stage_basis`]).
+    corotation: Corotation,
+}
+
+/// The per-node rotations that carry the Newton matrices of the linearisation point to a
+/// Newton stage: for node a, P_a = R_a(stage) R_a(lin)ᵀ applied to its translation, rotation,
+/// velocity and angular-velocity components. Under a rigid rotation Q of the beam the
+/// tangent of the internal, inertial and spring forces transforms as Q̂ K Q̂ᵀ; with one rotation
+/// per node this holds up to the deformation's own change over the step. Only nodes with all
+/// six dofs free in the identity basis are rotated (a held or constrained component would
+/// leave its subspace).
+struct Corotation {
+    /// Node rotations (WM parameters) at the linearisation point (kept in the chart state).
+    lin: Vec<Vector3<f64>>,
+    /// Their rotation matrices.
+    lin_r: Vec<Matrix3<f64>>,
+    /// Per stage, per node: P_a.
+    stage: [Vec<Matrix3<f64>>; 3],
+    /// The nodes that are rotated.
+    nodes: Vec<usize>,
+}
+
+impl Corotation {
+    fn new(model: &BeamModel) -> Self {
+        let c = model.state().c.clone();
+        let nodes = (0..c.len())
+            .filter(|&i| {
+                model.free[i].iter().all(|&f| f != HELD) && model.basis[i] == Matrix3::identity()
+            })
+            .collect();
+        let id = vec![Matrix3::identity(); c.len()];
+        Corotation {
+            lin_r: c.iter().map(rotation_matrix).collect(),
+            lin: c,
+            stage: [id.clone(), id.clone(), id],
+            nodes,
+        }
+    }
+
+    fn keep(&mut self, c: &[Vector3<f64>]) {
+        self.lin.clear();
+        self.lin.extend_from_slice(c);
+        self.lin_r.clear();
+        self.lin_r.extend(c.iter().map(rotation_matrix));
+    }
 }
 
 /// A sparse matrix assembled from triplets, with where each triplet went: a later triplet
@@ -170,13 +215,14 @@ impl BeamDynamics {
             alpha: zeros,
         };
         BeamDynamics {
-            model,
             chart,
             x0,
             damping: Damping::default(),
             d,
             forces: vec![[0.0; 6]; nodes],
             assembly: Default::default(),
+            corotation: Corotation::new(&model),
+            model,
         }
     }
 
@@ -629,19 +675,59 @@ impl ImplicitSystem for BeamDynamics {
         }
     }
 
+    fn keep_linearisation(&mut self) {
+        self.corotation.keep(&self.model.state().c);
+    }
+
+    fn stage_basis(&mut self, stage: usize) -> bool {
+        let co = &mut self.corotation;
+        let c = &self.model.state().c;
+        for &node in &co.nodes {
+            co.stage[stage][node] = rotation_matrix(&c[node]) * co.lin_r[node].transpose();
+        }
+        !co.nodes.is_empty()
+    }
+
+    fn apply_stage_basis(&self, stage: usize, v: &mut [f64], transpose: bool) {
+        let n = self.n();
+        let co = &self.corotation;
+        for &node in &co.nodes {
+            let p = &co.stage[stage][node];
+            let f = &self.model.free[node];
+            for base in [0, n] {
+                for off in [0, 3] {
+                    let idx = [f[off], f[off + 1], f[off + 2]].map(|i| base + i);
+                    let x = Vector3::new(v[idx[0]], v[idx[1]], v[idx[2]]);
+                    let y = if transpose { p.tr_mul(&x) } else { p * x };
+                    for (k, &i) in idx.iter().enumerate() {
+                        v[i] = y[k];
+                    }
+                }
+            }
+        }
+    }
+
+    /// The chart: the node rotations R_n, then those of the Newton linearisation point.
     fn save_chart(&self, out: &mut Vec<f64>) {
-        for c in &self.chart {
+        for c in self.chart.iter().chain(&self.corotation.lin) {
             out.extend(c.iter());
         }
     }
 
     fn restore_chart(&mut self, data: &[f64]) -> Result<(), SystemError> {
-        if data.len() != 3 * self.chart.len() {
+        let nodes = self.chart.len();
+        if data.len() != 6 * nodes {
             return Err(SystemError::new("chart of another model"));
         }
-        for (c, v) in self.chart.iter_mut().zip(data.chunks_exact(3)) {
+        let (chart, lin) = data.split_at(3 * nodes);
+        for (c, v) in self.chart.iter_mut().zip(chart.chunks_exact(3)) {
             *c = Vector3::new(v[0], v[1], v[2]);
         }
+        let lin: Vec<_> = lin
+            .chunks_exact(3)
+            .map(|v| Vector3::new(v[0], v[1], v[2]))
+            .collect();
+        self.corotation.keep(&lin);
         Ok(())
     }
 }

@@ -75,6 +75,10 @@ enum Command {
         /// CSV output file.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Print the solver statistics (steps, Newton iterations, residuals, Jacobians,
+        /// factorisations, solves, where the wall time went) on stderr at the end.
+        #[arg(long)]
+        stats: bool,
         #[command(flatten)]
         vtk: VtkArgs,
     },
@@ -217,8 +221,9 @@ fn main() -> ExitCode {
             dt,
             interval,
             out,
+            stats,
             vtk,
-        } => simulate_command(&model, t_end, dt, interval, out.as_deref(), &vtk),
+        } => simulate_command(&model, t_end, dt, interval, out.as_deref(), stats, &vtk),
         Command::Export {
             model,
             output,
@@ -345,9 +350,11 @@ fn simulate_command(
     dt: Option<f64>,
     interval: Option<f64>,
     out: Option<&Path>,
+    stats: bool,
     vtk: &VtkArgs,
 ) -> Result<(), String> {
     use beamfmu::simulation::Simulation;
+    let clock = std::time::Instant::now();
     let mut model = model::load(path).map_err(|e| e.to_string())?;
     let mut vtk = VtkOutput::new(&model, vtk)?;
     if let Some(h) = dt {
@@ -396,6 +403,12 @@ fn simulate_command(
     });
     if let Some(p) = &mut progress {
         p.finish();
+    }
+    if stats {
+        if let Some(s) = sim.statistics() {
+            eprintln!("{s}");
+        }
+        eprintln!("time total (s): {:.6}", clock.elapsed().as_secs_f64());
     }
     run?;
     if let Some(v) = &vtk {

@@ -486,6 +486,12 @@ impl NewtonMatrices {
         })
     }
 
+    /// Whether the system has the second-order structure `y = [q; w]`, `g_q = A(q) q̇ − w`
+    /// (module documentation): the first half are positions, the second their velocities.
+    pub fn second_order(&self) -> bool {
+        self.reduced.is_some()
+    }
+
     /// Whether `j` and `m` have the patterns this structure was built for.
     pub fn matches(&self, j: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>) -> bool {
         self.j_pattern.matches(j.symbolic()) && self.m_pattern.matches(m.symbolic())

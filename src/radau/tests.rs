@@ -945,7 +945,12 @@ fn radau_persistent_failure_is_reported() -> Res {
             let Err(Error::StepFailed { t, h, .. }) = result else {
                 panic!("{stages:?} {mode:?}: expected a step failure, got {result:?}");
             };
-            assert!(h < 1e-8);
+            // adaptive: below h_min; fixed: after at most 12 halvings of the nominal step
+            let bound = match mode {
+                StepMode::Adaptive => 1e-8,
+                StepMode::Fixed { h } => h / 4096.0,
+            };
+            assert!(h < bound, "{stages:?} {mode:?}: h = {h}");
             // The state is the last accepted point: consistent and on the solution.
             assert_eq!(t, int.t());
             assert!(
