@@ -43,21 +43,27 @@ pub fn resource_path(location: &str) -> Result<PathBuf, String> {
     Ok(PathBuf::from(OsString::from_vec(bytes)))
 }
 
+/// Decodes `%XX` escapes (RFC 3986 §2.1: `%` followed by exactly two hexadecimal digits).
+/// Anything else after a `%` (a sign as in `%+7`, a non-hex digit as in `%G1`, a truncated
+/// `%4`) is refused, naming the byte offset and the escape.
 fn percent_decode(s: &str) -> Result<Vec<u8>, String> {
     let b = s.as_bytes();
     let mut out = Vec::with_capacity(b.len());
     let mut i = 0;
     while i < b.len() {
         if b[i] == b'%' {
-            let hex = b
-                .get(i + 1..i + 3)
-                .and_then(|h| std::str::from_utf8(h).ok())
-                .and_then(|h| u8::from_str_radix(h, 16).ok())
-                .ok_or_else(|| format!("malformed percent escape at byte {i}"))?;
-            if hex == 0 {
+            let byte = hex_pair(b.get(i + 1..i + 3)).ok_or_else(|| {
+                let end = (i + 3).min(b.len());
+                format!(
+                    "malformed percent escape `{}` at byte {i}: `%` must be followed by two \
+                     hexadecimal digits (RFC 3986 §2.1)",
+                    String::from_utf8_lossy(&b[i..end])
+                )
+            })?;
+            if byte == 0 {
                 return Err("the path contains %00".into());
             }
-            out.push(hex);
+            out.push(byte);
             i += 3;
         } else {
             out.push(b[i]);
@@ -65,6 +71,16 @@ fn percent_decode(s: &str) -> Result<Vec<u8>, String> {
         }
     }
     Ok(out)
+}
+
+/// The byte of two hexadecimal digits; `None` unless both are `0-9`, `a-f` or `A-F`
+/// (`u8::from_str_radix` alone would accept a sign, `+7`).
+fn hex_pair(pair: Option<&[u8]>) -> Option<u8> {
+    let digit = |c: u8| (c as char).to_digit(16);
+    match pair? {
+        [hi, lo] => Some((digit(*hi)? * 16 + digit(*lo)?) as u8),
+        _ => None,
+    }
 }
 
 #[cfg(test)]
@@ -92,5 +108,31 @@ mod tests {
         assert!(p("file:///bad%zz").is_err());
         assert!(p("file:///nul%00").is_err());
         assert!(p("resources").is_err());
+    }
+
+    #[test]
+    fn malformed_escapes_are_refused_with_the_escape_named() {
+        for (uri, escape) in [
+            ("file:///tmp/a%+7b", "`%+7`"),
+            ("file:///tmp/a%-1b", "`%-1`"),
+            ("file:///tmp/a%G1", "`%G1`"),
+            ("file:///tmp/a%1G", "`%1G`"),
+            ("file:///tmp/a%4", "`%4`"),
+            ("file:///tmp/a%", "`%`"),
+            ("file:///tmp/a% 1", "`% 1`"),
+            ("file:///tmp/%C3%A", "`%A`"),
+        ] {
+            let e = resource_path(uri).expect_err(uri);
+            assert!(
+                e.contains("malformed percent escape") && e.contains(escape),
+                "{uri}: {e}"
+            );
+        }
+        assert_eq!(
+            resource_path("file:///tmp/%7e%7E")
+                .unwrap()
+                .to_string_lossy(),
+            "/tmp/~~"
+        );
     }
 }
