@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CircularArch" guid="{f96ae16d-60c6-2e0d-c991-7b3d5f7a0380}" description="Clamped-hinged circular arch under a crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="CircularArch" guid="{8b748df1-6fdf-114b-72d3-d9b8c317f5b2}" description="Clamped-hinged circular arch under a crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="CircularArch" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -24,6 +24,9 @@
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -92,19 +95,19 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="crown.q[1]" valueReference="12" description="crown: unit quaternion of the deformed section frame, component 1 (scalar part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="crown.q[2]" valueReference="13" description="crown: unit quaternion of the deformed section frame, component 2 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="crown.q[3]" valueReference="14" description="crown: unit quaternion of the deformed section frame, component 3 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="crown.q[4]" valueReference="15" description="crown: unit quaternion of the deformed section frame, component 4 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="crown.x[1]" valueReference="16" description="crown: position of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
@@ -167,20 +170,20 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="m.E" valueReference="31" description="material m: Young&apos;s modulus" causality="parameter" variability="fixed">
+    <ScalarVariable name="m.E" valueReference="31" description="material m: Young&apos;s modulus; valid range (0, inf) (bounds excluded)" causality="parameter" variability="fixed">
       <Real unit="Pa" displayUnit="GPa" min="0" start="3000000"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="m.nu" valueReference="32" description="material m: Poisson&apos;s ratio" causality="parameter" variability="fixed">
-      <Real min="-1" max="0.5" start="0"/>
+    <ScalarVariable name="m.nu" valueReference="32" description="material m: Poisson&apos;s ratio; valid range (-1, 0.5) (bounds excluded)" causality="parameter" variability="fixed">
+      <Real unit="1" min="-1" max="0.5" start="0"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="m.rho" valueReference="33" description="material m: density" causality="parameter" variability="fixed">
       <Real unit="kg/m3" min="0" start="1e-9"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="solver.tolerance" valueReference="34" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on)" causality="parameter" variability="tunable">
-      <Real min="1e-14" max="1" start="1e-8"/>
+    <ScalarVariable name="solver.tolerance" valueReference="34" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on); valid range [0.00000000000001, 1) (bounds excluded)" causality="parameter" variability="tunable">
+      <Real unit="1" min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IBeamCantilever" guid="{fead4787-352c-f8fe-fdec-483f18b69373}" description="Steel cantilever of IPE 200 section (Gmsh mesh) under a sudden 10 kN tip load" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="IBeamCantilever" guid="{d212bbb7-67aa-9064-d42c-92c615a00d7d}" description="Steel cantilever of IPE 200 section (Gmsh mesh) under a sudden 10 kN tip load" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="IBeamCantilever" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -39,6 +39,9 @@
     <Unit name="s">
       <BaseUnit s="1"/>
       <DisplayUnit name="ms" factor="1000"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -107,19 +110,19 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="tip.q[1]" valueReference="12" description="tip: unit quaternion of the deformed section frame, component 1 (scalar part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="tip.q[2]" valueReference="13" description="tip: unit quaternion of the deformed section frame, component 2 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="tip.q[3]" valueReference="14" description="tip: unit quaternion of the deformed section frame, component 3 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="tip.q[4]" valueReference="15" description="tip: unit quaternion of the deformed section frame, component 4 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="tip.x[1]" valueReference="16" description="tip: position of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
@@ -171,35 +174,35 @@
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="root_flange.eps11" valueReference="28" description="root_flange: normal strain eps11 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="root_flange.eps22" valueReference="29" description="root_flange: normal strain eps22 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="root_flange.eps33" valueReference="30" description="root_flange: normal strain eps33 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="root_flange.gamma23" valueReference="31" description="root_flange: engineering shear strain gamma23 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="root_flange.gamma13" valueReference="32" description="root_flange: engineering shear strain gamma13 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="root_flange.gamma12" valueReference="33" description="root_flange: engineering shear strain gamma12 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="steel.E" valueReference="34" description="material steel: Young&apos;s modulus" causality="parameter" variability="fixed">
+    <ScalarVariable name="steel.E" valueReference="34" description="material steel: Young&apos;s modulus; valid range (0, inf) (bounds excluded)" causality="parameter" variability="fixed">
       <Real unit="Pa" displayUnit="GPa" min="0" start="210000000000"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="steel.nu" valueReference="35" description="material steel: Poisson&apos;s ratio" causality="parameter" variability="fixed">
-      <Real min="-1" max="0.5" start="0.3"/>
+    <ScalarVariable name="steel.nu" valueReference="35" description="material steel: Poisson&apos;s ratio; valid range (-1, 0.5) (bounds excluded)" causality="parameter" variability="fixed">
+      <Real unit="1" min="-1" max="0.5" start="0.3"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="steel.rho" valueReference="36" description="material steel: density" causality="parameter" variability="fixed">
@@ -207,11 +210,11 @@
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="solver.dt" valueReference="37" description="internal step of the solver: DoStep(h) takes ceil(h/dt) equal sub-steps" causality="parameter" variability="fixed">
-      <Real unit="s" min="0" start="0.0001"/>
+      <Real unit="s" min="1e-12" start="0.0001"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="solver.tolerance" valueReference="38" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on)" causality="parameter" variability="tunable">
-      <Real min="1e-14" max="1" start="1e-8"/>
+    <ScalarVariable name="solver.tolerance" valueReference="38" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on); valid range [0.00000000000001, 1) (bounds excluded)" causality="parameter" variability="tunable">
+      <Real unit="1" min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

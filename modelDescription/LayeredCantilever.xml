@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LayeredCantilever" guid="{3c10c5cc-673b-a8a4-19c8-a876f8f29185}" description="Four-layer cantilever under a sudden tip load (Wang 2015, example 1)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="LayeredCantilever" guid="{ec8e0cb7-ae5e-0d04-cad0-5c7c5c3ee0c9}" description="Four-layer cantilever under a sudden tip load (Wang 2015, example 1)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="LayeredCantilever" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -39,6 +39,9 @@
     <Unit name="s">
       <BaseUnit s="1"/>
       <DisplayUnit name="ms" factor="1000"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -107,19 +110,19 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="tip.q[1]" valueReference="12" description="tip: unit quaternion of the deformed section frame, component 1 (scalar part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="tip.q[2]" valueReference="13" description="tip: unit quaternion of the deformed section frame, component 2 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="tip.q[3]" valueReference="14" description="tip: unit quaternion of the deformed section frame, component 3 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="tip.q[4]" valueReference="15" description="tip: unit quaternion of the deformed section frame, component 4 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="tip.x[1]" valueReference="16" description="tip: position of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
@@ -171,27 +174,27 @@
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="p1.eps11" valueReference="28" description="p1: normal strain eps11 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="p1.eps22" valueReference="29" description="p1: normal strain eps22 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="p1.eps33" valueReference="30" description="p1: normal strain eps33 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="p1.gamma23" valueReference="31" description="p1: engineering shear strain gamma23 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="p1.gamma13" valueReference="32" description="p1: engineering shear strain gamma13 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="p1.gamma12" valueReference="33" description="p1: engineering shear strain gamma12 (3D, deformed section frame)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="root.F[1]" valueReference="34" description="root: support reaction force, i1 component (inertial frame)" causality="output" variability="continuous">
@@ -218,24 +221,24 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="stiff.E" valueReference="40" description="material stiff: Young&apos;s modulus" causality="parameter" variability="fixed">
+    <ScalarVariable name="stiff.E" valueReference="40" description="material stiff: Young&apos;s modulus; valid range (0, inf) (bounds excluded)" causality="parameter" variability="fixed">
       <Real unit="Pa" displayUnit="GPa" min="0" start="179263700000"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="stiff.nu" valueReference="41" description="material stiff: Poisson&apos;s ratio" causality="parameter" variability="fixed">
-      <Real min="-1" max="0.5" start="0.3"/>
+    <ScalarVariable name="stiff.nu" valueReference="41" description="material stiff: Poisson&apos;s ratio; valid range (-1, 0.5) (bounds excluded)" causality="parameter" variability="fixed">
+      <Real unit="1" min="-1" max="0.5" start="0.3"/>
     </ScalarVariable>
     <!-- index 43 -->
     <ScalarVariable name="stiff.rho" valueReference="42" description="material stiff: density" causality="parameter" variability="fixed">
       <Real unit="kg/m3" min="0" start="7800"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="soft.E" valueReference="43" description="material soft: Young&apos;s modulus" causality="parameter" variability="fixed">
+    <ScalarVariable name="soft.E" valueReference="43" description="material soft: Young&apos;s modulus; valid range (0, inf) (bounds excluded)" causality="parameter" variability="fixed">
       <Real unit="Pa" displayUnit="GPa" min="0" start="17926370000"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="soft.nu" valueReference="44" description="material soft: Poisson&apos;s ratio" causality="parameter" variability="fixed">
-      <Real min="-1" max="0.5" start="0.3"/>
+    <ScalarVariable name="soft.nu" valueReference="44" description="material soft: Poisson&apos;s ratio; valid range (-1, 0.5) (bounds excluded)" causality="parameter" variability="fixed">
+      <Real unit="1" min="-1" max="0.5" start="0.3"/>
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable name="soft.rho" valueReference="45" description="material soft: density" causality="parameter" variability="fixed">
@@ -243,11 +246,11 @@
     </ScalarVariable>
     <!-- index 47 -->
     <ScalarVariable name="solver.dt" valueReference="46" description="internal step of the solver: DoStep(h) takes ceil(h/dt) equal sub-steps" causality="parameter" variability="fixed">
-      <Real unit="s" min="0" start="1e-5"/>
+      <Real unit="s" min="1e-12" start="1e-5"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="solver.tolerance" valueReference="47" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on)" causality="parameter" variability="tunable">
-      <Real min="1e-14" max="1" start="1e-8"/>
+    <ScalarVariable name="solver.tolerance" valueReference="47" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on); valid range [0.00000000000001, 1) (bounds excluded)" causality="parameter" variability="tunable">
+      <Real unit="1" min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Rotor" guid="{53233456-2ffb-3104-22d5-a1e5ac012a2f}" description="Jeffcott rotor: flexible shaft, mid-span disk, driven and free revolute joints on bearings (Wang 2015, example 3)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="Rotor" guid="{be49663f-f270-4e5e-8130-ec537925ed7d}" description="Jeffcott rotor: flexible shaft, mid-span disk, driven and free revolute joints on bearings (Wang 2015, example 3)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Rotor" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -39,6 +39,9 @@
     <Unit name="s">
       <BaseUnit s="1"/>
       <DisplayUnit name="ms" factor="1000"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -107,19 +110,19 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="disk.q[1]" valueReference="12" description="disk: unit quaternion of the deformed section frame, component 1 (scalar part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="disk.q[2]" valueReference="13" description="disk: unit quaternion of the deformed section frame, component 2 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="disk.q[3]" valueReference="14" description="disk: unit quaternion of the deformed section frame, component 3 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="disk.q[4]" valueReference="15" description="disk: unit quaternion of the deformed section frame, component 4 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="disk.x[1]" valueReference="16" description="disk: position of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
@@ -195,19 +198,19 @@
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="left_joint.q[1]" valueReference="34" description="left_joint: unit quaternion of the deformed section frame, component 1 (scalar part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="left_joint.q[2]" valueReference="35" description="left_joint: unit quaternion of the deformed section frame, component 2 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="left_joint.q[3]" valueReference="36" description="left_joint: unit quaternion of the deformed section frame, component 3 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="left_joint.q[4]" valueReference="37" description="left_joint: unit quaternion of the deformed section frame, component 4 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="left_joint.x[1]" valueReference="38" description="left_joint: position of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
@@ -283,19 +286,19 @@
     </ScalarVariable>
     <!-- index 57 -->
     <ScalarVariable name="right_end.q[1]" valueReference="56" description="right_end: unit quaternion of the deformed section frame, component 1 (scalar part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 58 -->
     <ScalarVariable name="right_end.q[2]" valueReference="57" description="right_end: unit quaternion of the deformed section frame, component 2 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 59 -->
     <ScalarVariable name="right_end.q[3]" valueReference="58" description="right_end: unit quaternion of the deformed section frame, component 3 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 60 -->
     <ScalarVariable name="right_end.q[4]" valueReference="59" description="right_end: unit quaternion of the deformed section frame, component 4 (vector part)" causality="output" variability="continuous">
-      <Real/>
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 61 -->
     <ScalarVariable name="right_end.x[1]" valueReference="60" description="right_end: position of the reference line, i1 component (inertial frame)" causality="output" variability="continuous">
@@ -346,12 +349,12 @@
       <Real unit="m/s2"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="steel.E" valueReference="72" description="material steel: Young&apos;s modulus" causality="parameter" variability="fixed">
+    <ScalarVariable name="steel.E" valueReference="72" description="material steel: Young&apos;s modulus; valid range (0, inf) (bounds excluded)" causality="parameter" variability="fixed">
       <Real unit="Pa" displayUnit="GPa" min="0" start="210000000000"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="steel.nu" valueReference="73" description="material steel: Poisson&apos;s ratio" causality="parameter" variability="fixed">
-      <Real min="-1" max="0.5" start="0.3"/>
+    <ScalarVariable name="steel.nu" valueReference="73" description="material steel: Poisson&apos;s ratio; valid range (-1, 0.5) (bounds excluded)" causality="parameter" variability="fixed">
+      <Real unit="1" min="-1" max="0.5" start="0.3"/>
     </ScalarVariable>
     <!-- index 75 -->
     <ScalarVariable name="steel.rho" valueReference="74" description="material steel: density" causality="parameter" variability="fixed">
@@ -359,11 +362,11 @@
     </ScalarVariable>
     <!-- index 76 -->
     <ScalarVariable name="solver.dt" valueReference="75" description="internal step of the solver: DoStep(h) takes ceil(h/dt) equal sub-steps" causality="parameter" variability="fixed">
-      <Real unit="s" min="0" start="0.0001"/>
+      <Real unit="s" min="1e-12" start="0.0001"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="solver.tolerance" valueReference="76" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on)" causality="parameter" variability="tunable">
-      <Real min="1e-14" max="1" start="1e-8"/>
+    <ScalarVariable name="solver.tolerance" valueReference="76" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on); valid range [0.00000000000001, 1) (bounds excluded)" causality="parameter" variability="tunable">
+      <Real unit="1" min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

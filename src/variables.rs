@@ -87,7 +87,8 @@ pub struct Variable {
     /// Start value (inputs and parameters: `initial = "exact"`); outputs have none
     /// (`initial = "calculated"`).
     pub start: Option<f64>,
-    /// Unit name, one of [`UNITS`]; `None` for dimensionless quantities.
+    /// Unit name, one of [`UNITS`] (`"1"` for dimensionless quantities); `None` where it is
+    /// unknown (a controller's signals without a declared unit).
     pub unit: Option<&'static str>,
     /// Display unit (a [`DisplayUnit`] of `unit`).
     pub display_unit: Option<&'static str>,
@@ -95,8 +96,71 @@ pub struct Variable {
     pub min: Option<f64>,
     /// Largest valid value.
     pub max: Option<f64>,
+    /// Which of `min`, `max` are themselves invalid (FMI 2.0 has no attribute for that: the
+    /// description says so, and fmi2SetReal checks it).
+    pub open: OpenBounds,
     /// Binding.
     pub role: Role,
+}
+
+/// Exclusive bounds: `min: true` means values must be `> min`, not `>= min` (e.g. a
+/// Young's modulus `E > 0`); likewise `max`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpenBounds {
+    /// `min` itself is invalid.
+    pub min: bool,
+    /// `max` itself is invalid.
+    pub max: bool,
+}
+
+impl OpenBounds {
+    /// Both bounds exclusive.
+    pub const BOTH: OpenBounds = OpenBounds {
+        min: true,
+        max: true,
+    };
+    /// Only the lower bound exclusive.
+    pub const MIN: OpenBounds = OpenBounds {
+        min: true,
+        max: false,
+    };
+    /// Only the upper bound exclusive.
+    pub const MAX: OpenBounds = OpenBounds {
+        min: false,
+        max: true,
+    };
+}
+
+/// The interval `min`..`max` in the usual notation: `(0, inf)`, `[1e-14, 1)`, `(-1, 0.5)`.
+pub fn range_text(min: Option<f64>, max: Option<f64>, open: OpenBounds) -> String {
+    format!(
+        "{}{}, {}{}",
+        if open.min || min.is_none() { '(' } else { '[' },
+        min.map_or("-inf".to_string(), |m| m.to_string()),
+        max.map_or("inf".to_string(), |m| m.to_string()),
+        if open.max || max.is_none() { ')' } else { ']' },
+    )
+}
+
+impl Variable {
+    /// Whether `v` may be set: finite (FMI 2.0.2 §2.1.7 gives no meaning to NaN or ±Inf
+    /// for a Real variable) and within `min`/`max` (§2.2.7; exclusive where [`OpenBounds`]
+    /// says so). `Err` says why, naming the variable.
+    pub fn check_value(&self, v: f64) -> Result<(), String> {
+        if !v.is_finite() {
+            return Err(format!("`{}` = {v} is not a finite number", self.name));
+        }
+        let below = self.min.is_some_and(|m| v < m || (self.open.min && v == m));
+        let above = self.max.is_some_and(|m| v > m || (self.open.max && v == m));
+        if below || above {
+            return Err(format!(
+                "`{}` = {v} is outside its valid range {}",
+                self.name,
+                range_text(self.min, self.max, self.open)
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// A display unit: display value = factor · value + offset.
@@ -198,7 +262,17 @@ pub const UNITS: &[Unit] = &[
             factor: 1e3,
         }],
     },
+    // dimensionless (quaternion components, strains, Poisson's ratios, tolerances): every
+    // exponent of <BaseUnit> zero (FMI 2.0.2 §2.2.2; the attributes default to 0)
+    Unit {
+        name: "1",
+        base: &[],
+        display: &[],
+    },
 ];
+
+/// The unit of dimensionless variables.
+pub const DIMENSIONLESS: Option<&str> = Some("1");
 
 /// Where a parameter lives in the model file: `[[material]]` entry `index`, key `key`,
 /// component `component` (arrays); or `[solver]` key `key`.
@@ -248,6 +322,8 @@ pub struct Parameter {
     pub min: Option<f64>,
     /// Largest valid value.
     pub max: Option<f64>,
+    /// Which bounds are exclusive.
+    pub open: OpenBounds,
     /// Fixed (`false`: set before the end of initialization) or tunable (also between
     /// steps, acting from the next step on).
     pub tunable: bool,
@@ -322,7 +398,7 @@ pub fn describe_output(name: &str) -> (String, Option<&'static str>, Option<&'st
                     "vector part"
                 }
             ),
-            None,
+            DIMENSIONLESS,
             None,
         ),
         "v" => (axis("velocity of the reference line"), Some("m/s"), None),
@@ -340,12 +416,12 @@ pub fn describe_output(name: &str) -> (String, Option<&'static str>, Option<&'st
         "M" => (axis("support reaction moment"), Some("N.m"), None),
         "eps11" | "eps22" | "eps33" => (
             format!("{object}: normal strain {quantity} (3D, deformed section frame)"),
-            None,
+            DIMENSIONLESS,
             None,
         ),
         "gamma23" | "gamma13" | "gamma12" => (
             format!("{object}: engineering shear strain {quantity} (3D, deformed section frame)"),
-            None,
+            DIMENSIONLESS,
             None,
         ),
         _ => (format!("output {name}"), None, None),
@@ -399,17 +475,14 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
             let Some(value) = table.get(key) else {
                 continue;
             };
-            let (what, unit, display, min, max) = match key {
-                "E" => ("Young's modulus", Some("Pa"), Some("GPa"), Some(0.0), None),
-                "G" => ("shear modulus", Some("Pa"), Some("GPa"), Some(0.0), None),
-                "nu" => ("Poisson's ratio", None, None, None, None),
-                _ => ("density", Some("kg/m3"), None, Some(0.0), None),
+            let (what, unit, display) = match key {
+                "E" => ("Young's modulus", Some("Pa"), Some("GPa")),
+                "G" => ("shear modulus", Some("Pa"), Some("GPa")),
+                "nu" => ("Poisson's ratio", DIMENSIONLESS, None),
+                _ => ("density", Some("kg/m3"), None),
             };
             let mut push = |name: String, component: Option<usize>, v: f64, desc: String| {
-                let (min, max) = match (key, component) {
-                    ("nu", None) => (Some(-1.0), Some(0.5)),
-                    _ => (min, max),
-                };
+                let (min, max, open) = material_range(key, component);
                 out.push(Parameter {
                     name,
                     path: ParameterPath::Material {
@@ -418,11 +491,12 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
                         component,
                     },
                     start: v,
-                    description: desc,
+                    description: with_range(desc, min, max, open),
                     unit,
                     display_unit: display,
                     min,
                     max,
+                    open,
                     tunable: false,
                 });
             };
@@ -461,6 +535,9 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
         }
     }
     if let Some(dt) = model.solver.dt {
+        // the model file only needs dt > 0; the declared minimum keeps ceil(h/dt) finite
+        // (a file's smaller dt stays valid as the start value)
+        let min = Some(DT_MIN.min(dt));
         out.push(Parameter {
             name: "solver.dt".into(),
             path: ParameterPath::Solver {
@@ -472,11 +549,14 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
                 .into(),
             unit: Some("s"),
             display_unit: None,
-            min: Some(0.0),
+            min,
             max: None,
+            open: OpenBounds::default(),
             tunable: false,
         });
     }
+    // the integrator needs rtol > 10 ε; the model file refuses tolerance <= 0 or >= 1
+    let tolerance_min = Some(TOLERANCE_MIN.min(model.solver.tolerance));
     out.push(Parameter {
         name: "solver.tolerance".into(),
         path: ParameterPath::Solver {
@@ -484,14 +564,19 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
             component: None,
         },
         start: model.solver.tolerance,
-        description: "relative tolerance of the solver's Newton iterations (tunable: used \
-                      from the next step on)"
-            .into(),
-        unit: None,
+        description: with_range(
+            "relative tolerance of the solver's Newton iterations (tunable: used from the \
+             next step on)"
+                .into(),
+            tolerance_min,
+            Some(1.0),
+            OpenBounds::MAX,
+        ),
+        unit: DIMENSIONLESS,
         display_unit: None,
-        // the integrator needs rtol > 10 ε
-        min: Some(1e-14),
+        min: tolerance_min,
         max: Some(1.0),
+        open: OpenBounds::MAX,
         tunable: true,
     });
     let file_gravity = doc
@@ -517,11 +602,44 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
                 display_unit: None,
                 min: None,
                 max: None,
+                open: OpenBounds::default(),
                 tunable: true,
             });
         }
     }
     Ok(out)
+}
+
+/// The smallest `solver.dt` an importer may set (s): with it, the ⌈h/dt⌉ sub-steps of a
+/// step stay far from overflowing.
+pub const DT_MIN: f64 = 1e-12;
+/// The smallest `solver.tolerance` an importer may set.
+pub const TOLERANCE_MIN: f64 = 1e-14;
+
+/// The range a material constant's model check accepts
+/// ([`crate::section::Material::isotropic`], [`crate::section::Material::orthotropic`]):
+/// E, G > 0; −1 < ν < ½ (isotropic; orthotropic ratios only need a positive definite
+/// compliance, checked when the model is rebuilt); ρ ≥ 0.
+fn material_range(key: &str, component: Option<usize>) -> (Option<f64>, Option<f64>, OpenBounds) {
+    match (key, component) {
+        ("E" | "G", _) => (Some(0.0), None, OpenBounds::MIN),
+        ("nu", None) => (Some(-1.0), Some(0.5), OpenBounds::BOTH),
+        ("nu", Some(_)) => (None, None, OpenBounds::default()),
+        _ => (Some(0.0), None, OpenBounds::default()),
+    }
+}
+
+/// `description`, with the valid range appended when a bound is exclusive (FMI 2.0 min/max
+/// are inclusive: the description is where an importer's user learns the rest).
+fn with_range(description: String, min: Option<f64>, max: Option<f64>, open: OpenBounds) -> String {
+    if open == OpenBounds::default() {
+        description
+    } else {
+        format!(
+            "{description}; valid range {} (bounds excluded)",
+            range_text(min, max, open)
+        )
+    }
 }
 
 fn number(v: &toml::Value) -> Option<f64> {
@@ -634,6 +752,7 @@ impl VariableTable {
                 display_unit: None,
                 min: None,
                 max: None,
+                open: OpenBounds::default(),
                 role: Role::Input(i),
             });
             vr += 1;
@@ -651,6 +770,7 @@ impl VariableTable {
                 display_unit,
                 min: None,
                 max: None,
+                open: OpenBounds::default(),
                 role: Role::Output(i),
             });
             vr += 1;
@@ -671,6 +791,7 @@ impl VariableTable {
                 display_unit: p.display_unit,
                 min: p.min,
                 max: p.max,
+                open: p.open,
                 role: Role::Parameter(i),
             });
             vr += 1;
@@ -821,7 +942,8 @@ mod tests {
     fn output_units() {
         assert_eq!(describe_output("tip.u[1]").1, Some("m"));
         assert_eq!(describe_output("tip.theta[2]").2, Some("deg"));
-        assert_eq!(describe_output("p.gamma12").1, None);
+        assert_eq!(describe_output("p.gamma12").1, Some("1"));
+        assert_eq!(describe_output("tip.q[1]").1, Some("1"));
         assert_eq!(describe_input("tip.M[2]", false).1, Some("N.m"));
         assert_eq!(describe_input("drive.torque", false).1, Some("N.m"));
     }

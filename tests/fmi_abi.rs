@@ -1,6 +1,6 @@
 //! The exported C functions on the real beam simulation: instantiation (rejections,
 //! resource URIs with spaces, `%` and UTF-8), the logger callback, stepping, FMU states
-//! across instances, reset, concurrency, Discard on NaN, directional derivatives.
+//! across instances, reset, concurrency, refused NaN inputs and Discard, directional derivatives.
 
 use beamfmu::fmi2::ffi::*;
 use beamfmu::fmi2::functions::*;
@@ -106,6 +106,16 @@ impl Drop for Fmu {
 }
 
 fn instantiate_at(name: &str, location: &str, guid: &str, env: usize) -> Option<Fmu> {
+    instantiate_with(name, location, guid, env, 0)
+}
+
+fn instantiate_with(
+    name: &str,
+    location: &str,
+    guid: &str,
+    env: usize,
+    logging_on: Fmi2Boolean,
+) -> Option<Fmu> {
     let cb = Box::new(callbacks(env));
     let (n, g, l) = (
         CString::new(name).unwrap(),
@@ -120,7 +130,7 @@ fn instantiate_at(name: &str, location: &str, guid: &str, env: usize) -> Option<
             l.as_ptr(),
             &*cb,
             0,
-            0,
+            logging_on,
         )
     };
     (!c.is_null()).then_some(Fmu { c, _cb: cb })
@@ -305,6 +315,66 @@ fn resource_uris_with_spaces_percent_and_utf8() {
         };
         let f = instantiate_at("uri", &location, &g, 200);
         assert!(f.is_some(), "{location}: {:?}", log_for(200));
+    }
+}
+
+/// RFC 3986 §2.1: `%` must be followed by two hexadecimal digits. A malformed escape is
+/// refused by fmi2Instantiate (NULL) with a log line that names it.
+#[test]
+fn malformed_percent_escapes_in_the_resource_uri_are_refused_with_a_message() {
+    let (res, g) = static_setup();
+    let good = uri(res);
+    for (k, escape) in ["%+7", "%G1", "%4", "%", "%-1"].iter().enumerate() {
+        let env = 210 + k;
+        let location = format!("{good}/x{escape}");
+        assert!(
+            instantiate_at("uri", &location, g, env).is_none(),
+            "{location}"
+        );
+        let log = log_for(env);
+        assert!(
+            log.iter().any(|m| m.2 == Fmi2Status::Error
+                && m.5.starts_with("fmi2Instantiate: fmuResourceLocation")
+                && m.5.contains(&format!("malformed percent escape `{escape}"))),
+            "{location}: {log:?}"
+        );
+    }
+}
+
+/// With logging on, fmi2Instantiate tells where it found the resources, which model file it
+/// read and how long the build (the section analysis) took.
+#[test]
+fn instantiation_logs_the_resources_the_model_file_and_the_build_time() {
+    let (res, g) = static_setup();
+    let f = instantiate_with("told", &uri(res), g, 220, 1).expect("instantiates");
+    let log: Vec<String> = log_for(220)
+        .into_iter()
+        .filter(|m| m.2 == Fmi2Status::Ok && m.3 == "logEvents")
+        .map(|m| m.5)
+        .collect();
+    let has = |text: &str| log.iter().any(|m| m.contains(text));
+    assert!(has(&format!("resolves to {}", res.display())), "{log:?}");
+    let file = res.join("model.toml");
+    assert!(
+        has(&format!("read the model file {}", file.display())),
+        "{log:?}"
+    );
+    assert!(
+        log.iter()
+            .any(|m| m.contains("built in") && m.contains("ms (section analysis included)")),
+        "{log:?}"
+    );
+    drop(f);
+}
+
+/// A panic must be caught at the C boundary (FMI 2.0.2 §2.1.3): Cargo.toml's profiles may
+/// not abort on panic.
+#[test]
+fn no_profile_aborts_on_panic() {
+    let toml = std::fs::read_to_string(model("Cargo.toml")).unwrap();
+    for line in toml.lines().filter(|l| !l.trim_start().starts_with('#')) {
+        let compact: String = line.chars().filter(|c| !c.is_whitespace()).collect();
+        assert!(!compact.starts_with("panic="), "Cargo.toml: {line}");
     }
 }
 
@@ -514,13 +584,32 @@ fn interleaved_instances_and_threads_equal_sequential_runs() {
 }
 
 #[test]
-fn nan_input_discards_and_keeps_the_state() {
+fn non_finite_inputs_are_refused_and_a_failed_step_discards_keeping_the_state() {
     let f = static_fmu("nan");
     init(&f, 0.0, None);
     assert_eq!(step(&f, 0.0, 0.1), Fmi2Status::Ok);
     let before = bits(&get(&f, &outputs()));
     let s = save(&f);
-    assert_eq!(set(&f, &[0], &[f64::NAN]), Fmi2Status::Ok);
+    let start = get(&f, &[0, 1]);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        LOG.lock().unwrap().clear();
+        assert_eq!(set(&f, &[1, 0], &[5.0, bad]), Fmi2Status::Error);
+        assert_eq!(
+            get(&f, &[0, 1]),
+            start,
+            "nothing of the refused call applied"
+        );
+        let log = log_for(7);
+        assert!(
+            log.iter().any(|m| m.2 == Fmi2Status::Error
+                && m.5.contains("fmi2SetReal: `tip.F[1]`")
+                && m.5.contains("not a finite number")),
+            "{log:?}"
+        );
+    }
+    assert_eq!(bits(&get(&f, &outputs())), before);
+    // a load far beyond what the beam carries: the equilibrium is not found
+    assert_eq!(set(&f, &[0], &[1e30]), Fmi2Status::Ok);
     assert_eq!(step(&f, 0.1, 0.1), Fmi2Status::Discard);
     let mut t = 0.0;
     assert_eq!(

@@ -240,13 +240,21 @@ fn reset_equals_a_fresh_instance() {
 }
 
 #[test]
-fn nan_input_and_non_convergence_discard_with_state_kept() {
+fn non_finite_inputs_are_refused_and_non_convergence_discards_with_state_kept() {
     let mut i = initialized(0.0, None);
     assert_eq!(i.do_step(0.0, 0.1), Ok);
     let before = bits(&outputs(&mut i));
     let mut s = 0;
     assert_eq!(i.get_fmu_state(&mut s), Ok);
-    for bad in [f64::NAN, f64::INFINITY, 1e9] {
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(i.set_real(&[0, 1], &[3.0, bad]), Error);
+        let mut u = [-1.0; 2];
+        assert_eq!(i.get_real(&[0, 1], &mut u), Ok);
+        assert_eq!(u, [0.0, 0.0], "nothing of the refused call applied");
+        assert_eq!(i.phase(), Phase::StepComplete);
+    }
+    assert_eq!(bits(&outputs(&mut i)), before);
+    for bad in [1e9, -1e12] {
         assert_eq!(i.set_real(&[1], &[bad]), Ok);
         assert_eq!(i.do_step(0.1, 0.1), Discard);
         assert_eq!(i.phase(), Phase::StepFailed);
@@ -272,6 +280,53 @@ fn nan_input_and_non_convergence_discard_with_state_kept() {
     let mut term = true;
     assert_eq!(i.terminated_status(&mut term), Ok);
     assert!(!term);
+}
+
+/// A panic under an FMI call reaches the importer's logger (message and location), never
+/// the process's stderr: run in a child process (this test binary, filtered to
+/// [`panic_child`]) whose stderr is inspected.
+#[test]
+fn a_panic_goes_to_the_logger_and_not_to_stderr() {
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "panic_child", "--nocapture", "--test-threads=1"])
+        .env("BEAMFMU_PANIC_CHILD", "1")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(stdout.contains("1 passed"), "{stdout}");
+    assert!(!stderr.contains("panicked"), "stderr: {stderr}");
+    assert!(
+        !stderr.contains("the test double was asked to panic"),
+        "stderr: {stderr}"
+    );
+}
+
+/// The child of [`a_panic_goes_to_the_logger_and_not_to_stderr`]; does nothing unless
+/// `BEAMFMU_PANIC_CHILD` is set.
+#[test]
+fn panic_child() {
+    if std::env::var_os("BEAMFMU_PANIC_CHILD").is_none() {
+        return;
+    }
+    let (mut i, log) = lag_instance(false);
+    assert_eq!(i.setup_experiment(None, 0.0, None), Ok);
+    assert_eq!(i.enter_initialization_mode(), Ok);
+    assert_eq!(i.exit_initialization_mode(), Ok);
+    assert_eq!(i.set_real(&[0], &[13.13]), Ok);
+    assert_eq!(i.do_step(0.0, 0.1), Fatal);
+    let log = log.borrow();
+    let (status, category, message) = log.last().unwrap();
+    assert_eq!((*status, category.as_str()), (Fatal, "logStatusFatal"));
+    assert!(
+        message.starts_with(
+            "fmi2DoStep: internal error (panic: the test double was asked to panic at tests/"
+        ) && message.ends_with("the instance is unusable"),
+        "{message}"
+    );
+    drop(log);
+    assert_eq!(i.get_real(&[0], &mut [0.0]), Fatal, "poisoned");
 }
 
 #[test]
@@ -313,7 +368,16 @@ fn parameters_rebuild_the_model_and_are_fixed_after_initialization() {
     assert_eq!(i.set_real(&[0], &[1.0]), Ok, "inputs stay settable");
     // a rebuild that fails puts the instance into the error state
     let (mut j, _) = lag_instance(false);
-    assert_eq!(j.set_real(&[e], &[0.0]), Ok, "min is inclusive");
+    assert_eq!(
+        j.set_real(&[e], &[0.0]),
+        Error,
+        "E > 0: the bound is exclusive"
+    );
+    assert_eq!(
+        j.set_real(&[e], &[5e-324]),
+        Ok,
+        "in range, but no material can be built of it"
+    );
     assert_eq!(j.enter_initialization_mode(), Ok);
     assert_eq!(j.exit_initialization_mode(), Error);
     assert_eq!(j.phase(), Phase::Error);
@@ -450,4 +514,29 @@ fn status_queries() {
         Discard
     );
     let _ = Fmi2Status::Pending;
+}
+
+/// FMI 2.0.2 §4.2.2: a communication step must advance the time. At t = 1e16 a step of
+/// 1e-4 is lost in rounding (t + h == t): fmi2Error with a log line, nothing changed.
+#[test]
+fn a_step_lost_in_rounding_is_an_error() {
+    let (mut i, log) = lag_instance(false);
+    assert_eq!(i.setup_experiment(None, 1e16, None), Ok);
+    assert_eq!(i.enter_initialization_mode(), Ok);
+    assert_eq!(i.exit_initialization_mode(), Ok);
+    assert_eq!(i.do_step(1e16, 1e-4), Error);
+    assert!(
+        log.borrow().iter().any(|(s, c, m)| *s == Error
+            && c == "logStatusError"
+            && m.starts_with("fmi2DoStep: communicationStepSize 0.0001 is below the resolution")),
+        "{:?}",
+        log.borrow()
+    );
+    assert_eq!(i.phase(), Phase::StepComplete);
+    assert_eq!(i.time(), 1e16);
+    for h in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0] {
+        assert_eq!(i.do_step(1e16, h), Error, "h = {h}");
+    }
+    assert_eq!(i.do_step(1e16, 4.0), Ok, "a step the time can resolve");
+    assert_eq!(i.time(), 1e16 + 4.0);
 }

@@ -160,3 +160,82 @@ fn tunable_tolerance_is_accepted_between_steps() {
     let expected = -30.0 / (3.0 * bending_stiffness());
     assert!((u / expected - 1.0).abs() < 0.005, "{u} vs {expected}");
 }
+
+/// An instance in *instantiated* with logging on.
+fn fresh() -> (Instance, Messages) {
+    let (logger, messages) = recording_logger(true);
+    let plain = ModelSource::from_file(&model_path()).unwrap();
+    let i = Instance::new("r", None, plain, builder(), logger, true).unwrap();
+    (i, messages)
+}
+
+/// The declared ranges are the model's checks (section::Material, model::validate), with
+/// open bounds checked in code: every value outside (a bound itself where it is exclusive,
+/// NaN, ±Inf) is refused by fmi2SetReal with a log line naming the variable and nothing set;
+/// every value just inside is accepted and the model then builds with it.
+#[test]
+fn declared_ranges_are_what_the_model_accepts() {
+    let refused: &[(&str, f64)] = &[
+        ("steel.E", 0.0),
+        ("steel.E", -2.0e11),
+        ("steel.nu", -1.0),
+        ("steel.nu", 0.5),
+        ("steel.nu", 0.7),
+        ("steel.rho", -1.0),
+        ("solver.dt", 0.0),
+        ("solver.dt", 1e-13),
+        ("solver.dt", -0.1),
+        ("solver.tolerance", 1.0),
+        ("solver.tolerance", 1e-15),
+        ("solver.tolerance", 0.0),
+        ("steel.E", f64::NAN),
+        ("steel.nu", f64::INFINITY),
+        ("solver.dt", f64::NEG_INFINITY),
+    ];
+    let (mut i, messages) = fresh();
+    assert_eq!(i.enter_initialization_mode(), Ok);
+    for &(name, v) in refused {
+        let r = vr(&i, name);
+        let before = get(&mut i, name);
+        messages.borrow_mut().clear();
+        assert_eq!(i.set_real(&[r], &[v]), Error, "{name} = {v}");
+        assert_eq!(
+            get(&mut i, name).to_bits(),
+            before.to_bits(),
+            "{name} unchanged"
+        );
+        assert!(
+            logged(&messages, &format!("fmi2SetReal: `{name}` = {v}")),
+            "{name} = {v}: {messages:?}"
+        );
+    }
+    let accepted: &[(&str, f64)] = &[
+        ("steel.E", 1.0),
+        ("steel.nu", -0.999),
+        ("steel.nu", 0.499),
+        ("steel.rho", 0.0),
+        ("solver.dt", 1e-12),
+        ("solver.tolerance", 1e-14),
+        ("solver.tolerance", 0.999),
+    ];
+    for &(name, v) in accepted {
+        let (mut i, messages) = fresh();
+        assert_eq!(i.set_real(&[vr(&i, name)], &[v]), Ok, "{name} = {v}");
+        assert_eq!(i.setup_experiment(None, 0.0, None), Ok);
+        assert_eq!(i.enter_initialization_mode(), Ok);
+        assert_eq!(
+            i.exit_initialization_mode(),
+            Ok,
+            "{name} = {v} builds: {messages:?}"
+        );
+    }
+    // the exclusive bounds are stated in the descriptions
+    let t = i.table();
+    let desc = |n: &str| t.by_name(n).unwrap().description.clone();
+    assert!(desc("steel.E").ends_with("valid range (0, inf) (bounds excluded)"));
+    assert!(desc("steel.nu").ends_with("valid range (-1, 0.5) (bounds excluded)"));
+    assert!(
+        desc("solver.tolerance").ends_with("valid range [0.00000000000001, 1) (bounds excluded)")
+    );
+    assert_eq!(t.by_name("solver.dt").unwrap().min, Some(1e-12));
+}

@@ -12,7 +12,8 @@ use super::model::{CoSimModel, ModelKind};
 use crate::model::{parse_controller, Controller};
 use crate::pid::Pid;
 use crate::variables::{
-    self, Causality, Parameter, ParameterPath, Role, Variability, Variable, VariableTable,
+    self, Causality, OpenBounds, Parameter, ParameterPath, Role, Variability, Variable,
+    VariableTable,
 };
 use nalgebra::DMatrix;
 
@@ -176,6 +177,7 @@ fn parameters(c: &Controller) -> Vec<Parameter> {
         display_unit: None,
         min,
         max: None,
+        open: OpenBounds::default(),
         tunable: false,
     })
     .collect()
@@ -194,6 +196,7 @@ pub fn table(c: &Controller) -> VariableTable {
         display_unit: None,
         min: None,
         max: None,
+        open: OpenBounds::default(),
         role,
     };
     let parameters = parameters(c);
@@ -231,6 +234,7 @@ pub fn table(c: &Controller) -> VariableTable {
         display_unit: None,
         min: p.min,
         max: p.max,
+        open: p.open,
         role: Role::Parameter(i),
     }));
     for (vr, v) in rows.iter_mut().enumerate() {

@@ -1,23 +1,29 @@
 //! The 34 functions of FMI 2.0 Co-Simulation (25 common, 9 co-simulation), exported
 //! unprefixed from the cdylib. Each checks its pointers, converts its arguments and calls
 //! the [`Instance`] method of the same name; panics are caught there (and, as a last
-//! resort, here), so that no unwinding crosses the C boundary.
+//! resort, here, which poisons the instance too), so that no unwinding crosses the C
+//! boundary; their messages go to the importer's logger ([`super::panic`]).
 //!
-//! FMU state handles (`fmi2FMUstate`) are small integers owned by the instance, never
-//! pointers into memory: a stale or foreign handle is refused, not dereferenced.
+//! FMU state handles (`fmi2FMUstate`) are integers unique in the process, owned by the
+//! instance that made them, never pointers into memory: a stale or foreign handle is
+//! refused with fmi2Error, not dereferenced.
+//!
+//! Components are checked against the list of live instances: NULL, a freed or a made-up
+//! component gives fmi2Error (fmi2FreeInstance ignores it), never a use after free.
 //!
 //! # Safety (all functions)
 //! The caller follows the FMI 2.0 standard: `c` is NULL or a component returned by
-//! `fmi2Instantiate` and not yet freed, used from one thread at a time; arrays have the
-//! announced lengths; strings are NUL-terminated.
+//! `fmi2Instantiate`, used from one thread at a time; arrays have the announced lengths;
+//! strings are NUL-terminated.
 
 #![allow(non_snake_case)]
 
 use super::ffi::*;
 use super::instance::{Func, Instance, LogSink, Logger, ModelSource};
+use super::panic::catch;
 use super::uri::resource_path;
 use std::ffi::{c_char, CString};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Mutex;
 
 /// The platform types string.
 static TYPES_PLATFORM: &[u8] = b"default\0";
@@ -45,17 +51,37 @@ fn c_sink(logger: Fmi2CallbackLogger, env: Fmi2ComponentEnvironment, name: &str)
     })
 }
 
-/// Runs `f` on the instance behind `c`; NULL gives fmi2Error (there is nowhere to log).
+/// The components fmi2Instantiate returned and fmi2FreeInstance has not freed yet.
+static LIVE: Mutex<Vec<usize>> = Mutex::new(Vec::new());
+
+fn live() -> std::sync::MutexGuard<'static, Vec<usize>> {
+    // the list stays consistent even if a thread panicked while holding the lock
+    LIVE.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Whether `c` is a live component. A freed or made-up pointer is not: calls on it return
+/// fmi2Error instead of touching freed memory (FMI 2.0.2 §2.1.5 makes such calls illegal;
+/// there is no instance to log through).
+fn is_live(c: Fmi2Component) -> bool {
+    live().contains(&(c as usize))
+}
+
+/// Runs `f` on the instance behind `c`; NULL or a component that is not live gives
+/// fmi2Error (there is nowhere to log). A panic outside [`Instance::guarded`] (in an
+/// argument conversion) poisons the instance like one inside it.
 unsafe fn with_instance(
     c: Fmi2Component,
     f: impl FnOnce(&mut Instance) -> Fmi2Status,
 ) -> Fmi2Status {
-    if c.is_null() {
+    if c.is_null() || !is_live(c) {
         return Fmi2Status::Error;
     }
     // SAFETY: a live component from fmi2Instantiate, by the caller's contract.
     let instance = unsafe { &mut *(c as *mut Instance) };
-    catch_unwind(AssertUnwindSafe(|| f(instance))).unwrap_or(Fmi2Status::Fatal)
+    match catch(|| f(&mut *instance)) {
+        Ok(status) => status,
+        Err(panic) => instance.poison("an FMI function", &panic),
+    }
 }
 
 /// Refuses a call for an argument problem (after the state-machine check).
@@ -100,83 +126,144 @@ pub unsafe extern "C" fn fmi2Instantiate(
     _visible: Fmi2Boolean,
     loggingOn: Fmi2Boolean,
 ) -> Fmi2Component {
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        if functions.is_null() {
-            return std::ptr::null_mut();
-        }
-        // SAFETY: non-null; copied so the importer may free its struct.
-        let callbacks = unsafe { *functions };
-        let name_for_log = unsafe { str_arg(instanceName, "instanceName") }.unwrap_or("?");
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    // SAFETY: non-null; copied so the importer may free its struct.
+    let callbacks = unsafe { *functions };
+    let logger = || {
+        // SAFETY: NULL or a NUL-terminated string, by the caller's contract.
+        let name = unsafe { str_arg(instanceName, "instanceName") }.unwrap_or("?");
         let sink = callbacks
             .logger
-            .map(|l| c_sink(l, callbacks.component_environment, name_for_log));
-        let logger = Logger::new(sink, loggingOn != FMI2_FALSE);
-        let fail = |logger: &Logger, m: String| {
-            logger.log(
-                Fmi2Status::Error,
-                "logStatusError",
-                &format!("fmi2Instantiate: {m}"),
+            .map(|l| c_sink(l, callbacks.component_environment, name));
+        Logger::new(sink, loggingOn != FMI2_FALSE)
+    };
+    let made = catch(|| {
+        // SAFETY: the arguments as the caller passed them, checked inside.
+        unsafe {
+            instantiate(
+                instanceName,
+                fmuType,
+                fmuGUID,
+                fmuResourceLocation,
+                logger(),
+                loggingOn,
+            )
+        }
+    });
+    match made {
+        Ok(Ok(instance)) => {
+            let c: Fmi2Component = Box::into_raw(Box::new(instance)).cast();
+            live().push(c as usize);
+            c
+        }
+        Ok(Err(Logged)) => std::ptr::null_mut(),
+        Err(panic) => {
+            logger().log(
+                Fmi2Status::Fatal,
+                "logStatusFatal",
+                &format!("fmi2Instantiate: internal error (panic: {panic})"),
             );
             std::ptr::null_mut()
-        };
-        let name = match unsafe { str_arg(instanceName, "instanceName") } {
-            Ok(n) if !n.is_empty() => n,
-            Ok(_) => return fail(&logger, "instanceName is empty".into()),
-            Err(m) => return fail(&logger, m),
-        };
-        if fmuType != FMI2_CO_SIMULATION {
-            return fail(
-                &logger,
-                format!(
-                    "fmuType {fmuType} is not fmi2CoSimulation ({FMI2_CO_SIMULATION}): this FMU \
-                     supports co-simulation only"
-                ),
-            );
         }
-        let guid = match unsafe { str_arg(fmuGUID, "fmuGUID") } {
-            Ok(g) => g,
-            Err(m) => return fail(&logger, m),
-        };
-        let location = match unsafe { str_arg(fmuResourceLocation, "fmuResourceLocation") } {
-            Ok(l) => l,
-            Err(m) => return fail(&logger, m),
-        };
-        let dir = match resource_path(location) {
-            Ok(d) => d,
-            Err(m) => return fail(&logger, format!("fmuResourceLocation {m}")),
-        };
-        let source = match ModelSource::from_resources(&dir) {
-            Ok(s) => s,
-            Err(m) => return fail(&logger, m),
-        };
-        let kind = super::kind_of(&source);
-        match Instance::of_kind(
-            name,
-            Some(guid),
-            source,
-            kind,
-            logger,
-            loggingOn != FMI2_FALSE,
-        ) {
-            Ok(instance) => Box::into_raw(Box::new(instance)).cast(),
-            Err(_) => std::ptr::null_mut(), // Instance::new logged the reason
-        }
-    }));
-    result.unwrap_or(std::ptr::null_mut())
+    }
 }
 
-/// `fmi2FreeInstance`: frees the instance and its FMU states. NULL is ignored.
+/// A failure whose reason was logged.
+struct Logged;
+
+/// The body of [`fmi2Instantiate`]: `Err` once the reason is logged.
+///
+/// # Safety
+/// As [`fmi2Instantiate`].
+unsafe fn instantiate(
+    instance_name: Fmi2String,
+    fmu_type: std::ffi::c_int,
+    fmu_guid: Fmi2String,
+    resource_location: Fmi2String,
+    logger: Logger,
+    logging_on: Fmi2Boolean,
+) -> Result<Instance, Logged> {
+    let fail = |logger: &Logger, m: String| {
+        logger.log(
+            Fmi2Status::Error,
+            "logStatusError",
+            &format!("fmi2Instantiate: {m}"),
+        );
+        Logged
+    };
+    // SAFETY (the three str_arg calls): NULL or NUL-terminated strings, by the caller's
+    // contract.
+    let name = match unsafe { str_arg(instance_name, "instanceName") } {
+        Ok(n) if !n.is_empty() => n,
+        Ok(_) => return Err(fail(&logger, "instanceName is empty".into())),
+        Err(m) => return Err(fail(&logger, m)),
+    };
+    if fmu_type != FMI2_CO_SIMULATION {
+        return Err(fail(
+            &logger,
+            format!(
+                "fmuType {fmu_type} is not fmi2CoSimulation ({FMI2_CO_SIMULATION}): this FMU \
+                 supports co-simulation only"
+            ),
+        ));
+    }
+    let guid = unsafe { str_arg(fmu_guid, "fmuGUID") }.map_err(|m| fail(&logger, m))?;
+    let location = unsafe { str_arg(resource_location, "fmuResourceLocation") }
+        .map_err(|m| fail(&logger, m))?;
+    let dir =
+        resource_path(location).map_err(|m| fail(&logger, format!("fmuResourceLocation {m}")))?;
+    let event = |m: String| {
+        logger.log(
+            Fmi2Status::Ok,
+            "logEvents",
+            &format!("fmi2Instantiate: {m}"),
+        )
+    };
+    event(format!(
+        "resource location {location} resolves to {}",
+        dir.display()
+    ));
+    let source = ModelSource::from_resources(&dir).map_err(|m| fail(&logger, m))?;
+    event(format!(
+        "read the model file {} ({} bytes)",
+        source.file_name,
+        source.text.len()
+    ));
+    let kind = super::kind_of(&source);
+    // Instance::of_kind logs its failures and the time of the build (section analysis)
+    Instance::of_kind(
+        name,
+        Some(guid),
+        source,
+        kind,
+        logger,
+        logging_on != FMI2_FALSE,
+    )
+    .map_err(|_| Logged)
+}
+
+/// `fmi2FreeInstance`: frees the instance and its FMU states. NULL, an already freed or a
+/// made-up component is ignored.
 ///
 /// # Safety
 /// See the module documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    if c.is_null() {
-        return;
+    {
+        let mut live = live();
+        match live.iter().position(|&p| p == c as usize) {
+            Some(k) => {
+                live.swap_remove(k);
+            }
+            None => return,
+        }
     }
     // SAFETY: a component from fmi2Instantiate, freed once, by the caller's contract.
     let instance = unsafe { Box::from_raw(c as *mut Instance) };
-    let _ = catch_unwind(AssertUnwindSafe(move || drop(instance)));
+    // a panic while dropping has no instance left to log through: it is only kept quiet
+    let _ = catch(move || drop(instance));
 }
 
 /// `fmi2SetDebugLogging`.

@@ -9,7 +9,7 @@
 //! - a computation that fails where the standard gives no way back (a model rebuild with bad
 //!   parameters) returns `fmi2Error` and puts the instance into the *error* state (left by
 //!   fmi2SetFMUstate or fmi2Reset);
-//! - a step that cannot be computed (no convergence, non-finite inputs) returns
+//! - a step that cannot be computed (no convergence) returns
 //!   `fmi2Discard`: the instance is in *stepFailed* with the state of the step's start;
 //! - a panic is caught: `fmi2Fatal`, and the instance is poisoned (every later call but
 //!   fmi2FreeInstance returns `fmi2Fatal`); the host process survives.
@@ -21,8 +21,8 @@ use crate::model::{self, Model};
 use crate::variables::{self, Causality, Role, Variability, VariableTable};
 use nalgebra::DMatrix;
 use std::collections::HashMap;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Log categories: the standard's names, then the solver's own. `(name, description)`.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
@@ -374,8 +374,23 @@ pub struct Instance {
     outputs_stale: bool,
     logger: Logger,
     logging_on_at_start: bool,
+    /// This instance's FMU states by handle ([`new_state_handle`]).
     states: HashMap<u64, Vec<u8>>,
-    next_state: u64,
+}
+
+/// The most sub-steps of `solver.dt` one fmi2DoStep may ask for: 2^53, beyond which
+/// ⌈h/dt⌉ is no longer an exact integer in f64 (and its conversion to a count saturates).
+const MAX_SUB_STEPS: f64 = 9_007_199_254_740_992.0;
+
+/// The next FMU state handle of the process.
+static NEXT_STATE_HANDLE: AtomicU64 = AtomicU64::new(1);
+
+/// A handle no other FMU state of any instance in the process has had or will have (FMI
+/// 2.0.2 §2.1.8: an `fmi2FMUstate` is an opaque pointer that only the FMU which made it can
+/// interpret). Handles are never reused, so a freed or another instance's handle is found
+/// in no instance's table but its own and is refused with fmi2Error, never misread.
+fn new_state_handle() -> u64 {
+    NEXT_STATE_HANDLE.fetch_add(1, Ordering::Relaxed)
 }
 
 impl Instance {
@@ -413,7 +428,9 @@ impl Instance {
         if name.is_empty() {
             return Err(fail("the instance name is empty".into()));
         }
+        let clock = std::time::Instant::now();
         let (simulation, table) = kind.open(&source).map_err(fail)?;
+        let build_ms = clock.elapsed().as_secs_f64() * 1e3;
         let table_guid = table.guid();
         if let Some(g) = guid {
             if g != table_guid {
@@ -449,13 +466,13 @@ impl Instance {
             logger,
             logging_on_at_start: logging_on,
             states: HashMap::new(),
-            next_state: 1,
         };
         instance.log(
             Fmi2Status::Ok,
             "logEvents",
             &format!(
-                "instantiated {} ({} inputs, {} outputs, {} parameters)",
+                "instantiated {} ({} inputs, {} outputs, {} parameters); model file checked \
+                 and built in {build_ms:.1} ms (section analysis included)",
                 instance.table.model_name,
                 instance.table.inputs,
                 instance.table.outputs,
@@ -522,7 +539,7 @@ impl Instance {
             );
             return Fmi2Status::Error;
         }
-        match catch_unwind(AssertUnwindSafe(|| body(self))) {
+        match super::panic::catch(|| body(self)) {
             Ok(Ok(status)) => status,
             Ok(Err(Fault::Rejected(m))) => {
                 self.log(Fmi2Status::Error, "logStatusError", &format!("{name}: {m}"));
@@ -541,21 +558,21 @@ impl Instance {
                 );
                 Fmi2Status::Discard
             }
-            Err(payload) => {
-                self.phase = Phase::Fatal;
-                let what = payload
-                    .downcast_ref::<&str>()
-                    .map(|s| s.to_string())
-                    .or_else(|| payload.downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "unknown panic".to_string());
-                self.log(
-                    Fmi2Status::Fatal,
-                    "logStatusFatal",
-                    &format!("{name}: internal error (panic: {what}); the instance is unusable"),
-                );
-                Fmi2Status::Fatal
-            }
+            Err(panic) => self.poison(name, &panic),
         }
+    }
+
+    /// After a panic under `func` (message `panic`): the instance is in the *fatal* state
+    /// for good (FMI 2.0.2 §2.1.3: after fmi2Fatal only fmi2FreeInstance may be called),
+    /// and the importer's logger gets the message.
+    pub fn poison(&mut self, func: &str, panic: &str) -> Fmi2Status {
+        self.phase = Phase::Fatal;
+        self.log(
+            Fmi2Status::Fatal,
+            "logStatusFatal",
+            &format!("{func}: internal error (panic: {panic}); the instance is unusable"),
+        );
+        Fmi2Status::Fatal
     }
 
     /// fmi2SetDebugLogging: `categories` empty means all.
@@ -736,12 +753,6 @@ impl Instance {
         if !self.outputs_stale {
             return Ok(());
         }
-        if let Some((i, v)) = self.inputs.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(Fault::Rejected(format!(
-                "input `{}` is {v}: the outputs cannot be computed",
-                self.table.variables[i].name
-            )));
-        }
         self.sim.update_outputs().map_err(|e| {
             Fault::Rejected(format!(
                 "the outputs under the current inputs cannot be computed: {e}"
@@ -831,6 +842,11 @@ impl Instance {
 
     /// fmi2SetReal: inputs at any allowed time; fixed parameters before the end of
     /// initialization; tunable parameters also between steps; never outputs.
+    ///
+    /// Every value must be finite, and a parameter's within its declared min/max (exclusive
+    /// where the description says so): FMI 2.0.2 §2.1.3 requires fmi2Error for illegal
+    /// arguments, and §2.2.7 makes min/max the region the FMU is designed for. A refused
+    /// call sets nothing (the whole array is checked first) and logs the variable's name.
     pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Fmi2Status {
         self.guarded(Func::Set("fmi2SetReal"), |s| {
             if vr.len() != values.len() {
@@ -855,19 +871,12 @@ impl Instance {
                                 var.name
                             )));
                         }
-                        if !v.is_finite()
-                            || var.min.is_some_and(|m| v < m)
-                            || var.max.is_some_and(|m| v > m)
-                        {
-                            return Err(Fault::Rejected(format!(
-                                "`{}` = {v} is outside its range [{}, {}]",
-                                var.name,
-                                var.min.map_or("-inf".into(), |m| m.to_string()),
-                                var.max.map_or("inf".into(), |m| m.to_string())
-                            )));
-                        }
+                        var.check_value(v)
+                            .map_err(|m| Fault::Rejected(format!("{m}; nothing was set")))?;
                     }
-                    Role::Input(_) => {}
+                    Role::Input(_) => var
+                        .check_value(v)
+                        .map_err(|m| Fault::Rejected(format!("{m}; nothing was set")))?,
                 }
             }
             for (&r, &v) in vr.iter().zip(values) {
@@ -913,6 +922,10 @@ impl Instance {
     }
 
     /// fmi2DoStep: from `tc` (the current time) to `tc + h`, inputs held.
+    ///
+    /// FMI 2.0.2 §4.2.2: `communicationStepSize` must be > 0; a step that cannot advance
+    /// the time (h not finite, or `tc + h == tc` in floating point, e.g. t = 1e16 and
+    /// h = 1e-4) is an illegal argument: fmi2Error, instance unchanged.
     pub fn do_step(&mut self, tc: f64, h: f64) -> Fmi2Status {
         self.guarded(Func::DoStep, |s| {
             s.log_call(|| {
@@ -921,6 +934,20 @@ impl Instance {
             if !(h > 0.0 && h.is_finite()) {
                 return Err(Fault::Rejected(format!(
                     "communicationStepSize must be > 0 and finite, got {h}"
+                )));
+            }
+            if h / s.sim.dt() > MAX_SUB_STEPS {
+                return Err(Fault::Rejected(format!(
+                    "communicationStepSize {h} is more than 2^53 internal steps of dt = {}: \
+                     the sub-steps cannot even be counted",
+                    s.sim.dt()
+                )));
+            }
+            if tc + h == tc {
+                return Err(Fault::Rejected(format!(
+                    "communicationStepSize {h} is below the resolution of the time \
+                     {tc}: currentCommunicationPoint + communicationStepSize equals \
+                     currentCommunicationPoint in floating point, so time would not advance"
                 )));
             }
             let eps = 1e-9 * s.time.abs().max(1.0);
@@ -943,15 +970,6 @@ impl Instance {
             s.apply_tunables(&pending).map_err(|e| {
                 Fault::Rejected(format!("a tunable parameter cannot be applied: {e}"))
             })?;
-            if let Some((i, v)) = s.inputs.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                s.phase = Phase::StepFailed;
-                s.last_step = Fmi2Status::Discard;
-                s.last_successful_time = s.time;
-                return Err(Fault::Discard(format!(
-                    "input `{}` is {v}: step not computed; state kept at t = {}",
-                    s.table.variables[i].name, s.time
-                )));
-            }
             let clock = std::time::Instant::now();
             let steps_before = s.sim.steps_taken();
             match s.sim.advance(h) {
@@ -1130,25 +1148,66 @@ impl Instance {
         )
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Outcome {
-        let s = state::decode(&self.guid, bytes).map_err(Fault::Rejected)?;
-        let phase = Phase::from_code(s.phase)
-            .ok_or_else(|| Fault::Rejected(format!("invalid phase code {}", s.phase)))?;
+    /// Checks everything of a decoded FMU state that this layer reads: the phase and step
+    /// status codes, the numbers of inputs and parameters, finite times in order, finite
+    /// inputs and parameters within their ranges. The simulation's own bytes are checked
+    /// when they are restored. Returns the phase and the last step's status.
+    fn check_snapshot(&self, s: &Snapshot) -> Outcome<(Phase, Fmi2Status)> {
+        let bad = |m: String| Fault::Rejected(format!("invalid FMU state: {m}"));
+        let phase =
+            Phase::from_code(s.phase).ok_or_else(|| bad(format!("phase code {}", s.phase)))?;
+        let last_step = match s.last_step_status {
+            0 => Fmi2Status::Ok,
+            1 => Fmi2Status::Warning,
+            2 => Fmi2Status::Discard,
+            c => return Err(bad(format!("step status code {c}"))),
+        };
         let n_params = self.table.parameters.len();
         if s.inputs.len() != self.table.inputs
             || s.parameters.len() != n_params
             || s.built_parameters.len() != n_params
         {
-            return Err(Fault::Rejected(
-                "the FMU state has other numbers of inputs or parameters".into(),
-            ));
+            return Err(bad(format!(
+                "{} inputs and {}/{} parameters, this FMU has {} and {n_params}",
+                s.inputs.len(),
+                s.parameters.len(),
+                s.built_parameters.len(),
+                self.table.inputs
+            )));
         }
-        let last_step = match s.last_step_status {
-            0 => Fmi2Status::Ok,
-            1 => Fmi2Status::Warning,
-            2 => Fmi2Status::Discard,
-            c => return Err(Fault::Rejected(format!("invalid step status code {c}"))),
-        };
+        let times = [s.start_time, s.time, s.last_successful_time];
+        if !times.iter().all(|t| t.is_finite()) || s.stop_time.is_some_and(|t| !t.is_finite()) {
+            return Err(bad(format!(
+                "non-finite time (start {}, time {}, last successful {}, stop {:?})",
+                s.start_time, s.time, s.last_successful_time, s.stop_time
+            )));
+        }
+        if s.time < s.start_time || s.last_successful_time > s.time {
+            return Err(bad(format!(
+                "times out of order (start {}, time {}, last successful {})",
+                s.start_time, s.time, s.last_successful_time
+            )));
+        }
+        for (i, &v) in s.inputs.iter().enumerate() {
+            self.table.variables[i].check_value(v).map_err(bad)?;
+        }
+        let first = self.table.inputs + self.table.outputs;
+        for values in [&s.parameters, &s.built_parameters] {
+            for (i, &v) in values.iter().enumerate() {
+                let var = self
+                    .table
+                    .variables
+                    .get(first + i)
+                    .ok_or_else(|| bad(format!("parameter {i} has no variable")))?;
+                var.check_value(v).map_err(bad)?;
+            }
+        }
+        Ok((phase, last_step))
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Outcome {
+        let s = state::decode(&self.guid, bytes).map_err(Fault::Rejected)?;
+        let (phase, last_step) = self.check_snapshot(&s)?;
         if !self.fixed_equal(&s.built_parameters, &self.built_params) {
             self.rebuild(&s.built_parameters).map_err(Fault::Failed)?;
         }
@@ -1196,8 +1255,7 @@ impl Instance {
             }
             let bytes = s.snapshot();
             if *id == 0 {
-                *id = s.next_state;
-                s.next_state += 1;
+                *id = new_state_handle();
             }
             s.states.insert(*id, bytes);
             s.log(
@@ -1260,11 +1318,8 @@ impl Instance {
     pub fn deserialize(&mut self, bytes: &[u8], id: &mut u64) -> Fmi2Status {
         self.guarded(Func::FmuState("fmi2DeSerializeFMUstate"), |s| {
             let snap = state::decode(&s.guid, bytes).map_err(Fault::Rejected)?;
-            if Phase::from_code(snap.phase).is_none() {
-                return Err(Fault::Rejected("invalid phase code".into()));
-            }
-            *id = s.next_state;
-            s.next_state += 1;
+            s.check_snapshot(&snap)?;
+            *id = new_state_handle();
             s.states.insert(*id, bytes.to_vec());
             Ok(Fmi2Status::Ok)
         })

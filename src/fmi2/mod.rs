@@ -1,6 +1,6 @@
 //! The FMI 2.0 Co-Simulation interface: C types (`ffi`), the 34 exported functions
 //! (`functions`), the instance with its state machine and logger (`instance`), FMU states
-//! (`state`), resource URIs (`uri`) and the interface to the simulation (`model`), with its
+//! (`state`), panics caught at the C boundary (`panic`), resource URIs (`uri`) and the interface to the simulation (`model`), with its
 //! two kinds of model file: the beam (`simulation`) and the PID controller (`controller`).
 //!
 //! The exported functions only translate between C and [`Instance`]; physics modules never
@@ -11,6 +11,7 @@ pub mod ffi;
 pub mod functions;
 pub mod instance;
 pub mod model;
+pub mod panic;
 pub mod simulation;
 pub mod state;
 pub mod uri;

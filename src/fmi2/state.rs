@@ -14,8 +14,12 @@
 //!           built parameters (u32 n + n f64), outputs-stale flag u8,
 //!           simulation state (u64 n + n bytes)
 //! ```
-//! Decoding checks every length against the bytes left before reading, so garbage or a
-//! truncated blob gives an error, never a crash or a huge allocation.
+//! Decoding checks every length against the bytes left before reading (checked
+//! arithmetic), and every flag byte is 0 or 1, so garbage or a truncated blob gives an
+//! error, never a crash or a huge allocation. What the values mean (phase and status codes,
+//! the numbers of inputs and parameters, finite times in order, values in range) is checked
+//! by the instance at fmi2DeSerializeFMUstate, before the blob gets a handle; the
+//! simulation's own bytes when they are restored.
 
 use crate::variables::fnv1a64;
 
@@ -129,18 +133,14 @@ pub fn decode(guid: &str, bytes: &[u8]) -> Result<Snapshot, String> {
     let phase = r.u8()?;
     let time = r.f64()?;
     let start_time = r.f64()?;
-    let has_stop = r.u8()?;
+    let has_stop = r.flag()?;
     let stop = r.f64()?;
     let last_successful_time = r.f64()?;
     let last_step_status = r.u8()?;
     let inputs = r.f64s()?;
     let parameters = r.f64s()?;
     let built_parameters = r.f64s()?;
-    let outputs_stale = match r.u8()? {
-        0 => false,
-        1 => true,
-        _ => return Err("serialized FMU state has an invalid flag".into()),
-    };
+    let outputs_stale = r.flag()?;
     let n = r.u64()?;
     let simulation = r.take(usize::try_from(n).map_err(|_| "length overflow")?)?;
     if r.at != content.len() {
@@ -150,7 +150,7 @@ pub fn decode(guid: &str, bytes: &[u8]) -> Result<Snapshot, String> {
         phase,
         time,
         start_time,
-        stop_time: (has_stop != 0).then_some(stop),
+        stop_time: has_stop.then_some(stop),
         last_successful_time,
         last_step_status,
         inputs,
@@ -180,6 +180,14 @@ impl<'a> Reader<'a> {
     }
     fn u8(&mut self) -> Result<u8, String> {
         Ok(self.take(1)?[0])
+    }
+    /// A boolean byte: 0 or 1, anything else is corruption.
+    fn flag(&mut self) -> Result<bool, String> {
+        match self.u8()? {
+            0 => Ok(false),
+            1 => Ok(true),
+            b => Err(format!("serialized FMU state has an invalid flag byte {b}")),
+        }
     }
     fn u32(&mut self) -> Result<u32, String> {
         let b = self.take(4)?;

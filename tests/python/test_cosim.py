@@ -85,8 +85,11 @@ def test_a_discarded_step_is_rolled_back(fmus):
     try:
         states = loop.save()
         good = loop.beam.get("tip.F[3]")
-        loop.beam.set("tip.F[3]", float("nan"))
-        assert loop.step(0.0, 1e-4) is False, "NaN input: fmi2Discard"
+        with pytest.raises(coupled.FMICallException):
+            loop.beam.set("tip.F[3]", float("nan"))  # fmi2Error: NaN is refused
+        assert loop.beam.get("tip.F[3]") == good, "not applied"
+        loop.beam.set("tip.F[3]", 1e30)  # far beyond what the beam carries
+        assert loop.step(0.0, 1e-4) is False, "fmi2Discard"
         loop.restore(states)
         assert loop.beam.get("tip.F[3]") == good, "inputs restored with the state"
         assert loop.step(0.0, 1e-4) is True

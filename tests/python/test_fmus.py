@@ -216,11 +216,17 @@ def test_serialized_state_continues_in_a_second_instance(test_fmu, tmp_path):
     b.freeInstance()
 
 
-def test_nan_input_discards(test_fmu, tmp_path):
+def test_nan_input_is_refused_and_a_failed_step_discards(test_fmu, tmp_path):
     md, s = slave(test_fmu, tmp_path, "nan")
     f1, = refs(md, ["tip.F[1]"])
     s.doStep(0.0, 0.1)
-    s.setReal([f1], [math.nan])
+    before = s.getReal([f1])
+    for bad in (math.nan, math.inf, -math.inf):
+        with pytest.raises(FMICallException) as e:
+            s.setReal([f1], [bad])
+        assert "status 3" in str(e.value)  # fmi2Error
+        assert s.getReal([f1]) == before, "not applied"
+    s.setReal([f1], [1e30])  # far beyond what the beam carries: no equilibrium
     with pytest.raises(FMICallException) as e:
         s.doStep(0.1, 0.1)
     assert "status 2" in str(e.value)
