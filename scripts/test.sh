@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: formatting and lints, every Rust test (unit, integration, doc), then
 # the FMU compliance tests: release build, packaging of every shipped FMU, pytest (tests/python)
-# through .venv (fmpy validate, fmutool -check, symbols, libraries, simulations).
+# through .venv (fmpy validate, fmutool -check, symbols, libraries, simulations), and the
+# short form of scripts/leaks.sh (RSS over 200 FMU life cycles, valgrind memcheck).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 echo "== cargo fmt --check"
@@ -16,3 +17,5 @@ echo "== package the FMUs"
 bash scripts/package.sh
 echo "== pytest tests/python"
 .venv/bin/python -m pytest tests/python -q
+echo "== leaks and lifetime (short form: 200 cycles, valgrind 2 cycles)"
+bash scripts/leaks.sh 200 2
