@@ -22,6 +22,7 @@
 use super::material::Material;
 use super::mesh::{Mesh, MeshError};
 use super::operators::{d_times_h, gamma_eps, gamma_h, h_times, l_times, MAX_DOFS};
+use super::shape::MAX_NODES;
 use super::warping::{EnergyAssembly, WarpingSolver};
 use nalgebra::{DMatrix, Matrix2, Matrix4, Matrix6, SMatrix};
 use std::fmt;
@@ -136,6 +137,7 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
     let mut assembly = EnergyAssembly::new(
         &mesh.nodes,
         mesh.elements.iter().map(|e| e.nodes.as_slice()),
+        warping_decoupled(&d),
     );
     let mut d_he = DMatrix::<f64>::zeros(n, 4);
     let mut d_ee = Matrix4::<f64>::zeros();
@@ -151,6 +153,9 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
         for row in ke.iter_mut().take(nd) {
             row[..nd].fill(0.0);
         }
+        let mut d_he_e = [[0.0; 4]; MAX_DOFS];
+        // ∫N, ∫N x2, ∫N x3 of each node
+        let mut n_moments = [[0.0; 3]; MAX_NODES];
         let rho = materials[el.material].density;
         for &(xi, eta, w) in el.kind.quadrature() {
             let p = el.kind.map(&xy, xi, eta);
@@ -163,22 +168,28 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
                 for j in i..nd {
                     ke[i][j] += wd * cols[i].dot(|r| dcols[j][r]);
                 }
-                for c in 0..4 {
-                    d_he[(dofs[i], c)] += wd * cols[i].dot(|r| dge[(r, c)]);
+                for (c, v) in d_he_e[i].iter_mut().enumerate() {
+                    *v += wd * cols[i].dot(|r| dge[(r, c)]);
                 }
             }
             d_ee += ge.transpose() * dge * wd;
             mass.add(p.x, rho * wd, wd);
-            for (k, &node) in el.nodes.iter().enumerate() {
+            for (k, m) in n_moments.iter_mut().take(nn).enumerate() {
                 let nw = p.n[k] * wd;
-                h_psi[(3 * node, 0)] += nw;
-                h_psi[(3 * node + 1, 1)] += nw;
-                h_psi[(3 * node + 2, 2)] += nw;
-                h_psi[(3 * node + 1, 3)] -= nw * p.x[1];
-                h_psi[(3 * node + 2, 3)] += nw * p.x[0];
+                m[0] += nw;
+                m[1] += nw * p.x[0];
+                m[2] += nw * p.x[1];
             }
         }
-        assembly.add_upper(&dofs, &ke);
+        scatter4(&dofs, &d_he_e, &mut d_he);
+        for (&node, m) in el.nodes.iter().zip(&n_moments) {
+            h_psi[(3 * node, 0)] += m[0];
+            h_psi[(3 * node + 1, 1)] += m[0];
+            h_psi[(3 * node + 2, 2)] += m[0];
+            h_psi[(3 * node + 1, 3)] -= m[2];
+            h_psi[(3 * node + 2, 3)] += m[1];
+        }
+        assembly.add_upper(&el.nodes, &ke);
     }
     let mut psi = DMatrix::<f64>::zeros(n, 4);
     for (k, x) in mesh.nodes.iter().enumerate() {
@@ -247,6 +258,24 @@ pub(super) fn element_dofs(nodes: &[usize], dofs: &mut Vec<usize>) {
     dofs.extend(nodes.iter().flat_map(|&n| [3 * n, 3 * n + 1, 3 * n + 2]));
 }
 
+/// Adds element rows `local` (element dofs × 4) into the rows `dofs` of `global`.
+fn scatter4(dofs: &[usize], local: &[[f64; 4]], global: &mut DMatrix<f64>) {
+    for (&g, row) in dofs.iter().zip(local) {
+        for (c, &v) in row.iter().enumerate() {
+            global[(g, c)] += v;
+        }
+    }
+}
+
+/// Whether no element's D couples the strains of the antiplane warping w1 (2ε12, 2ε13) with
+/// those of the in-plane warping (ε22, 2ε23, ε33), as for isotropic materials and
+/// orthotropic ones with a material axis along x1: then every w1–(w2, w3) entry of E is an
+/// exact zero.
+fn warping_decoupled(d: &[Matrix6<f64>]) -> bool {
+    d.iter()
+        .all(|de| (1..3).all(|r| (3..6).all(|c| de[(r, c)] == 0.0 && de[(c, r)] == 0.0)))
+}
+
 fn to4(m: &DMatrix<f64>) -> Matrix4<f64> {
     Matrix4::from_fn(|i, j| m[(i, j)])
 }
@@ -283,6 +312,9 @@ fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> Firs
                 *v = v0[(g, c)];
             }
         }
+        let mut dhl_v0 = [[0.0; 4]; MAX_DOFS];
+        let mut dhlt_v0 = [[0.0; 4]; MAX_DOFS];
+        let mut dle = [[0.0; 4]; MAX_DOFS];
         for &(xi, eta, w) in el.kind.quadrature() {
             let p = el.kind.map(&xy, xi, eta);
             let wd = w * p.det;
@@ -292,18 +324,21 @@ fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> Firs
             let d_l_v0 = de * l_v0;
             let d_bh_v0 = de * bh_v0;
             let dge = de * gamma_eps(p.x);
-            for (i, &g) in dofs.iter().enumerate() {
+            for i in 0..nd {
                 let (k, comp) = (i / 3, i % 3);
                 let nk = p.n[k] * wd;
                 for c in 0..4 {
                     // (Γh S)ᵀ D Γl S V0, (Γl S)ᵀ D Γh S V0 and (Γl S)ᵀ D Γε
-                    out.dhl_v0[(g, c)] += wd * cols[i].dot(|r| d_l_v0[(r, c)]);
-                    out.dhlt_v0[(g, c)] += nk * d_bh_v0[(comp, c)];
-                    out.dle[(g, c)] += nk * dge[(comp, c)];
+                    dhl_v0[i][c] += wd * cols[i].dot(|r| d_l_v0[(r, c)]);
+                    dhlt_v0[i][c] += nk * d_bh_v0[(comp, c)];
+                    dle[i][c] += nk * dge[(comp, c)];
                 }
             }
             out.v0_dll_v0 += l_v0.transpose() * d_l_v0 * wd;
         }
+        scatter4(&dofs, &dhl_v0[..nd], &mut out.dhl_v0);
+        scatter4(&dofs, &dhlt_v0[..nd], &mut out.dhlt_v0);
+        scatter4(&dofs, &dle[..nd], &mut out.dle);
     }
     out
 }

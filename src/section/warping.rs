@@ -13,12 +13,14 @@
 
 use super::operators::MAX_DOFS;
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::perm::PermRef;
+use faer::sparse::linalg::amd;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
     SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Conj, Mat, Par, Side};
 use nalgebra::{DMatrix, Matrix4};
 
@@ -42,14 +44,19 @@ pub struct WarpingSolver {
     gram_inv: Matrix4<f64>,
 }
 
-/// Assembles the lower triangle of E over the free dofs directly into its compressed-column
-/// pattern (computed once from the mesh's node adjacency).
+/// Accumulates E over the free dofs as 3×3 node blocks, one per pair of nodes that share an
+/// element (the node adjacency, computed once from the mesh), and turns them into the
+/// compressed-column lower triangle for the factorization.
 pub struct EnergyAssembly {
     free: Vec<usize>,
     n_free: usize,
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
-    values: Vec<f64>,
+    /// Whether E couples no antiplane warping w1 with in-plane warping (w2, w3).
+    decoupled: bool,
+    /// The neighbours m ≥ a of node a (sorted, a itself first) are `nbr[nbr_ptr[a]..nbr_ptr[a + 1]]`.
+    nbr_ptr: Vec<usize>,
+    nbr: Vec<usize>,
+    /// The block E[3a..3a+3, 3m..3m+3] of each (a, m) of `nbr`.
+    blocks: Vec<[[f64; 3]; 3]>,
 }
 
 /// The four dofs pinned to remove the rigid modes: all of node `a`, and at node `b` (the
@@ -72,9 +79,20 @@ fn pinned_dofs(nodes: &[[f64; 2]]) -> [usize; 4] {
     [3 * a, 3 * a + 1, 3 * a + 2, dof_b]
 }
 
+/// Whether dof components `i` and `j` of a node (0: w1; 1, 2: w2, w3) can couple in E.
+fn coupled(decoupled: bool, i: usize, j: usize) -> bool {
+    !decoupled || (i == 0) == (j == 0)
+}
+
 impl EnergyAssembly {
     /// Prepares the assembly for a mesh with these node coordinates and element node lists.
-    pub fn new<'a>(nodes: &[[f64; 2]], elements: impl Iterator<Item = &'a [usize]>) -> Self {
+    /// With `decoupled`, the w1–(w2, w3) entries of E are known to vanish and are left out, so
+    /// that E factors as two independent blocks (a third of the flops of the coupled matrix).
+    pub fn new<'a>(
+        nodes: &[[f64; 2]],
+        elements: impl Iterator<Item = &'a [usize]>,
+        decoupled: bool,
+    ) -> Self {
         let n = 3 * nodes.len();
         let pinned = pinned_dofs(nodes);
         let mut free = vec![0; n];
@@ -87,67 +105,124 @@ impl EnergyAssembly {
                 next += 1;
             }
         }
-        // node adjacency (including the node itself), sorted
+        // upper node adjacency (including the node itself), sorted
         let mut adjacency: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
         for el in elements {
             for &a in el {
-                adjacency[a].extend_from_slice(el);
+                adjacency[a].extend(el.iter().filter(|&&m| m >= a));
             }
         }
+        let mut nbr_ptr = Vec::with_capacity(nodes.len() + 1);
+        let mut nbr = Vec::new();
+        nbr_ptr.push(0);
         for list in &mut adjacency {
             list.sort_unstable();
             list.dedup();
+            nbr.extend_from_slice(list);
+            nbr_ptr.push(nbr.len());
         }
-        // column fc = free(3a + i) holds the free rows ≥ fc among the neighbours' dofs; the
-        // free numbering is increasing in the global dof, so the rows come out sorted
-        let mut col_ptr = Vec::with_capacity(next + 1);
+        let blocks = vec![[[0.0; 3]; 3]; nbr.len()];
+        EnergyAssembly {
+            free,
+            n_free: next,
+            decoupled,
+            nbr_ptr,
+            nbr,
+            blocks,
+        }
+    }
+
+    /// Adds an element matrix over the element nodes `el`, given by its upper triangle
+    /// `ke[i][j]`, j ≥ i (element-local dof indices, three a node).
+    pub fn add_upper(&mut self, el: &[usize], ke: &[[f64; MAX_DOFS]; MAX_DOFS]) {
+        for (p, &a) in el.iter().enumerate() {
+            for (q, &b) in el.iter().enumerate().skip(p) {
+                let (lo, hi) = (a.min(b), a.max(b));
+                let list = &self.nbr[self.nbr_ptr[lo]..self.nbr_ptr[lo + 1]];
+                let Ok(k) = list.binary_search(&hi) else {
+                    continue;
+                };
+                let block = &mut self.blocks[self.nbr_ptr[lo] + k];
+                for i in 0..3 {
+                    for j in 0..3 {
+                        // entry (3p + i, 3q + j) of ke, from the upper triangle
+                        let v = if p == q && j < i {
+                            ke[3 * p + j][3 * p + i]
+                        } else {
+                            ke[3 * p + i][3 * q + j]
+                        };
+                        if a <= b {
+                            block[i][j] += v;
+                        } else {
+                            block[j][i] += v;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The lower triangle of E over the free dofs, in compressed columns. The free numbering
+    /// increases with the global dof, so each column's rows come out sorted.
+    fn lower_triangle(&self) -> SparseColMat<usize, f64> {
+        let mut col_ptr = Vec::with_capacity(self.n_free + 1);
         let mut row_idx = Vec::new();
+        let mut values = Vec::new();
         col_ptr.push(0);
-        for (g, &fc) in free.iter().enumerate() {
+        for (g, &fc) in self.free.iter().enumerate() {
             if fc == usize::MAX {
                 continue;
             }
-            for &m in &adjacency[g / 3] {
-                for b in 0..3 {
-                    let fr = free[3 * m + b];
-                    if fr != usize::MAX && fr >= fc {
+            let (a, i) = (g / 3, g % 3);
+            for k in self.nbr_ptr[a]..self.nbr_ptr[a + 1] {
+                let m = self.nbr[k];
+                for j in 0..3 {
+                    let fr = self.free[3 * m + j];
+                    if fr != usize::MAX && fr >= fc && coupled(self.decoupled, i, j) {
                         row_idx.push(fr);
+                        values.push(self.blocks[k][i][j]);
                     }
                 }
             }
             col_ptr.push(row_idx.len());
         }
-        let values = vec![0.0; row_idx.len()];
-        EnergyAssembly {
-            free,
-            n_free: next,
-            col_ptr,
-            row_idx,
-            values,
-        }
+        let pattern =
+            SymbolicSparseColMat::new_checked(self.n_free, self.n_free, col_ptr, None, row_idx);
+        SparseColMat::new(pattern, values)
     }
 
-    /// Adds an element matrix over the global dofs `dofs`, given by its upper triangle
-    /// `ke[i][j]`, j ≥ i (element-local indices).
-    pub fn add_upper(&mut self, dofs: &[usize], ke: &[[f64; MAX_DOFS]; MAX_DOFS]) {
-        for (i, &gi) in dofs.iter().enumerate() {
-            let fi = self.free[gi];
-            if fi == usize::MAX {
-                continue;
-            }
-            for (j, &gj) in dofs.iter().enumerate().skip(i) {
-                let fj = self.free[gj];
-                if fj == usize::MAX {
-                    continue;
-                }
-                // lower triangle of the global matrix: row ≥ column
-                let (r, c) = if fi >= fj { (fi, fj) } else { (fj, fi) };
-                let col = &self.row_idx[self.col_ptr[c]..self.col_ptr[c + 1]];
-                if let Ok(k) = col.binary_search(&r) {
-                    self.values[self.col_ptr[c] + k] += ke[i][j];
-                }
-            }
-        }
+    /// The fill-reducing order of the free dofs (old index at each new position): the
+    /// approximate minimum degree order of the node graph (a ninth of the dof graph's
+    /// entries), each node's dofs kept together; decoupled, all w1 dofs come first, then
+    /// all (w2, w3), so that the two blocks of E factor apart.
+    fn dof_order(&self) -> Result<Vec<usize>, WarpingError> {
+        let n_nodes = self.nbr_ptr.len() - 1;
+        let graph =
+            SymbolicSparseColMatRef::new_checked(n_nodes, n_nodes, &self.nbr_ptr, None, &self.nbr);
+        let mut perm = vec![0; n_nodes];
+        let mut perm_inv = vec![0; n_nodes];
+        let mut scratch = MemBuffer::new(amd::order_scratch::<usize>(n_nodes, self.nbr.len()));
+        amd::order(
+            &mut perm,
+            &mut perm_inv,
+            graph,
+            amd::Control::default(),
+            MemStack::new(&mut scratch),
+        )
+        .map_err(|e| WarpingError(format!("ordering failed: {e:?}")))?;
+        let groups: &[&[usize]] = if self.decoupled {
+            &[&[0], &[1, 2]]
+        } else {
+            &[&[0, 1, 2]]
+        };
+        Ok(groups
+            .iter()
+            .flat_map(|comps| {
+                perm.iter()
+                    .flat_map(move |&a| comps.iter().map(move |&i| self.free[3 * a + i]))
+            })
+            .filter(|&f| f != usize::MAX)
+            .collect())
     }
 
     /// Factors the pinned system; `psi` and `h_psi` are the rigid modes and their H-products.
@@ -156,14 +231,12 @@ impl EnergyAssembly {
         psi: DMatrix<f64>,
         h_psi: DMatrix<f64>,
     ) -> Result<WarpingSolver, WarpingError> {
-        let pattern = SymbolicSparseColMat::new_checked(
-            self.n_free,
-            self.n_free,
-            self.col_ptr,
-            None,
-            self.row_idx,
-        );
-        let e = SparseColMat::<usize, f64>::new(pattern, self.values);
+        let e = self.lower_triangle();
+        let order = self.dof_order()?;
+        let mut inverse = vec![0; self.n_free];
+        for (new, &old) in order.iter().enumerate() {
+            inverse[old] = new;
+        }
         // The supernodal factorization is 3× faster than the simplicial one that faer's
         // automatic choice takes for small sections (measured: 192 Q8, 1.3 vs 3.6 ms), and as
         // fast for large ones.
@@ -171,9 +244,10 @@ impl EnergyAssembly {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
             ..Default::default()
         };
-        let symbolic =
-            factorize_symbolic_cholesky(e.symbolic(), Side::Lower, SymmetricOrdering::Amd, params)
-                .map_err(|e| WarpingError(format!("symbolic factorization failed: {e:?}")))?;
+        let ordering =
+            SymmetricOrdering::Custom(PermRef::new_checked(&order, &inverse, self.n_free));
+        let symbolic = factorize_symbolic_cholesky(e.symbolic(), Side::Lower, ordering, params)
+            .map_err(|e| WarpingError(format!("symbolic factorization failed: {e:?}")))?;
         let mut factor = vec![0.0; symbolic.len_val()];
         let mut scratch = MemBuffer::new(
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
