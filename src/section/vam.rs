@@ -23,7 +23,7 @@ use super::material::Material;
 use super::mesh::{Mesh, MeshError};
 use super::operators::{d_times_h, gamma_eps, gamma_h, h_times, l_times, MAX_DOFS};
 use super::shape::MAX_NODES;
-use super::warping::{EnergyAssembly, WarpingSolver};
+use super::warping::{tr_mul, EnergyAssembly, WarpingSolver};
 use nalgebra::{DMatrix, Matrix2, Matrix4, Matrix6, SMatrix};
 use std::fmt;
 
@@ -205,7 +205,7 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
 
     // --- classical: E V0 = −Dhε, A = Dεε + V0ᵀDhε
     let v0 = solver.solve(&(-&d_he));
-    let a = sym4(&(d_ee + to4(&(v0.transpose() * &d_he))));
+    let a = sym4(&(d_ee + to4(&tr_mul(&v0, &d_he))));
     let a_inv = a
         .try_inverse()
         .ok_or_else(|| SectionError::Solve("the classical stiffness is singular".into()))?;
@@ -213,9 +213,9 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
     // --- pass 2: products with Dhl, Dlε, Dll
     let first = first_order_terms(mesh, &d, &v0);
     let v1 = solve_first_order(&solver, &first);
-    let b = to4(&(v0.transpose() * &first.dhl_v0)) + to4(&(first.dle.transpose() * &v0));
+    let b = to4(&tr_mul(&v0, &first.dhl_v0)) + to4(&tr_mul(&first.dle, &v0));
     let c = sym4(
-        &(first.v0_dll_v0 + to4(&(v1.transpose() * (&first.dhl_v0 + &first.dhlt_v0 + &first.dle)))),
+        &(first.v0_dll_v0 + to4(&tr_mul(&v1, &(&first.dhl_v0 + &first.dhlt_v0 + &first.dle)))),
     );
 
     // --- Timoshenko transformation

@@ -9,7 +9,10 @@
 //!   2. E V = F̃ solved with four dofs pinned (F̃ ⊥ ker E, so the pins carry no reaction),
 //!   3. V ← V − Ψ (ΨᵀHΨ)⁻¹ (HΨ)ᵀ V (the unique solution satisfying the constraints).
 //!
-//! The pinned E is symmetric positive definite and factored once by faer's sparse Cholesky.
+//! The pinned E is symmetric positive definite and factored once by faer's sparse Cholesky,
+//! in the approximate minimum degree order of the node graph. Where no material couples the
+//! antiplane warping w1 with the in-plane (w2, w3) (isotropic materials, orthotropic ones with
+//! an axis along x1), E is block diagonal and its two blocks are factored apart.
 
 use super::operators::MAX_DOFS;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -269,7 +272,7 @@ impl EnergyAssembly {
                      elements joined at a single node"
                 ))
             })?;
-        let gram = psi.transpose() * &h_psi;
+        let gram = tr_mul(&psi, &h_psi);
         let gram = Matrix4::from_fn(|i, j| gram[(i, j)]);
         let gram_inv = gram
             .try_inverse()
@@ -290,8 +293,10 @@ impl WarpingSolver {
     /// Solves E V = F under the constraints Ψᵀ H V = 0 (F: dofs × k).
     pub fn solve(&self, f: &DMatrix<f64>) -> DMatrix<f64> {
         let k = f.ncols();
-        let gi = nalgebra::DMatrix::from_fn(4, 4, |i, j| self.gram_inv[(i, j)]);
-        let f = f - &self.h_psi * (&gi * (self.psi.transpose() * f));
+        let gi = DMatrix::from_fn(4, 4, |i, j| self.gram_inv[(i, j)]);
+        let mut f = f.clone();
+        let content = &gi * tr_mul(&self.psi, &f);
+        sub_mul(&mut f, &self.h_psi, &content);
         let mut rhs = Mat::<f64>::zeros(self.n_free, k);
         for (g, &fr) in self.free.iter().enumerate() {
             if fr != usize::MAX {
@@ -315,7 +320,22 @@ impl WarpingSolver {
                 }
             }
         }
-        let correction = &self.psi * (&gi * (self.h_psi.transpose() * &v));
-        v - correction
+        let correction = &gi * tr_mul(&self.h_psi, &v);
+        sub_mul(&mut v, &self.psi, &correction);
+        v
+    }
+}
+
+/// aᵀ b for tall matrices a, b (dofs × a few), as dot products of their columns.
+pub fn tr_mul(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(a.ncols(), b.ncols(), |i, j| a.column(i).dot(&b.column(j)))
+}
+
+/// a ← a − b m for tall matrices a, b and a small m, column by column.
+fn sub_mul(a: &mut DMatrix<f64>, b: &DMatrix<f64>, m: &DMatrix<f64>) {
+    for j in 0..a.ncols() {
+        for i in 0..b.ncols() {
+            a.column_mut(j).axpy(-m[(i, j)], &b.column(i), 1.0);
+        }
     }
 }
