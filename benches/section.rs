@@ -1,5 +1,6 @@
 //! Section-analysis timings (issue 2): the paper's 192-Q8 four-layer section and sections of
-//! about 20 000 elements. Goals: under 5 ms and under 0.5 s on one core.
+//! about 20 000 elements. Goals: under 3 ms for the 192-Q8 section and under 0.5 s for
+//! 20 000 Q8, on one core.
 //! Run: `cargo bench --bench section`.
 
 use beamfmu::section::generate::{self, Layer};
