@@ -319,11 +319,13 @@ fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> Firs
             let p = el.kind.map(&xy, xi, eta);
             let wd = w * p.det;
             let cols = gamma_h(&p, nn);
-            let l_v0 = l_times(&p, &v0e[..nd]); // Γl S V0
+            // Γl S V0 and Γε are zero below row 3, and Γl S picks rows 0..3 of what it
+            // multiplies: the products skip those zero rows and unused rows
+            let l_v0 = l_times(&p, &v0e[..nd]).fixed_rows::<3>(0).into_owned(); // Γl S V0
             let bh_v0 = h_times(&cols[..nd], &v0e[..nd]); // Γh S V0
-            let d_l_v0 = de * l_v0;
-            let d_bh_v0 = de * bh_v0;
-            let dge = de * gamma_eps(p.x);
+            let d_l_v0 = de.fixed_columns::<3>(0) * l_v0;
+            let d_bh_v0 = de.fixed_rows::<3>(0) * bh_v0;
+            let dge = de.fixed_view::<3, 3>(0, 0) * gamma_eps(p.x).fixed_rows::<3>(0);
             for i in 0..nd {
                 let (k, comp) = (i / 3, i % 3);
                 let nk = p.n[k] * wd;
@@ -334,7 +336,7 @@ fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> Firs
                     dle[i][c] += nk * dge[(comp, c)];
                 }
             }
-            out.v0_dll_v0 += l_v0.transpose() * d_l_v0 * wd;
+            out.v0_dll_v0 += l_v0.transpose() * d_l_v0.fixed_rows::<3>(0) * wd;
         }
         scatter4(&dofs, &dhl_v0[..nd], &mut out.dhl_v0);
         scatter4(&dofs, &dhlt_v0[..nd], &mut out.dhlt_v0);
