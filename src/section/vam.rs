@@ -162,8 +162,9 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
             let wd = w * p.det;
             let cols = gamma_h(&p, nn);
             let dcols = d_times_h(de, &cols[..nd]);
-            let ge = gamma_eps(p.x);
-            let dge = de * ge;
+            // Γε is zero below row 3: D Γε needs D's first three columns, Γεᵀ D Γε its 3×3 corner
+            let ge = gamma_eps(p.x).fixed_rows::<3>(0).into_owned();
+            let dge = de.fixed_columns::<3>(0) * ge;
             for i in 0..nd {
                 for j in i..nd {
                     ke[i][j] += wd * cols[i].dot(|r| dcols[j][r]);
@@ -172,7 +173,7 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
                     *v += wd * cols[i].dot(|r| dge[(r, c)]);
                 }
             }
-            d_ee += ge.transpose() * dge * wd;
+            d_ee += ge.transpose() * dge.fixed_rows::<3>(0) * wd;
             mass.add(p.x, rho * wd, wd);
             for (k, m) in n_moments.iter_mut().take(nn).enumerate() {
                 let nw = p.n[k] * wd;
