@@ -22,7 +22,8 @@
 use super::material::Material;
 use super::mesh::{Mesh, MeshError};
 use super::operators::{d_times_h, gamma_eps, gamma_h, h_times, l_times, MAX_DOFS};
-use super::warping::{EnergyAssembly, WarpingSolver};
+use super::shape::MAX_NODES;
+use super::warping::{tr_mul, EnergyAssembly, WarpingSolver};
 use nalgebra::{DMatrix, Matrix2, Matrix4, Matrix6, SMatrix};
 use std::fmt;
 
@@ -136,6 +137,7 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
     let mut assembly = EnergyAssembly::new(
         &mesh.nodes,
         mesh.elements.iter().map(|e| e.nodes.as_slice()),
+        warping_decoupled(&d),
     );
     let mut d_he = DMatrix::<f64>::zeros(n, 4);
     let mut d_ee = Matrix4::<f64>::zeros();
@@ -151,34 +153,44 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
         for row in ke.iter_mut().take(nd) {
             row[..nd].fill(0.0);
         }
+        let mut d_he_e = [[0.0; 4]; MAX_DOFS];
+        // ∫N, ∫N x2, ∫N x3 of each node
+        let mut n_moments = [[0.0; 3]; MAX_NODES];
         let rho = materials[el.material].density;
         for &(xi, eta, w) in el.kind.quadrature() {
             let p = el.kind.map(&xy, xi, eta);
             let wd = w * p.det;
             let cols = gamma_h(&p, nn);
             let dcols = d_times_h(de, &cols[..nd]);
-            let ge = gamma_eps(p.x);
-            let dge = de * ge;
+            // Γε is zero below row 3: D Γε needs D's first three columns, Γεᵀ D Γε its 3×3 corner
+            let ge = gamma_eps(p.x).fixed_rows::<3>(0).into_owned();
+            let dge = de.fixed_columns::<3>(0) * ge;
             for i in 0..nd {
                 for j in i..nd {
                     ke[i][j] += wd * cols[i].dot(|r| dcols[j][r]);
                 }
-                for c in 0..4 {
-                    d_he[(dofs[i], c)] += wd * cols[i].dot(|r| dge[(r, c)]);
+                for (c, v) in d_he_e[i].iter_mut().enumerate() {
+                    *v += wd * cols[i].dot(|r| dge[(r, c)]);
                 }
             }
-            d_ee += ge.transpose() * dge * wd;
+            d_ee += ge.transpose() * dge.fixed_rows::<3>(0) * wd;
             mass.add(p.x, rho * wd, wd);
-            for (k, &node) in el.nodes.iter().enumerate() {
+            for (k, m) in n_moments.iter_mut().take(nn).enumerate() {
                 let nw = p.n[k] * wd;
-                h_psi[(3 * node, 0)] += nw;
-                h_psi[(3 * node + 1, 1)] += nw;
-                h_psi[(3 * node + 2, 2)] += nw;
-                h_psi[(3 * node + 1, 3)] -= nw * p.x[1];
-                h_psi[(3 * node + 2, 3)] += nw * p.x[0];
+                m[0] += nw;
+                m[1] += nw * p.x[0];
+                m[2] += nw * p.x[1];
             }
         }
-        assembly.add_upper(&dofs, &ke);
+        scatter4(&dofs, &d_he_e, &mut d_he);
+        for (&node, m) in el.nodes.iter().zip(&n_moments) {
+            h_psi[(3 * node, 0)] += m[0];
+            h_psi[(3 * node + 1, 1)] += m[0];
+            h_psi[(3 * node + 2, 2)] += m[0];
+            h_psi[(3 * node + 1, 3)] -= m[2];
+            h_psi[(3 * node + 2, 3)] += m[1];
+        }
+        assembly.add_upper(&el.nodes, &ke);
     }
     let mut psi = DMatrix::<f64>::zeros(n, 4);
     for (k, x) in mesh.nodes.iter().enumerate() {
@@ -194,7 +206,7 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
 
     // --- classical: E V0 = −Dhε, A = Dεε + V0ᵀDhε
     let v0 = solver.solve(&(-&d_he));
-    let a = sym4(&(d_ee + to4(&(v0.transpose() * &d_he))));
+    let a = sym4(&(d_ee + to4(&tr_mul(&v0, &d_he))));
     let a_inv = a
         .try_inverse()
         .ok_or_else(|| SectionError::Solve("the classical stiffness is singular".into()))?;
@@ -202,9 +214,9 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
     // --- pass 2: products with Dhl, Dlε, Dll
     let first = first_order_terms(mesh, &d, &v0);
     let v1 = solve_first_order(&solver, &first);
-    let b = to4(&(v0.transpose() * &first.dhl_v0)) + to4(&(first.dle.transpose() * &v0));
+    let b = to4(&tr_mul(&v0, &first.dhl_v0)) + to4(&tr_mul(&first.dle, &v0));
     let c = sym4(
-        &(first.v0_dll_v0 + to4(&(v1.transpose() * (&first.dhl_v0 + &first.dhlt_v0 + &first.dle)))),
+        &(first.v0_dll_v0 + to4(&tr_mul(&v1, &(&first.dhl_v0 + &first.dhlt_v0 + &first.dle)))),
     );
 
     // --- Timoshenko transformation
@@ -247,6 +259,24 @@ pub(super) fn element_dofs(nodes: &[usize], dofs: &mut Vec<usize>) {
     dofs.extend(nodes.iter().flat_map(|&n| [3 * n, 3 * n + 1, 3 * n + 2]));
 }
 
+/// Adds element rows `local` (element dofs × 4) into the rows `dofs` of `global`.
+fn scatter4(dofs: &[usize], local: &[[f64; 4]], global: &mut DMatrix<f64>) {
+    for (&g, row) in dofs.iter().zip(local) {
+        for (c, &v) in row.iter().enumerate() {
+            global[(g, c)] += v;
+        }
+    }
+}
+
+/// Whether no element's D couples the strains of the antiplane warping w1 (2ε12, 2ε13) with
+/// those of the in-plane warping (ε22, 2ε23, ε33), as for isotropic materials and
+/// orthotropic ones with a material axis along x1: then every w1–(w2, w3) entry of E is an
+/// exact zero.
+fn warping_decoupled(d: &[Matrix6<f64>]) -> bool {
+    d.iter()
+        .all(|de| (1..3).all(|r| (3..6).all(|c| de[(r, c)] == 0.0 && de[(c, r)] == 0.0)))
+}
+
 fn to4(m: &DMatrix<f64>) -> Matrix4<f64> {
     Matrix4::from_fn(|i, j| m[(i, j)])
 }
@@ -283,27 +313,35 @@ fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> Firs
                 *v = v0[(g, c)];
             }
         }
+        let mut dhl_v0 = [[0.0; 4]; MAX_DOFS];
+        let mut dhlt_v0 = [[0.0; 4]; MAX_DOFS];
+        let mut dle = [[0.0; 4]; MAX_DOFS];
         for &(xi, eta, w) in el.kind.quadrature() {
             let p = el.kind.map(&xy, xi, eta);
             let wd = w * p.det;
             let cols = gamma_h(&p, nn);
-            let l_v0 = l_times(&p, &v0e[..nd]); // Γl S V0
+            // Γl S V0 and Γε are zero below row 3, and Γl S picks rows 0..3 of what it
+            // multiplies: the products skip those zero rows and unused rows
+            let l_v0 = l_times(&p, &v0e[..nd]).fixed_rows::<3>(0).into_owned(); // Γl S V0
             let bh_v0 = h_times(&cols[..nd], &v0e[..nd]); // Γh S V0
-            let d_l_v0 = de * l_v0;
-            let d_bh_v0 = de * bh_v0;
-            let dge = de * gamma_eps(p.x);
-            for (i, &g) in dofs.iter().enumerate() {
+            let d_l_v0 = de.fixed_columns::<3>(0) * l_v0;
+            let d_bh_v0 = de.fixed_rows::<3>(0) * bh_v0;
+            let dge = de.fixed_view::<3, 3>(0, 0) * gamma_eps(p.x).fixed_rows::<3>(0);
+            for i in 0..nd {
                 let (k, comp) = (i / 3, i % 3);
                 let nk = p.n[k] * wd;
                 for c in 0..4 {
                     // (Γh S)ᵀ D Γl S V0, (Γl S)ᵀ D Γh S V0 and (Γl S)ᵀ D Γε
-                    out.dhl_v0[(g, c)] += wd * cols[i].dot(|r| d_l_v0[(r, c)]);
-                    out.dhlt_v0[(g, c)] += nk * d_bh_v0[(comp, c)];
-                    out.dle[(g, c)] += nk * dge[(comp, c)];
+                    dhl_v0[i][c] += wd * cols[i].dot(|r| d_l_v0[(r, c)]);
+                    dhlt_v0[i][c] += nk * d_bh_v0[(comp, c)];
+                    dle[i][c] += nk * dge[(comp, c)];
                 }
             }
-            out.v0_dll_v0 += l_v0.transpose() * d_l_v0 * wd;
+            out.v0_dll_v0 += l_v0.transpose() * d_l_v0.fixed_rows::<3>(0) * wd;
         }
+        scatter4(&dofs, &dhl_v0[..nd], &mut out.dhl_v0);
+        scatter4(&dofs, &dhlt_v0[..nd], &mut out.dhlt_v0);
+        scatter4(&dofs, &dle[..nd], &mut out.dle);
     }
     out
 }
