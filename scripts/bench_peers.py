@@ -32,6 +32,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -389,31 +390,32 @@ def bench_beamfmu_p2(ctx, ref, quick):
         name = f"p2_{integrator}_e{elements}_" + (f"dt{dt:g}" if dt else f"tol{adaptive[0]:g}")
         model = p2_variant(ctx, name, integrator, dt, elements, adaptive=adaptive)
         interval = output_interval(dt) if dt else GRID
-        row = attempt(ctx, f"{series} {label}", lambda: run_beamfmu(ctx, model, T_END, interval))
-        if row is None:
-            continue
-        run, stats, t, y = row
-        steps = round(T_END / dt) if dt else stat_number(stats, "steps accepted")
-        rows.append(result_row(series, f"{elements} cubic el, {label}", label, run, steps,
-                               rms_error(t, y, ref), stats))
-    return rows
+
+        def measure():
+            run, stats, t, y = run_beamfmu(ctx, model, T_END, interval)
+            steps = round(T_END / dt) if dt else stat_number(stats, "steps accepted")
+            return result_row(series, f"{elements} cubic el, {label}", label, run, steps,
+                              rms_error(t, y, ref), stats)
+
+        rows.append(attempt(ctx, f"{series} {label}", measure))
+    return [r for r in rows if r is not None]
 
 
 def bench_exudyn_p2(ctx, ref, quick):
     """Time and score every exudyn P2 setting; return one row (dict) per setting."""
     rows = []
     for elements, dt in exudyn_settings(quick):
-        done = attempt(ctx, f"exudyn n = {elements} dt = {dt:g}",
-                       lambda: run_exudyn(ctx, elements, dt))
-        if done is None:
-            continue
-        run, info, t, y = done
-        counts = {k: str(info[k]) for k in ["newtonIterations", "jacobians"]}
-        counts["solve µs/step"] = f"{info['t_per_step_us']:.0f}"
-        row = result_row(f"exudyn 3D, {elements} el", f"{elements} el, dt {dt:g}", f"dt {dt:g}",
-                         run, round(T_END / dt), rms_error(t, y, ref), counts)
-        rows.append(row | dict(readme=(elements, dt) == EXUDYN_README))
-    return rows
+
+        def measure():
+            run, info, t, y = run_exudyn(ctx, elements, dt)
+            counts = {k: str(info[k]) for k in ["newtonIterations", "jacobians"]}
+            counts["solve µs/step"] = f"{info['t_per_step_us']:.0f}"
+            row = result_row(f"exudyn 3D, {elements} el", f"{elements} el, dt {dt:g}",
+                             f"dt {dt:g}", run, round(T_END / dt), rms_error(t, y, ref), counts)
+            return row | dict(readme=(elements, dt) == EXUDYN_README)
+
+        rows.append(attempt(ctx, f"exudyn n = {elements} dt = {dt:g}", measure))
+    return [r for r in rows if r is not None]
 
 
 def attempt(ctx, what, action):
@@ -472,7 +474,7 @@ def bench_rotor(ctx, quick):
     """The shipped Rotor over 1 s: fixed dt as shipped, and the loosest adaptive tolerance
     whose disk u3 stays within ROTOR_BAR of its peak against a dt/4 reference."""
     t_end, interval = 1.0, 1e-3
-    shipped_dt = 1e-4
+    shipped_dt = tomllib.loads(ROTOR_MODEL.read_text())["solver"]["dt"]
     fine = write_variant(ctx, ROTOR_MODEL, "rotor_ref", {("solver", "dt"): shipped_dt / 4})
     _, _, t_ref, u_ref = run_beamfmu(ctx, fine, t_end, interval, ROTOR_COLUMN, repeat=1)
     peak = float(np.abs(u_ref).max())
@@ -485,7 +487,7 @@ def bench_rotor(ctx, quick):
                                                           ROTOR_COLUMN))
     if done:
         run, stats, t, u = done
-        rows.append(dict(run="Rotor, radau3, fixed dt 1e-4 (as shipped)", wall=run.wall,
+        rows.append(dict(run=f"Rotor, radau3, fixed dt {shipped_dt:g} (as shipped)", wall=run.wall,
                          simulated=t_end, deviation=deviation(t, u), stats=stats))
     tried = []
     for tol in [1e-1, 1e-2] if quick else [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6]:
@@ -507,7 +509,7 @@ def bench_rotor(ctx, quick):
     else:
         ctx.failures.append(f"rotor adaptive: no tolerance met {ROTOR_BAR:g} of the peak "
                             f"(tried {tried})")
-    return dict(rows=rows, tried=tried, peak=peak)
+    return dict(rows=rows, tried=tried, peak=peak, reference_dt=shipped_dt / 4)
 
 
 def bench_example1(ctx):
@@ -708,8 +710,8 @@ def fmus_section(fmus):
     rotor = fmus["rotor"]
     out = ["## Shipped models", "",
            "Real-time factor = wall time / simulated time. Deviation: max |disk.u[3] − "
-           "reference| / peak |disk.u[3]|, the reference the same model at dt = 2.5e-5 "
-           f"(peak {rotor['peak']:.3e} m).", "",
+           f"reference| / peak |disk.u[3]|, the reference the same model at dt = "
+           f"{rotor['reference_dt']:g} (peak {rotor['peak']:.3e} m).", "",
            "| run | simulated (s) | wall (s) | real-time factor | deviation | counts | "
            "phase times |", "|---|---|---|---|---|---|---|"]
     for r in rotor["rows"] + fmus["example1"]:
@@ -765,17 +767,16 @@ def benchmark(args, ctx):
         ref, res["reference"] = load_reference(ctx, args.rebuild_reference)
         res["p2"] = []
         if "exudyn" in parts:
-            print("P2 exudyn", file=sys.stderr)
+            print("P2 exudyn:", file=sys.stderr)
             res["p2"] += bench_exudyn_p2(ctx, ref, args.quick)
         if "beamfmu" in parts:
-            print("P2 beamfmu", file=sys.stderr)
+            print("P2 beamfmu:", file=sys.stderr)
             res["p2"] += bench_beamfmu_p2(ctx, ref, args.quick)
     if "scaling" in parts:
-        print("scaling", file=sys.stderr)
-        res["scaling"] = bench_scaling(ctx, args.quick)
+        res["scaling"] = attempt(ctx, "scaling", lambda: bench_scaling(ctx, args.quick))
     if "fmus" in parts:
-        print("shipped models", file=sys.stderr)
-        res["fmus"] = dict(rotor=bench_rotor(ctx, args.quick), example1=bench_example1(ctx))
+        res["fmus"] = attempt(ctx, "shipped models", lambda: dict(
+            rotor=bench_rotor(ctx, args.quick), example1=bench_example1(ctx)))
     res["uptime_end"] = machine()["uptime"]
     res["failures"] = ctx.failures
     return res
