@@ -305,10 +305,18 @@ def rms_error(t, y, ref):
     return float(np.sqrt(np.mean(diff**2)))
 
 
-def history_figures(t, y):
-    """First peak (value, time), maximum and mean of a tip deflection history."""
-    rising = (y[1:-1] >= y[:-2]) & (y[1:-1] > y[2:]) & (y[1:-1] > 0.5 * y.max())
-    first = int(np.argmax(rising)) + 1
+def history_figures(history):
+    """First peak (value, time), maximum and mean of a tip deflection history.
+
+    The first peak is the largest value of the first lobe above half the maximum (so that the
+    ripples of the higher modes on the lobe do not count as peaks).
+    """
+    t, y = history["t"], history["uy"]
+    half = 0.5 * y.max()
+    up = int(np.argmax(y > half))
+    below = y[up:] < half
+    down = up + int(np.argmax(below)) if below.any() else len(y)
+    first = up + int(np.argmax(y[up:down]))
     return dict(first_peak=float(y[first]), t_first_peak=float(t[first]),
                 maximum=float(y.max()), mean=float(y.mean()))
 
@@ -329,34 +337,45 @@ def build_reference(ctx):
     ref = histories["reference"]
     n, dt = REFERENCE_EXUDYN
     run, _, t, y = run_exudyn(ctx, n, dt, repeat=1)
+    exudyn = dict(t=t, uy=y)
     checks = {name: rms_error(h["t"], h["uy"], ref) for name, h in histories.items()
               if name != "reference"}
     checks["exudyn_fine"] = rms_error(t, y, ref)
     meta = dict(config=dict(REFERENCE, exudyn=list(REFERENCE_EXUDYN)), checks=checks,
-                figures=history_figures(ref["t"], ref["uy"]),
-                exudyn_fine_figures=history_figures(t, y),
                 walls={k: h["wall"] for k, h in histories.items()} | {"exudyn_fine": run.wall},
                 binary=str(ctx.origin), date=utc_now())
-    return ref, meta
+    return ref, exudyn, meta
 
 
 def load_reference(ctx, rebuild):
-    """The cached P2 reference (out/peers/reference.*), built first when missing or asked."""
-    csv_path, meta_path = OUT / "reference.csv", OUT / "reference.json"
+    """The cached P2 reference (out/peers/reference*), built first when missing or asked.
+
+    Returns the reference history and its description: the checks, and the figures of the
+    reference and of the fine exudyn run (derived from the cached histories).
+    """
+    paths = dict(ref=OUT / "reference.csv", exudyn=OUT / "reference_exudyn.csv")
+    meta_path = OUT / "reference.json"
     config = dict(REFERENCE, exudyn=list(REFERENCE_EXUDYN))
-    if not rebuild and csv_path.exists() and meta_path.exists():
+    cached = not rebuild and meta_path.exists() and all(p.exists() for p in paths.values())
+    if cached and json.loads(meta_path.read_text()).get("config") == config:
         meta = json.loads(meta_path.read_text())
-        if meta.get("config") == config:
-            data = np.loadtxt(csv_path, delimiter=",", skiprows=1, ndmin=2)
-            print(f"reference: cached {csv_path} (--rebuild-reference to rebuild)",
-                  file=sys.stderr)
-            return dict(t=data[:, 0], uy=data[:, 1]), meta
-    ref, meta = build_reference(ctx)
-    OUT.mkdir(parents=True, exist_ok=True)
-    np.savetxt(csv_path, np.column_stack([ref["t"], ref["uy"]]), delimiter=",",
-               header="time,uy", comments="")
-    meta_path.write_text(json.dumps(meta, indent=1))
-    return ref, meta
+        ref, exudyn = (read_history(p) for p in paths.values())
+        print(f"reference: cached in {OUT} (--rebuild-reference to rebuild)", file=sys.stderr)
+    else:
+        ref, exudyn, meta = build_reference(ctx)
+        OUT.mkdir(parents=True, exist_ok=True)
+        for history, path in zip([ref, exudyn], paths.values()):
+            np.savetxt(path, np.column_stack([history["t"], history["uy"]]), delimiter=",",
+                       header="time,uy", comments="")
+        meta_path.write_text(json.dumps(meta, indent=1))
+    return ref, meta | dict(figures=history_figures(ref),
+                            exudyn_fine_figures=history_figures(exudyn))
+
+
+def read_history(path):
+    """A cached (time, u_y) history."""
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return dict(t=data[:, 0], uy=data[:, 1])
 
 
 # ---------------------------------------------------------------- the P2 runs
