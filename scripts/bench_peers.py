@@ -28,6 +28,7 @@ import re
 import resource
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -830,6 +831,8 @@ def main():
 
 
 if __name__ == "__main__":
+    # on SIGTERM too: kill the running child and remove the scratch directory
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit("terminated"))
     try:
         main()
     except BenchError as err:
