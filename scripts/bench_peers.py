@@ -14,7 +14,7 @@ A full run writes docs/benchmarks.md and docs/benchmarks.png; --quick or --only 
 them to out/peers/ instead, so that the committed pages always come from one complete run.
 
 usage: python3 scripts/bench_peers.py [--quick] [--only beamfmu|exudyn|scaling|fmus]
-           [--repeat N] [--beamfmu PATH] [--rebuild-reference] [--timeout S]
+           [--repeat N] [--beamfmu PATH] [--rebuild-reference] [--timeout S] [--report-only]
 
 The script creates .venv-peers (exudyn, numpy, matplotlib from PyPI) and re-runs itself there.
 """
@@ -594,6 +594,7 @@ def plot(rows, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib import ticker
     fig, ax = plt.subplots(figsize=(8, 5.5))
     for series in dict.fromkeys(r["series"] for r in rows):
         pts = sorted((r for r in rows if r["series"] == series), key=lambda r: r["wall"])
@@ -602,12 +603,13 @@ def plot(rows, path):
         for r in pts:
             ax.annotate(r["short"], (r["wall"], r["rms"]), fontsize=6,
                         xytext=(3, 3), textcoords="offset points")
-    ax.axhline(RMS_BAR, color="grey", lw=1, ls=":")
-    ax.text(ax.get_xlim()[0], RMS_BAR, f" RMS {RMS_BAR:g} m", va="bottom", fontsize=8,
-            color="grey")
+    ax.axhline(RMS_BAR, color="grey", lw=1, ls=":", label=f"RMS {RMS_BAR:g} m bar")
     ax.set(xscale="log", yscale="log", xlabel="whole-process wall time (s)",
            ylabel="RMS error of the tip deflection u_y(t) over [0, 1] s (m)",
            title="P2 work-precision: beamfmu and exudyn, same machine, one run")
+    ax.xaxis.set_major_formatter(ticker.FormatStrFormatter("%g"))
+    ax.xaxis.set_minor_formatter(ticker.FormatStrFormatter("%g"))
+    ax.tick_params(axis="x", which="minor", labelsize=7)
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -757,6 +759,8 @@ def parse_args():
     p.add_argument("--beamfmu", type=Path, help="use this binary instead of building one")
     p.add_argument("--rebuild-reference", action="store_true", help="rebuild the P2 reference")
     p.add_argument("--timeout", type=float, default=1800, help="per process (s), default 1800")
+    p.add_argument("--report-only", action="store_true",
+                   help="rewrite the page and chart from out/peers/results.json, run nothing")
     args = p.parse_args()
     args.repeat = args.repeat or (1 if args.quick else 3)
     if args.repeat < 1:
@@ -802,13 +806,27 @@ def benchmark(args, ctx):
     return res
 
 
-def main():
-    """Build or take the binary, run the benchmark, write the page, the chart and the JSON."""
-    args = parse_args()
-    binary = beamfmu_binary(args)
-    full = not (args.quick or args.only)
-    target = DOCS if full else OUT
+def write_outputs(res):
+    """The page and the chart of a run: in docs/ for a full run, else in out/peers/."""
+    target = DOCS if res["mode"] == "all parts" else OUT
     target.mkdir(parents=True, exist_ok=True)
+    if res.get("p2"):
+        plot(res["p2"], target / "benchmarks.png")
+    (target / "benchmarks.md").write_text(report(res, "benchmarks.png"))
+    print(f"wrote {target / 'benchmarks.md'}" + (", benchmarks.png" if res.get("p2") else ""),
+          file=sys.stderr)
+
+
+def main():
+    """Build or take the binary, run the benchmark, write the JSON, the page and the chart."""
+    args = parse_args()
+    results = OUT / "results.json"
+    if args.report_only:
+        if not results.exists():
+            raise BenchError(f"no {results}: run the benchmark first")
+        write_outputs(json.loads(results.read_text()))
+        return
+    binary = beamfmu_binary(args)
     OUT.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="bench_peers_") as work:
         # a copy, so that a rebuild of the original during the run cannot mix two binaries
@@ -820,12 +838,9 @@ def main():
         print(f"beamfmu {binary} (copied): --stats "
               f"{'supported' if ctx.stats else 'not supported'}", file=sys.stderr)
         res = benchmark(args, ctx)
-    (OUT / "results.json").write_text(json.dumps(res, indent=1, default=str))
-    if res.get("p2"):
-        plot(res["p2"], target / "benchmarks.png")
-    (target / "benchmarks.md").write_text(report(res, "benchmarks.png"))
-    print(f"wrote {target / 'benchmarks.md'}" + (", benchmarks.png" if res.get("p2") else "")
-          + f" and {OUT / 'results.json'}", file=sys.stderr)
+    results.write_text(json.dumps(res, indent=1, default=str))
+    print(f"wrote {results}", file=sys.stderr)
+    write_outputs(res)
     if res["failures"]:
         sys.exit(f"error: {len(res['failures'])} run(s) failed (listed in the page)")
 
