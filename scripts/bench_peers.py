@@ -597,7 +597,7 @@ def plot(rows, path):
     from matplotlib import ticker
     fig, ax = plt.subplots(figsize=(8, 5.5))
     for series in dict.fromkeys(r["series"] for r in rows):
-        pts = sorted((r for r in rows if r["series"] == series), key=lambda r: r["wall"])
+        pts = [r for r in rows if r["series"] == series]   # in the order of dt or tolerance
         style = "s--" if series.startswith("exudyn") else "o-"
         ax.plot([r["wall"] for r in pts], [r["rms"] for r in pts], style, label=series)
         for r in pts:
