@@ -10,8 +10,9 @@ doubling the elements and against a fine exudyn run; cached in out/peers/).
 Also measured: the time per step against the element count, the shipped Rotor (fixed and
 error-controlled steps) and example 1 (LayeredCantilever), as wall times and real-time factors.
 
-A full run writes docs/benchmarks.md and docs/benchmarks.png; --quick or --only runs write
-them to out/peers/ instead, so that the committed pages always come from one complete run.
+A full run writes docs/benchmarks.md and docs/benchmarks.png (its data in
+out/peers/results.json); --quick or --only runs write them to out/peers/ instead (data in
+results_partial.json), so that the committed pages always come from one complete run.
 
 usage: python3 scripts/bench_peers.py [--quick] [--only beamfmu|exudyn|scaling|fmus]
            [--repeat N] [--beamfmu PATH] [--rebuild-reference] [--timeout S] [--report-only]
@@ -760,7 +761,8 @@ def parse_args():
     p.add_argument("--rebuild-reference", action="store_true", help="rebuild the P2 reference")
     p.add_argument("--timeout", type=float, default=1800, help="per process (s), default 1800")
     p.add_argument("--report-only", action="store_true",
-                   help="rewrite the page and chart from out/peers/results.json, run nothing")
+                   help="rewrite docs/ from the last full run's out/peers/results.json, "
+                   "run nothing")
     args = p.parse_args()
     args.repeat = args.repeat or (1 if args.quick else 3)
     if args.repeat < 1:
@@ -820,7 +822,9 @@ def write_outputs(res):
 def main():
     """Build or take the binary, run the benchmark, write the JSON, the page and the chart."""
     args = parse_args()
-    results = OUT / "results.json"
+    # the last full run's results stay apart from those of --quick and --only runs
+    full = not (args.quick or args.only)
+    results = OUT / ("results.json" if full or args.report_only else "results_partial.json")
     if args.report_only:
         if not results.exists():
             raise BenchError(f"no {results}: run the benchmark first")
