@@ -42,6 +42,7 @@
     <Category name="logAll" description="all categories"/>
     <Category name="logCalls" description="every FMI function call with its arguments"/>
     <Category name="logSolver" description="communication steps: sub-steps and the time they took"/>
+    <Category name="logStatistics" description="at fmi2Terminate: steps, Newton iterations, residuals, Jacobians, factorisations, solves and where the time went"/>
   </LogCategories>
   <DefaultExperiment startTime="0"/>
   <ModelVariables>

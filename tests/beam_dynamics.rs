@@ -433,3 +433,36 @@ fn adaptive_steps_follow_fixed_steps_and_replay_bit_identically() {
         assert_eq!(replay(&mut other), first, "{integrator}: serialization");
     }
 }
+
+/// A communication step within round-off of a multiple of dt takes exactly that multiple
+/// (a master counting time in integer nanoseconds sends h = 1.0000000000000001e-4 for dt =
+/// 1e-4), a step shorter than dt takes one step of its size, and a fixed-step call that would
+/// need more than a million internal steps is refused before it starts, the state unchanged.
+#[test]
+fn sub_steps_are_counted_with_a_round_off_tolerance_and_bounded() {
+    let text = steel_cantilever(1.0, 0.01, 2);
+    let m = model::parse(&text, "test.toml", Path::new(".")).expect("model");
+    let mut sim = Simulation::from_model(&m).expect("simulation");
+    let steps = |s: &Simulation| s.counters().expect("dynamic").steps;
+    for h in [
+        1.0000000000000001e-4,
+        0.9999999999999999e-4,
+        2.0000000000000004e-4,
+    ] {
+        let before = steps(&sim);
+        sim.advance(h).expect("step");
+        let expected = (h / 1e-4).round() as usize;
+        assert_eq!(steps(&sim) - before, expected, "h = {h:e}");
+    }
+    let before = steps(&sim);
+    sim.advance(3e-5).expect("short step");
+    assert_eq!(steps(&sim) - before, 1);
+    let (t, bytes) = (sim.time(), sim.state_to_bytes());
+    let err = sim.advance(1e3).expect_err("1e7 internal steps");
+    assert!(
+        err.to_string().contains("exceed the limit of 1000000"),
+        "{err}"
+    );
+    assert_eq!(sim.time(), t);
+    assert_eq!(sim.state_to_bytes(), bytes);
+}

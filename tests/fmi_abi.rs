@@ -860,3 +860,39 @@ fn dynamic_accelerations_feed_through_and_match_finite_differences() {
         "a refresh does not change the trajectory"
     );
 }
+
+/// fmi2Terminate logs the solver statistics under `logStatistics`: 3 communication steps of
+/// 4e-5 at dt = 1e-5 are 12 accepted internal steps, each with at least one Newton iteration
+/// of two stage residuals (Radau IIA with 2 stages).
+#[test]
+fn terminate_logs_the_solver_statistics() {
+    let path = model("fmu/LayeredCantilever/model.toml");
+    let res = resources("beamfmu statistics", &path);
+    let f = instantiate_with("stats", &uri(&res), &guid(&path), 310, 1).expect("instantiates");
+    init(&f, 0.0, None);
+    for k in 0..3 {
+        assert_eq!(step(&f, 4e-5 * k as f64, 4e-5), Fmi2Status::Ok);
+    }
+    assert_eq!(unsafe { fmi2Terminate(f.c) }, Fmi2Status::Ok);
+    let log: Vec<String> = log_for(310)
+        .into_iter()
+        .filter(|m| m.3 == "logStatistics")
+        .map(|m| m.5)
+        .collect();
+    assert_eq!(log.len(), 1, "{log:?}");
+    let figure = |name: &str| -> usize {
+        let line = log[0]
+            .lines()
+            .find(|l| l.starts_with(name))
+            .unwrap_or_else(|| panic!("no `{name}` in {}", log[0]));
+        line[name.len() + 1..].trim().parse().expect("a count")
+    };
+    assert_eq!(figure("steps accepted"), 12);
+    assert_eq!(figure("step cuts (Newton failures)"), 0);
+    let iterations = figure("newton iterations");
+    assert!(iterations >= 12, "{iterations}");
+    // two per iteration, and two for the consistent ẏ₀ at the start
+    assert_eq!(figure("residual evaluations"), 2 * iterations + 2);
+    assert!(figure("jacobian evaluations") >= 1);
+    assert!(log[0].contains("time solve (s):"), "{}", log[0]);
+}

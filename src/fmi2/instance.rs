@@ -62,6 +62,10 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
         "logSolver",
         "communication steps: sub-steps and the time they took",
     ),
+    (
+        "logStatistics",
+        "at fmi2Terminate: steps, Newton iterations, residuals, Jacobians, factorisations, solves and where the time went",
+    ),
 ];
 
 /// Receives `(status, category, message)`; the C layer forwards to the importer's logger.
@@ -678,6 +682,13 @@ impl Instance {
                 "logEvents",
                 &format!("terminated at t = {}", s.time),
             );
+            if let Some(stats) = s.sim.statistics() {
+                s.log(
+                    Fmi2Status::Ok,
+                    "logStatistics",
+                    &format!("solver statistics:\n{stats}"),
+                );
+            }
             Ok(Fmi2Status::Ok)
         })
     }

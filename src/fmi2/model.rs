@@ -36,6 +36,11 @@ pub trait CoSimModel {
     fn steps_taken(&self) -> usize {
         0
     }
+    /// The solver statistics so far (`name: value` lines), logged at fmi2Terminate under
+    /// `logStatistics`; none by default.
+    fn statistics(&self) -> Option<String> {
+        None
+    }
     /// Recomputes the outputs at the current time after inputs changed (outputs with
     /// feedthrough); on error the state is unchanged. Nothing to do by default.
     fn update_outputs(&mut self) -> Result<(), String> {

@@ -56,6 +56,10 @@ impl CoSimModel for Simulation {
     fn steps_taken(&self) -> usize {
         self.counters().map_or(0, |c| c.steps)
     }
+
+    fn statistics(&self) -> Option<String> {
+        Simulation::statistics(self).map(|s| s.to_string())
+    }
     fn update_outputs(&mut self) -> Result<(), String> {
         Simulation::update_feedthrough(self).map_err(|e| e.to_string())
     }
