@@ -435,8 +435,8 @@ fn adaptive_steps_follow_fixed_steps_and_replay_bit_identically() {
 }
 
 /// A communication step within round-off of a multiple of dt takes exactly that multiple
-/// (a master counting time in integer nanoseconds sends h = 1.0000000000000001e-4 for dt =
-/// 1e-4), a step shorter than dt takes one step of its size, and a fixed-step call that would
+/// (a master counting time in integer nanoseconds sends h a few ulps off a multiple of dt), a
+/// step shorter than dt takes one step of its size, and a fixed-step call that would
 /// need more than a million internal steps is refused before it starts, the state unchanged.
 #[test]
 fn sub_steps_are_counted_with_a_round_off_tolerance_and_bounded() {
@@ -444,11 +444,8 @@ fn sub_steps_are_counted_with_a_round_off_tolerance_and_bounded() {
     let m = model::parse(&text, "test.toml", Path::new(".")).expect("model");
     let mut sim = Simulation::from_model(&m).expect("simulation");
     let steps = |s: &Simulation| s.counters().expect("dynamic").steps;
-    for h in [
-        1.0000000000000001e-4,
-        0.9999999999999999e-4,
-        2.0000000000000004e-4,
-    ] {
+    let ulps = |x: f64, k: i64| f64::from_bits((x.to_bits() as i64 + k) as u64);
+    for h in [ulps(1e-4, 1), ulps(1e-4, -1), ulps(2e-4, 3), ulps(3e-4, -3)] {
         let before = steps(&sim);
         sim.advance(h).expect("step");
         let expected = (h / 1e-4).round() as usize;
