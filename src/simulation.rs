@@ -811,10 +811,12 @@ fn for_each_entry(m: &SparseColMat<usize, f64>, mut f: impl FnMut(usize, usize, 
 /// Re-evaluate the Jacobian after an accepted step when Newton's contraction rate exceeded
 /// this. RADAU5's default (0.001) suits cheap Jacobians; it advises about 0.1 for costly
 /// ones, and a beam Jacobian (with its refactorisation) costs about as much as 50–100
-/// residuals. Example 1 (2000 steps, instructions counted with callgrind): 0.001 → 490
-/// Jacobians, 5.6e9 instructions; 0.01 → 204, 3.5e9; 0.03 → 127, 3.15e9; 0.1 → 106, 3.14e9
-/// but 100 Newton failures (retries after a fresh Jacobian) instead of 62.
-const JACOBIAN_REUSE_THETA: f64 = 0.03;
+/// residuals. Since the Newton matrices are carried along the nodal rotations
+/// ([`ImplicitSystem::stage_basis`]) and a slow contraction re-linearises at the iterate, a
+/// kept Jacobian stays useful much longer (measured with `--stats`, Jacobians and wall time
+/// for 0.03 → 0.3: P2 radau3 dt 1e-3 504 → 357, 0.36 → 0.27 s; the shipped Rotor 102 → 2,
+/// 0.58 → 0.46 s; example 1 7 → 2, 0.111 → 0.104 s; no more Newton failures).
+const JACOBIAN_REUSE_THETA: f64 = 0.3;
 
 /// The Radau IIA options of a model's `[solver]`: fixed steps `dt`, or with `adaptive` error
 /// control under `tolerance` (relative) and `atol` (absolute, default `tolerance`) between
