@@ -132,7 +132,9 @@ mod tests;
 use faer::c64;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use linsys::{NewtonMatrices, RealSlot};
+use std::cell::OnceCell;
 use std::fmt;
+use std::sync::Arc;
 use std::time::Instant;
 pub use tableau::Stages;
 use tableau::{Small, Tableau};
@@ -529,8 +531,12 @@ pub struct Snapshot {
     z_prev: Vec<f64>,
     hist: History,
     chart: Vec<f64>,
-    jacobian: Option<(SparseColMat<usize, f64>, SparseColMat<usize, f64>)>,
+    /// The cached `(∂g/∂y, ∂g/∂ẏ)`, shared with the integrator until it re-evaluates them.
+    jacobian: Option<Arc<Jacobians>>,
 }
+
+/// The Jacobians `∂g/∂y`, `∂g/∂ẏ` as a snapshot shares them.
+type Jacobians = (SparseColMat<usize, f64>, SparseColMat<usize, f64>);
 
 /// Step sizes within this relative distance share the Newton matrices (the matrices are an
 /// approximation of the exact Newton Jacobian anyway).
@@ -570,7 +576,7 @@ impl Snapshot {
     /// pattern, the sequential numeric factorisation only on the values), so replays are
     /// bit-identical.
     pub fn to_vec(&self) -> Vec<f64> {
-        let jac_len = self.jacobian.as_ref().map_or(0, |(a, b)| {
+        let jac_len = self.jacobian.as_deref().map_or(0, |(a, b)| {
             2 * (self.y.len() + 1) + 4 * (a.val().len() + b.val().len())
         });
         let mut v = Vec::with_capacity(
@@ -588,7 +594,7 @@ impl Snapshot {
         v.extend_from_slice(&self.z_prev);
         v.push(self.chart.len() as f64);
         v.extend_from_slice(&self.chart);
-        match &self.jacobian {
+        match self.jacobian.as_deref() {
             Some((jy, jyd)) => {
                 v.push(1.0);
                 write_matrix(&mut v, jy);
@@ -628,7 +634,7 @@ impl Snapshot {
             1.0 => {
                 let jy = read_matrix(n, &mut rest).ok_or_else(bad)?;
                 let jyd = read_matrix(n, &mut rest).ok_or_else(bad)?;
-                Some((jy, jyd))
+                Some(Arc::new((jy, jyd)))
             }
             _ => return Err(bad()),
         };
@@ -775,6 +781,9 @@ pub struct Integrator<S: ImplicitSystem> {
     /// Cached `∂g/∂y` and `∂g/∂ẏ`.
     jy: SparseColMat<usize, f64>,
     jyd: SparseColMat<usize, f64>,
+    /// A copy of `(jy, jyd)` shared by the snapshots taken since the last evaluation (every
+    /// communication point saves one: they share it instead of copying the matrices).
+    shared_jacobian: OnceCell<Arc<Jacobians>>,
     lin: Option<NewtonMatrices>,
     /// The numeric factorisations match the cached Jacobian and `hist.h_factor`.
     factors_valid: bool,
@@ -910,6 +919,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             hist: History::initial(),
             jy: empty_matrix(n),
             jyd: empty_matrix(n),
+            shared_jacobian: OnceCell::new(),
             lin: None,
             factors_valid: false,
             work: Work::new(n, s),
@@ -1022,7 +1032,12 @@ impl<S: ImplicitSystem> Integrator<S> {
             z_prev: self.z_prev.clone(),
             hist: self.hist,
             chart,
-            jacobian: keep_jac.then(|| (self.jy.clone(), self.jyd.clone())),
+            jacobian: keep_jac.then(|| {
+                Arc::clone(
+                    self.shared_jacobian
+                        .get_or_init(|| Arc::new((self.jy.clone(), self.jyd.clone()))),
+                )
+            }),
         }
     }
 
@@ -1045,10 +1060,12 @@ impl<S: ImplicitSystem> Integrator<S> {
         self.z_prev.copy_from_slice(&snap.z_prev);
         self.hist = snap.hist;
         self.factors_valid = false;
+        self.shared_jacobian = OnceCell::new();
         match &snap.jacobian {
-            Some((jy, jyd)) => {
-                self.jy = jy.clone();
-                self.jyd = jyd.clone();
+            Some(shared) => {
+                self.jy = shared.0.clone();
+                self.jyd = shared.1.clone();
+                self.shared_jacobian = OnceCell::from(Arc::clone(shared));
                 self.update_pattern().map_err(|f| match f {
                     Failure::Hard(e) => e,
                     Failure::Soft { reason, .. } => Error::Linear(reason),
@@ -1454,6 +1471,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             self.work.ys[k] = self.y[k] + self.work.z[last + k];
         }
         self.counters.jacobians += 1;
+        self.shared_jacobian = OnceCell::new();
         let clock = Instant::now();
         let r = self.system.jacobians(
             self.t + h,
@@ -1567,6 +1585,7 @@ impl<S: ImplicitSystem> Integrator<S> {
     /// Evaluate `J`, `M` at the current point.
     fn evaluate_jacobian(&mut self) -> Result<(), Failure> {
         self.counters.jacobians += 1;
+        self.shared_jacobian = OnceCell::new();
         let clock = Instant::now();
         let r = self
             .system
@@ -1720,6 +1739,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         };
         self.ydot.fill(0.0);
         self.counters.jacobians += 1;
+        self.shared_jacobian = OnceCell::new();
         self.system
             .jacobians(self.t, &self.y, &self.ydot, &mut self.jy, &mut self.jyd)?;
         self.update_pattern().map_err(as_error)?;
