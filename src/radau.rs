@@ -57,7 +57,13 @@
 //! Convergence is monitored as in HW IV.8: `θₖ = ‖ΔZₖ‖/‖ΔZₖ₋₁‖`, `ηₖ = θₖ/(1 − θₖ)` (the first
 //! iteration uses `η = max(η_prev, ε)^0.8`), stop when `η‖ΔZ‖ ≤ κ`; fail when `θ ≥ 0.99` or when
 //! the predicted error after the remaining iterations, `θ^{k_max−1−k}/(1−θ) ‖ΔZ‖`, exceeds `κ`.
-//! Norms are RMS norms weighted by `atol' + rtol' |y|`. `J` and `M` are reused across
+//! Norms are RMS norms weighted by `atol' + rtol' |y|`; for a second-order system
+//! `y = [q; w]` the Newton test weighs each velocity at least by its position's weight over
+//! `h` (`velocity_weights`). When the contraction is too slow or diverges, the iteration
+//! re-linearises once at its current iterate (the end of the step, `refresh_in_step`) and
+//! goes on before it gives up; a system may carry the Newton matrices to each stage by a
+//! local change of basis ([`ImplicitSystem::stage_basis`]: a beam rotates each node's
+//! blocks with the node). `J` and `M` are reused across
 //! iterations and across steps: after an accepted step a new Jacobian is evaluated only if the
 //! last contraction rate `θ` exceeded [`Options::jacobian_reuse_theta`]; the factorisations are
 //! redone only when `h` (beyond a relative `10⁻⁸`, so that `span/count` roundoff does not
@@ -105,8 +111,11 @@
 //! after a rejection the step may not grow. A rejected first step is retried with `h/10`.
 //! A failed Newton iteration (divergence, slow contraction, residual error or non-finite value)
 //! retries with `h/2` (or the predicted reduction), first re-evaluating a stale Jacobian; the
-//! accepted state is never touched by a failed attempt. Below [`Options::h_min`] the failure is
-//! reported ([`Error::StepFailed`]) and the integrator stays at the last accepted point.
+//! accepted state is never touched by a failed attempt. Below [`Options::h_min`] (fixed steps:
+//! after 12 halvings of the nominal step, which then doubles back after each accepted
+//! sub-step) the failure is reported ([`Error::StepFailed`]) and the integrator stays at the
+//! last accepted point; a fixed-step call needing more than [`Options::max_steps`] steps is
+//! refused before its first step ([`Error::TooManySteps`]).
 //!
 //! # Charts, save/restore
 //!
