@@ -438,8 +438,8 @@ impl Simulation {
     }
 
     /// ∂outputs/∂inputs at the current point (rows: outputs, columns: inputs): the tangent
-    /// compliance in statics ([`Simulation::static_jacobian`]), the feedthrough outputs'
-    /// derivatives in dynamics ([`Simulation::feedthrough_jacobian`]; zero rows for the
+    /// compliance in statics (`Simulation::static_jacobian`), the feedthrough outputs'
+    /// derivatives in dynamics (`Simulation::feedthrough_jacobian`; zero rows for the
     /// state outputs).
     pub fn output_input_jacobian(&mut self) -> Result<DMatrix<f64>, SimulationError> {
         match self.analysis {

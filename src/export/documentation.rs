@@ -120,7 +120,7 @@ pub fn controller_about(t: &VariableTable) -> String {
     )
 }
 
-/// The FMU's variables as a Markdown page (docs/variables/<Name>.md, `beamfmu variables`):
+/// The FMU's variables as a Markdown page (`docs/variables/<Name>.md`, `beamfmu variables`):
 /// one table row per variable, in value-reference order.
 pub fn variables_markdown(table: &VariableTable) -> String {
     let t = table;

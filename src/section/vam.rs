@@ -14,7 +14,7 @@
 //!    resultants are F = Aε̄ + (B − Bᵀ)ε̄′.
 //! 4. Equilibrium without distributed loads, M2′ = N3 and M3′ = −N2, ties the strain
 //!    derivatives to the shear forces f = [N2, N3]: ε̄′ = Q f with Q = A⁻¹ Qe,
-//!    Qe = [[0,0],[0,0],[0,1],[−1,0]].
+//!    `Qe = [[0,0],[0,0],[0,1],[−1,0]]`.
 //! 5. Writing the energy density in terms of (F, f) gives the Timoshenko compliance; its block
 //!    inverse is C* = [[X, Y], [Yᵀ, G]] with G⁻¹ = Qᵀ(C − BᵀA⁻¹B)Q, Y = −BᵀQG and
 //!    X = A + YG⁻¹Yᵀ, reordered into [γ11, 2γ12, 2γ13, κ1, κ2, κ3].
@@ -388,7 +388,7 @@ pub fn tension_center(a: &Matrix4<f64>) -> [f64; 2] {
 
 /// Shear centre from the Timoshenko compliance S = C*⁻¹: transverse forces (N2, N3) acting at
 /// (x2, x3) add M1 = x2 N3 − x3 N2; no twist (κ1 = 0, row 3 of S) for either force gives
-/// x3 = S[3][1] / S[3][3] and x2 = −S[3][2] / S[3][3].
+/// `x3 = S[3][1] / S[3][3]` and `x2 = −S[3][2] / S[3][3]`.
 pub fn shear_center(stiffness: &Matrix6<f64>) -> [f64; 2] {
     match stiffness.try_inverse() {
         Some(s) if s[(3, 3)] != 0.0 => [-s[(3, 2)] / s[(3, 3)], s[(3, 1)] / s[(3, 3)]],
