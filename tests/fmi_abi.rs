@@ -2,10 +2,12 @@
 //! resource URIs with spaces, `%` and UTF-8), the logger callback, stepping, FMU states
 //! across instances, reset, concurrency, refused NaN inputs and Discard, directional derivatives.
 
+mod callbacks;
+
 use beamfmu::fmi2::ffi::*;
 use beamfmu::fmi2::functions::*;
 use beamfmu::fmi2::{open, ModelSource};
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_char, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -38,26 +40,7 @@ unsafe extern "C" fn logger_fixed(
 }
 
 fn callbacks(env: usize) -> Fmi2CallbackFunctions {
-    Fmi2CallbackFunctions {
-        // SAFETY: see logger_fixed.
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(
-                    Fmi2ComponentEnvironment,
-                    Fmi2String,
-                    Fmi2Status,
-                    Fmi2String,
-                    Fmi2String,
-                    *const c_char,
-                ),
-                Fmi2CallbackLogger,
-            >(logger_fixed)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: env as *mut c_void,
-    }
+    callbacks::with_logger(logger_fixed, env)
 }
 
 fn model(name: &str) -> PathBuf {

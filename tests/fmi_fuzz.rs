@@ -14,6 +14,7 @@
 //! `BEAMFMU_FUZZ_CASES=N` sets the number of calls (default 3000), `BEAMFMU_FUZZ_SEED` the
 //! seed.
 
+mod callbacks;
 mod fuzz;
 
 use beamfmu::fmi2::ffi::*;
@@ -22,7 +23,7 @@ use beamfmu::fmi2::state;
 use beamfmu::fmi2::{open, Instance, ModelSource, Phase};
 use fuzz::{cases, seed, Rng};
 use std::collections::HashMap;
-use std::ffi::{c_char, c_void, CString};
+use std::ffi::{c_char, CString};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -61,26 +62,7 @@ fn logged(env: usize, status: Fmi2Status) -> usize {
 }
 
 fn callbacks(env: usize) -> Box<Fmi2CallbackFunctions> {
-    Box::new(Fmi2CallbackFunctions {
-        // SAFETY: see counting_logger.
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(
-                    Fmi2ComponentEnvironment,
-                    Fmi2String,
-                    Fmi2Status,
-                    Fmi2String,
-                    Fmi2String,
-                    *const c_char,
-                ),
-                Fmi2CallbackLogger,
-            >(counting_logger)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: env as *mut c_void,
-    })
+    Box::new(callbacks::with_logger(counting_logger, env))
 }
 
 /// An unpacked FMU's resources folder for `model` (relative to the crate), and its GUID.
