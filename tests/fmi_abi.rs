@@ -100,22 +100,7 @@ fn instantiate_with(
     logging_on: Fmi2Boolean,
 ) -> Option<Fmu> {
     let cb = Box::new(callbacks(env));
-    let (n, g, l) = (
-        CString::new(name).unwrap(),
-        CString::new(guid).unwrap(),
-        CString::new(location).unwrap(),
-    );
-    let c = unsafe {
-        fmi2Instantiate(
-            n.as_ptr(),
-            FMI2_CO_SIMULATION,
-            g.as_ptr(),
-            l.as_ptr(),
-            &*cb,
-            0,
-            logging_on,
-        )
-    };
+    let c = callbacks::instantiate(name, location, guid, &cb, logging_on);
     (!c.is_null()).then_some(Fmu { c, _cb: cb })
 }
 

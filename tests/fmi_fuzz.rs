@@ -23,7 +23,7 @@ use beamfmu::fmi2::state;
 use beamfmu::fmi2::{open, Instance, ModelSource, Phase};
 use fuzz::{cases, seed, Rng};
 use std::collections::HashMap;
-use std::ffi::{c_char, CString};
+use std::ffi::c_char;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -100,23 +100,7 @@ impl Drop for Fmu {
 impl Fmu {
     fn new(location: &str, guid: &str, env: usize) -> Fmu {
         let cb = callbacks(env);
-        let (n, g, l) = (
-            CString::new(format!("fuzz{env}")).unwrap(),
-            CString::new(guid).unwrap(),
-            CString::new(location).unwrap(),
-        );
-        // SAFETY: valid strings and callbacks that outlive the instance.
-        let c = unsafe {
-            fmi2Instantiate(
-                n.as_ptr(),
-                FMI2_CO_SIMULATION,
-                g.as_ptr(),
-                l.as_ptr(),
-                &*cb,
-                0,
-                0,
-            )
-        };
+        let c = callbacks::instantiate(&format!("fuzz{env}"), location, guid, &cb, 0);
         assert!(!c.is_null(), "instantiates");
         Fmu { c, _cb: cb }
     }

@@ -1,7 +1,8 @@
 //! The FMI 2.0 callback structure of the tests that call the C API directly.
 
 use beamfmu::fmi2::ffi::*;
-use std::ffi::{c_char, c_void};
+use beamfmu::fmi2::functions::fmi2Instantiate;
+use std::ffi::{c_char, c_void, CString};
 
 /// A logger with the format's one `%s` argument spelled out. On x86-64 and AArch64 Linux a
 /// variadic call with these (pointer) arguments passes them exactly as such a function
@@ -26,5 +27,33 @@ pub fn with_logger(logger: FixedLogger, env: usize) -> Fmi2CallbackFunctions {
         free_memory: None,
         step_finished: None,
         component_environment: env as *mut c_void,
+    }
+}
+
+/// fmi2Instantiate of a co-simulation instance (null when refused); `callbacks` must outlive
+/// the instance.
+pub fn instantiate(
+    name: &str,
+    location: &str,
+    guid: &str,
+    callbacks: &Fmi2CallbackFunctions,
+    logging_on: Fmi2Boolean,
+) -> Fmi2Component {
+    let (n, g, l) = (
+        CString::new(name).unwrap(),
+        CString::new(guid).unwrap(),
+        CString::new(location).unwrap(),
+    );
+    // SAFETY: valid C strings for the call; the callbacks outlive the instance (caller).
+    unsafe {
+        fmi2Instantiate(
+            n.as_ptr(),
+            FMI2_CO_SIMULATION,
+            g.as_ptr(),
+            l.as_ptr(),
+            callbacks,
+            0,
+            logging_on,
+        )
     }
 }
