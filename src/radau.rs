@@ -1157,12 +1157,13 @@ impl<S: ImplicitSystem> Integrator<S> {
         let mut attempts = 0usize;
         while self.t < target {
             let remaining = target - self.t;
-            let (h_try, t_to) = if first_try || hh >= remaining * (1.0 - 1e-12) {
+            let (h_try, t_to) = if first_try {
+                (h, target)
+            } else if hh >= remaining * (1.0 - 1e-12) {
                 (remaining, target)
             } else {
                 (hh, self.t + hh)
             };
-            let h_try = if first_try { h } else { h_try };
             attempts += 1;
             if attempts > self.opts.max_steps {
                 return Err(Error::TooManySteps {
@@ -1479,22 +1480,9 @@ impl<S: ImplicitSystem> Integrator<S> {
         for k in 0..n {
             self.work.ys[k] = self.y[k] + self.work.z[last + k];
         }
-        self.counters.jacobians += 1;
-        self.shared_jacobian = OnceCell::new();
-        let clock = Instant::now();
-        let r = self.system.jacobians(
-            self.t + h,
-            &self.work.ys,
-            &self.work.k[last..last + n],
-            &mut self.jy,
-            &mut self.jyd,
-        );
-        self.system.keep_linearisation();
-        self.counters.time.jacobian += since(clock);
-        r.map_err(|e| soft(0.5, format!("Jacobian at the Newton iterate: {e}")))?;
+        self.linearise(Some(h))
+            .map_err(|e| soft(0.5, format!("Jacobian at the Newton iterate: {e}")))?;
         self.update_pattern()?;
-        self.hist.need_jac = false;
-        self.hist.jac_current = true;
         self.factor(h)
     }
 
@@ -1593,17 +1581,31 @@ impl<S: ImplicitSystem> Integrator<S> {
 
     /// Evaluate `J`, `M` at the current point.
     fn evaluate_jacobian(&mut self) -> Result<(), Failure> {
+        self.linearise(None)
+            .map_err(|e| Failure::Hard(Error::System(e)))?;
+        self.update_pattern()
+    }
+
+    /// Evaluate `J`, `M` at the current point (`None`) or at the last stage's Newton iterate
+    /// `(t₀ + h, y₀ + Z_s, K_s)` (`Some(h)`, with `work.ys` and `work.k` up to date), and tell
+    /// the system it is the linearisation point of the Newton matrices.
+    fn linearise(&mut self, iterate: Option<f64>) -> Result<(), SystemError> {
+        let n = self.n;
+        let last = (self.tab.s - 1) * n;
         self.counters.jacobians += 1;
         self.shared_jacobian = OnceCell::new();
+        self.factors_valid = false;
+        let (t, y, ydot) = match iterate {
+            None => (self.t, &self.y[..], &self.ydot[..]),
+            Some(h) => (self.t + h, &self.work.ys[..], &self.work.k[last..last + n]),
+        };
         let clock = Instant::now();
         let r = self
             .system
-            .jacobians(self.t, &self.y, &self.ydot, &mut self.jy, &mut self.jyd);
+            .jacobians(t, y, ydot, &mut self.jy, &mut self.jyd);
         self.system.keep_linearisation();
         self.counters.time.jacobian += since(clock);
-        r.map_err(|e| Failure::Hard(Error::System(e)))?;
-        self.update_pattern()?;
-        self.factors_valid = false;
+        r?;
         self.hist.need_jac = false;
         self.hist.jac_current = true;
         Ok(())
