@@ -133,6 +133,7 @@
 //! uninterrupted run. With [`Options::refactor_on_advance`] every [`Integrator::advance_to`] /
 //! [`Integrator::step`] starts with a fresh Jacobian instead (the snapshot then carries none).
 
+mod band;
 mod linsys;
 pub mod tableau;
 #[cfg(test)]

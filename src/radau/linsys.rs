@@ -5,7 +5,10 @@
 //!
 //! The union pattern of `J` and `M` (plus the diagonal, so that it is never structurally
 //! singular) is built once per Jacobian pattern, with index maps from the entries of `J` and
-//! `M` to the union, so that assembling a matrix is a scatter. One symbolic LU (fill-reducing
+//! `M` to the union, so that assembling a matrix is a scatter. A pattern that is narrow in
+//! its RCM ordering (every beam model) is factored by the band LU of [`super::band`]
+//! (unpivoted, in its envelope, vectorised solves); a matrix that fails its pivot test, or a
+//! wide pattern, goes to faer's sparse LU with partial pivoting: one symbolic LU (fill-reducing
 //! COLAMD ordering and, the supernodal structure up to `FORCE_SUPERNODAL_MAX_DIM` unknowns,
 //! faer's automatic choice beyond; faer `factorize_symbolic_lu`) serves every numeric
 //! factorisation, real (`f64`) and complex (`c64`): the symbolic analysis does not depend on
@@ -43,6 +46,7 @@
 //! reduced one is used whenever the structure holds, the full one otherwise (e.g. `μ = 0`, `M`
 //! alone).
 
+use super::band::{Band, BandFactors};
 use faer::c64;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::lu::{
@@ -52,7 +56,7 @@ use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::traits::ComplexField;
 use faer::{Conj, MatMut, Par};
-use std::ops::{Add, AddAssign, Mul, Sub};
+use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
 /// Failure of the sparse linear algebra (structurally singular pattern, allocation, …).
 #[derive(Clone, Debug, PartialEq)]
@@ -69,19 +73,38 @@ pub(crate) enum RealSlot {
 }
 
 /// Matrix entries: `f64` and `c64`.
-trait Entry: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + AddAssign {
+pub(crate) trait Entry:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + AddAssign
+{
+    /// The entry of real value `x`.
     fn real(x: f64) -> Self;
+    /// `|re| + |im|` (LAPACK's `cabs1`): a cheap magnitude for pivot tests.
+    fn abs1(self) -> f64;
+    /// `(re, im)`.
+    fn parts(self) -> (f64, f64);
 }
 
 impl Entry for f64 {
     fn real(x: f64) -> Self {
         x
     }
+    fn abs1(self) -> f64 {
+        self.abs()
+    }
+    fn parts(self) -> (f64, f64) {
+        (self, 0.0)
+    }
 }
 
 impl Entry for c64 {
     fn real(x: f64) -> Self {
         c64::new(x, 0.0)
+    }
+    fn abs1(self) -> f64 {
+        self.re.abs() + self.im.abs()
+    }
+    fn parts(self) -> (f64, f64) {
+        (self.re, self.im)
     }
 }
 
@@ -141,24 +164,122 @@ struct Maps {
     m: EntryMap,
 }
 
-/// One symbolic LU, the numeric factors of the two real slots and the complex one, and the
-/// workspace.
+/// The factorisations of one pattern: the band LU ([`Band`]) when the pattern is narrow in
+/// its RCM ordering and the matrix needs no pivoting, otherwise faer's pivoting sparse LU
+/// ([`SparseLu`], analysed when first needed), for the two real slots and the complex one.
 struct Lu {
     pattern: SymbolicSparseColMat<usize>,
+    band: Option<Band>,
+    band_real: [BandFactors<f64>; 2],
+    band_cplx: BandFactors<c64>,
+    /// Whether the real slots and the complex factorisation are held by the band LU.
+    real_on_band: [bool; 2],
+    cplx_on_band: bool,
+    sparse: Option<SparseLu>,
+    work: (Vec<f64>, Vec<f64>),
+}
+
+impl Lu {
+    fn new(n: usize, (col_ptr, row_idx): Csc) -> Result<Self, LinearError> {
+        let band = Band::new(n, &col_ptr, &row_idx);
+        let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let sparse = if band.is_none() {
+            Some(SparseLu::new(pattern.as_ref())?)
+        } else {
+            None
+        };
+        Ok(Self {
+            pattern,
+            band,
+            band_real: Default::default(),
+            band_cplx: BandFactors::default(),
+            real_on_band: [false; 2],
+            cplx_on_band: false,
+            sparse,
+            work: (vec![0.0; n], vec![0.0; n]),
+        })
+    }
+
+    #[cfg(test)]
+    fn nnz(&self) -> usize {
+        self.pattern.row_idx().len()
+    }
+
+    /// The sparse LU (analysed at the first call) and the pattern.
+    fn sparse(
+        &mut self,
+    ) -> Result<(&mut SparseLu, SymbolicSparseColMatRef<'_, usize>), LinearError> {
+        if self.sparse.is_none() {
+            self.sparse = Some(SparseLu::new(self.pattern.as_ref())?);
+        }
+        match &mut self.sparse {
+            Some(lu) => Ok((lu, self.pattern.as_ref())),
+            None => Err(LinearError("no sparse LU".into())),
+        }
+    }
+
+    fn factor_real(&mut self, k: usize, vals: &[f64]) -> Result<(), LinearError> {
+        self.real_on_band[k] = false;
+        if let Some(band) = &self.band {
+            if band.factor(vals, &mut self.band_real[k]).is_ok() {
+                self.real_on_band[k] = true;
+                return Ok(());
+            }
+        }
+        let (lu, pattern) = self.sparse()?;
+        numeric_lu(&lu.symbolic, pattern, vals, &mut lu.real_lu[k], &mut lu.mem)
+    }
+
+    fn factor_complex(&mut self, vals: &[c64]) -> Result<(), LinearError> {
+        self.cplx_on_band = false;
+        if let Some(band) = &self.band {
+            if band.factor(vals, &mut self.band_cplx).is_ok() {
+                self.cplx_on_band = true;
+                return Ok(());
+            }
+        }
+        let (lu, pattern) = self.sparse()?;
+        numeric_lu(&lu.symbolic, pattern, vals, &mut lu.cplx_lu, &mut lu.mem)
+    }
+
+    fn solve_real(&mut self, k: usize, rhs: &mut [f64]) {
+        match (&self.band, &mut self.sparse) {
+            (Some(band), _) if self.real_on_band[k] => {
+                band.solve_real(&self.band_real[k], rhs, &mut self.work.0)
+            }
+            (_, Some(lu)) => solve_lu(&lu.symbolic, &lu.real_lu[k], rhs, &mut lu.mem),
+            _ => {}
+        }
+    }
+
+    fn solve_complex(&mut self, rhs: &mut [c64]) {
+        match (&self.band, &mut self.sparse) {
+            (Some(band), _) if self.cplx_on_band => {
+                let (wr, wi) = &mut self.work;
+                band.solve_complex(&self.band_cplx, rhs, (wr, wi))
+            }
+            (_, Some(lu)) => solve_lu(&lu.symbolic, &lu.cplx_lu, rhs, &mut lu.mem),
+            _ => {}
+        }
+    }
+}
+
+/// faer's sparse LU with partial pivoting: one symbolic analysis (COLAMD), the numeric
+/// factors of the two real slots and the complex one, and the workspace.
+struct SparseLu {
     symbolic: SymbolicLu<usize>,
     real_lu: [NumericLu<usize, f64>; 2],
     cplx_lu: NumericLu<usize, c64>,
     mem: MemBuffer,
 }
 
-impl Lu {
-    fn new(n: usize, (col_ptr, row_idx): Csc) -> Result<Self, LinearError> {
-        let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+impl SparseLu {
+    fn new(pattern: SymbolicSparseColMatRef<'_, usize>) -> Result<Self, LinearError> {
         let params = LuSymbolicParams {
-            supernodal_flop_ratio_threshold: lu_threshold(n),
+            supernodal_flop_ratio_threshold: lu_threshold(pattern.nrows()),
             ..Default::default()
         };
-        let symbolic = factorize_symbolic_lu(pattern.as_ref(), params)
+        let symbolic = factorize_symbolic_lu(pattern, params)
             .map_err(|e| LinearError(format!("symbolic LU: {e:?}")))?;
         let par = Par::Seq;
         let req = StackReq::any_of(&[
@@ -169,35 +290,11 @@ impl Lu {
         ]);
         let mem = MemBuffer::try_new(req).map_err(|_| LinearError("out of memory".into()))?;
         Ok(Self {
-            pattern,
             symbolic,
             real_lu: [NumericLu::new(), NumericLu::new()],
             cplx_lu: NumericLu::new(),
             mem,
         })
-    }
-
-    #[cfg(test)]
-    fn nnz(&self) -> usize {
-        self.pattern.row_idx().len()
-    }
-
-    fn factor_real(&mut self, k: usize, vals: &[f64]) -> Result<(), LinearError> {
-        let (symbolic, pattern) = (&self.symbolic, self.pattern.as_ref());
-        numeric_lu(symbolic, pattern, vals, &mut self.real_lu[k], &mut self.mem)
-    }
-
-    fn factor_complex(&mut self, vals: &[c64]) -> Result<(), LinearError> {
-        let (symbolic, pattern) = (&self.symbolic, self.pattern.as_ref());
-        numeric_lu(symbolic, pattern, vals, &mut self.cplx_lu, &mut self.mem)
-    }
-
-    fn solve_real(&mut self, k: usize, rhs: &mut [f64]) {
-        solve_lu(&self.symbolic, &self.real_lu[k], rhs, &mut self.mem);
-    }
-
-    fn solve_complex(&mut self, rhs: &mut [c64]) {
-        solve_lu(&self.symbolic, &self.cplx_lu, rhs, &mut self.mem);
     }
 }
 
@@ -792,6 +889,27 @@ mod tests {
         let re = (&md * lambda.re + &jd) * &x - &md * lambda.im * &y - &b;
         let im = &md * lambda.im * &x + (&md * lambda.re + &jd) * &y - &b2;
         worst.max((re.norm() + im.norm()) / b.norm())
+    }
+
+    #[test]
+    fn a_matrix_the_band_lu_cannot_take_unpivoted_is_solved_by_the_sparse_lu() {
+        // [[0, 2, 0], [1, 0, 0], [0, 0, 3]]: zero first pivot, banded pattern
+        let pattern = (vec![0, 2, 4, 5], vec![0, 1, 0, 1, 2]);
+        let mut lu = Lu::new(3, pattern).expect("analysis");
+        assert!(lu.band.is_some() && lu.sparse.is_none());
+        lu.factor_real(0, &[0.0, 1.0, 2.0, 0.0, 3.0])
+            .expect("factor");
+        assert!(!lu.real_on_band[0] && lu.sparse.is_some());
+        let mut x = vec![4.0, 1.0, 6.0];
+        lu.solve_real(0, &mut x);
+        assert_eq!(x, vec![1.0, 2.0, 2.0]);
+        // a matrix of the same pattern with a dominant diagonal stays on the band
+        lu.factor_real(1, &[4.0, 1.0, 2.0, 5.0, 3.0])
+            .expect("factor");
+        assert!(lu.real_on_band[1]);
+        let mut x = vec![8.0, 11.0, 3.0];
+        lu.solve_real(1, &mut x);
+        assert!((x[0] - 1.0).abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15 && x[2] == 1.0);
     }
 
     #[test]

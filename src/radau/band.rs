@@ -1,0 +1,641 @@
+//! Band LU factorisation of the Newton matrices of beams, in a bandwidth-reducing ordering.
+//!
+//! The assembled matrices of a beam couple each node with the nodes of its elements only.
+//! In the reverse Cuthill–McKee ordering (RCM: Cuthill & McKee 1969, reversed as George 1971)
+//! of the symmetric pattern `A + Aᵀ`, a chain of cubic elements with 6 unknowns per node has
+//! the half-bandwidth `6·4 − 1 = 23` whatever the node numbering of the model file, and
+//! springs, joints and a few beams keep it small. The LU factors of a band matrix with lower
+//! and upper half-bandwidths `p`, `q` computed *without pivoting* stay inside the band (Golub &
+//! Van Loan, *Matrix Computations*, 4th ed., §4.3.1): `n p q` multiply-adds for the
+//! factorisation and `n (p + q)` for a solve, in contiguous row slices: no index indirection,
+//! no supernode bookkeeping. For the small beam systems of an FMU this is several times
+//! cheaper than a general sparse LU.
+//!
+//! Why no pivoting: the Newton matrices of the mechanical systems integrated here are, up to
+//! the kinematic coupling, `λ² M + λ D + K` with `M` symmetric positive definite and a large
+//! `|λ| = |γ|/h`. For the real `λ` they are dominated by `M`; for the complex pair `Im λ² ≠ 0`
+//! and, when `D`, `K` are symmetric, `xᴴ (λ² M + λ D + K) x` has the non-zero imaginary part
+//! `Im(λ²) xᴴ M x + Im(λ) xᴴ D x` on every leading principal block (for `D` positive
+//! semidefinite and `Re λ > 0`), so every leading principal submatrix is nonsingular and the
+//! unpivoted LU exists. Gyroscopic, follower and rotation terms make the matrices
+//! unsymmetric; therefore every pivot is checked against its row ([`PIVOT_FLOOR`]) and a
+//! factorisation that would need pivoting is reported ([`Breakdown`]), for the caller to fall
+//! back on a pivoting sparse LU.
+//!
+//! # Envelope
+//!
+//! Within the band, the factors of an unpivoted LU stay in the *envelope* of the matrix (row
+//! `i` of `L` from the first non-zero of row `i`, column `j` of `U` from the first non-zero of
+//! column `j`: George & Liu 1981, §4.2), so the factorisation and the solves skip what lies
+//! outside it. Of the given order and the RCM order, the one with the smaller envelope is
+//! taken (example 1: `n = 90`, RCM half-bandwidth 28, 2055 non-zeros).
+//!
+//! # Vector instructions
+//!
+//! The solves are column sweeps `x[i] −= l_ij x_j` over contiguous slices, real and imaginary
+//! parts apart: element-wise operations without reductions or fused multiply-adds, so the
+//! AVX2 code compiled for them (used when the processor has AVX2, detected at run time) gives
+//! results bit-identical to the baseline SSE2 code, and an FMU replays the same numbers on
+//! any x86-64 machine.
+
+use super::linsys::Entry;
+use faer::c64;
+
+/// A pivot smaller than this fraction of the largest entry of its row in the assembled
+/// matrix stops the factorisation (the caller pivots instead).
+pub(crate) const PIVOT_FLOOR: f64 = 1e-10;
+
+/// Widest half-bandwidth for which the band form is used; beyond it the matrix is left to the
+/// sparse LU (a chain of elements of order 8 with 6 unknowns per node has 53).
+const MAX_HALF_BANDWIDTH: usize = 96;
+
+/// A pivot failed the [`PIVOT_FLOOR`] test or was not finite: the matrix needs pivoting.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Breakdown {
+    /// Row (in the band ordering) of the failed pivot.
+    pub row: usize,
+}
+
+/// The band structure of one sparse pattern: ordering, half-bandwidths, and the band
+/// position of every stored entry.
+#[derive(Debug)]
+pub(crate) struct Band {
+    n: usize,
+    /// Lower half-bandwidth.
+    p: usize,
+    /// Upper half-bandwidth.
+    q: usize,
+    /// `perm[new] = old`.
+    perm: Vec<usize>,
+    /// Envelope: the number of rows below the diagonal that column `j` of `L` may fill
+    /// (`l_len[j] ≤ p`) and above the diagonal in column `j` of `U` (`u_len[j] ≤ q`), and the
+    /// number of columns right of the diagonal in row `k` of `U` (`u_row[k] ≤ q`).
+    l_len: Vec<usize>,
+    u_len: Vec<usize>,
+    u_row: Vec<usize>,
+    /// Band storage position (row-major, `p + q + 1` per row) of each stored entry of the
+    /// compressed-column pattern.
+    pos: Vec<usize>,
+}
+
+/// Numeric band factors. The factorisation works row by row in the band storage (`vals`);
+/// the factors are then transcribed by columns, real and imaginary parts apart
+/// ([`Columns`]), so that both triangular solves are column sweeps (`x[i] −= l_ij x_j` over
+/// contiguous slices) that the compiler vectorises.
+#[derive(Debug, Default)]
+pub(crate) struct BandFactors<T> {
+    vals: Vec<T>,
+    row_max: Vec<f64>,
+    re: Columns,
+    im: Columns,
+}
+
+/// One real part of the factors by columns: column `j` of `L` below the diagonal (rows
+/// `j+1 ..= j+p`, zero-padded) at `l[j p ..]`, column `j` of `U` above it (rows
+/// `j−q .. j`, zero-padded) at `u[j q ..]`, and `1/u_jj`.
+#[derive(Debug, Default)]
+struct Columns {
+    l: Vec<f64>,
+    u: Vec<f64>,
+    inv: Vec<f64>,
+}
+
+impl Columns {
+    fn resize(&mut self, n: usize, p: usize, q: usize) {
+        self.l.resize(n * p, 0.0);
+        self.u.resize(n * q, 0.0);
+        self.inv.resize(n, 0.0);
+    }
+}
+
+/// The envelope of a pattern in an ordering (`inv[old] = new`): for each row the first
+/// column of its lower part, for each column the first row of its upper part.
+struct Envelope {
+    first_col: Vec<usize>,
+    first_row: Vec<usize>,
+}
+
+impl Envelope {
+    fn of(n: usize, col_ptr: &[usize], row_idx: &[usize], inv: &[usize]) -> Self {
+        let mut first_col: Vec<usize> = (0..n).collect();
+        let mut first_row: Vec<usize> = (0..n).collect();
+        for c in 0..n {
+            for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
+                let (i, j) = (inv[r], inv[c]);
+                first_col[i] = first_col[i].min(j);
+                first_row[j] = first_row[j].min(i);
+            }
+        }
+        Self {
+            first_col,
+            first_row,
+        }
+    }
+
+    /// Stored entries of the factors (the profile): `Σ (i − first_col[i]) + (j − first_row[j])`.
+    fn size(&self) -> usize {
+        let lower: usize = self.first_col.iter().enumerate().map(|(i, &f)| i - f).sum();
+        let upper: usize = self.first_row.iter().enumerate().map(|(j, &f)| j - f).sum();
+        lower + upper
+    }
+
+    /// For each `j`, the last index `i` with `first[i] ≤ j`, minus `j`: how far column `j`
+    /// of `L` (from `first_col`) or row `j` of `U` (from `first_row`) extends past the
+    /// diagonal. The factors of an unpivoted LU stay in the envelope of the matrix (George &
+    /// Liu, *Computer Solution of Large Sparse Positive Definite Systems*, 1981, §4.2).
+    fn reach(first: &[usize]) -> Vec<usize> {
+        let n = first.len();
+        let mut last = vec![0; n];
+        for (i, &f) in first.iter().enumerate() {
+            last[f] = last[f].max(i);
+        }
+        let mut reach = vec![0; n];
+        let mut running = 0;
+        for j in 0..n {
+            running = running.max(last[j]).max(j);
+            reach[j] = running - j;
+        }
+        reach
+    }
+}
+
+impl Band {
+    /// The band form of the `n × n` compressed-column pattern `(col_ptr, row_idx)`, in the
+    /// given order or the RCM order, whichever has the smaller envelope; `None` if its
+    /// half-bandwidth exceeds [`MAX_HALF_BANDWIDTH`].
+    pub fn new(n: usize, col_ptr: &[usize], row_idx: &[usize]) -> Option<Self> {
+        let inverse = |perm: &[usize]| {
+            let mut inv = vec![0; n];
+            for (new, &old) in perm.iter().enumerate() {
+                inv[old] = new;
+            }
+            inv
+        };
+        let natural: Vec<usize> = (0..n).collect();
+        let rcm = reverse_cuthill_mckee(n, col_ptr, row_idx);
+        let (inv_rcm, inv_nat) = (inverse(&rcm), natural.clone());
+        let (env_rcm, env_nat) = (
+            Envelope::of(n, col_ptr, row_idx, &inv_rcm),
+            Envelope::of(n, col_ptr, row_idx, &inv_nat),
+        );
+        let (perm, inv, env) = if env_nat.size() <= env_rcm.size() {
+            (natural, inv_nat, env_nat)
+        } else {
+            (rcm, inv_rcm, env_rcm)
+        };
+        let l_len = Envelope::reach(&env.first_col);
+        let u_row = Envelope::reach(&env.first_row);
+        let u_len: Vec<usize> = env
+            .first_row
+            .iter()
+            .enumerate()
+            .map(|(j, &f)| j - f)
+            .collect();
+        let p = l_len.iter().copied().max().unwrap_or(0);
+        let q = u_row.iter().copied().max().unwrap_or(0);
+        if p.max(q) > MAX_HALF_BANDWIDTH {
+            return None;
+        }
+        let w = p + q + 1;
+        let mut pos = Vec::with_capacity(row_idx.len());
+        for c in 0..n {
+            for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
+                let (i, j) = (inv[r], inv[c]);
+                pos.push(i * w + j + p - i);
+            }
+        }
+        Some(Self {
+            n,
+            p,
+            q,
+            perm,
+            l_len,
+            u_len,
+            u_row,
+            pos,
+        })
+    }
+
+    /// `(p, q)`: the lower and upper half-bandwidths.
+    #[cfg(test)]
+    pub fn bandwidths(&self) -> (usize, usize) {
+        (self.p, self.q)
+    }
+
+    fn width(&self) -> usize {
+        self.p + self.q + 1
+    }
+
+    /// Assemble the matrix with the values `vals` of the pattern and factor it without
+    /// pivoting into `f` (Golub & Van Loan Alg. 4.3.1, row-oriented). Does not allocate once
+    /// `f` has grown.
+    pub fn factor<T: Entry>(&self, vals: &[T], f: &mut BandFactors<T>) -> Result<(), Breakdown> {
+        let (n, p, w) = (self.n, self.p, self.width());
+        f.vals.clear();
+        f.vals.resize(n * w, T::real(0.0));
+        f.row_max.clear();
+        f.row_max.resize(n, 0.0);
+        for (&v, &at) in vals.iter().zip(&self.pos) {
+            f.vals[at] += v;
+        }
+        for (m, row) in f.row_max.iter_mut().zip(f.vals.chunks_exact(w)) {
+            *m = row.iter().fold(0.0, |m, v| m.max(v.abs1()));
+        }
+        let a = &mut f.vals;
+        for k in 0..n {
+            let pivot = a[k * w + p];
+            let size = pivot.abs1();
+            if !size.is_finite() || !f.row_max[k].is_finite() || size <= PIVOT_FLOOR * f.row_max[k]
+            {
+                return Err(Breakdown { row: k });
+            }
+            let inv = T::real(1.0) / pivot;
+            let (ul, ll) = (self.u_row[k], self.l_len[k]);
+            let (top, below) = a.split_at_mut((k + 1) * w);
+            let u_row = &top[k * w + p + 1..=k * w + p + ul];
+            for (i, row) in (k + 1..=k + ll).zip(below.chunks_exact_mut(w)) {
+                let at = k + p - i;
+                let l = row[at] * inv;
+                row[at] = l;
+                for (r, &u) in row[at + 1..=at + ul].iter_mut().zip(u_row) {
+                    *r = *r - l * u;
+                }
+            }
+        }
+        self.transcribe(f);
+        Ok(())
+    }
+
+    /// Copy the factors from the band rows into the column form of the solves.
+    fn transcribe<T: Entry>(&self, f: &mut BandFactors<T>) {
+        let (n, p, q, w) = (self.n, self.p, self.q, self.width());
+        f.re.resize(n, p, q);
+        f.im.resize(n, p, q);
+        let a = &f.vals;
+        let entry = |i: usize, j: usize| a[i * w + j + p - i].parts();
+        for j in 0..n {
+            for k in 0..p {
+                let i = j + 1 + k;
+                let (re, im) = if i < n { entry(i, j) } else { (0.0, 0.0) };
+                f.re.l[j * p + k] = re;
+                f.im.l[j * p + k] = im;
+            }
+            for k in 0..q {
+                let (re, im) = if j + k >= q {
+                    entry(j + k - q, j)
+                } else {
+                    (0.0, 0.0)
+                };
+                f.re.u[j * q + k] = re;
+                f.im.u[j * q + k] = im;
+            }
+            let (re, im) = (T::real(1.0) / a[j * w + p]).parts();
+            f.re.inv[j] = re;
+            f.im.inv[j] = im;
+        }
+    }
+
+    /// Solve `A x = b` in place (`rhs` = `b` on entry, `x` on return) with the real factors
+    /// `f`; `work` has length `n`. Uses AVX2 where the processor has it (module documentation).
+    pub fn solve_real(&self, f: &BandFactors<f64>, rhs: &mut [f64], work: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            unsafe { self.solve_real_avx2(f, rhs, work) };
+            return;
+        }
+        self.solve_real_sweeps(f, rhs, work);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn solve_real_avx2(&self, f: &BandFactors<f64>, rhs: &mut [f64], work: &mut [f64]) {
+        self.solve_real_sweeps(f, rhs, work);
+    }
+
+    #[inline(always)]
+    fn solve_real_sweeps(&self, f: &BandFactors<f64>, rhs: &mut [f64], work: &mut [f64]) {
+        let (n, p, q) = (self.n, self.p, self.q);
+        for (x, &old) in work.iter_mut().zip(&self.perm) {
+            *x = rhs[old];
+        }
+        let c = &f.re;
+        for j in 0..n {
+            let m = self.l_len[j];
+            let (head, tail) = work.split_at_mut(j + 1);
+            let xj = head[j];
+            for (x, &l) in tail[..m].iter_mut().zip(&c.l[j * p..j * p + m]) {
+                *x -= l * xj;
+            }
+        }
+        for j in (0..n).rev() {
+            let m = self.u_len[j];
+            let (head, tail) = work.split_at_mut(j);
+            let xj = tail[0] * c.inv[j];
+            tail[0] = xj;
+            for (x, &u) in head[j - m..]
+                .iter_mut()
+                .zip(&c.u[j * q + q - m..(j + 1) * q])
+            {
+                *x -= u * xj;
+            }
+        }
+        for (&x, &old) in work.iter().zip(&self.perm) {
+            rhs[old] = x;
+        }
+    }
+
+    /// Solve `A x = b` in place with the complex factors `f` (`rhs` = `b` on entry, `x` on
+    /// return); `work` holds the real and imaginary parts, two vectors of length `n`. Uses
+    /// AVX2 where the processor has it (module documentation).
+    pub fn solve_complex(
+        &self,
+        f: &BandFactors<c64>,
+        rhs: &mut [c64],
+        work: (&mut [f64], &mut [f64]),
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            unsafe { self.solve_complex_avx2(f, rhs, work) };
+            return;
+        }
+        self.solve_complex_sweeps(f, rhs, work);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn solve_complex_avx2(
+        &self,
+        f: &BandFactors<c64>,
+        rhs: &mut [c64],
+        work: (&mut [f64], &mut [f64]),
+    ) {
+        self.solve_complex_sweeps(f, rhs, work);
+    }
+
+    #[inline(always)]
+    fn solve_complex_sweeps(
+        &self,
+        f: &BandFactors<c64>,
+        rhs: &mut [c64],
+        work: (&mut [f64], &mut [f64]),
+    ) {
+        let (n, p, q) = (self.n, self.p, self.q);
+        let (wr, wi) = work;
+        for ((a, b), &old) in wr.iter_mut().zip(wi.iter_mut()).zip(&self.perm) {
+            (*a, *b) = (rhs[old].re, rhs[old].im);
+        }
+        let (cr, ci) = (&f.re, &f.im);
+        for j in 0..n {
+            let m = self.l_len[j];
+            let (hr, tr) = wr.split_at_mut(j + 1);
+            let (hi, ti) = wi.split_at_mut(j + 1);
+            let (xr, xi) = (hr[j], hi[j]);
+            let cols = j * p..j * p + m;
+            for (((a, b), &lr), &li) in tr[..m]
+                .iter_mut()
+                .zip(ti[..m].iter_mut())
+                .zip(&cr.l[cols.clone()])
+                .zip(&ci.l[cols])
+            {
+                *a -= lr * xr - li * xi;
+                *b -= lr * xi + li * xr;
+            }
+        }
+        for j in (0..n).rev() {
+            let m = self.u_len[j];
+            let (hr, tr) = wr.split_at_mut(j);
+            let (hi, ti) = wi.split_at_mut(j);
+            let (vr, vi) = (tr[0], ti[0]);
+            let (xr, xi) = (
+                vr * cr.inv[j] - vi * ci.inv[j],
+                vr * ci.inv[j] + vi * cr.inv[j],
+            );
+            (tr[0], ti[0]) = (xr, xi);
+            let cols = j * q + q - m..(j + 1) * q;
+            for (((a, b), &ur), &ui) in hr[j - m..]
+                .iter_mut()
+                .zip(hi[j - m..].iter_mut())
+                .zip(&cr.u[cols.clone()])
+                .zip(&ci.u[cols])
+            {
+                *a -= ur * xr - ui * xi;
+                *b -= ur * xi + ui * xr;
+            }
+        }
+        for ((&a, &b), &old) in wr.iter().zip(wi.iter()).zip(&self.perm) {
+            rhs[old] = c64::new(a, b);
+        }
+    }
+}
+
+/// Reverse Cuthill–McKee ordering (`perm[new] = old`) of the symmetrised pattern: per
+/// connected component, a breadth-first search from a pseudo-peripheral node (George & Liu's
+/// level-structure search), neighbours taken in increasing degree; the whole order reversed.
+fn reverse_cuthill_mckee(n: usize, col_ptr: &[usize], row_idx: &[usize]) -> Vec<usize> {
+    let mut adj = vec![Vec::new(); n];
+    for c in 0..n {
+        for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
+            if r != c {
+                adj[r].push(c);
+                adj[c].push(r);
+            }
+        }
+    }
+    for a in &mut adj {
+        a.sort_unstable();
+        a.dedup();
+    }
+    let degree: Vec<usize> = adj.iter().map(Vec::len).collect();
+    let mut order = Vec::with_capacity(n);
+    let mut placed = vec![false; n];
+    let mut levels = Vec::with_capacity(n);
+    let mut seen = vec![usize::MAX; n];
+    let mut stamp = 0;
+    for first in 0..n {
+        if placed[first] {
+            continue;
+        }
+        // pseudo-peripheral start: repeat the BFS from the last level's least-degree node
+        // while the level structure gets deeper
+        let mut start = first;
+        let mut depth = bfs_levels(start, &adj, &mut seen, &mut levels, stamp);
+        loop {
+            let last_level = &levels[levels.len() - depth.1..];
+            let candidate = *last_level
+                .iter()
+                .min_by_key(|&&v| (degree[v], v))
+                .unwrap_or(&start);
+            stamp += 1;
+            let next = bfs_levels(candidate, &adj, &mut seen, &mut levels, stamp);
+            if next.0 <= depth.0 {
+                break;
+            }
+            (start, depth) = (candidate, next);
+        }
+        stamp += 1;
+        let begin = order.len();
+        order.push(start);
+        placed[start] = true;
+        let mut head = begin;
+        let mut buf = Vec::new();
+        while head < order.len() {
+            let v = order[head];
+            head += 1;
+            buf.clear();
+            buf.extend(adj[v].iter().copied().filter(|&u| !placed[u]));
+            buf.sort_unstable_by_key(|&u| (degree[u], u));
+            for &u in &buf {
+                placed[u] = true;
+                order.push(u);
+            }
+        }
+    }
+    order.reverse();
+    order
+}
+
+/// Breadth-first level structure from `root` (nodes in `levels`, marks in `seen` with
+/// `stamp`): `(number of levels, size of the last level)`.
+fn bfs_levels(
+    root: usize,
+    adj: &[Vec<usize>],
+    seen: &mut [usize],
+    levels: &mut Vec<usize>,
+    stamp: usize,
+) -> (usize, usize) {
+    levels.clear();
+    levels.push(root);
+    seen[root] = stamp;
+    let (mut begin, mut depth) = (0, 0);
+    loop {
+        let end = levels.len();
+        depth += 1;
+        for k in begin..end {
+            for &u in &adj[levels[k]] {
+                if seen[u] != stamp {
+                    seen[u] = stamp;
+                    levels.push(u);
+                }
+            }
+        }
+        if levels.len() == end {
+            return (depth, end - begin);
+        }
+        begin = end;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A pseudo-random `n × n` matrix of half-bandwidth `b` in the node order `shuffle`,
+    /// diagonally dominant, as compressed columns.
+    fn banded(n: usize, b: usize, shuffle: &[usize]) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 2001) as f64 / 1000.0 - 1.0
+        };
+        let mut cols = vec![Vec::new(); n];
+        for i in 0..n {
+            for j in i.saturating_sub(b)..(i + b + 1).min(n) {
+                let v = if i == j { 4.0 * b as f64 } else { next() };
+                cols[shuffle[j]].push((shuffle[i], v));
+            }
+        }
+        let (mut ptr, mut rows, mut vals) = (vec![0], Vec::new(), Vec::new());
+        for mut col in cols {
+            col.sort_by_key(|e| e.0);
+            rows.extend(col.iter().map(|e| e.0));
+            vals.extend(col.iter().map(|e| e.1));
+            ptr.push(rows.len());
+        }
+        (ptr, rows, vals)
+    }
+
+    fn matvec<T: Entry>(ptr: &[usize], rows: &[usize], vals: &[T], x: &[T]) -> Vec<T> {
+        let mut y = vec![T::real(0.0); x.len()];
+        for (c, &xc) in x.iter().enumerate() {
+            for k in ptr[c]..ptr[c + 1] {
+                y[rows[k]] += vals[k] * xc;
+            }
+        }
+        y
+    }
+
+    #[test]
+    fn rcm_recovers_the_band_of_a_shuffled_band_matrix_and_the_lu_solves_it() {
+        let (n, b) = (60, 5);
+        // a deterministic shuffle of the node numbers: the natural order is not banded
+        let shuffle: Vec<usize> = (0..n).map(|i| (i * 37 + 11) % n).collect();
+        let (ptr, rows, vals) = banded(n, b, &shuffle);
+        let band = Band::new(n, &ptr, &rows).expect("narrow band");
+        let (p, q) = band.bandwidths();
+        assert!(p <= b && q <= b, "RCM half-bandwidths {p}, {q} > {b}");
+        let mut work = vec![0.0; n];
+        let mut f = BandFactors::default();
+        band.factor(&vals, &mut f)
+            .expect("dominant diagonal: no pivoting needed");
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).sin()).collect();
+        let mut rhs = matvec(&ptr, &rows, &vals, &x);
+        band.solve_real(&f, &mut rhs, &mut work);
+        let err = rhs
+            .iter()
+            .zip(&x)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-13, "{err}");
+        // complex values on the same pattern
+        let cv: Vec<c64> = vals
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| c64::new(v, 0.5 * (k as f64).cos()))
+            .collect();
+        let mut fc = BandFactors::default();
+        band.factor(&cv, &mut fc).expect("complex factor");
+        let xc: Vec<c64> = x.iter().map(|&v| c64::new(v, 1.0 - v)).collect();
+        let mut rhs = matvec(&ptr, &rows, &cv, &xc);
+        let (mut wr, mut wi) = (vec![0.0; n], vec![0.0; n]);
+        band.solve_complex(&fc, &mut rhs, (&mut wr, &mut wi));
+        let err = rhs
+            .iter()
+            .zip(&xc)
+            .map(|(a, b)| (*a - *b).abs1())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-13, "{err}");
+    }
+
+    #[test]
+    fn a_matrix_that_needs_pivoting_is_reported_not_factored() {
+        // [[0, 1], [1, 0]]: the first pivot is zero
+        let (ptr, rows, vals) = (vec![0, 2, 4], vec![0, 1, 0, 1], vec![0.0, 1.0, 1.0, 0.0]);
+        let band = Band::new(2, &ptr, &rows).expect("band");
+        let mut f = BandFactors::default();
+        assert!(band.factor(&vals, &mut f).is_err());
+        // a pivot that cancels to round-off during the elimination
+        let vals = [1.0, 1.0, 1.0, 1.0 + 1e-15];
+        assert!(band.factor(&vals, &mut f).is_err());
+    }
+
+    #[test]
+    fn a_wide_pattern_is_left_to_the_sparse_lu() {
+        let n = 2 * MAX_HALF_BANDWIDTH + 10;
+        // dense first row and column (an arrow): RCM cannot narrow it below n/2
+        let mut ptr = vec![0];
+        let mut rows = Vec::new();
+        for c in 0..n {
+            if c == 0 {
+                rows.extend(0..n);
+            } else {
+                rows.extend([0, c]);
+            }
+            ptr.push(rows.len());
+        }
+        assert!(Band::new(n, &ptr, &rows).is_none());
+    }
+}
