@@ -1,22 +1,34 @@
 #!/usr/bin/env bash
-# Builds the release cdylib and packages every shipped model (fmu/<Name>/model.toml) as
-# out/fmu/<Name>.fmu, and the FMU tests' model as out/test-fmu/StaticCantilever.fmu.
+# Builds the command-line tool and the FMU library, and packages every shipped model
+# (fmu/<Name>/model.toml) as out/fmu/<Name>.fmu, and the FMU tests' model as
+# out/test-fmu/StaticCantilever.fmu.
+# The FMU library is built without the tool's feature `cli` (exporter, pictures and their
+# crates) in its own target directory, and packaged stripped (objcopy --strip-unneeded: the
+# debug information and the local symbols; the exported fmi2 symbols stay), the debug part
+# kept beside it for crash reports: out/lib/libbeamfmu.so (packaged) and
+# out/lib/libbeamfmu.so.debug (gdb finds it through the library's .gnu_debuglink).
 # The generated modelDescription.xml of each shipped FMU must equal modelDescription/<Name>.xml
 # and its variable list docs/variables/<Name>.md (tests/model_description.rs and
 # tests/variable_docs.rs check them; BEAMFMU_BLESS=1 here rewrites the kept copies).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-echo "== cargo build --release"
+target="${CARGO_TARGET_DIR:-target}"
+echo "== cargo build --release (the command-line tool)"
 cargo build --release --quiet
-mkdir -p out/fmu out/test-fmu
+echo "== cargo build --release --lib --no-default-features (the FMU library)"
+cargo build --release --quiet --lib --no-default-features --target-dir "$target/fmu"
+mkdir -p out/fmu out/test-fmu out/lib
+lib=out/lib/libbeamfmu.so
+objcopy --only-keep-debug "$target/fmu/release/libbeamfmu.so" "$lib.debug"
+objcopy --strip-unneeded --add-gnu-debuglink="$lib.debug" "$target/fmu/release/libbeamfmu.so" "$lib"
 for model in fmu/*/model.toml; do
   name=$(basename "$(dirname "$model")")
   if [ -n "${BEAMFMU_BLESS:-}" ]; then
-    "${CARGO_TARGET_DIR:-target}/release/beamfmu" export "$model" -o "out/fmu/$name.fmu" --xml "modelDescription/$name.xml"
+    "$target/release/beamfmu" export "$model" -o "out/fmu/$name.fmu" --binary "$lib" --xml "modelDescription/$name.xml"
     mkdir -p docs/variables
-    "${CARGO_TARGET_DIR:-target}/release/beamfmu" variables "$model" --out "docs/variables/$name.md"
+    "$target/release/beamfmu" variables "$model" --out "docs/variables/$name.md"
   else
-    "${CARGO_TARGET_DIR:-target}/release/beamfmu" export "$model" -o "out/fmu/$name.fmu"
+    "$target/release/beamfmu" export "$model" -o "out/fmu/$name.fmu" --binary "$lib"
   fi
 done
-"${CARGO_TARGET_DIR:-target}/release/beamfmu" export tests/models/fmu_static.toml -o out/test-fmu/StaticCantilever.fmu
+"$target/release/beamfmu" export tests/models/fmu_static.toml -o out/test-fmu/StaticCantilever.fmu --binary "$lib"

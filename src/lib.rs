@@ -5,6 +5,7 @@
 //! second kind of model file makes a controller FMU (`pid`) with the same FMI layer.
 
 pub mod beam;
+#[cfg(feature = "cli")]
 pub mod export;
 pub mod fmi2;
 pub mod model;
@@ -17,4 +18,5 @@ pub mod simulation;
 pub mod statics;
 pub mod time_law;
 pub mod variables;
+#[cfg(feature = "cli")]
 pub mod viz;

@@ -84,6 +84,16 @@ fn generated(t: &VariableTable) -> String {
     )
 }
 
+/// The paragraphs of documentation/index.html (HTML) that explain the kind of model of the
+/// model file `text`: a PID controller or a beam.
+pub fn about(text: &str, t: &VariableTable) -> String {
+    if crate::model::is_controller(text) {
+        controller_about(t)
+    } else {
+        beam_about(t)
+    }
+}
+
 /// What a beam FMU is: its analysis, the section analysis at instantiation, the sub-steps.
 pub fn beam_about(t: &VariableTable) -> String {
     format!(

@@ -99,7 +99,8 @@ pub fn export(model_path: &Path, binary: &Path, out: &Path) -> Result<ExportRepo
         ),
         (
             "documentation/index.html".into(),
-            documentation::index_html(table, &kind.about(table)).into_bytes(),
+            documentation::index_html(table, &documentation::about(&source.text, table))
+                .into_bytes(),
             0o644,
         ),
     ];

@@ -270,8 +270,4 @@ impl ModelKind for ControllerKind {
             .map_err(|e| format!("the controller with the changed parameters is invalid: {e}"))?;
         Ok(Box::new(ControllerSim::new(&c)))
     }
-
-    fn about(&self, table: &VariableTable) -> String {
-        crate::export::documentation::controller_about(table)
-    }
 }

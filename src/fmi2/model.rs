@@ -76,8 +76,6 @@ pub trait ModelKind {
         parameters: &[Parameter],
         values: &[f64],
     ) -> Result<Box<dyn CoSimModel>, String>;
-    /// The paragraphs of documentation/index.html (HTML) that explain this kind of model.
-    fn about(&self, table: &VariableTable) -> String;
 }
 
 impl<F: Fn(&Model) -> Result<Box<dyn CoSimModel>, String>> ModelKind for F {
@@ -96,9 +94,5 @@ impl<F: Fn(&Model) -> Result<Box<dyn CoSimModel>, String>> ModelKind for F {
         let model = model::parse(&text, &source.file_name, &source.base_dir)
             .map_err(|e| format!("the model with the changed parameters is invalid: {e}"))?;
         self(&model)
-    }
-
-    fn about(&self, table: &VariableTable) -> String {
-        crate::export::documentation::beam_about(table)
     }
 }
