@@ -1,4 +1,4 @@
-//! Beam dynamics timings (issue 4). Run: `cargo bench --bench beam [-- PART…]` with parts
+//! Beam dynamics timings. Run: `cargo bench --bench beam [-- PART…]` with parts
 //! `example1`, `rotor`, `scaling` (default: all).
 //!
 //! - `example1`: the paper's example 1 (fmu/LayeredCantilever) over 20 ms (dt = 1e-5, 2000

@@ -1,4 +1,4 @@
-//! Section-analysis timings (issue 2): the paper's 192-Q8 four-layer section and sections of
+//! Section-analysis timings: the paper's 192-Q8 four-layer section and sections of
 //! about 20 000 elements. Goals: under 3 ms for the 192-Q8 section and under 0.5 s for
 //! 20 000 Q8, on one core.
 //! Run: `cargo bench --bench section`.

@@ -13,8 +13,8 @@
 //! two middle nodes I, J: Λ_r = Λ_I exp(½ φ_IJ)), local parameters l_i = WM(Λ_rᵀ Λ_i),
 //! interpolated l(ξ) = Σ N_i l_i, and Λ(ξ) = Λ_r R(l(ξ)). Strains, in the section frame:
 //!   e* = Λᵀ x′ − ī1,   κ* = H(l)ᵀ l′            (eq. 14; κ̃* = ΛᵀΛ′)
-//! minus their values in the reference configuration (PRECISIONS.md: κ1* − κ0*), so the
-//! unloaded element is stress-free. Loads: [N*; M*] = C* [e* − e0*; κ* − κ0*], spatial
+//! minus their values in the reference configuration (κ* − κ0*, eq. 13; docs/accuracy.md),
+//! so the unloaded element is stress-free. Loads: [N*; M*] = C* [e* − e0*; κ* − κ0*], spatial
 //! n = Λ N*, m = Λ M*.
 //!
 //! Internal forces, with test functions δx = Σ N_i δx_i, δψ = Σ N_i δψ_i (spatial virtual
@@ -98,7 +98,7 @@ pub fn lagrange(order: usize, xi: f64) -> (Vec<f64>, Vec<f64>) {
 /// Quadrature along the element.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quadrature {
-    /// p Gauss points for order p (the default; PRECISIONS.md).
+    /// p Gauss points for order p (the default; docs/accuracy.md).
     Reduced,
     /// p + 1 Gauss points.
     Full,
@@ -940,7 +940,7 @@ mod tests {
 
     #[test]
     fn tangent_matches_finite_differences_at_a_random_deformed_state() {
-        // relative error < 1e-6 (issue 3)
+        // relative error < 1e-6
         for q in [Quadrature::Reduced, Quadrature::Full] {
             let (el, x0) = curved_element(q);
             let mut rng = Rng(0x1234_5678_9abc_def1);

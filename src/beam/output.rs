@@ -1,5 +1,6 @@
 //! Outputs of the beam at its sensors (on the beam, interpolated, or at joint nodes) and
-//! strain points, named as the FMU's output variables (CONTRACT.md, PRECISIONS.md):
+//! strain points, named as the FMU's output variables (docs/model-file.md; conventions in
+//! docs/accuracy.md):
 //! - `<sensor>.u[1..3]`: displacement of the reference line (inertial);
 //! - `<sensor>.theta[1..3]`: rotation vector φ·n of R (undeformed → deformed section frame),
 //!   inertial components, continuous along the path (unwrapped by composition: may exceed π);

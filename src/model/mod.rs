@@ -1,4 +1,4 @@
-//! The model file (CONTRACT.md, "Model file"): reading, checking and turning it into the
+//! The model file (docs/model-file.md): reading, checking and turning it into the
 //! inputs of the analyses, with every error located by file, line and key.
 //!
 //! Stages, one module each:

@@ -1,6 +1,6 @@
 //! Names: the identifier rule, uniqueness within a kind, lookup by name, and the FMU's
 //! shared variable namespace, where every part adds variables `<name>.<quantity>[i]`
-//! (CONTRACT.md, "FMU").
+//! (docs/model-file.md, "FMU variables").
 
 use super::error::{Checked, Fault};
 use super::schema::{Constants, ModelFile};

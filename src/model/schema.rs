@@ -1,5 +1,5 @@
-//! The model file as written: serde structures for every table of CONTRACT.md, with unknown
-//! keys rejected (`deny_unknown_fields`) so that typos are caught. Values are checked by
+//! The model file as written: serde structures for every table of docs/model-file.md, with
+//! unknown keys rejected (`deny_unknown_fields`) so that typos are caught. Values are checked by
 //! [`validate`](super::validate) and turned into the analysis inputs by [`build`](super::build).
 
 use super::parts::{Analysis, Dof, Integrator};

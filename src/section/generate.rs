@@ -1,6 +1,6 @@
 //! Mesh generators for the common section shapes: rectangles, layered rectangles, circular
 //! tubes, solid circles and thin-walled rectangular boxes. Every generated section is centred
-//! on the reference line (PRECISIONS.md).
+//! on the reference line (docs/accuracy.md).
 //!
 //! # Layups
 //!

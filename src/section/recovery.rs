@@ -44,7 +44,7 @@ impl RecoveryPoint {
 }
 
 /// Converts an internal-order strain [ε11, 2ε12, 2ε13, ε22, 2ε23, ε33] to the output order
-/// [eps11, eps22, eps33, gamma23, gamma13, gamma12] (engineering shears; CONTRACT.md).
+/// [eps11, eps22, eps33, gamma23, gamma13, gamma12] (engineering shears; docs/accuracy.md).
 pub fn to_output_order(e: &Vector6<f64>) -> [f64; 6] {
     [e[0], e[3], e[5], e[4], e[2], e[1]]
 }

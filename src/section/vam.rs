@@ -1,7 +1,7 @@
-//! The variational asymptotic section analysis (Wang 2015 §2.3; Yu et al. 2002; see
-//! `shared/reference/vam-timoshenko.md`): warping solves, the classical 4×4 stiffness, the
-//! generalized Timoshenko 6×6 stiffness C*, the sectional mass matrix M* (eq. 24–25) and the
-//! mass, tension and shear centres.
+//! The variational asymptotic section analysis (Wang 2015 §2.3; Yu, Hodges, Volovoi &
+//! Cesnik 2002, Int. J. Solids Struct. 39, 5101–5121): warping solves, the classical 4×4
+//! stiffness, the generalized Timoshenko 6×6 stiffness C*, the sectional mass matrix M*
+//! (eq. 24–25) and the mass, tension and shear centres.
 //!
 //! With w = S V and the operators of [`super::operators`], the section energy gives
 //!   E = ∫(ΓhS)ᵀD(ΓhS), Dhε = ∫(ΓhS)ᵀDΓε, Dεε = ∫ΓεᵀDΓε,
@@ -68,7 +68,7 @@ pub const CLASSICAL_IN_6: [usize; 4] = [0, 3, 4, 5];
 /// Index of each transverse shear strain [2γ12, 2γ13] in the 6-vector.
 pub const SHEAR_IN_6: [usize; 2] = [1, 2];
 
-/// The sectional properties, in the contract's orders (CONTRACT.md).
+/// The sectional properties, in the orders of docs/accuracy.md.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SectionProperties {
     /// Timoshenko stiffness C* over [γ11, 2γ12, 2γ13, κ1, κ2, κ3].

@@ -1,6 +1,7 @@
 //! The scalar fields recovered at a section point (Wang 2015 eq. 16 through
-//! [`RecoveryPoint`]): a 3D strain component (CONTRACT.md names, engineering shears, deformed
-//! section frame), a stress component σ = D ε, or the von Mises stress.
+//! [`RecoveryPoint`]): a 3D strain component (the output names of docs/model-file.md,
+//! engineering shears, deformed section frame), a stress component σ = D ε, or the von Mises
+//! stress.
 
 use super::VizError;
 use crate::section::recovery::{to_output_order, von_mises};
