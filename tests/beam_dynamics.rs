@@ -1,4 +1,5 @@
-//! Beam dynamics against analytic frequencies and the paper's example 1 (issue 4).
+//! Beam dynamics against analytic frequencies and the paper's example 1 (docs/accuracy.md,
+//! "Dynamics and multibody").
 
 use beamfmu::beam::build::build;
 use beamfmu::beam::modes::natural_frequencies;
@@ -110,7 +111,8 @@ fn max_rel_diff(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn paper_example_1_converges_in_dt_and_in_elements() {
-    // PRECISIONS.md: u3 at dt and dt/2, max|Δ| / max|u3| ≤ 1e-3 (dt = 1e-5, Radau IIA 2).
+    // The convergence criterion of docs/accuracy.md: u3 at dt and dt/2, max|Δ| / max|u3|
+    // ≤ 1e-3 (dt = 1e-5, Radau IIA 2).
     let coarse = example1(1e-5, 5);
     let fine = example1(5e-6, 5);
     let d_dt = max_rel_diff(&coarse, &fine);

@@ -1,4 +1,4 @@
-//! Static beam tests against exact and published solutions (issue 3).
+//! Static beam tests against exact and published solutions (docs/accuracy.md, "Statics").
 
 use beamfmu::beam::build::{build, Beam};
 use beamfmu::beam::equilibrium::{arc_length_path, load_path, StaticBeam};
@@ -73,7 +73,7 @@ fn roll_up_of_a_cantilever_by_a_tip_moment() {
     // radius L/(2πλ): tip displacement (sin(2πλ)/(2πλ) L − L, (1 − cos 2πλ)/(2πλ) L), tip
     // rotation 2πλ (exact). λ = 0.2: (−2.431733, 5.498668); λ = 0.5: (−10, 6.366198);
     // λ = 1: back at the root with rotation 2π; λ = 2 must converge. Tolerance 1e-6·L with
-    // 10 cubic elements (issue 3).
+    // 10 cubic elements.
     let (l, ei) = (10.0, 100.0);
     for lambda in [0.2, 0.5, 1.0, 2.0] {
         let m = lambda * 2.0 * PI * ei / l;
@@ -103,7 +103,7 @@ fn roll_up_of_a_cantilever_by_a_tip_moment() {
 fn mattiasson_tip_dead_load() {
     // Inextensible cantilever under a tip dead load P, λ = PL²/EI (Mattiasson 1981):
     // horizontal shortening/L, vertical deflection/L, tip rotation. EA·L²/EI = 1e7, 10 cubic
-    // elements, reduced quadrature; within 1e-4 (issue 3).
+    // elements, reduced quadrature; within 1e-4.
     let table = [
         (1.0, 0.056433, 0.301721, 0.461352),
         (2.0, 0.160642, 0.493457, 0.781750),
@@ -216,7 +216,7 @@ fn mesh_convergence_of_the_mattiasson_case() {
 #[test]
 fn paper_arch_limit_load_and_post_buckling_path() {
     // Wang 2015 §3.2, the shipped fmu/CircularArch model: the first limit point of the crown
-    // load is 897.0–897.3 (PRECISIONS.md; DaDeppo & Schmidt 1975, Ibrahimbegović 1995); the
+    // load is 897.0–897.3 (DaDeppo & Schmidt 1975: 897.0, Ibrahimbegović 1995: 897.3); the
     // path continues past it (load decreasing, crown rotating).
     let m = model::load(Path::new("fmu/CircularArch/model.toml")).expect("model");
     let mut beam = build(&m).expect("beam");

@@ -4,7 +4,7 @@
 use beamfmu::model::{parse, Fixity, ModelError, ReferenceLine, SectionSource, Station};
 use std::path::Path;
 
-/// The example of CONTRACT.md, "Model file (TOML)", verbatim.
+/// The complete example of docs/model-file.md (the contract's example), verbatim.
 const CONTRACT_EXAMPLE: &str = r#"[model]
 name = "LayeredCantilever"        # FMU modelIdentifier: letters, digits, _
 description = "4-layer cantilever under a tip load"

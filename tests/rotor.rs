@@ -1,4 +1,4 @@
-//! Multibody parts (issue 4): joint nodes, springs between nodes, revolute joints, time laws,
+//! Multibody parts: joint nodes, springs between nodes, revolute joints, time laws,
 //! initial conditions; a torque-free rigid body; the rotor of the paper's example 3.
 
 use beamfmu::model;
@@ -262,7 +262,8 @@ fn rotor_converges_in_dt_and_elements_and_whirls_at_the_rayleigh_frequency() {
         "rotor, 0.3 s: max|u3| {u3_peak:.4e} m, max|u2| {u2_peak:.3e} m; u3 dt vs dt/2 \
          {d_dt:.2e}, 6 vs 12 elements {d_el:.2e}"
     );
-    // PRECISIONS.md's criterion of example 1 (≤ 1e-3) for dt; elements within 1e-3 too
+    // the convergence criterion of example 1 (≤ 1e-3, docs/accuracy.md) for dt; elements
+    // within 1e-3 too
     assert!(d_dt < 1e-3 && d_el < 1e-3, "{d_dt} {d_el}");
 
     // spins: the left joint turns at Ω exactly (prescribed); the shaft's far end follows

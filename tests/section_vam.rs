@@ -1,4 +1,5 @@
-//! Cross-section analysis against exact and published numbers (issue 2).
+//! Cross-section analysis against exact and published numbers (docs/accuracy.md,
+//! "Cross-section analysis").
 //! Sources are given at each test; tolerances are relative unless stated.
 
 use beamfmu::section::generate::{self, Layer};
@@ -32,7 +33,7 @@ fn saint_venant_beta(aspect: f64) -> f64 {
 
 #[test]
 fn saint_venant_series_matches_the_issue_table() {
-    // issue 2: β = 0.1405770 (a/b = 1), 0.2286817 (2), 0.2808130 (4)
+    // reference table: β = 0.1405770 (a/b = 1), 0.2286817 (2), 0.2808130 (4)
     assert!((saint_venant_beta(1.0) - 0.1405770).abs() < 5e-8);
     assert!((saint_venant_beta(2.0) - 0.2286817).abs() < 5e-8);
     assert!((saint_venant_beta(4.0) - 0.2808130).abs() < 5e-8);
@@ -84,7 +85,7 @@ fn torsion_constant_of_rectangles_within_0p1_percent() {
 fn shear_stiffness_from_exact_flexure_energy() {
     // Energy-consistent shear factors of the elasticity flexure solution (not Cowper's):
     // square ν = 0: 5/6; ν = 0.3: 0.828216; 1 (x2) × 2 (x3), ν = 0.3: 0.832942 for shear
-    // along x3, 0.784442 along x2 (issue 2; Yu & Hodges 2004, J. Appl. Mech. 71).
+    // along x3, 0.784442 along x2 (Yu & Hodges 2004, J. Appl. Mech. 71).
     let cases = [
         (1.0, 1.0, 0.0, 5.0 / 6.0, 5.0 / 6.0),
         (1.0, 1.0, 0.3, 0.828216, 0.828216),
@@ -118,7 +119,8 @@ fn shear_stiffness_from_exact_flexure_energy() {
 fn paper_arch_section_on_its_mesh_and_refined() {
     // Wang 2015 §3.2: 1 × 4, E = 3e6, ν = 0, 400 Q4 (10 along the 1-unit side x2 × 40):
     // EI = 1.6e7 and 1.0e6 exact, K22 = 5.041678e6, K33 = 5.002604e6, GJ = 1.687565e6
-    // (PRECISIONS.md); refined: K → 5.0e6 (k = 5/6 for ν = 0), GJ → 1.5e6·0.2808130·4.
+    // (7-digit values of the paper's mesh; docs/accuracy.md); refined: K → 5.0e6 (k = 5/6 for
+    // ν = 0), GJ → 1.5e6·0.2808130·4.
     let an = rect(1.0, 4.0, 10, 40, ElementKind::Q4, iso(3.0e6, 0.0));
     let c = an.properties().stiffness;
     assert!(rel(c[(4, 4)], 1.6e7) < 1e-12);
@@ -156,7 +158,7 @@ fn four_layer(nx: usize, per_layer: usize) -> SectionAnalysis {
 
 #[test]
 fn paper_four_layer_section() {
-    // Exact: EA 2.86e7, EI22 1.538333e7, EI33 2.383333e6. Elasticity series (issue 2):
+    // Exact: EA 2.86e7, EI22 1.538333e7, EI33 2.383333e6. Elasticity series:
     // GJ 1.219900e6, GA22 8.658349e6 (shear along x2), GA33 2.295783e6 (across the layers).
     // Within 0.5 % on the paper's 192 Q8 (8 × 24), converging under refinement.
     let exact = [
@@ -438,7 +440,7 @@ fn recovery_of_pure_extension() {
 #[test]
 fn recovery_of_shear_stress_under_a_unit_shear_force() {
     // 1 (x2) × 2 (x3) rectangle, ν = 0.3, unit positive N3: τ13 = +0.735642 at the centre and
-    // +0.778781 at (0.5, 0) (elasticity series, issue 2; elementary theory 0.75).
+    // +0.778781 at (0.5, 0) (elasticity series; elementary theory 0.75).
     // Stresses converge like h² for Q8: 0.1 % on 16 × 32.
     let an = rect(1.0, 2.0, 16, 32, ElementKind::Q8, iso(1.0, 0.3));
     let c = an.properties().stiffness;
@@ -469,8 +471,8 @@ fn recovery_of_shear_stress_under_a_unit_shear_force() {
 
 #[test]
 fn shear_factor_of_solid_circle_and_thin_tube() {
-    // Solid circle: k = 6(1+ν)²/(7+14ν+8ν²) (elasticity flexure energy, issue 2);
-    // thin tube ri/ro = 0.9, ν = 0.3: k = 0.5023 (issue 2).
+    // Solid circle: k = 6(1+ν)²/(7+14ν+8ν²) (elasticity flexure energy);
+    // thin tube ri/ro = 0.9, ν = 0.3: k = 0.5023 (reference table, docs/accuracy.md).
     let nu = 0.3;
     let g = 1.0 / (2.0 * (1.0 + nu));
     let circle = analyze(
