@@ -32,7 +32,7 @@ fn saint_venant_beta(aspect: f64) -> f64 {
 }
 
 #[test]
-fn saint_venant_series_matches_the_issue_table() {
+fn saint_venant_series_matches_the_reference_table() {
     // reference table: β = 0.1405770 (a/b = 1), 0.2286817 (2), 0.2808130 (4)
     assert!((saint_venant_beta(1.0) - 0.1405770).abs() < 5e-8);
     assert!((saint_venant_beta(2.0) - 0.2286817).abs() < 5e-8);

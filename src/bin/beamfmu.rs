@@ -1,4 +1,4 @@
-//! The `beamfmu` command line (CONTRACT.md, "Command line"). Errors go to stderr as
+//! The `beamfmu` command line (docs/model-file.md, "Command line"). Errors go to stderr as
 //! `error: FILE:LINE: KEY: message`, with exit status 1.
 
 use beamfmu::model::{self, Model, ModelError};
@@ -561,7 +561,7 @@ fn chosen_sections(
     }
 }
 
-/// One section's properties as `section --json` prints them (CONTRACT.md).
+/// One section's properties as `section --json` prints them (docs/model-file.md, "Output files").
 #[derive(Serialize)]
 struct Report {
     name: String,

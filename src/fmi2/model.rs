@@ -10,7 +10,7 @@ use nalgebra::DMatrix;
 /// A model advancing in time with held inputs, as a co-simulation slave sees it.
 ///
 /// Inputs and outputs are plain `f64` arrays in the order of [`CoSimModel::input_names`] and
-/// [`CoSimModel::output_names`]; the names follow CONTRACT.md (`tip.F[3]`, `tip.u[1]`, …).
+/// [`CoSimModel::output_names`]; the names follow docs/model-file.md, "FMU variables" (`tip.F[3]`, `tip.u[1]`, …).
 pub trait CoSimModel {
     /// Input names, e.g. `<load>.F[1]` … `<load>.M[3]` (six per load).
     fn input_names(&self) -> Vec<String>;
@@ -65,7 +65,7 @@ pub type Builder = fn(&Model) -> Result<Box<dyn CoSimModel>, String>;
 
 /// A kind of model file: how an instance gets its simulation and variable table from the
 /// file, and rebuilds the simulation when parameters change. Every beam [`Builder`] is one
-/// (the model file of CONTRACT.md, its parameters written back into the TOML text).
+/// (the model file of docs/model-file.md, its parameters written back into the TOML text).
 pub trait ModelKind {
     /// Checks the model file and builds its simulation and variable table.
     fn open(&self, source: &ModelSource) -> Result<(Box<dyn CoSimModel>, VariableTable), String>;
