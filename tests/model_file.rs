@@ -250,7 +250,35 @@ fn zero_thickness() {
         &text,
         "thickness = 0.0,",
         "section[1].layers[2].thickness",
-        "must be > 0, got 0",
+        "must be > 0 and finite, got 0",
+    );
+}
+
+/// A layer 1e-320 m thick in a 38 mm laminate (found by the model-file fuzzer): its mesh
+/// nodes coincide in floating point. Refused by the model check, with the ratio and the
+/// limit, instead of reaching the mesh generator; so is a section 1.3e7 times wider than
+/// high.
+#[test]
+fn dimensions_the_section_mesh_cannot_resolve() {
+    let text = edited(
+        "{ material = \"soft\",  thickness = 0.0127",
+        "{ material = \"soft\",  thickness = 1e-320",
+    );
+    assert_error(
+        &text,
+        "thickness = 1e-320",
+        "section[1].layers[2].thickness",
+        "cannot resolve dimensions more than 1e6 apart",
+    );
+    let text = edited(
+        "rectangle = { width = 0.0254,",
+        "rectangle = { width = 5.08e5,",
+    );
+    assert_error(
+        &text,
+        "width = 5.08e5",
+        "section[1].rectangle.width",
+        "times the layers' height",
     );
 }
 

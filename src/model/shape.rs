@@ -7,7 +7,7 @@ use super::matrix;
 use super::schema::{
     BoxEntry, CircleEntry, ElementName, LayerEntry, RectangleEntry, SectionEntry, TubeEntry,
 };
-use super::validate::{at_least_one, positive};
+use super::validate::{at_least_one, comparable, positive};
 use crate::section::ElementKind;
 use nalgebra::Matrix6;
 
@@ -267,6 +267,16 @@ fn layup<'a>(key: String, layers: &'a [LayerEntry]) -> Checked<Layup<'a>> {
         positive(format!("{lk}.thickness"), layer.thickness)?;
         at_least_one(format!("{lk}.n"), layer.n)?;
     }
+    let total: f64 = layers.iter().map(|l| l.thickness).sum();
+    for (j, layer) in layers.iter().enumerate() {
+        let what = "the total thickness of the layers";
+        comparable(
+            format!("{key}[{}].thickness", j + 1),
+            layer.thickness,
+            total,
+            what,
+        )?;
+    }
     Ok(Layup { key, layers })
 }
 
@@ -295,10 +305,13 @@ fn rectangle<'a>(
                 ));
             }
         }
+        let layup = layup(format!("{key}.layers"), layers)?;
+        let height = layers.iter().map(|l| l.thickness).sum();
+        comparable(format!("{rk}.width"), r.width, height, "the layers' height")?;
         return Ok(Shape::Layered {
             width: r.width,
             nx: r.nx,
-            layup: layup(format!("{key}.layers"), layers)?,
+            layup,
             kind,
         });
     }
@@ -318,6 +331,7 @@ fn rectangle<'a>(
     };
     positive(format!("{rk}.height"), height)?;
     at_least_one(format!("{rk}.ny"), ny)?;
+    comparable(format!("{rk}.height"), height, r.width, "the width")?;
     Ok(Shape::Homogeneous {
         width: r.width,
         height,
@@ -337,10 +351,18 @@ fn tube<'a>(key: &str, t: &'a TubeEntry, kind: ElementKind) -> Checked<Shape<'a>
             format!("must be >= 3, got {}", t.circumferential),
         ));
     }
+    let layup = layup(format!("{key}.layers"), &t.layers)?;
+    let wall = "the wall's thickness";
+    comparable(
+        format!("{key}.inner_radius"),
+        t.inner_radius,
+        layup.thickness(),
+        wall,
+    )?;
     Ok(Shape::Tube {
         inner_radius: t.inner_radius,
         circumferential: t.circumferential,
-        layup: layup(format!("{key}.layers"), &t.layers)?,
+        layup,
         kind,
     })
 }
@@ -392,6 +414,8 @@ fn boxed<'a>(key: &str, b: &'a BoxEntry, kind: ElementKind) -> Checked<Shape<'a>
         ("height", b.height, &walls[0], &walls[1]),
     ] {
         let walls_thickness = a.thickness() + c.thickness();
+        let what = "the thickness of the walls across it";
+        comparable(format!("{key}.{dimension}"), size, walls_thickness, what)?;
         if walls_thickness >= size {
             return Err(Fault::new(
                 format!("{key}.{dimension}"),

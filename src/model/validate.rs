@@ -81,12 +81,38 @@ fn indexed<'a>(names: impl Iterator<Item = Option<&'a str>>) -> Vec<(usize, &'a 
         .collect()
 }
 
-/// `value > 0`.
+/// `0 < value < ∞`.
 pub(crate) fn positive(key: String, value: f64) -> Checked {
-    if value > 0.0 {
+    if value > 0.0 && value.is_finite() {
         Ok(())
     } else {
-        Err(Fault::new(key, format!("must be > 0, got {value}")))
+        Err(Fault::new(
+            key,
+            format!("must be > 0 and finite, got {value}"),
+        ))
+    }
+}
+
+/// Smallest ratio of two dimensions of one cross-section (a layer's thickness to the
+/// laminate's, a side to the other): a section mesh finer than this relative to its size
+/// has nodes that coincide in floating point, and its warping problem is singular.
+pub(crate) const MIN_DIMENSION_RATIO: f64 = 1e-6;
+
+/// `value` (at `key`) and the dimension `other` (`what`) of the same section within
+/// [`MIN_DIMENSION_RATIO`] of each other.
+pub(crate) fn comparable(key: String, value: f64, other: f64, what: &str) -> Checked {
+    let ratio = value / other;
+    if (MIN_DIMENSION_RATIO..=1.0 / MIN_DIMENSION_RATIO).contains(&ratio) {
+        Ok(())
+    } else {
+        Err(Fault::new(
+            key,
+            format!(
+                "{value:e} m is {ratio:.3e} times {what} ({other:e} m); the section mesh \
+                 cannot resolve dimensions more than {:e} apart",
+                1.0 / MIN_DIMENSION_RATIO
+            ),
+        ))
     }
 }
 
