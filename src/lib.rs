@@ -17,6 +17,7 @@ pub mod section;
 pub mod simulation;
 pub mod statics;
 pub mod time_law;
+pub mod units;
 pub mod variables;
 #[cfg(feature = "cli")]
 pub mod viz;

@@ -24,7 +24,7 @@ use super::names::check_identifier;
 use super::schema::ModelInfo;
 use super::ModelError;
 use crate::pid::PidSettings;
-use crate::variables::UNITS;
+use crate::units::UNITS;
 use serde::Deserialize;
 
 /// The file as written.
