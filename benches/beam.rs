@@ -10,9 +10,15 @@
 //!   steps against a dt/4 reference (accuracy: max |Δu3| / max |u3| of the disk at the 1 ms
 //!   points).
 //! - `scaling`: µs per step of a cantilever as the number of cubic elements grows.
+//! - `fmu`: the FMU's overhead: `fmi2DoStep` of one internal step (h = dt) with every output
+//!   read after it (the `Instance` the C functions call), against the bare internal step
+//!   (communication steps of 100 dt, so outputs and snapshots cost 1/100 per step), for
+//!   example 1 and the shipped Rotor, with the solver counts of both runs.
 
+use beamfmu::fmi2::{Instance, Logger, ModelSource};
 use beamfmu::model;
 use beamfmu::simulation::Simulation;
+use beamfmu::variables::Role;
 use std::f64::consts::PI;
 use std::path::Path;
 use std::time::Instant;
@@ -206,6 +212,72 @@ fn scaling() {
     }
 }
 
+fn fmu_overhead() {
+    println!(
+        "FMU overhead (DoStep of h = dt, all outputs read) against the bare internal step, \
+         best of 3 alternating runs of 2000 steps"
+    );
+    for name in ["LayeredCantilever", "Rotor"] {
+        let path = format!("fmu/{name}/model.toml");
+        let m = model::load(Path::new(&path)).expect("model");
+        let steps = 2000;
+        let (mut bare, mut fmu) = (f64::INFINITY, f64::INFINITY);
+        let (mut bare_counts, mut outputs_read) = (None, 0);
+        let stats = std::rc::Rc::new(std::cell::RefCell::new(String::new()));
+        for _ in 0..3 {
+            let mut sim = Simulation::from_model(&m).expect("simulation");
+            let dt = sim.dt();
+            let t = Instant::now();
+            for _ in 0..steps / 100 {
+                sim.advance(100.0 * dt).expect("step");
+            }
+            bare = bare.min(t.elapsed().as_secs_f64() / steps as f64);
+            bare_counts = sim.counters();
+            let source = ModelSource::from_file(Path::new(&path)).expect("source");
+            let sink = stats.clone();
+            sink.borrow_mut().clear();
+            let logger = Logger::new(
+                Some(Box::new(move |_, category: &str, text: &str| {
+                    if category == "logStatistics" {
+                        sink.borrow_mut().push_str(text);
+                    }
+                })),
+                false,
+            );
+            let mut i = Instance::new(name, None, source, beamfmu::fmi2::builder(), logger, false)
+                .expect("instance");
+            i.set_debug_logging(true, &["logStatistics"]);
+            i.setup_experiment(None, 0.0, None);
+            i.enter_initialization_mode();
+            i.exit_initialization_mode();
+            let outputs: Vec<u32> = i
+                .table()
+                .variables
+                .iter()
+                .filter(|v| matches!(v.role, Role::Output(_)))
+                .map(|v| v.value_reference)
+                .collect();
+            outputs_read = outputs.len();
+            let mut values = vec![0.0; outputs.len()];
+            let t = Instant::now();
+            for k in 0..steps {
+                i.do_step(k as f64 * dt, dt);
+                i.get_real(&outputs, &mut values);
+            }
+            fmu = fmu.min(t.elapsed().as_secs_f64() / steps as f64);
+            i.terminate();
+        }
+        println!(
+            "  {name}: bare {:.1} µs/step, FMU {:.1} µs/step ({outputs_read} outputs read): {:.2}×",
+            1e6 * bare,
+            1e6 * fmu,
+            fmu / bare
+        );
+        println!("    bare: {bare_counts:?}");
+        println!("    FMU: {}", stats.borrow().replace('\n', "; "));
+    }
+}
+
 fn main() {
     let parts: Vec<String> = std::env::args()
         .skip(1)
@@ -220,5 +292,8 @@ fn main() {
     }
     if want("scaling") {
         scaling();
+    }
+    if want("fmu") {
+        fmu_overhead();
     }
 }
