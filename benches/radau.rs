@@ -4,6 +4,8 @@
 //! `[q₁, ω₁, q₂, ω₂, …]` (banded, `n = 2N`). Reports the wall time per step and the counters.
 //! Run: `cargo bench --bench radau`.
 
+#![allow(unsafe_code)]
+
 use beamfmu::radau::{ImplicitSystem, Integrator, Options, Stages, StepMode, SystemError};
 use faer::sparse::{SparseColMat, Triplet};
 use std::alloc::{GlobalAlloc, Layout, System};

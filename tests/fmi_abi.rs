@@ -2,6 +2,8 @@
 //! resource URIs with spaces, `%` and UTF-8), the logger callback, stepping, FMU states
 //! across instances, reset, concurrency, refused NaN inputs and Discard, directional derivatives.
 
+#![allow(unsafe_code)]
+
 mod callbacks;
 
 use beamfmu::fmi2::ffi::*;

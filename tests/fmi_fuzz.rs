@@ -14,6 +14,8 @@
 //! `BEAMFMU_FUZZ_CASES=N` sets the number of calls (default 3000), `BEAMFMU_FUZZ_SEED` the
 //! seed.
 
+#![allow(unsafe_code)]
+
 mod callbacks;
 mod fuzz;
 

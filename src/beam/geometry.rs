@@ -106,9 +106,13 @@ pub enum ReferenceLine {
     /// Circular arc from `start`, turning about the axis through `center` along `normal`
     /// (right-hand rule) by `sweep` radians, `0 < |sweep| ≤ 2π`.
     Arc {
+        /// First point of the arc (m).
         start: Vector3<f64>,
+        /// Centre of the circle (m).
         center: Vector3<f64>,
+        /// Signed angle swept from `start` (rad).
         sweep: f64,
+        /// Axis of the turn (unit vector).
         normal: Vector3<f64>,
     },
 }
@@ -120,7 +124,10 @@ pub enum Twist {
     /// No twist, `τ = 0`.
     None,
     /// Linear from 0 at the root to `total` (rad) at the tip: `τ(s) = total · s/L`.
-    Linear { total: f64 },
+    Linear {
+        /// Twist at the tip (rad).
+        total: f64,
+    },
     /// Piecewise linear table of (arc length s, angle rad), s strictly increasing, covering
     /// `[0, L]` (within `1e-9 L`). The angles are taken relative to the table's value at `s = 0`,
     /// `τ(s) = T(s) − T(0)`, so that the root section keeps the orientation given by `x2`.
@@ -163,15 +170,28 @@ pub enum GeometryError {
     /// `elements = 0`.
     NoElements,
     /// An input is NaN or infinite: the `[beam]` key and a description of the value.
-    NotFinite { key: &'static str, what: String },
+    NotFinite {
+        /// The `[beam]` key.
+        key: &'static str,
+        /// Which value and what it is.
+        what: String,
+    },
     /// A polyline with fewer than two points (the count).
     TooFewPoints(usize),
     /// Segment `k` (from point `k` to point `k + 1`) has zero length.
     ZeroLengthSegment(usize),
     /// Fewer elements than polyline segments.
-    TooFewElements { segments: usize, elements: usize },
+    TooFewElements {
+        /// Segments of the polyline.
+        segments: usize,
+        /// Elements asked for.
+        elements: usize,
+    },
     /// The polyline turns back on itself (a 180° corner) at this point.
-    TurnsBack { point: usize },
+    TurnsBack {
+        /// The point (from 1).
+        point: usize,
+    },
     /// The arc's normal is the zero vector.
     ZeroNormal,
     /// `start − center` is parallel to the arc's normal (or zero): radius 0.

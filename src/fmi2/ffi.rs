@@ -1,6 +1,8 @@
 //! The C types of the FMI 2.0 headers (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`), with
 //! the conversions the exported functions need. Nothing here knows about beams.
 
+#![allow(unsafe_code)] // the C ABI: raw pointers from the importer
+
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
 
 /// `fmi2Component`: the instance handle given to the importer.

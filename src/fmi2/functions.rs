@@ -16,6 +16,7 @@
 //! `fmi2Instantiate`, used from one thread at a time; arrays have the announced lengths;
 //! strings are NUL-terminated.
 
+#![allow(unsafe_code)] // the C ABI: raw pointers from the importer
 #![allow(non_snake_case)]
 
 use super::ffi::*;

@@ -301,7 +301,10 @@ impl Band {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2 (checked on the line above).
-            unsafe { self.solve_real_avx2(f, rhs, work) };
+            #[allow(unsafe_code)]
+            unsafe {
+                self.solve_real_avx2(f, rhs, work)
+            };
             return;
         }
         self.solve_real_sweeps(f, rhs, work);
@@ -357,7 +360,10 @@ impl Band {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2 (checked on the line above).
-            unsafe { self.solve_complex_avx2(f, rhs, work) };
+            #[allow(unsafe_code)]
+            unsafe {
+                self.solve_complex_avx2(f, rhs, work)
+            };
             return;
         }
         self.solve_complex_sweeps(f, rhs, work);

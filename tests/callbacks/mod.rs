@@ -1,5 +1,7 @@
 //! The FMI 2.0 callback structure of the tests that call the C API directly.
 
+#![allow(unsafe_code)]
+
 use beamfmu::fmi2::ffi::*;
 use beamfmu::fmi2::functions::fmi2Instantiate;
 use std::ffi::{c_char, c_void, CString};
