@@ -5,7 +5,7 @@
 mod common;
 
 use beamfmu::fmi2::ffi::Fmi2Status::{self, *};
-use beamfmu::fmi2::{Instance, Phase};
+use beamfmu::fmi2::{state, Instance, Phase};
 use common::{lag_builder, lag_instance, model_path, recording_logger};
 
 const N_IN: usize = 6;
@@ -204,6 +204,12 @@ fn garbage_or_truncated_blobs_are_errors() {
     let mut flipped = blob.clone();
     flipped[n / 2] ^= 1;
     assert_eq!(a.deserialize(&flipped, &mut id), Error);
+    // a well-formed outer blob (valid checksum) whose simulation part is one value short:
+    // refused at fmi2DeSerializeFMUstate, not later by fmi2SetFMUstate
+    let guid = a.table().guid();
+    let mut snap = state::decode(&guid, &blob).expect("valid blob");
+    snap.simulation.truncate(snap.simulation.len() - 8);
+    assert_eq!(a.deserialize(&state::encode(&guid, &snap), &mut id), Error);
     // the instance is unharmed
     assert_eq!(a.phase(), Phase::StepComplete);
     assert_eq!(a.do_step(0.1, 0.1), Ok);

@@ -1330,6 +1330,9 @@ impl Instance {
         self.guarded(Func::FmuState("fmi2DeSerializeFMUstate"), |s| {
             let snap = state::decode(&s.guid, bytes).map_err(Fault::Rejected)?;
             s.check_snapshot(&snap)?;
+            s.sim.check_state_bytes(&snap.simulation).map_err(|e| {
+                Fault::Rejected(format!("invalid FMU state: the simulation's part: {e}"))
+            })?;
             *id = new_state_handle();
             s.states.insert(*id, bytes.to_vec());
             Ok(Fmi2Status::Ok)

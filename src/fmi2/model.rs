@@ -51,6 +51,15 @@ pub trait CoSimModel {
     /// Restores a state from [`CoSimModel::state_to_bytes`] of a model built from the same
     /// model file and parameters; on error the state is unchanged.
     fn state_from_bytes(&mut self, bytes: &[u8]) -> Result<(), String>;
+    /// Whether `bytes` would restore ([`CoSimModel::state_from_bytes`]), without keeping
+    /// them: the current state is written first and put back (bit for bit, as a rollback).
+    /// fmi2DeSerializeFMUstate refuses what a later fmi2SetFMUstate could not restore.
+    fn check_state_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let current = self.state_to_bytes();
+        self.state_from_bytes(bytes)?;
+        self.state_from_bytes(&current)
+            .map_err(|e| format!("the current state could not be put back: {e}"))
+    }
     /// ∂outputs/∂inputs at the current point (rows: outputs, columns: inputs).
     fn output_input_jacobian(&mut self) -> Result<DMatrix<f64>, String>;
     /// Sets the tunable parameter `name` (its FMU variable name) for the next steps and
