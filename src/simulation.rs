@@ -780,12 +780,13 @@ fn dynamic_outputs(
     y: &[f64],
     ydot: &[f64],
 ) -> Vec<f64> {
+    // both set the model state to (t, y): the nodal forces for the reactions, else a sync
     let forces = if tracker.has_reactions() {
         system.nodal_forces(t, y, ydot)
     } else {
+        system.sync(t, y);
         Vec::new()
     };
-    system.sync(t, y);
     let vel = system.velocities(y);
     let acc = system.accelerations(ydot);
     let rates: Vec<_> = vel
