@@ -111,6 +111,8 @@ pub struct Simulation {
     resolve: bool,
     /// Wall time (s) spent in [`Simulation::record`] (statistics only).
     output_time: f64,
+    /// Wall time (s) of the cross-section analysis when the model was built.
+    section_seconds: f64,
 }
 
 /// Format of the serialized state: magic with the version in its last byte, then
@@ -123,6 +125,7 @@ impl Simulation {
     /// state; call [`Simulation::advance`] with h = 0 to apply the start loads in statics.
     pub fn from_model(model: &Model) -> Result<Simulation, ModelError> {
         let mut beam = build(model)?;
+        let section_seconds = beam.section_seconds;
         let mut input_names = Vec::new();
         let mut inputs = Vec::new();
         for l in &model.loads {
@@ -207,6 +210,7 @@ impl Simulation {
             },
             resolve: false,
             output_time: 0.0,
+            section_seconds,
         };
         sim.record();
         Ok(sim)
@@ -252,6 +256,11 @@ impl Simulation {
     /// The beam's nodal state at the current time (positions and rotations).
     pub fn beam_state(&self) -> &BeamState {
         &self.state.beam
+    }
+
+    /// Wall time (s) of the cross-section analysis when the model was built.
+    pub fn section_seconds(&self) -> f64 {
+        self.section_seconds
     }
 
     /// The kind of analysis each step performs.

@@ -329,11 +329,23 @@ fn instantiation_logs_the_resources_the_model_file_and_the_build_time() {
         has(&format!("read the model file {}", file.display())),
         "{log:?}"
     );
-    assert!(
-        log.iter()
-            .any(|m| m.contains("built in") && m.contains("ms (section analysis included)")),
-        "{log:?}"
-    );
+    // the build time, and the section analysis's share of it, in milliseconds
+    let times = |m: &String| -> Option<(f64, f64)> {
+        let built = m
+            .split("built in ")
+            .nth(1)?
+            .split(" ms")
+            .next()?
+            .parse()
+            .ok()?;
+        let section = m.split("of which section analysis ").nth(1)?;
+        Some((built, section.split(" ms").next()?.parse().ok()?))
+    };
+    let (built, section) = log
+        .iter()
+        .find_map(times)
+        .unwrap_or_else(|| panic!("{log:?}"));
+    assert!(section > 0.0 && section <= built, "{built} {section}");
     drop(f);
 }
 

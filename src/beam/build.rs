@@ -68,6 +68,9 @@ pub struct Beam {
     pub torques: Vec<(String, usize, Vector3<f64>)>,
     /// For each `[[node]]` (file order), its global node index.
     pub joint_nodes: Vec<usize>,
+    /// Wall time of the cross-section analysis (s): the VAM solve of a meshed section, the
+    /// check of given matrices; 0 without a beam.
+    pub section_seconds: f64,
 }
 
 /// Relative tolerance for a station to coincide with a node.
@@ -76,7 +79,7 @@ const AT_NODE: f64 = 1e-9;
 /// Builds the beam of `model` (its `[beam]`, if any, with its `quadrature` setting) and the
 /// joint nodes, which follow the beam's nodes.
 pub fn build(model: &Model) -> Result<Beam, ModelError> {
-    let (mut geometry, elements, section, analysis) = match &model.beam {
+    let (mut geometry, elements, section, analysis, section_seconds) = match &model.beam {
         Some(spec) => beam_elements(model, spec)?,
         None if model.nodes.is_empty() => {
             return Err(model.error(
@@ -93,6 +96,7 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
             Vec::new(),
             None,
             None,
+            0.0,
         ),
     };
     let length = geometry.length;
@@ -348,15 +352,17 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
         reactions: named_supports,
         torques,
         joint_nodes,
+        section_seconds,
     })
 }
 
-/// The beam's elements, geometry and section of a `[beam]`.
+/// The beam's elements, geometry and section of a `[beam]`, and the wall time of the section analysis (s).
 type BeamParts = (
     BeamGeometry,
     Vec<BeamElement>,
     Option<SectionProperties>,
     Option<SectionAnalysis>,
+    f64,
 );
 
 /// Discretizes the `[beam]` and makes its elements on its section.
@@ -374,7 +380,9 @@ fn beam_elements(model: &Model, spec: &model::Beam) -> Result<BeamParts, ModelEr
         &twist(spec.twist.as_ref()),
     )
     .map_err(|e| model.error(&format!("beam.{}", e.key()), e.to_string()))?;
+    let clock = std::time::Instant::now();
     let (properties, analysis) = section_properties(model, spec.section)?;
+    let section_seconds = clock.elapsed().as_secs_f64();
     let elements = geometry
         .elements
         .iter()
@@ -389,7 +397,13 @@ fn beam_elements(model: &Model, spec: &model::Beam) -> Result<BeamParts, ModelEr
             )
         })
         .collect();
-    Ok((geometry, elements, Some(properties), analysis))
+    Ok((
+        geometry,
+        elements,
+        Some(properties),
+        analysis,
+        section_seconds,
+    ))
 }
 
 fn reference_line(line: &model::ReferenceLine) -> ReferenceLine {

@@ -448,6 +448,9 @@ impl Instance {
         let inputs = simulation.inputs().to_vec();
         let pristine = simulation.state_to_bytes();
         let outputs_stale = table.has_feedthrough();
+        let build_note = simulation
+            .build_note()
+            .map_or(String::new(), |n| format!(", of which {n}"));
         let instance = Instance {
             name: name.to_string(),
             source,
@@ -476,7 +479,7 @@ impl Instance {
             "logEvents",
             &format!(
                 "instantiated {} ({} inputs, {} outputs, {} parameters); model file checked \
-                 and built in {build_ms:.1} ms (section analysis included)",
+                 and built in {build_ms:.1} ms{build_note}",
                 instance.table.model_name,
                 instance.table.inputs,
                 instance.table.outputs,

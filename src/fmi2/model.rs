@@ -32,6 +32,11 @@ pub trait CoSimModel {
     fn dt(&self) -> f64;
     /// Advances by `h` > 0 with the inputs held; on error the state is unchanged.
     fn advance(&mut self, h: f64) -> Result<(), String>;
+    /// What building the model took apart from the whole (logged at instantiation), e.g. the
+    /// section analysis; none by default.
+    fn build_note(&self) -> Option<String> {
+        None
+    }
     /// Internal steps taken so far (for the solver log; fixed or adaptive); 0 by default.
     fn steps_taken(&self) -> usize {
         0

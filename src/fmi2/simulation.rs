@@ -57,6 +57,13 @@ impl CoSimModel for Simulation {
         self.counters().map_or(0, |c| c.steps)
     }
 
+    fn build_note(&self) -> Option<String> {
+        Some(format!(
+            "section analysis {:.1} ms",
+            1e3 * Simulation::section_seconds(self)
+        ))
+    }
+
     fn statistics(&self) -> Option<String> {
         Simulation::statistics(self).map(|s| s.to_string())
     }
