@@ -209,6 +209,30 @@ fn static_command_writes_the_load_path_as_csv() {
     assert!((last[col("tip.theta[3]")] - 2.0 * std::f64::consts::PI).abs() < 1e-6);
 }
 
+#[test]
+fn static_arc_length_path_stops_at_lambda_max() {
+    // the roll-up again, along the arc-length path (121 steps to λ = 1, 180 to 1.5): it
+    // lands on λ = 1 by default and on --lambda-max when given (1.5: θ3 = 3π)
+    let args = [
+        "static",
+        "tests/models/rollup.toml",
+        "--arc-length",
+        "--steps",
+        "400",
+    ];
+    let (_, to_one) = csv_of(&args);
+    let (header, rows) = csv_of(&[&args[..], &["--lambda-max", "1.5"]].concat());
+    let col = |name: &str| header.iter().position(|h| h == name).expect("column");
+    assert!((to_one.last().expect("rows")[0] - 1.0).abs() < 1e-12);
+    let last = rows.last().expect("rows");
+    assert!((last[0] - 1.5).abs() < 1e-12, "λ at the end {}", last[0]);
+    assert!((last[col("tip.theta[3]")] - 3.0 * std::f64::consts::PI).abs() < 1e-6);
+    assert!(rows.iter().all(|r| r[0] <= 1.5 + 1e-12));
+    // only with --arc-length
+    let out = beamfmu(&["static", "tests/models/rollup.toml", "--lambda-max", "2"]);
+    assert_eq!(out.status.code(), Some(2), "clap's usage error");
+}
+
 /// Runs `beamfmu ARGS --out FILE` and returns the CSV's header and rows.
 fn csv_of(args: &[&str]) -> (Vec<String>, Vec<Vec<f64>>) {
     static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);

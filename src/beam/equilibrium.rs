@@ -122,10 +122,21 @@ pub fn arc_length_path(
     steps: usize,
     tolerance: f64,
 ) -> Result<ArcLengthPath, StaticsError> {
+    arc_length_path_to(beam, steps, tolerance, 1.0)
+}
+
+/// Arc-length continuation for `steps` steps or until λ reaches `lambda_max` (landing on it),
+/// refining limit points: a path past the limit load of a model whose loads lie below it.
+pub fn arc_length_path_to(
+    beam: &mut StaticBeam<'_>,
+    steps: usize,
+    tolerance: f64,
+    lambda_max: f64,
+) -> Result<ArcLengthPath, StaticsError> {
     ArcLength {
         max_steps: steps,
         newton: newton(beam.model, tolerance),
-        lambda_max: Some(1.0),
+        lambda_max: Some(lambda_max),
         refine_limit_points: true,
         ..Default::default()
     }

@@ -51,6 +51,10 @@ enum Command {
         /// Follow the equilibrium path past limit points.
         #[arg(long)]
         arc_length: bool,
+        /// With --arc-length: stop where the load factor reaches this value instead of 1
+        /// (a path beyond the model's loads, e.g. past a limit load above them).
+        #[arg(long, value_name = "LAMBDA", requires = "arc_length")]
+        lambda_max: Option<f64>,
         /// CSV output file.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -212,9 +216,16 @@ fn main() -> ExitCode {
             model,
             steps,
             arc_length,
+            lambda_max,
             out,
             vtk,
-        } => static_command(&model, steps, arc_length, out.as_deref(), &vtk),
+        } => static_command(
+            &model,
+            steps,
+            arc_length.then_some(lambda_max.unwrap_or(1.0)),
+            out.as_deref(),
+            &vtk,
+        ),
         Command::Simulate {
             model,
             t_end,
@@ -286,13 +297,14 @@ fn export_command(
     Ok(())
 }
 
-/// `beamfmu static MODEL [--steps N] [--arc-length] [--out FILE.csv]`: the equilibrium path
-/// from the unloaded state to the model's loads (load factor 0 → 1), one CSV row per
-/// converged point, columns named as the FMU outputs.
+/// `beamfmu static MODEL [--steps N] [--arc-length [--lambda-max Λ]] [--out FILE.csv]`: the
+/// equilibrium path from the unloaded state to the model's loads (load factor 0 → 1, or
+/// → Λ along the arc-length path), one CSV row per converged point, columns named as the FMU
+/// outputs.
 fn static_command(
     path: &Path,
     steps: Option<usize>,
-    arc_length: bool,
+    arc_length: Option<f64>,
     out: Option<&Path>,
     vtk: &VtkArgs,
 ) -> Result<(), String> {
@@ -304,10 +316,19 @@ fn static_command(
         .with_reactions(beam.reactions.clone());
     let mut problem = equilibrium::StaticBeam::new(&mut beam.model, tracker, 0.0);
     let tolerance = model.solver.tolerance;
-    let report = if arc_length {
-        let path_result =
-            equilibrium::arc_length_path(&mut problem, steps.unwrap_or(100), tolerance)
-                .map_err(|e| e.to_string())?;
+    let report = if let Some(lambda_max) = arc_length {
+        if !(lambda_max.is_finite() && lambda_max > 0.0) {
+            return Err(format!(
+                "--lambda-max must be finite and > 0, got {lambda_max}"
+            ));
+        }
+        let path_result = equilibrium::arc_length_path_to(
+            &mut problem,
+            steps.unwrap_or(100),
+            tolerance,
+            lambda_max,
+        )
+        .map_err(|e| e.to_string())?;
         path_result
             .limit_points
             .iter()
