@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="CircularArch" guid="{8b748df1-6fdf-114b-72d3-d9b8c317f5b2}" description="Clamped-hinged circular arch under a crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="CircularArch" guid="{f12ef82a-2346-f816-d759-8dbd5104bdcf}" description="Clamped-hinged circular arch under a crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="CircularArch" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -52,7 +52,7 @@
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="crown.F[2]" valueReference="1" description="crown: point force along i2 (inertial frame, dead load)" causality="input" variability="continuous">
-      <Real unit="N" start="-1000"/>
+      <Real unit="N" start="-800"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="crown.F[3]" valueReference="2" description="crown: point force along i3 (inertial frame, dead load)" causality="input" variability="continuous">

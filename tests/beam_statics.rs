@@ -217,8 +217,12 @@ fn mesh_convergence_of_the_mattiasson_case() {
 fn paper_arch_limit_load_and_post_buckling_path() {
     // Wang 2015 §3.2, the shipped fmu/CircularArch model: the first limit point of the crown
     // load is 897.0–897.3 (PRECISIONS.md; DaDeppo & Schmidt 1975, Ibrahimbegović 1995); the
-    // path continues past it (load decreasing, crown rotating).
-    let m = model::load(Path::new("fmu/CircularArch/model.toml")).expect("model");
+    // path continues past it (load decreasing, crown rotating). The shipped crown load (800,
+    // below the limit, for the load-controlled FMU) is replaced by the paper's 1000, so that
+    // λ = 1 lies beyond the limit and λ = P/1000.
+    let mut m = model::load(Path::new("fmu/CircularArch/model.toml")).expect("model");
+    assert_eq!(m.loads.len(), 1);
+    m.loads[0].force = [0.0, -1000.0, 0.0];
     let mut beam = build(&m).expect("beam");
     let tracker = OutputTracker::new(beam.sensors.clone(), vec![]);
     let mut problem = StaticBeam::new(&mut beam.model, tracker, 0.0);

@@ -124,12 +124,12 @@ def test_arch_below_its_limit_load():
 
 
 def test_arch_beyond_its_limit_load_is_discarded():
-    # the shipped crown load, 1000, lies beyond the limit load 897: load control finds no
-    # equilibrium; the importer is told (fmi2GetReal of the initial outputs returns
-    # fmi2Error, a step would be fmi2Discard) and nothing crashes
+    # the paper's crown load, 1000, lies beyond the limit load 897 (the shipped one, 800,
+    # below it): load control finds no equilibrium; the importer is told (fmi2GetReal of the
+    # initial outputs returns fmi2Error, a step would be fmi2Discard) and nothing crashes
     with pytest.raises(Exception, match=r"status [23] \((error|discard)\)"):
         simulate_fmu(str(ROOT / "out" / "fmu" / "CircularArch.fmu"), stop_time=0.1,
-                     output_interval=0.1)
+                     output_interval=0.1, start_values={"crown.F[2]": -1000.0})
 
 
 def test_dynamic_fmu_simulates():
