@@ -2,8 +2,9 @@
 # One-time set-up on a fresh machine: system packages (scripts/system-deps.sh: libclang-dev
 # for the Rust importer test), the release build of the beamfmu binary and library, and a
 # local Python virtual environment (.venv) with the FMU tools used by the demos and the FMU
-# compliance tests, the co-simulation examples (Dask), the VTK reader test (meshio) and the
-# Gmsh section script. Safe to run again.
+# compliance tests, libcosim for the out-of-the-box test (libcosimpy, a manylinux wheel with
+# libcosim's C library inside), the co-simulation examples (Dask), the VTK reader test
+# (meshio) and the Gmsh section script. Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,8 +17,9 @@ if [ ! -x .venv/bin/python ]; then
   echo "== python virtual environment (.venv)"
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c "import fmpy, numpy, matplotlib, pytest, fmu_manipulation_toolbox, meshio, dask.distributed, gmsh" 2>/dev/null; then
-  echo "== pip install fmpy fmu-manipulation-toolbox numpy matplotlib pytest meshio dask[distributed] gmsh"
+if ! .venv/bin/python -c "import fmpy, numpy, matplotlib, pytest, fmu_manipulation_toolbox, meshio, dask.distributed, gmsh, libcosimpy" 2>/dev/null; then
+  echo "== pip install fmpy fmu-manipulation-toolbox numpy matplotlib pytest meshio dask[distributed] gmsh libcosimpy"
   .venv/bin/pip install --quiet --disable-pip-version-check \
-    fmpy fmu-manipulation-toolbox numpy matplotlib pytest meshio "dask[distributed]" gmsh
+    fmpy fmu-manipulation-toolbox numpy matplotlib pytest meshio "dask[distributed]" gmsh \
+    libcosimpy
 fi
