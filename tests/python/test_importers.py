@@ -184,20 +184,22 @@ def default_runs(name):
         proc = subprocess.Popen(
             [sys.executable, __file__, str(path), str(step_ns), str(stop_ns), out],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        errors = []
         try:
-            try:
-                result = simulate_fmu(str(path))
-            except Exception as e:
-                raise AssertionError(f"fmpy: {e}") from e
-            fmpy_wall = time.monotonic() - clock
+            result = simulate_fmu(str(path))
+        except Exception as e:  # the FMU's log is in the captured stdout (fmpy's logger)
+            errors.append(f"fmpy: {type(e).__name__}: {e}")
+        fmpy_wall = time.monotonic() - clock
+        try:
             _, err = proc.communicate(timeout=LIBCOSIM_TIMEOUT)
-        finally:
-            if proc.poll() is None:
-                proc.kill()
-                proc.communicate()
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            _, err = proc.communicate()
+            err += f"\n(killed after {LIBCOSIM_TIMEOUT} s)"
         libcosim_wall = time.monotonic() - clock
-        assert proc.returncode == 0, \
-            f"libcosim (exit status {proc.returncode}):\n{err.strip()}"
+        if proc.returncode != 0:
+            errors.append(f"libcosim (exit status {proc.returncode}):\n{err.strip()}")
+        assert not errors, "\n".join(errors)
         with np.load(out) as data:
             times = data["time_ns"] / 1e9  # as libcosim gives them to the FMU
             columns = dict(zip(data["names"], data["values"]))
