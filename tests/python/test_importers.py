@@ -21,10 +21,11 @@ the output's scale (max |x| over both runs, at least 1e-12), and required to be 
 - CircularArch (static, crown load 800 below the limit load 897) and PidController: equal
   bit for bit (measured difference 0).
 - The three dynamic FMUs differ, and `test_fmpy_and_libcosim_agree` is an expected failure
-  for them (strict: it fails as soon as they agree) for one cause, checked by
-  `test_libcosim_is_reproduced_by_fmpy_with_its_step_arguments`: the FMU is deterministic,
-  and fmpy driving it with libcosim's fmi2DoStep arguments reproduces libcosim's outputs bit
-  for bit. The two importers pass different doubles for the same communication points:
+  for them (strict: it fails as soon as they agree). The cause, checked by
+  `test_libcosim_is_reproduced_by_fmpy_with_its_step_arguments` (the FMU is deterministic:
+  fmpy driving it with libcosim's fmi2DoStep arguments reproduces libcosim's outputs bit for
+  bit), is in the step arguments, plus for Rotor the sampling of its rotation vector. The two
+  importers pass different doubles for the same communication points:
   fmpy t_n = start + n·Δ and h = t_{n+1} − t_n in floating point, libcosim integer
   nanoseconds converted as t = k·δ/1e9, h = t_{k+1} − t_k (e.g. 0.0048000000000000004 and
   0.0048 for the third 1.6 ms point). The FMU's sub-steps are (t + h − t_int)/⌈…⌉, so their
@@ -53,8 +54,9 @@ the output's scale (max |x| over both runs, at least 1e-12), and required to be 
   the same outputs bit for bit, except Rotor's right_end.theta (its unwrapping depends on
   the sampling), which would stay an expected failure.
 
-The default experiments take about 1 s of wall time each, except LayeredCantilever's
-(100 000 steps of 10 µs): about 40 s in libcosim and 20 s in fmpy, run side by side.
+The default experiments take 0.5–5 s of wall time each, except LayeredCantilever's
+(100 000 steps of 10 µs): about 40 s in libcosim and 20 s in fmpy, run side by side; the
+whole module about a minute.
 """
 
 import functools
@@ -81,7 +83,7 @@ DIFFERENT = {
     "Rotor": "the continuous rotation vector of the spinning end, sampled every 1.6 ms "
              "(fmpy) or 0.1 ms (libcosim), jumps differently near |theta| = 2 pi k (0.9)",
     "LayeredCantilever": "lateral-torsional buckling (89 kN > 76 kN) amplifies the "
-                         "last-bit differences of the step arguments to O(1) after 0.6 s",
+                         "last-bit differences of the step arguments to O(1) from 0.75 s",
 }
 
 
