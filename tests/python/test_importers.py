@@ -55,8 +55,8 @@ the output's scale (max |x| over both runs, at least 1e-12), and required to be 
   the sampling), which would stay an expected failure.
 
 The default experiments take 0.5–5 s of wall time each, except LayeredCantilever's
-(100 000 steps of 10 µs): about 40 s in libcosim and 20 s in fmpy, run side by side; the
-whole module about a minute.
+(100 000 steps of 10 µs): 25–40 s in libcosim and 20–25 s in fmpy, run side by side on the
+2-core machine; the whole module 40 s unloaded, up to 80 s beside a build.
 """
 
 import functools
