@@ -357,3 +357,42 @@ fn variables_prints_the_kept_page_and_controller_errors_are_located() {
         "{err}"
     );
 }
+
+/// `static --stats` prints the path's counts on stderr as `name: value` lines: 10 load steps
+/// for the default `--steps`, at least one Newton iteration per step, one residual-and-tangent
+/// evaluation per iteration at least (the check of convergence evaluates once more).
+#[test]
+fn static_stats_report_the_path_counts() {
+    let out = beamfmu(&[
+        "static",
+        "fmu/CircularArch/model.toml",
+        "--stats",
+        "--out",
+        &std::env::temp_dir()
+            .join("beamfmu_static_stats.csv")
+            .to_string_lossy(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    let value = |name: &str| -> f64 {
+        err.lines()
+            .find_map(|l| l.strip_prefix(&format!("{name}: ")))
+            .and_then(|v| v.trim().parse().ok())
+            .unwrap_or_else(|| panic!("no `{name}` in {err}"))
+    };
+    assert_eq!(value("load steps"), 10.0);
+    let iterations = value("newton iterations");
+    assert!(iterations >= 10.0, "{err}");
+    assert!(
+        value("residual and tangent evaluations") >= iterations,
+        "{err}"
+    );
+    assert!(
+        value("time total (s)") >= value("time residual and tangent (s)"),
+        "{err}"
+    );
+}

@@ -16,6 +16,8 @@ pub struct StaticBeam<'a> {
     pub rows: Vec<(f64, Vec<f64>)>,
     /// The beam state at every converged point (parallel to `rows`).
     pub states: Vec<BeamState>,
+    /// Evaluations of the residual with its tangent so far, and their wall time (s).
+    pub evaluations: (usize, f64),
 }
 
 impl<'a> StaticBeam<'a> {
@@ -28,6 +30,7 @@ impl<'a> StaticBeam<'a> {
             tracker,
             rows: vec![(lambda0, first)],
             states: vec![state],
+            evaluations: (0, 0.0),
         }
     }
 
@@ -50,7 +53,10 @@ impl StaticProblem for StaticBeam<'_> {
     }
 
     fn evaluate(&mut self, lambda: f64) -> Result<Evaluation, ProblemError> {
+        let clock = std::time::Instant::now();
         let lin = self.model.linearize(lambda);
+        self.evaluations.0 += 1;
+        self.evaluations.1 += clock.elapsed().as_secs_f64();
         evaluation(lin.residual, lin.tangent, lin.load)
     }
 

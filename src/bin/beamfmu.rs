@@ -58,6 +58,10 @@ enum Command {
         /// CSV output file.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Print the solver statistics (load steps, step cuts, Newton iterations, residual and
+        /// tangent evaluations, where the wall time went) on stderr at the end
+        #[arg(long)]
+        stats: bool,
         #[command(flatten)]
         vtk: VtkArgs,
     },
@@ -218,12 +222,14 @@ fn main() -> ExitCode {
             arc_length,
             lambda_max,
             out,
+            stats,
             vtk,
         } => static_command(
             &model,
             steps,
             arc_length.then_some(lambda_max.unwrap_or(1.0)),
             out.as_deref(),
+            stats,
             &vtk,
         ),
         Command::Simulate {
@@ -306,9 +312,11 @@ fn static_command(
     steps: Option<usize>,
     arc_length: Option<f64>,
     out: Option<&Path>,
+    stats: bool,
     vtk: &VtkArgs,
 ) -> Result<(), String> {
     use beamfmu::beam::{build, equilibrium, output::OutputTracker};
+    let clock = std::time::Instant::now();
     let model = model::load(path).map_err(|e| e.to_string())?;
     let mut vtk = VtkOutput::new(&model, vtk)?;
     let mut beam = build::build(&model).map_err(|e| e.to_string())?;
@@ -316,6 +324,7 @@ fn static_command(
         .with_reactions(beam.reactions.clone());
     let mut problem = equilibrium::StaticBeam::new(&mut beam.model, tracker, 0.0);
     let tolerance = model.solver.tolerance;
+    let points;
     let report = if let Some(lambda_max) = arc_length {
         if !(lambda_max.is_finite() && lambda_max > 0.0) {
             return Err(format!(
@@ -329,6 +338,7 @@ fn static_command(
             lambda_max,
         )
         .map_err(|e| e.to_string())?;
+        points = path_result.points.clone();
         path_result
             .limit_points
             .iter()
@@ -341,12 +351,29 @@ fn static_command(
             })
             .collect::<Vec<_>>()
     } else {
-        equilibrium::load_path(&mut problem, steps.unwrap_or(10), tolerance)
-            .map_err(|e| e.to_string())?;
+        points = equilibrium::load_path(&mut problem, steps.unwrap_or(10), tolerance)
+            .map_err(|e| e.to_string())?
+            .points;
         Vec::new()
     };
     for line in &report {
         eprintln!("{line}");
+    }
+    if stats {
+        let (evaluations, evaluation_time) = problem.evaluations;
+        eprintln!("solver statistics:");
+        eprintln!("load steps: {}", points.len());
+        eprintln!(
+            "step cuts: {}",
+            points.iter().map(|p| p.cuts).sum::<usize>()
+        );
+        eprintln!(
+            "newton iterations: {}",
+            points.iter().map(|p| p.iterations).sum::<usize>()
+        );
+        eprintln!("residual and tangent evaluations: {evaluations}");
+        eprintln!("time residual and tangent (s): {evaluation_time:.6}");
+        eprintln!("time total (s): {:.6}", clock.elapsed().as_secs_f64());
     }
     let mut csv = csv_header("load_factor", &problem.names());
     for (lambda, row) in &problem.rows {
