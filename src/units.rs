@@ -75,6 +75,16 @@ pub const UNITS: &[Unit] = &[
         display: &[],
     },
     Unit {
+        name: "N/m",
+        base: &[("kg", 1), ("s", -2)],
+        display: &[],
+    },
+    Unit {
+        name: "N.m/m",
+        base: &[("kg", 1), ("m", 1), ("s", -2)],
+        display: &[],
+    },
+    Unit {
         name: "Pa",
         base: &[("kg", 1), ("m", -1), ("s", -2)],
         display: &[

@@ -340,6 +340,14 @@ pub fn describe_input(name: &str, follower: bool) -> (String, Option<&'static st
             format!("{object}: drive torque about the revolute joint's axis"),
             Some("N.m"),
         ),
+        "f" => (
+            format!("{object}: distributed force per unit length along {frame}"),
+            Some("N/m"),
+        ),
+        "m" => (
+            format!("{object}: distributed moment per unit length about {frame}"),
+            Some("N.m/m"),
+        ),
         _ => (format!("input {name}"), None),
     }
 }
@@ -840,5 +848,12 @@ mod tests {
         assert_eq!(describe_output("tip.q[1]").1, Some("1"));
         assert_eq!(describe_input("tip.M[2]", false).1, Some("N.m"));
         assert_eq!(describe_input("drive.torque", false).1, Some("N.m"));
+        assert_eq!(describe_input("wind.f[3]", false).1, Some("N/m"));
+        assert_eq!(describe_input("wind.m[1]", true).1, Some("N.m/m"));
+        // every unit an input may declare is defined
+        for name in ["a.F[1]", "a.M[1]", "a.torque", "a.f[1]", "a.m[1]"] {
+            let unit = describe_input(name, false).1.expect("a unit");
+            assert!(UNITS.iter().any(|u| u.name == unit), "{unit}");
+        }
     }
 }
