@@ -356,7 +356,8 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
     })
 }
 
-/// The beam's elements, geometry and section of a `[beam]`, and the wall time of the section analysis (s).
+/// The beam's elements, geometry and section of a `[beam]`, and the wall time of the section
+/// analysis (s).
 type BeamParts = (
     BeamGeometry,
     Vec<BeamElement>,

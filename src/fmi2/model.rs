@@ -10,7 +10,8 @@ use nalgebra::DMatrix;
 /// A model advancing in time with held inputs, as a co-simulation slave sees it.
 ///
 /// Inputs and outputs are plain `f64` arrays in the order of [`CoSimModel::input_names`] and
-/// [`CoSimModel::output_names`]; the names follow docs/model-file.md, "FMU variables" (`tip.F[3]`, `tip.u[1]`, …).
+/// [`CoSimModel::output_names`]; the names follow docs/model-file.md, "FMU variables"
+/// (`tip.F[3]`, `tip.u[1]`, …).
 pub trait CoSimModel {
     /// Input names, e.g. `<load>.F[1]` … `<load>.M[3]` (six per load).
     fn input_names(&self) -> Vec<String>;
