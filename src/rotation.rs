@@ -83,10 +83,29 @@ pub fn rotation_angle(c: &Vector3<f64>) -> f64 {
 ///
 /// Derivation: `R = I + 2 q₀ q̃ + 2 q̃ q̃` (Euler–Rodrigues, using `q₀² + q⃗ᵀq⃗ = 1`) with
 /// `q₀ = c₀/Δ`, `q⃗ = c/Δ`, `Δ = 4 − c₀`. Orthogonal with det = 1 for every finite `c`.
+///
+/// Evaluated entry by entry with `c̃ c̃ = c cᵀ − cᵀc I` (no matrix products):
+/// `R = (1 − f cᵀc) I + f (c cᵀ + c₀ c̃)`, `f = 2/Δ²`.
 pub fn rotation_matrix<T: RealField + Copy>(c: &Vector3<T>) -> Matrix3<T> {
-    let ct = skew(c);
-    let d = delta(c);
-    Matrix3::identity() + (ct * c0(c) + ct * ct) * (k::<T>(2.0) / (d * d))
+    let cc = c.norm_squared();
+    let c0 = k::<T>(2.0) - cc / k(8.0);
+    let d = k::<T>(2.0) + cc / k(8.0);
+    let f = k::<T>(2.0) / (d * d);
+    let diag = T::one() - f * cc;
+    let (x, y, z) = (c.x, c.y, c.z);
+    let (fx, fy, fz) = (f * x, f * y, f * z);
+    let (sx, sy, sz) = (fx * c0, fy * c0, fz * c0);
+    Matrix3::new(
+        diag + fx * x,
+        fx * y - sz,
+        fx * z + sy,
+        fx * y + sz,
+        diag + fy * y,
+        fy * z - sx,
+        fx * z - sy,
+        fy * z + sx,
+        diag + fz * z,
+    )
 }
 
 /// Unit quaternion `[q₀, q₁, q₂, q₃]` of the rotation matrix `r` by Shepperd's method, with the

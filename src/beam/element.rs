@@ -117,8 +117,10 @@ impl Quadrature {
 /// One Gauss point: shape functions and their arc-length derivatives, and ds-weight.
 #[derive(Clone, Debug)]
 struct GaussPoint {
-    n: Vec<f64>,
-    dn: Vec<f64>,
+    /// N_i(ξ) of the element's nodes (zero beyond them).
+    n: [f64; MAX_NODES],
+    /// N_i′ = dN_i/ds.
+    dn: [f64; MAX_NODES],
     /// w · ds/dξ
     weight: f64,
 }
@@ -306,10 +308,15 @@ impl BeamElement {
             gauss_legendre(points)
                 .into_iter()
                 .map(|(xi, w)| {
-                    let (n, d) = lagrange(order, xi);
+                    let (values, slopes) = lagrange(order, xi);
+                    let (mut n, mut dn) = ([0.0; MAX_NODES], [0.0; MAX_NODES]);
+                    n[..values.len()].copy_from_slice(&values);
+                    for (d, v) in dn.iter_mut().zip(&slopes) {
+                        *d = v / jacobian;
+                    }
                     GaussPoint {
                         n,
-                        dn: d.iter().map(|v| v / jacobian).collect(),
+                        dn,
                         weight: w * jacobian,
                     }
                 })

@@ -458,11 +458,15 @@ fn simulate_command(
         }
         eprintln!("time total (s): {:.6}", clock.elapsed().as_secs_f64());
     }
-    run?;
+    // The rows up to a failure are results too: write them, then report the failure.
     if let Some(v) = &vtk {
         v.done();
     }
-    write_out(out, &csv)
+    write_out(out, &csv)?;
+    run.map_err(|e| match out {
+        Some(file) => format!("{e}\n(the rows before the failure are in {})", file.display()),
+        None => e,
+    })
 }
 
 /// The CSV header: the first column, then the output names.
