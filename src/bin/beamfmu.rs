@@ -464,7 +464,10 @@ fn simulate_command(
     }
     write_out(out, &csv)?;
     run.map_err(|e| match out {
-        Some(file) => format!("{e}\n(the rows before the failure are in {})", file.display()),
+        Some(file) => format!(
+            "{e}\n(the rows before the failure are in {})",
+            file.display()
+        ),
         None => e,
     })
 }
