@@ -14,7 +14,7 @@ use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{Matrix3, Vector3};
 
 /// The nodal state: positions and rotations (WM parameters of R from the undeformed frame).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct BeamState {
     /// Node positions x_i.
     pub x: Vec<Vector3<f64>>,
@@ -319,6 +319,20 @@ impl BeamModel {
     /// The current nodal state.
     pub fn state(&self) -> &BeamState {
         &self.state
+    }
+
+    /// Takes the nodal state out (leaving it empty until the next [`set_state`](Self::set_state)),
+    /// so that a caller can refill its vectors without allocating.
+    pub(crate) fn take_state(&mut self) -> BeamState {
+        std::mem::take(&mut self.state)
+    }
+
+    /// Sets the time and replaces the nodal state (the driven nodes take their prescribed
+    /// rotations at `t`): [`set_time`](Self::set_time) then [`set_state`](Self::set_state),
+    /// the drives applied once.
+    pub(crate) fn set_time_and_state(&mut self, t: f64, s: BeamState) {
+        self.time = t;
+        self.set_state(s);
     }
 
     /// Replaces the nodal state (the driven nodes keep their prescribed rotations).

@@ -294,6 +294,10 @@ impl BeamDynamics {
             d,
             ..
         } = self;
+        // refill the model's own vectors (no allocation per residual)
+        let super::assembly::BeamState { mut x, mut c } = model.take_state();
+        x.clear();
+        c.clear();
         let free = &model.free;
         let get = |v: &[f64], node: usize, off: usize, base: usize| -> Vector3<f64> {
             let mut out = Vector3::zeros();
@@ -305,8 +309,6 @@ impl BeamDynamics {
             }
             out
         };
-        let mut x = Vec::with_capacity(x0.len());
-        let mut c = Vec::with_capacity(x0.len());
         for node in 0..x0.len() {
             let b = model.basis[node];
             let dc = b * get(y, node, 3, 0);
@@ -319,8 +321,7 @@ impl BeamDynamics {
             d.acc[node] = get(ydot, node, 0, n) - gravity;
             d.alpha[node] = b * get(ydot, node, 3, n);
         }
-        model.set_time(t);
-        model.set_state(super::assembly::BeamState { x, c });
+        model.set_time_and_state(t, super::assembly::BeamState { x, c });
         for dr in &model.drives {
             d.omega[dr.node] = dr.angular_velocity(t);
             d.alpha[dr.node] = dr.angular_acceleration(t);

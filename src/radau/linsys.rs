@@ -518,9 +518,10 @@ impl Reduced {
     fn reduce_rhs<T: Entry>(&self, blocks: &BlockValues<T>, v: &mut [T]) {
         let (r1, r2) = v.split_at_mut(self.h);
         let (ptr, rows) = &self.c_pat;
-        for (jc, &x) in r1.iter().enumerate() {
-            for p in ptr[jc]..ptr[jc + 1] {
-                r2[rows[p]] += blocks.c[p] * x;
+        for (&x, col) in r1.iter().zip(ptr.windows(2)) {
+            let entries = col[0]..col[1];
+            for (&row, &value) in rows[entries.clone()].iter().zip(&blocks.c[entries]) {
+                r2[row] += value * x;
             }
         }
         // order [S-rhs; r₁] for the solve of the first half
@@ -534,9 +535,10 @@ impl Reduced {
             *zi = T::real(0.0) - *zi;
         }
         let (ptr, rows) = &self.a_pat;
-        for (jc, &xj) in x.iter().enumerate() {
-            for p in ptr[jc]..ptr[jc + 1] {
-                z[rows[p]] += blocks.a[p] * xj;
+        for (&xj, col) in x.iter().zip(ptr.windows(2)) {
+            let entries = col[0]..col[1];
+            for (&row, &value) in rows[entries.clone()].iter().zip(&blocks.a[entries]) {
+                z[row] += value * xj;
             }
         }
     }
