@@ -4,6 +4,10 @@
 //! Data flow: model file → section properties → beam model → solver → FMU instance. A
 //! second kind of model file makes a controller FMU (`pid`) with the same FMI layer.
 
+// Every unsafe block says why it is sound (the FMI rule or the check that guarantees its
+// pointers and lengths).
+#![deny(clippy::undocumented_unsafe_blocks)]
+
 pub mod beam;
 #[cfg(feature = "cli")]
 pub mod export;

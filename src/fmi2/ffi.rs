@@ -118,7 +118,8 @@ pub unsafe fn str_arg<'a>(s: Fmi2String, what: &str) -> Result<&'a str, String> 
     if s.is_null() {
         return Err(format!("{what} is NULL"));
     }
-    // SAFETY: non-null and NUL-terminated by the caller's contract.
+    // SAFETY: non-null (checked above) and, by the caller's contract (FMI 2.0: strings are
+    // NUL-terminated), a C string valid for `'a`.
     unsafe { CStr::from_ptr(s) }
         .to_str()
         .map_err(|e| format!("{what} is not valid UTF-8: {e}"))
@@ -135,7 +136,9 @@ pub unsafe fn slice_arg<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a 
     if p.is_null() {
         return Err(format!("{what} is NULL but {n} elements were announced"));
     }
-    // SAFETY: non-null, n valid elements by the caller's contract.
+    check_array(p, n, what)?;
+    // SAFETY: non-null, aligned and at most isize::MAX bytes (checked above); `n` valid
+    // elements by the caller's contract (FMI 2.0: an array argument holds its count).
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
@@ -150,6 +153,28 @@ pub unsafe fn slice_mut_arg<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'
     if p.is_null() {
         return Err(format!("{what} is NULL but {n} elements were announced"));
     }
-    // SAFETY: non-null, n writable elements by the caller's contract.
+    check_array(p.cast_const(), n, what)?;
+    // SAFETY: non-null, aligned and at most isize::MAX bytes (checked above); `n` writable,
+    // unaliased elements by the caller's contract (FMI 2.0: an output array has its count).
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// The checks `std::slice::from_raw_parts` needs that can be made on a non-null pointer:
+/// aligned for `T`, and `n` elements spanning at most `isize::MAX` bytes.
+fn check_array<T>(p: *const T, n: usize, what: &str) -> Result<(), String> {
+    if !p.is_aligned() {
+        return Err(format!(
+            "{what} is not aligned for its element type ({} bytes)",
+            std::mem::align_of::<T>()
+        ));
+    }
+    let fits = n
+        .checked_mul(std::mem::size_of::<T>())
+        .is_some_and(|bytes| bytes <= isize::MAX as usize);
+    if !fits {
+        return Err(format!(
+            "{what}: {n} elements announced, more than memory can hold"
+        ));
+    }
+    Ok(())
 }

@@ -38,7 +38,8 @@ fn c_sink(logger: Fmi2CallbackLogger, env: Fmi2ComponentEnvironment, name: &str)
     Box::new(move |status, category, message| {
         let category = CString::new(category.replace('\0', " ")).unwrap_or_default();
         let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
-        // SAFETY: the importer's logger, called as fmi2CallbackLogger with valid strings.
+        // SAFETY: FMI 2.0 §2.1.5: the importer's fmi2CallbackLogger, called with its own
+        // componentEnvironment and NUL-terminated strings that live until it returns.
         unsafe {
             logger(
                 env,
@@ -77,7 +78,8 @@ unsafe fn with_instance(
     if c.is_null() || !is_live(c) {
         return Fmi2Status::Error;
     }
-    // SAFETY: a live component from fmi2Instantiate, by the caller's contract.
+    // SAFETY: `c` is non-null and in LIVE, so it is a Box<Instance> from fmi2Instantiate not
+    // yet freed; an importer never calls one instance from two threads at once (FMI 2.0).
     let instance = unsafe { &mut *(c as *mut Instance) };
     match catch(|| f(&mut *instance)) {
         Ok(status) => status,
@@ -130,10 +132,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
     if functions.is_null() {
         return std::ptr::null_mut();
     }
-    // SAFETY: non-null; copied so the importer may free its struct.
+    // SAFETY: non-null (checked above) and, FMI 2.0 §2.1.5, a valid fmi2CallbackFunctions;
+    // copied so the importer may free its struct.
     let callbacks = unsafe { *functions };
     let logger = || {
-        // SAFETY: NULL or a NUL-terminated string, by the caller's contract.
+        // SAFETY: FMI 2.0 §2.1.5: instanceName is a NUL-terminated string; str_arg checks NULL.
         let name = unsafe { str_arg(instanceName, "instanceName") }.unwrap_or("?");
         let sink = callbacks
             .logger
@@ -141,7 +144,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         Logger::new(sink, loggingOn != FMI2_FALSE)
     };
     let made = catch(|| {
-        // SAFETY: the arguments as the caller passed them, checked inside.
+        // SAFETY: the caller's arguments passed on unchanged; `instantiate` checks each pointer
+        // (str_arg) before reading it.
         unsafe {
             instantiate(
                 instanceName,
@@ -194,8 +198,7 @@ unsafe fn instantiate(
         );
         Logged
     };
-    // SAFETY (the three str_arg calls): NULL or NUL-terminated strings, by the caller's
-    // contract.
+    // SAFETY: FMI 2.0 §2.1.5: instanceName is a NUL-terminated string; str_arg checks NULL.
     let name = match unsafe { str_arg(instance_name, "instanceName") } {
         Ok(n) if !n.is_empty() => n,
         Ok(_) => return Err(fail(&logger, "instanceName is empty".into())),
@@ -210,7 +213,9 @@ unsafe fn instantiate(
             ),
         ));
     }
+    // SAFETY: FMI 2.0 §2.1.5: fmuGUID is a NUL-terminated string; str_arg checks NULL.
     let guid = unsafe { str_arg(fmu_guid, "fmuGUID") }.map_err(|m| fail(&logger, m))?;
+    // SAFETY: FMI 2.0 §2.1.5: fmuResourceLocation is a NUL-terminated string (NULL checked).
     let location = unsafe { str_arg(resource_location, "fmuResourceLocation") }
         .map_err(|m| fail(&logger, m))?;
     let dir =
@@ -261,7 +266,8 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
             None => return,
         }
     }
-    // SAFETY: a component from fmi2Instantiate, freed once, by the caller's contract.
+    // SAFETY: `c` was in LIVE (checked and removed above), so it is a Box<Instance> from
+    // fmi2Instantiate not yet freed, and it is freed only this once.
     let instance = unsafe { Box::from_raw(c as *mut Instance) };
     // a panic while dropping has no instance left to log through: it is only kept quiet
     let _ = catch(move || drop(instance));
@@ -280,11 +286,14 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::SetDebugLogging;
+        // SAFETY: FMI 2.0 §2.1.5: `categories` holds `nCategories` values
+        // (NULL, alignment, size checked).
         let list = arg!(i, f, unsafe {
             slice_arg(categories, nCategories, "categories")
         });
         let mut names = Vec::with_capacity(list.len());
         for &s in list {
+            // SAFETY: FMI 2.0 §2.1.5: a category is a NUL-terminated string; str_arg checks NULL.
             names.push(arg!(i, f, unsafe { str_arg(s, "a category") }));
         }
         i.set_debug_logging(loggingOn != FMI2_FALSE, &names)
@@ -362,7 +371,10 @@ pub unsafe extern "C" fn fmi2GetReal(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::Get("fmi2GetReal");
+        // SAFETY: FMI 2.0 §2.1.7: `vr` holds `nvr` values (NULL, alignment, size checked).
         let vr = arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        // SAFETY: FMI 2.0 §2.1.7: `value` has room for `nvr` values
+        // (NULL, alignment, size checked).
         let value = arg!(i, f, unsafe { slice_mut_arg(value, nvr, "value") });
         i.get_real(vr, value)
     })
@@ -381,7 +393,10 @@ pub unsafe extern "C" fn fmi2GetInteger(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::Get("fmi2GetInteger");
+        // SAFETY: FMI 2.0 §2.1.7: `vr` holds `nvr` values (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        // SAFETY: FMI 2.0 §2.1.7: `value` has room for `nvr` values
+        // (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_mut_arg(value, nvr, "value") });
         i.get_other("fmi2GetInteger", "Integer", nvr)
     })
@@ -400,7 +415,10 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::Get("fmi2GetBoolean");
+        // SAFETY: FMI 2.0 §2.1.7: `vr` holds `nvr` values (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        // SAFETY: FMI 2.0 §2.1.7: `value` has room for `nvr` values
+        // (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_mut_arg(value, nvr, "value") });
         i.get_other("fmi2GetBoolean", "Boolean", nvr)
     })
@@ -419,7 +437,10 @@ pub unsafe extern "C" fn fmi2GetString(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::Get("fmi2GetString");
+        // SAFETY: FMI 2.0 §2.1.7: `vr` holds `nvr` values (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        // SAFETY: FMI 2.0 §2.1.7: `value` has room for `nvr` values
+        // (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_mut_arg(value, nvr, "value") });
         i.get_other("fmi2GetString", "String", nvr)
     })
@@ -438,7 +459,9 @@ pub unsafe extern "C" fn fmi2SetReal(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::Set("fmi2SetReal");
+        // SAFETY: FMI 2.0 §2.1.7: `vr` holds `nvr` values (NULL, alignment, size checked).
         let vr = arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        // SAFETY: FMI 2.0 §2.1.7: `value` holds `nvr` values (NULL, alignment, size checked).
         let value = arg!(i, f, unsafe { slice_arg(value, nvr, "value") });
         i.set_real(vr, value)
     })
@@ -457,7 +480,9 @@ pub unsafe extern "C" fn fmi2SetInteger(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::Set("fmi2SetInteger");
+        // SAFETY: FMI 2.0 §2.1.7: `vr` holds `nvr` values (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        // SAFETY: FMI 2.0 §2.1.7: `value` holds `nvr` values (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_arg(value, nvr, "value") });
         i.set_other("fmi2SetInteger", "Integer", nvr)
     })
@@ -476,7 +501,9 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::Set("fmi2SetBoolean");
+        // SAFETY: FMI 2.0 §2.1.7: `vr` holds `nvr` values (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        // SAFETY: FMI 2.0 §2.1.7: `value` holds `nvr` values (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_arg(value, nvr, "value") });
         i.set_other("fmi2SetBoolean", "Boolean", nvr)
     })
@@ -495,7 +522,9 @@ pub unsafe extern "C" fn fmi2SetString(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::Set("fmi2SetString");
+        // SAFETY: FMI 2.0 §2.1.7: `vr` holds `nvr` values (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_arg(vr, nvr, "vr") });
+        // SAFETY: FMI 2.0 §2.1.7: `value` holds `nvr` values (NULL, alignment, size checked).
         arg!(i, f, unsafe { slice_arg(value, nvr, "value") });
         i.set_other("fmi2SetString", "String", nvr)
     })
@@ -526,7 +555,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
                 "FMUstate is NULL".into(),
             );
         }
-        // SAFETY: non-null, by the caller's contract a valid fmi2FMUstate slot.
+        // SAFETY: non-null (checked above); FMI 2.0 §2.1.8: a writable fmi2FMUstate slot.
         let slot = unsafe { &mut *FMUstate };
         let mut id = handle(*slot);
         let status = i.get_fmu_state(&mut id);
@@ -563,7 +592,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
                 "FMUstate is NULL".into(),
             );
         }
-        // SAFETY: non-null, a valid slot by the caller's contract.
+        // SAFETY: non-null (checked above); FMI 2.0 §2.1.8: a writable fmi2FMUstate slot.
         let slot = unsafe { &mut *FMUstate };
         if slot.is_null() {
             return Fmi2Status::Ok;
@@ -596,7 +625,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         }
         let mut n = 0;
         let status = i.serialized_size(handle(FMUstate), &mut n);
-        // SAFETY: non-null, writable by the caller's contract.
+        // SAFETY: non-null (checked above); FMI 2.0 §2.1.8: `size` is a writable size_t.
         unsafe { *size = n };
         status
     })
@@ -615,6 +644,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::FmuState("fmi2SerializeFMUstate");
+        // SAFETY: FMI 2.0 §2.1.8: `serializedState` has room for `size` values
+        // (NULL, alignment, size checked).
         let out = arg!(i, f, unsafe {
             slice_mut_arg(serializedState.cast::<u8>(), size, "serializedState")
         });
@@ -636,6 +667,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::FmuState("fmi2DeSerializeFMUstate");
+        // SAFETY: FMI 2.0 §2.1.8: `serializedState` holds `size` values
+        // (NULL, alignment, size checked).
         let bytes = arg!(i, f, unsafe {
             slice_arg(serializedState.cast::<u8>(), size, "serializedState")
         });
@@ -645,7 +678,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         let mut id = 0;
         let status = i.deserialize(bytes, &mut id);
         if status == Fmi2Status::Ok {
-            // SAFETY: non-null, writable by the caller's contract.
+            // SAFETY: non-null (checked above); FMI 2.0 §2.1.8: a writable fmi2FMUstate slot.
             unsafe { *FMUstate = to_state(id) };
         }
         status
@@ -668,11 +701,18 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 ) -> Fmi2Status {
     with_instance(c, |i| {
         let f = Func::GetDirectionalDerivative;
+        // SAFETY: FMI 2.0 §2.1.9: `vUnknown_ref` holds `nUnknown` values
+        // (NULL, alignment, size checked).
         let unknowns = arg!(i, f, unsafe {
             slice_arg(vUnknown_ref, nUnknown, "vUnknown_ref")
         });
+        // SAFETY: FMI 2.0 §2.1.9: `vKnown_ref` holds `nKnown` values
+        // (NULL, alignment, size checked).
         let knowns = arg!(i, f, unsafe { slice_arg(vKnown_ref, nKnown, "vKnown_ref") });
+        // SAFETY: FMI 2.0 §2.1.9: `dvKnown` holds `nKnown` values (NULL, alignment, size checked).
         let dv_known = arg!(i, f, unsafe { slice_arg(dvKnown, nKnown, "dvKnown") });
+        // SAFETY: FMI 2.0 §2.1.9: `dvUnknown` has room for `nUnknown` values
+        // (NULL, alignment, size checked).
         let dv_unknown = arg!(i, f, unsafe {
             slice_mut_arg(dvUnknown, nUnknown, "dvUnknown")
         });
@@ -756,7 +796,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
         }
         let mut v = Fmi2Status::Ok;
         let status = i.do_step_status(&mut v);
-        // SAFETY: non-null, writable.
+        // SAFETY: non-null (checked above); FMI 2.0 §4.2.3: a writable fmi2Status.
         unsafe { *value = v };
         status
     })
@@ -782,7 +822,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
         }
         let mut v = 0.0;
         let status = i.last_successful_time(&mut v);
-        // SAFETY: non-null, writable.
+        // SAFETY: non-null (checked above); FMI 2.0 §4.2.3: a writable fmi2Real.
         unsafe { *value = v };
         status
     })
@@ -831,7 +871,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
         }
         let mut v = false;
         let status = i.terminated_status(&mut v);
-        // SAFETY: non-null, writable.
+        // SAFETY: non-null (checked above); FMI 2.0 §4.2.3: a writable fmi2Boolean.
         unsafe { *value = if v { FMI2_TRUE } else { FMI2_FALSE } };
         status
     })
