@@ -4,7 +4,8 @@
 # local Python virtual environment (.venv) with the FMU tools used by the demos and the FMU
 # compliance tests, libcosim for the out-of-the-box test (libcosimpy, a manylinux wheel with
 # libcosim's C library inside), the co-simulation examples (Dask), the VTK reader test
-# (meshio) and the Gmsh section script. Safe to run again.
+# (meshio) and the Gmsh section script, at the versions of scripts/requirements.txt. Safe to
+# run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,9 +18,6 @@ if [ ! -x .venv/bin/python ]; then
   echo "== python virtual environment (.venv)"
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c "import fmpy, numpy, matplotlib, pytest, fmu_manipulation_toolbox, meshio, dask.distributed, gmsh, libcosimpy" 2>/dev/null; then
-  echo "== pip install fmpy fmu-manipulation-toolbox numpy matplotlib pytest meshio dask[distributed] gmsh libcosimpy"
-  .venv/bin/pip install --quiet --disable-pip-version-check \
-    fmpy fmu-manipulation-toolbox numpy matplotlib pytest meshio "dask[distributed]" gmsh \
-    libcosimpy
-fi
+# the versions pinned in scripts/requirements.txt; pip only downloads what is missing or differs
+echo "== pip install -r scripts/requirements.txt"
+.venv/bin/pip install --quiet --disable-pip-version-check -r scripts/requirements.txt
