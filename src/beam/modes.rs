@@ -11,11 +11,28 @@ use std::fmt;
 
 /// Why the frequencies could not be computed.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ModesError(pub String);
+pub enum ModesError {
+    /// The Cholesky factorization of the free-dof mass matrix `M` failed: a free dof
+    /// without mass (or a negative mass).
+    MassNotPositiveDefinite {
+        /// Number of free dofs (size of `M`).
+        dofs: usize,
+    },
+    /// The Cholesky factor of `M` could not be inverted.
+    MassSingular {
+        /// Number of free dofs (size of `M`).
+        dofs: usize,
+    },
+}
 
 impl fmt::Display for ModesError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        f.write_str(match self {
+            ModesError::MassNotPositiveDefinite { .. } => {
+                "the mass matrix is not positive definite"
+            }
+            ModesError::MassSingular { .. } => "the mass matrix is singular",
+        })
     }
 }
 
@@ -72,14 +89,13 @@ pub fn natural_frequencies(model: &BeamModel) -> Result<Vec<f64>, ModesError> {
         k[(t.row, t.col)] += t.val;
     }
     let k = 0.5 * (&k + k.transpose());
+    let dofs = model.n_free;
     let l = m
         .clone()
         .cholesky()
-        .ok_or_else(|| ModesError("the mass matrix is not positive definite".into()))?
+        .ok_or(ModesError::MassNotPositiveDefinite { dofs })?
         .l();
-    let li = l
-        .try_inverse()
-        .ok_or_else(|| ModesError("the mass matrix is singular".into()))?;
+    let li = l.try_inverse().ok_or(ModesError::MassSingular { dofs })?;
     let a = &li * k * li.transpose();
     let a = 0.5 * (&a + a.transpose());
     let mut w2: Vec<f64> = a.symmetric_eigenvalues().iter().copied().collect();
