@@ -3,6 +3,22 @@
 //!
 //! Data flow: model file → section properties → beam model → solver → FMU instance. A
 //! second kind of model file makes a controller FMU (`pid`) with the same FMI layer.
+//!
+//! # Example: the section of a rectangle
+//!
+//! A 0.3 × 2 steel rectangle meshed by 2 × 3 Q8: the Timoshenko stiffness has
+//! `EA = E b h` and `EI₂ = E b h³/12` (Euler–Bernoulli, exact for Q8 on a rectangle).
+//!
+//! ```
+//! use beamfmu::section::{analyze, generate, ElementKind, Material};
+//!
+//! let (e, b, h) = (2.1e11, 0.3, 2.0);
+//! let steel = Material::isotropic("steel", e, 0.3, 7850.0).expect("valid material");
+//! let mesh = generate::rectangle(b, h, 2, 3, ElementKind::Q8, 0);
+//! let c = analyze(&mesh, &[steel]).expect("section analysis").properties().stiffness;
+//! assert!((c[(0, 0)] / (e * b * h) - 1.0).abs() < 1e-12); // EA
+//! assert!((c[(4, 4)] / (e * b * h.powi(3) / 12.0) - 1.0).abs() < 1e-12); // EI₂
+//! ```
 
 // Every unsafe block says why it is sound (the FMI rule or the check that guarantees its
 // pointers and lengths).

@@ -83,6 +83,19 @@ pub fn rotation_angle(c: &Vector3<f64>) -> f64 {
 ///
 /// Derivation: `R = I + 2 q₀ q̃ + 2 q̃ q̃` (Euler–Rodrigues, using `q₀² + q⃗ᵀq⃗ = 1`) with
 /// `q₀ = c₀/Δ`, `q⃗ = c/Δ`, `Δ = 4 − c₀`. Orthogonal with det = 1 for every finite `c`.
+///
+/// # Example
+///
+/// A quarter turn about i3 is `c = 4 tan(π/8) i3`; it takes i1 to i2:
+///
+/// ```
+/// use beamfmu::rotation::rotation_matrix;
+/// use nalgebra::Vector3;
+///
+/// let c = Vector3::new(0.0, 0.0, 4.0 * (std::f64::consts::PI / 8.0).tan());
+/// let i2 = rotation_matrix(&c) * Vector3::x();
+/// assert!((i2 - Vector3::y()).norm() < 1e-15);
+/// ```
 pub fn rotation_matrix<T: RealField + Copy>(c: &Vector3<T>) -> Matrix3<T> {
     let ct = skew(c);
     let d = delta(c);

@@ -109,6 +109,56 @@ pub(crate) fn newton(model: &BeamModel, tolerance: f64) -> crate::statics::Newto
 }
 
 /// Load stepping from λ = 0 to 1 in `steps` steps (with automatic cutting).
+///
+/// # Example
+///
+/// A cantilever of length L = 2 (EI = 1e3, EA = GA = 1e9) clamped at the root, under a
+/// small tip force P = 1 across it: the tip deflects by P L³/(3 EI) (Euler–Bernoulli; the
+/// shear and geometric terms are below 1e-5 of it here).
+///
+/// ```
+/// use beamfmu::beam::build::build;
+/// use beamfmu::beam::equilibrium::{load_path, StaticBeam};
+/// use beamfmu::beam::output::{pose, OutputTracker};
+/// use std::path::Path;
+///
+/// let text = r#"
+/// [model]
+/// name = "Cantilever"
+/// [[section]]
+/// name = "s"
+/// stiffness = [[1e9, 0, 0, 0, 0, 0], [0, 1e9, 0, 0, 0, 0], [0, 0, 1e9, 0, 0, 0],
+///              [0, 0, 0, 1e3, 0, 0], [0, 0, 0, 0, 1e3, 0], [0, 0, 0, 0, 0, 1e3]]
+/// mass = [[1, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 0], [0, 0, 1, 0, 0, 0],
+///         [0, 0, 0, 1, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, 0, 0, 0, 1]]
+/// [beam]
+/// points = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0]]
+/// elements = 4
+/// order = 2
+/// section = "s"
+/// x2 = [0.0, 1.0, 0.0]
+/// [[support]]
+/// at = "root"
+/// fix = "clamp"
+/// [[load]]
+/// name = "tip"
+/// at = "tip"
+/// force = [0.0, 1.0, 0.0]
+/// [[sensor]]
+/// name = "tip"
+/// at = "tip"
+/// "#;
+/// let model = beamfmu::model::parse(text, "cantilever.toml", Path::new(".")).expect("model");
+/// let mut beam = build(&model).expect("beam");
+/// let tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone());
+/// let tip = beam.sensors[0].1.clone();
+/// let mut problem = StaticBeam::new(&mut beam.model, tracker, 0.0);
+/// load_path(&mut problem, 1, 1e-10).expect("converges");
+/// drop(problem);
+/// let deflection = pose(&beam.model, &tip).u[1];
+/// let euler_bernoulli = 1.0 * 2f64.powi(3) / (3.0 * 1e3);
+/// assert!((deflection / euler_bernoulli - 1.0).abs() < 1e-4, "{deflection}");
+/// ```
 pub fn load_path(
     beam: &mut StaticBeam<'_>,
     steps: usize,
