@@ -15,44 +15,31 @@
 //!   (communication steps of 100 dt, so outputs and snapshots cost 1/100 per step), for
 //!   example 1 and the shipped Rotor, with the solver counts of both runs.
 
+#[path = "../tests/common/models.rs"]
+mod models;
+
 use beamfmu::fmi2::{Instance, Logger, ModelSource};
 use beamfmu::model;
 use beamfmu::simulation::Simulation;
 use beamfmu::variables::Role;
+use models::Cantilever;
 use std::f64::consts::PI;
 use std::path::Path;
 use std::time::Instant;
 
 fn cantilever(elements: usize) -> String {
-    format!(
-        r#"
-[model]
-name = "Bench"
-[[section]]
-name = "s"
-stiffness = [[1e8, 0, 0, 0, 0, 0], [0, 4e7, 0, 0, 0, 0], [0, 0, 4e7, 0, 0, 0],
-             [0, 0, 0, 3e3, 0, 0], [0, 0, 0, 0, 4e4, 0], [0, 0, 0, 0, 0, 7e3]]
-mass = [[10, 0, 0, 0, 0, 0], [0, 10, 0, 0, 0, 0], [0, 0, 10, 0, 0, 0],
-        [0, 0, 0, 3e-3, 0, 0], [0, 0, 0, 0, 2e-3, 0], [0, 0, 0, 0, 0, 1e-3]]
-[beam]
-points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
-elements = {elements}
-section = "s"
-x2 = [0.0, 1.0, 0.0]
-[[support]]
-at = "root"
-fix = "clamp"
-[[load]]
-name = "tip"
-at = "tip"
-force = [0.0, 0.0, 1.0e3]
-[[sensor]]
-name = "tip"
-at = "tip"
-[solver]
-dt = 1.0e-5
-"#
-    )
+    Cantilever {
+        name: "Bench",
+        length: 1.0,
+        stiffness: [1e8, 4e7, 4e7, 3e3, 4e4, 7e3],
+        mass: [10.0, 10.0, 10.0, 3e-3, 2e-3, 1e-3],
+        elements,
+        order: None,
+        force: [0.0, 0.0, 1.0e3],
+        moment: None,
+        solver: Some("dt = 1.0e-5"),
+    }
+    .toml()
 }
 
 /// The rotor-like shaft; `solver` is the body of its `[solver]` table.

@@ -1,10 +1,13 @@
 //! Beam dynamics against analytic frequencies and the paper's example 1 (docs/accuracy.md,
 //! "Dynamics and multibody").
 
+mod common;
+
 use beamfmu::beam::build::build;
 use beamfmu::beam::modes::natural_frequencies;
 use beamfmu::model;
 use beamfmu::simulation::Simulation;
+use common::numeric::{max_abs, max_abs_difference};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -101,12 +104,9 @@ fn example1(dt: f64, elements: usize) -> Vec<f64> {
         .collect()
 }
 
+/// max |a − b| / max |a|.
 fn max_rel_diff(a: &[f64], b: &[f64]) -> f64 {
-    let peak = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-        / peak
+    max_abs_difference(a, b) / max_abs(a)
 }
 
 #[test]

@@ -1,10 +1,13 @@
 //! Static beam tests against exact and published solutions (docs/accuracy.md, "Statics").
 
+mod common;
+
 use beamfmu::beam::build::{build, Beam};
 use beamfmu::beam::equilibrium::{arc_length_path, load_path, StaticBeam};
 use beamfmu::beam::output::{pose, OutputTracker};
 use beamfmu::model;
 use beamfmu::rotation::{from_matrix, to_rotation_vector};
+use common::models::Cantilever;
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -24,35 +27,18 @@ fn cantilever(
     force: [f64; 3],
     moment: [f64; 3],
 ) -> String {
-    format!(
-        r#"
-[model]
-name = "Cantilever"
-[[section]]
-name = "s"
-stiffness = [[{ea}, 0, 0, 0, 0, 0], [0, {ea}, 0, 0, 0, 0], [0, 0, {ea}, 0, 0, 0],
-             [0, 0, 0, {ei}, 0, 0], [0, 0, 0, 0, {ei}, 0], [0, 0, 0, 0, 0, {ei}]]
-mass = [[1, 0, 0, 0, 0, 0], [0, 1, 0, 0, 0, 0], [0, 0, 1, 0, 0, 0],
-        [0, 0, 0, 1, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, 0, 0, 0, 1]]
-[beam]
-points = [[0.0, 0.0, 0.0], [{l}, 0.0, 0.0]]
-elements = {n}
-order = {order}
-section = "s"
-x2 = [0.0, 1.0, 0.0]
-[[support]]
-at = "root"
-fix = "clamp"
-[[load]]
-name = "tip"
-at = "tip"
-force = {force:?}
-moment = {moment:?}
-[[sensor]]
-name = "tip"
-at = "tip"
-"#
-    )
+    Cantilever {
+        name: "Cantilever",
+        length: l,
+        stiffness: [ea, ea, ea, ei, ei, ei],
+        mass: [1.0; 6],
+        elements: n,
+        order: Some(order),
+        force,
+        moment: Some(moment),
+        solver: None,
+    }
+    .toml()
 }
 
 /// Solves with `steps` load steps; returns the tip pose's (u, rotation vector) continuous

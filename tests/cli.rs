@@ -1,8 +1,11 @@
 //! The `beamfmu` command line: `section` output (JSON of the contract, table) and errors.
 
+mod common;
+
+use common::cli::beamfmu;
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
 const HEADER: &str = r#"
 [model]
@@ -63,13 +66,6 @@ impl Drop for TempModel {
     fn drop(&mut self) {
         let _ = std::fs::remove_file(&self.0);
     }
-}
-
-fn beamfmu(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_beamfmu"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 fn json_of(output: &Output) -> Value {

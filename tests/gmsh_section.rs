@@ -10,7 +10,10 @@
 //!   Σ (b t³/3)(1 − 0.63 t/b) alone give a lower bound (the flange–web junctions add
 //!   stiffness).
 
+mod common;
+
 use beamfmu::model;
+use common::numeric::relative_error as rel;
 use std::path::Path;
 
 const E: f64 = 2.1e11;
@@ -36,7 +39,6 @@ fn ibeam_section_constants_match_closed_forms() {
     let ends = 2.0 * B * TF.powi(3) / 3.0 * (1.0 - 0.63 * TF / B)
         + hw * TW.powi(3) / 3.0 * (1.0 - 0.63 * TW / hw);
     let c = &p.classical; // [γ11, κ1, κ2, κ3]
-    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
     assert!(rel(p.area, area) < 1e-12, "A {} vs {area}", p.area);
     assert!(rel(p.mass_per_length, RHO * area) < 1e-12);
     assert!(rel(c[(0, 0)], E * area) < 1e-12, "EA {}", c[(0, 0)]);

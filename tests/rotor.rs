@@ -1,9 +1,12 @@
 //! Multibody parts: joint nodes, springs between nodes, revolute joints, time laws,
 //! initial conditions; a torque-free rigid body; the rotor of the paper's example 3.
 
+mod common;
+
 use beamfmu::model;
 use beamfmu::rotation::{from_quaternion, from_rotation_vector, rotation_matrix};
 use beamfmu::simulation::Simulation;
+use common::numeric::{max_abs, max_abs_difference};
 use nalgebra::{Matrix3, Vector3};
 use std::path::Path;
 
@@ -137,11 +140,9 @@ fn rotor(dt: f64, elements: usize, t_end: f64, names: &[&str]) -> Vec<Vec<f64>> 
 
 /// max |a − b| / max |b| over a column.
 fn max_rel_diff(a: &[Vec<f64>], b: &[Vec<f64>], col: usize) -> f64 {
-    let peak = b.iter().fold(0.0f64, |m, r| m.max(r[col].abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x[col] - y[col]).abs()))
-        / peak
+    let column = |rows: &[Vec<f64>]| -> Vec<f64> { rows.iter().map(|r| r[col]).collect() };
+    let (a, b) = (column(a), column(b));
+    max_abs_difference(&a, &b) / max_abs(&b)
 }
 
 /// The mean period of a sampled signal (sample `h`) from its upward zero crossings after

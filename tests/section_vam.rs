@@ -2,8 +2,11 @@
 //! "Cross-section analysis").
 //! Sources are given at each test; tolerances are relative unless stated.
 
+mod common;
+
 use beamfmu::section::generate::{self, Layer};
 use beamfmu::section::{analyze, ElementKind, Material, SectionAnalysis};
+use common::numeric::relative_error as rel;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 fn iso(e: f64, nu: f64) -> Material {
@@ -12,10 +15,6 @@ fn iso(e: f64, nu: f64) -> Material {
 
 fn rect(w: f64, h: f64, nx: usize, ny: usize, kind: ElementKind, m: Material) -> SectionAnalysis {
     analyze(&generate::rectangle(w, h, nx, ny, kind, 0), &[m]).expect("analysis")
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }
 
 /// Saint-Venant torsion of an a × b rectangle (a ≥ b): J = β a b³ with

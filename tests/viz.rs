@@ -3,11 +3,14 @@
 //! cells, times, the section's size) and against the CSV of the same run (tip displacement,
 //! strain points placed on the drawn outline).
 
+mod common;
+
+use common::cli::beamfmu;
 use quick_xml::events::Event;
 use quick_xml::Reader;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 /// The shipped cantilever (paper example 1), with strain points on the section's outline.
 /// Two at s = 0.2286 m: element 3 of 5 (0.1016 m each), ξ = −1/2, a station of the drawing
@@ -53,13 +56,6 @@ impl Drop for Scratch {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.0);
     }
-}
-
-fn beamfmu(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_beamfmu"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 fn ok(output: Output) -> Output {
