@@ -86,6 +86,19 @@ pub fn rotation_angle(c: &Vector3<f64>) -> f64 {
 ///
 /// Evaluated entry by entry with `c̃ c̃ = c cᵀ − cᵀc I` (no matrix products):
 /// `R = (1 − f cᵀc) I + f (c cᵀ + c₀ c̃)`, `f = 2/Δ²`.
+///
+/// # Example
+///
+/// A quarter turn about i3 is `c = 4 tan(π/8) i3`; it takes i1 to i2:
+///
+/// ```
+/// use beamfmu::rotation::rotation_matrix;
+/// use nalgebra::Vector3;
+///
+/// let c = Vector3::new(0.0, 0.0, 4.0 * (std::f64::consts::PI / 8.0).tan());
+/// let i2 = rotation_matrix(&c) * Vector3::x();
+/// assert!((i2 - Vector3::y()).norm() < 1e-15);
+/// ```
 pub fn rotation_matrix<T: RealField + Copy>(c: &Vector3<T>) -> Matrix3<T> {
     let cc = c.norm_squared();
     let c0 = k::<T>(2.0) - cc / k(8.0);
