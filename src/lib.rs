@@ -9,6 +9,7 @@ pub mod beam;
 pub mod export;
 pub mod fmi2;
 pub mod model;
+pub mod modes;
 pub mod pid;
 pub mod progress;
 pub mod radau;
