@@ -352,7 +352,6 @@ fn offset_disk_rotor_splits_into_forward_and_backward_whirl_as_the_jeffcott_clos
     // 1e-2 kg against the disk's 5 kg, and its shear flexibility are left out of it)
     let (a, speed) = (0.3, 300.0);
     let modes = modes_of(&jeffcott(a, speed), About::Initial, None);
-    assert!(modes.frame == beamfmu::modes::linearization::Frame::Inertial);
     let whirls: Vec<(f64, Whirl)> = modes
         .modes
         .iter()
@@ -394,4 +393,75 @@ fn offset_disk_rotor_splits_into_forward_and_backward_whirl_as_the_jeffcott_clos
         .take(2)
         .collect();
     assert!((bending[1] / bending[0] - 1.0).abs() < 1e-6, "{bending:?}");
+}
+
+#[test]
+fn cli_modes_prints_the_rotor_campbell_table_and_writes_the_plot_and_mode_shapes() {
+    // the shipped Rotor: at Ω = 400 rad/s the disk's gyroscopic moment splits its second
+    // bending pair (91.37 Hz at rest, both planes) into a backward whirl below and a forward
+    // one above (measured 59.03 and 128.27 Hz); the 1st pair barely moves (disk at mid-span)
+    let dir = std::env::temp_dir().join(format!("beamfmu-modes-{}", std::process::id()));
+    let plot = dir.join("campbell.png");
+    let vtk = dir.join("shapes");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_beamfmu"))
+        .args([
+            "modes",
+            "fmu/Rotor/model.toml",
+            "--count",
+            "6",
+            "--speeds",
+            "0,400",
+            "--plot",
+        ])
+        .arg(&plot)
+        .arg("--vtk")
+        .arg(&vtk)
+        .output()
+        .expect("run beamfmu");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = String::from_utf8(out.stdout).expect("utf-8");
+    let rows: Vec<Vec<&str>> = table
+        .lines()
+        .skip(1)
+        .map(|l| l.split_whitespace().collect())
+        .collect();
+    assert_eq!(rows.len(), 12, "{table}");
+    let at = |speed: &str, rank: &str| {
+        rows.iter()
+            .find(|r| r[0] == speed && r[1] == rank)
+            .map(|r| (r[2].parse::<f64>().expect("frequency"), r[4..].join(" ")))
+            .expect("row")
+    };
+    let (rest5, rest6) = (at("0.0000", "5"), at("0.0000", "6"));
+    assert!((rest5.0 / rest6.0 - 1.0).abs() < 1e-6, "{table}");
+    let (back, fwd) = (at("400.0000", "5"), at("400.0000", "6"));
+    assert_eq!(back.1, "bending, backward whirl", "{table}");
+    assert_eq!(fwd.1, "bending, forward whirl", "{table}");
+    assert!(back.0 < 0.8 * rest5.0 && fwd.0 > 1.2 * rest5.0, "{table}");
+    let png = std::fs::read(&plot).expect("plot");
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    for k in 1..=6 {
+        let pvd = std::fs::read_to_string(vtk.join(format!("Rotor_mode_{k}.pvd"))).expect("pvd");
+        assert_eq!(pvd.matches("<DataSet").count(), 24, "mode {k}");
+    }
+    // --plot needs --speeds; a speed needs a spinning model
+    let status = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_beamfmu"))
+            .args(args)
+            .output()
+            .expect("run beamfmu")
+    };
+    assert!(
+        !status(&["modes", "fmu/Rotor/model.toml", "--plot", "x.png"])
+            .status
+            .success()
+    );
+    let still = status(&["modes", "fmu/IBeamCantilever/model.toml", "--speeds", "10"]);
+    assert!(!still.status.success());
+    assert!(String::from_utf8_lossy(&still.stderr).contains("a speed needs a spinning model"));
+    std::fs::remove_dir_all(&dir).ok();
 }

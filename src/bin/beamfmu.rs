@@ -104,6 +104,29 @@ enum Command {
         #[arg(long)]
         xml: Option<PathBuf>,
     },
+    /// Modes of the dynamic equations linearized about a state: frequency, damping ratio,
+    /// name (bending plane, torsion, axial; forward/backward whirl of a spinning rotor).
+    Modes {
+        /// The model file.
+        model: PathBuf,
+        /// The state: `initial` (the dynamic analysis' start, with its initial velocities) or
+        /// `static` (the static equilibrium under the loads and gravity, at rest).
+        #[arg(long, value_enum, default_value = "initial")]
+        about: AboutArg,
+        /// Number of modes printed (the lowest).
+        #[arg(long, value_name = "N", default_value_t = 10)]
+        count: usize,
+        /// Campbell diagram: the spin and drive speeds (rad/s), comma-separated, e.g. 0,100,200;
+        /// one table row per speed and mode.
+        #[arg(long, value_name = "LIST", value_delimiter = ',')]
+        speeds: Option<Vec<f64>>,
+        /// Write each mode shape as a ParaView series DIR/NAME_mode_K.pvd (one period).
+        #[arg(long, value_name = "DIR")]
+        vtk: Option<PathBuf>,
+        /// With --speeds: draw the Campbell diagram to FILE.svg or FILE.png.
+        #[arg(long, value_name = "FILE", requires = "speeds")]
+        plot: Option<PathBuf>,
+    },
     /// The FMU variables of the model (beam or controller), as a Markdown table.
     Variables {
         /// The model file.
@@ -112,6 +135,15 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+}
+
+/// `modes --about`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum AboutArg {
+    /// The model's initial state with its initial velocities.
+    Initial,
+    /// The static equilibrium, at rest.
+    Static,
 }
 
 /// The ParaView output of `static` and `simulate`.
@@ -247,6 +279,21 @@ fn main() -> ExitCode {
             binary,
             xml,
         } => export_command(&model, &output, binary, xml.as_deref()),
+        Command::Modes {
+            model,
+            about,
+            count,
+            speeds,
+            vtk,
+            plot,
+        } => modes_command(
+            &model,
+            about,
+            count,
+            speeds.as_deref(),
+            vtk.as_deref(),
+            plot.as_deref(),
+        ),
         Command::Variables { model, out } => {
             beamfmu::export::package::table_of(&model).and_then(|t| {
                 write_out(
@@ -263,6 +310,123 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// `beamfmu modes MODEL [--about initial|static] [--count N] [--speeds LIST] [--vtk DIR]
+/// [--plot FILE]`: the modes of the linearized dynamic equations, a table on stdout (with
+/// `--speeds`, one row per speed and mode: the Campbell diagram's data).
+fn modes_command(
+    path: &Path,
+    about: AboutArg,
+    count: usize,
+    speeds: Option<&[f64]>,
+    vtk: Option<&Path>,
+    plot: Option<&Path>,
+) -> Result<(), String> {
+    use beamfmu::modes::{analysis, campbell};
+    if count == 0 {
+        return Err("--count must be ≥ 1".to_string());
+    }
+    let model = model::load(path).map_err(|e| e.to_string())?;
+    let about = match about {
+        AboutArg::Initial => analysis::About::Initial,
+        AboutArg::Static => analysis::About::Static,
+    };
+    let file = path.display();
+    let prepared =
+        analysis::ModalAnalysis::new(&model, about).map_err(|e| format!("{file}: {e}"))?;
+    let mut table = String::new();
+    if let Some(speeds) = speeds {
+        if speeds.is_empty() {
+            return Err("--speeds needs at least one speed (rad/s)".to_string());
+        }
+        let points =
+            campbell::campbell(&prepared, speeds, count).map_err(|e| format!("{file}: {e}"))?;
+        table.push_str("speed_rad_s  mode  frequency_Hz  damping_ratio  name\n");
+        for p in &points {
+            table.push_str(&format!(
+                "{:11.4}  {:4}  {:12.6}  {:13.6}  {}\n",
+                p.speed,
+                p.rank + 1,
+                p.frequency,
+                p.damping_ratio,
+                p.name
+            ));
+        }
+        if let Some(file) = plot {
+            let svg = beamfmu::viz::campbell_plot::campbell_svg(
+                &format!("Campbell diagram: {}", model.name),
+                &points,
+            );
+            write_picture(file, &svg)?;
+            eprintln!("wrote {}", file.display());
+        }
+    }
+    let modes = prepared.modes(None).map_err(|e| format!("{file}: {e}"))?;
+    if speeds.is_none() {
+        table.push_str(&format!(
+            "# {} about its {} state, spin {} rad/s\nmode  frequency_Hz  damping_ratio  name\n",
+            model.name,
+            match about {
+                analysis::About::Initial => "initial",
+                analysis::About::Static => "static",
+            },
+            modes.speed
+        ));
+        for (k, m) in modes.modes.iter().take(count).enumerate() {
+            table.push_str(&format!(
+                "{:4}  {:12.6}  {:13.6}  {}\n",
+                k + 1,
+                m.mode.frequency(),
+                m.mode.damping_ratio(),
+                m.name
+            ));
+        }
+    }
+    print!("{table}");
+    if let Some(dir) = vtk {
+        let section = match &model.beam {
+            Some(spec) => {
+                beamfmu::beam::build::section_properties(&model, spec.section)
+                    .map_err(|e| e.to_string())?
+                    .1
+            }
+            None => None,
+        };
+        let written = beamfmu::viz::mode_shapes::write_mode_shapes(
+            dir,
+            &model.name,
+            &modes,
+            count,
+            section.as_ref(),
+        )
+        .map_err(|e| e.to_string())?;
+        for p in written {
+            eprintln!("wrote {}", p.display());
+        }
+    }
+    Ok(())
+}
+
+/// Writes the SVG drawing `svg` to `file` as `.svg` or rasterised as `.png` (its folder
+/// created).
+fn write_picture(file: &Path, svg: &str) -> Result<(), String> {
+    let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let bytes = match ext.to_ascii_lowercase().as_str() {
+        "svg" => svg.as_bytes().to_vec(),
+        "png" => beamfmu::viz::raster::svg_to_png(svg).map_err(|e| e.to_string())?,
+        _ => {
+            return Err(format!(
+                "--plot {}: the file name must end in .svg or .png",
+                file.display()
+            ))
+        }
+    };
+    if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+    }
+    std::fs::write(file, bytes).map_err(|e| format!("{}: cannot write: {e}", file.display()))
 }
 
 /// `beamfmu export MODEL -o NAME.fmu [--binary LIB.so] [--xml FILE]`.

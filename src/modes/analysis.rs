@@ -1,6 +1,6 @@
 //! The modal analysis of a model file: the state to linearize about (its initial state with
-//! its initial velocities, or its static equilibrium at rest), the spin and drive speed, the
-//! frame, and the named modes sorted by frequency.
+//! its initial velocities, or its static equilibrium at rest), the spin and drive speeds,
+//! and the named modes sorted by frequency.
 //!
 //! The state: `initial` is what a dynamic analysis starts from (the static equilibrium at
 //! t = 0 if `[initial] static_equilibrium`, the reference state otherwise; the velocities of
@@ -10,14 +10,14 @@
 //! speed (the spin about the `[initial] spin` axis, or else about the first driven revolute's
 //! axis through its node), on top of either state.
 //!
-//! The frame ([`Frame`]): inertial, unless the model spins and one of its nodes lies off the
-//! spin axis (a structure turning about an axis, like a rotor blade): then the frame turning
-//! with it, where its steady spin has constant coefficients. A body of revolution on its spin
-//! axis (a rotor) is analysed in the inertial frame, where its whirl is named.
+//! The frame is inertial, where a body of revolution spinning on its axis (a rotor) has
+//! constant coefficients and its whirl is named. A model spinning with a node off the spin
+//! axis (a rotor blade) is refused: its steady spin is a pre-stressed relative equilibrium
+//! with constant coefficients only in the frame turning with it, which is not made here.
 
 use super::classify::{Classifier, ModeName};
 use super::eigen::{self, Mode};
-use super::linearization::{linearize, Frame};
+use super::linearization::linearize;
 use super::ModesError;
 use crate::beam::assembly::BeamModel;
 use crate::beam::build::build;
@@ -60,8 +60,6 @@ pub struct NamedMode {
 pub struct Modes {
     /// The speed Ω (rad/s) of the spin and drives (0 at rest).
     pub speed: f64,
-    /// The frame of the analysis.
-    pub frame: Frame,
     /// The modes, by damped frequency.
     pub modes: Vec<NamedMode>,
     /// The beam at the linearization state (the shapes' reference).
@@ -152,26 +150,26 @@ impl ModalAnalysis {
         let spin = spin
             .or_else(|| beam.drives.first().map(|d| d.angular_velocity(0.0)))
             .filter(|w| w.norm() > 0.0);
-        let frame = match spin {
-            Some(w) if off_axis(&beam, &initial, &self.axis) => Frame::Rotating(w),
-            _ => Frame::Inertial,
-        };
+        if spin.is_some() && off_axis(&beam, &initial, &self.axis) {
+            return Err(ModesError(
+                "the model spins with nodes off the spin axis (a structure turning about an \
+                 axis, like a rotor blade): only bodies of revolution spinning on their axis \
+                 (rotors) are analysed while spinning"
+                    .into(),
+            ));
+        }
         let velocities = initial_velocities(&beam, &initial);
         let mut system = BeamDynamics::new(beam);
         system.set_damping(self.damping);
         let y = system.initial_state(&velocities);
-        let first_order = linearize(&mut system, 0.0, &y, frame)?;
+        let first_order = linearize(&mut system, 0.0, &y)?;
         let modes = eigen::modes(&first_order)?;
         let beam = system.model().clone();
         let scale = modes
             .iter()
             .map(|m| m.eigenvalue.norm())
             .fold(0.0, f64::max);
-        let whirl = match frame {
-            Frame::Inertial => spin,
-            Frame::Rotating(_) => None,
-        };
-        let classifier = Classifier::new(&beam, whirl);
+        let classifier = Classifier::new(&beam, spin);
         let modes = modes
             .into_iter()
             .map(|mode| NamedMode {
@@ -181,7 +179,6 @@ impl ModalAnalysis {
             .collect();
         Ok(Modes {
             speed: spin.map_or(0.0, |w| w.norm()),
-            frame,
             modes,
             beam,
         })

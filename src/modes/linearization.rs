@@ -9,13 +9,9 @@
 //! The kinematic rows are therefore H δΔċ − δω with the block −ω̃ for ∂/∂δθ (at Δc = 0, H = I
 //! and δθ = δΔc), in place of the chart's ∂(H(Δc) Δċ)/∂Δc.
 //!
-//! Frames: in the inertial frame the coefficients are those of the state at t = 0, right when
-//! they do not change along the reference motion (at rest, or a body of revolution spinning
-//! about its own axis: a rotor). A structure spinning rigidly about an axis it does not lie on
-//! (a rotor blade) has constant coefficients only in the frame turning with it: z = Q̂ᵀ δy with
-//! Q(t) = exp(t Ω̃) on every 3-vector, so that A(t) = Q̂ A₀ Q̂ᵀ, B(t) = Q̂ B₀ Q̂ᵀ and
-//! δẏ = Q̂ (ż + Ω̂ z) give A₀ ż + (B₀ + A₀ Ω̂) z = 0 (the Coriolis and centrifugal terms of the
-//! rotating frame appear through A₀ Ω̂).
+//! The frame is inertial: the coefficients are those of the state at t = 0, right when they
+//! do not change along the reference motion (at rest, or a body of revolution spinning about
+//! its own axis: a rotor).
 
 use super::ModesError;
 use crate::beam::assembly::HELD;
@@ -23,17 +19,7 @@ use crate::beam::dynamics::BeamDynamics;
 use crate::radau::ImplicitSystem;
 use crate::rotation::skew;
 use faer::sparse::SparseColMat;
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-
-/// Where the perturbations are measured.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Frame {
-    /// The inertial frame.
-    Inertial,
-    /// The frame turning at this angular velocity (rad/s, inertial components) with the
-    /// structure.
-    Rotating(Vector3<f64>),
-}
+use nalgebra::{DMatrix, DVector, Matrix3};
 
 /// The linearized equations A ż + B z = 0 over the 2n states (u, θ, v, ω of the free dofs,
 /// the free-dof order and dof bases of the model; θ spatial increments).
@@ -41,7 +27,7 @@ pub enum Frame {
 pub struct FirstOrder {
     /// A = ∂g/∂ẏ: the identity on the kinematic rows, the mass matrix M on the dynamic ones.
     pub a: DMatrix<f64>,
-    /// B = ∂g/∂y with the spatial-increment and frame terms.
+    /// B = ∂g/∂y with the spatial-increment terms.
     pub b: DMatrix<f64>,
     /// The number of free dofs n.
     pub dofs: usize,
@@ -108,12 +94,7 @@ fn add_block(
 
 /// The linearization of `system`'s equations about (t, y): y holds the state of motion (e.g.
 /// [`BeamDynamics::initial_state`]); the model keeps the state of y.
-pub fn linearize(
-    system: &mut BeamDynamics,
-    t: f64,
-    y: &[f64],
-    frame: Frame,
-) -> Result<FirstOrder, ModesError> {
+pub fn linearize(system: &mut BeamDynamics, t: f64, y: &[f64]) -> Result<FirstOrder, ModesError> {
     let n = system.dim() / 2;
     if y.len() != 2 * n {
         return Err(ModesError(format!(
@@ -151,7 +132,6 @@ pub fn linearize(
     }
     let (mut b, a) = jacobians(system, t, y, &ydot)?;
     let velocities = system.velocities(y);
-    let id = Matrix3::identity();
     for (node, (_, w)) in velocities.iter().enumerate() {
         let bn = basis[node];
         add_block(
@@ -163,35 +143,6 @@ pub fn linearize(
             &bn,
             &(-skew(w)),
         );
-    }
-    if let Frame::Rotating(omega) = frame {
-        let w = skew(&omega);
-        let mut turn = DMatrix::zeros(2 * n, 2 * n);
-        for (node, f) in free.iter().enumerate() {
-            for (off, name) in [(0, "translations"), (3, "rotations")] {
-                let held = f[off..off + 3].iter().filter(|&&k| k == HELD).count();
-                if held != 0 && held != 3 {
-                    return Err(ModesError(format!(
-                        "node {node}: some of its {name} are held, the others free: the \
-                         rotating frame needs each node's translations (and rotations) all \
-                         held or all free"
-                    )));
-                }
-                let bn = if off == 0 { id } else { basis[node] };
-                for base in [0, n] {
-                    add_block(
-                        &mut turn,
-                        &free,
-                        (node, off, base),
-                        (node, off, base),
-                        &bn,
-                        &bn,
-                        &w,
-                    );
-                }
-            }
-        }
-        b += &a * turn;
     }
     Ok(FirstOrder { a, b, dofs: n })
 }

@@ -4,7 +4,7 @@
 //! first-order system A ż + B z = 0 over the 2n states z = (u, θ, v, ω) of the free dofs — the
 //! quadratic eigenproblem (λ² M + λ D + K) φ = 0 in its first-order form, D with the gyroscopic
 //! and Rayleigh damping terms, K with the geometric (pre-stress) and centrifugal ones — its
-//! eigenvalues λ, the modes' names and the Campbell diagram of a spinning model.
+//! eigenvalues λ, the modes' names and the Campbell diagram of a spinning rotor.
 //!
 //! [`linearization`] makes A and B, [`eigen`] solves the eigenproblem, [`classify`] names the
 //! modes, [`analysis`] prepares the state from a model file and [`campbell`] sweeps the speed.

@@ -1,9 +1,12 @@
 //! Pictures of the results: a ParaView time series of the deformed beam with its section
 //! swept along the reference line ([`vtk`]), and drawings of a section's mesh, materials,
-//! centres and recovered fields ([`section_plot`], rasterised by [`raster`]). No command-line
+//! centres and recovered fields ([`section_plot`], rasterised by [`raster`]); mode shapes as
+//! ParaView series ([`mode_shapes`]) and the Campbell diagram ([`campbell_plot`]). No command-line
 //! concerns: the `beamfmu` binary only wires these to its flags.
 
+pub mod campbell_plot;
 pub mod field;
+pub mod mode_shapes;
 pub mod outline;
 pub mod raster;
 pub mod section_plot;
