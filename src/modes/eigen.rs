@@ -76,8 +76,9 @@ fn balance(c: &mut faer::Mat<f64>) -> Vec<f64> {
 }
 
 /// Eigenvalues below this fraction of the largest |λ| are rigid-body modes (λ = 0 up to
-/// round-off).
-pub const RIGID: f64 = 1e-6;
+/// round-off: a double zero of the balanced matrix is perturbed by about √ε |λ|max ≈
+/// 1.5e-8 |λ|max).
+pub const RIGID: f64 = 1e-7;
 
 /// The modes of `system`: one per complex-conjugate pair (the one with Im λ > 0) and one per
 /// real eigenvalue, sorted by damped frequency (then by |λ|), the rigid-body modes (λ ≈ 0)
