@@ -206,8 +206,9 @@ fn timoshenko_roots(l: f64, ei: f64, kga: f64, rho_a: f64, rho_i: f64, count: us
 
 #[test]
 fn stubby_cantilever_matches_timoshenko() {
-    // L/h = 5: shear and rotary inertia lower the bending frequencies below Euler–Bernoulli;
-    // the first two x1-x3 bending modes against the Timoshenko frequency equation within 0.5 %
+    // L/h = 5: shear and rotary inertia lower the bending frequencies below Euler–Bernoulli
+    // (measured 3.0 % and 16.7 %); the first two x1-x3 bending modes against the Timoshenko
+    // frequency determinant within 1e-5 (measured 1.9e-10 and 1.0e-7: 10 cubic elements)
     let (l, b, h) = (0.05, 0.02, 0.01);
     let modes = modes_of(&cantilever(l, b, h, 10, ""), About::Static, None);
     let (a, i) = (b * h, b * h.powi(3) / 12.0);
@@ -227,11 +228,11 @@ fn stubby_cantilever_matches_timoshenko() {
     for (k, root) in roots.iter().enumerate() {
         let expected = root / (2.0 * PI);
         assert!(
-            (f[k] / expected - 1.0).abs() < 5e-3,
+            (f[k] / expected - 1.0).abs() < 1e-5,
             "mode {k}: {} Hz vs {expected} Hz",
             f[k]
         );
-        // a drop of several per cent below Euler–Bernoulli (measured: see docs/accuracy.md)
+        // a drop of more than 2 % below Euler–Bernoulli
         let drop = 1.0 - f[k] / (BETA_L[k].powi(2) * scale);
         assert!(drop > 0.02, "mode {k}: drop {drop}");
     }
@@ -241,7 +242,7 @@ fn stubby_cantilever_matches_timoshenko() {
 fn rayleigh_damping_ratios_are_beta_omega_over_2_plus_alpha_over_2_omega() {
     // D = β K + α M commutes with M⁻¹K (no pre-stress): each mode keeps its undamped ω₀ = |λ|
     // and gets ζ = β ω₀/2 + α/(2 ω₀) (Clough & Penzien, Dynamics of Structures, eq. 12-40);
-    // to 1e-6, and |λ| equal to the undamped model's ω₀ to 1e-5
+    // to 1e-6, and |λ| equal to the undamped model's ω₀ to 1e-6
     let (beta, alpha) = (1.0e-4, 2.0);
     let damped = cantilever(
         2.0,
@@ -260,10 +261,9 @@ fn rayleigh_damping_ratios_are_beta_omega_over_2_plus_alpha_over_2_omega() {
             "{} vs {zeta}",
             m.mode.damping_ratio()
         );
-        // measured 3.3e-6 for the first mode: the β term is β C* ε̇ with the element's
-        // strain-rate interpolation, not exactly β K φ
+        // measured: ζ within 3e-11, |λ|/ω₀ − 1 up to 2.0e-8 (first mode)
         let r = w / u.mode.eigenvalue.norm();
-        assert!((r - 1.0).abs() < 1e-5, "|λ|/ω₀ = {r}");
+        assert!((r - 1.0).abs() < 1e-6, "|λ|/ω₀ = {r}");
         assert!(zeta > 0.01);
     }
 }
