@@ -23,6 +23,9 @@ pub enum ModesError {
         /// Number of free dofs (size of `M`).
         dofs: usize,
     },
+    /// The damped modal analysis of [`crate::modes`] failed (model, state, linearization or
+    /// eigen-solve; the reason).
+    Analysis(String),
 }
 
 impl fmt::Display for ModesError {
@@ -32,6 +35,7 @@ impl fmt::Display for ModesError {
                 "the mass matrix is not positive definite"
             }
             ModesError::MassSingular { .. } => "the mass matrix is singular",
+            ModesError::Analysis(reason) => reason,
         })
     }
 }

@@ -69,17 +69,19 @@ pub struct Modes {
 impl ModalAnalysis {
     /// Builds `model`'s beam and puts it in the state `about`.
     pub fn new(model: &Model, about: About) -> Result<Self, ModesError> {
-        let mut beam = build(model).map_err(|e| ModesError(e.to_string()))?.model;
+        let mut beam = build(model)
+            .map_err(|e| ModesError::Analysis(e.to_string()))?
+            .model;
         if let Some((node, dof)) = massless_dof(&beam) {
             let component = ["u1", "u2", "u3", "theta1", "theta2", "theta3"][dof];
-            return Err(ModesError(format!(
+            return Err(ModesError::Analysis(format!(
                 "node {node} has no mass on its free dof {component}: the modes need mass on \
                  every free dof (a [[rigid_body]] with mass and inertia, or hold the dof)"
             )));
         }
         if about == About::Static || model.initial.static_equilibrium {
             static_equilibrium(&mut beam, model.solver.tolerance).map_err(|e| {
-                ModesError(format!(
+                ModesError::Analysis(format!(
                     "the static equilibrium at t = 0 was not found: {e}"
                 ))
             })?;
@@ -128,7 +130,7 @@ impl ModalAnalysis {
         let mut initial = self.initial.clone();
         if let Some(s) = speed {
             let (axis, point) = self.axis.ok_or_else(|| {
-                ModesError(
+                ModesError::Analysis(
                     "a speed needs a spinning model: an [initial] spin or a speed-driven \
                      [[revolute]]"
                         .into(),
@@ -151,7 +153,7 @@ impl ModalAnalysis {
             .or_else(|| beam.drives.first().map(|d| d.angular_velocity(0.0)))
             .filter(|w| w.norm() > 0.0);
         if spin.is_some() && off_axis(&beam, &initial, &self.axis) {
-            return Err(ModesError(
+            return Err(ModesError::Analysis(
                 "the model spins with nodes off the spin axis (a structure turning about an \
                  axis, like a rotor blade): only bodies of revolution spinning on their axis \
                  (rotors) are analysed while spinning"

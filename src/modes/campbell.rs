@@ -31,7 +31,9 @@ pub fn campbell(
     let mut out = Vec::new();
     for &speed in speeds {
         if !speed.is_finite() {
-            return Err(ModesError(format!("speed {speed}: not a finite number")));
+            return Err(ModesError::Analysis(format!(
+                "speed {speed}: not a finite number"
+            )));
         }
         let modes = analysis.modes(Some(speed))?;
         out.extend(

@@ -91,15 +91,17 @@ pub fn modes(system: &FirstOrder) -> Result<Vec<Mode>, ModesError> {
         .clone()
         .lu()
         .solve(&system.b)
-        .ok_or_else(|| ModesError("the mass matrix is singular".into()))?;
+        .ok_or_else(|| ModesError::Analysis("the mass matrix is singular".into()))?;
     if c.iter().any(|v| !v.is_finite()) {
-        return Err(ModesError("the linearized equations are not finite".into()));
+        return Err(ModesError::Analysis(
+            "the linearized equations are not finite".into(),
+        ));
     }
     let mut op = faer::Mat::<f64>::from_fn(dim, dim, |i, j| -c[(i, j)]);
     let d = balance(&mut op);
     let evd = op
         .eigen()
-        .map_err(|e| ModesError(format!("the eigen-decomposition failed: {e:?}")))?;
+        .map_err(|e| ModesError::Analysis(format!("the eigen-decomposition failed: {e:?}")))?;
     let (s, u) = (evd.S(), evd.U());
     let mut out: Vec<Mode> = (0..dim)
         .filter(|&k| s[k].im >= 0.0)

@@ -55,12 +55,12 @@ fn jacobians(
 ) -> Result<(DMatrix<f64>, DMatrix<f64>), ModesError> {
     let empty = || {
         SparseColMat::<usize, f64>::try_new_from_triplets(0, 0, &[])
-            .map_err(|e| ModesError(format!("Jacobian: {e:?}")))
+            .map_err(|e| ModesError::Analysis(format!("Jacobian: {e:?}")))
     };
     let (mut jy, mut jyd) = (empty()?, empty()?);
     system
         .jacobians(t, y, ydot, &mut jy, &mut jyd)
-        .map_err(|e| ModesError(format!("Jacobian of the dynamic equations: {e}")))?;
+        .map_err(|e| ModesError::Analysis(format!("Jacobian of the dynamic equations: {e}")))?;
     Ok((dense(&jy), dense(&jyd)))
 }
 
@@ -97,7 +97,7 @@ fn add_block(
 pub fn linearize(system: &mut BeamDynamics, t: f64, y: &[f64]) -> Result<FirstOrder, ModesError> {
     let n = system.dim() / 2;
     if y.len() != 2 * n {
-        return Err(ModesError(format!(
+        return Err(ModesError::Analysis(format!(
             "the state has {} values, the model {} unknowns",
             y.len(),
             2 * n
@@ -109,12 +109,12 @@ pub fn linearize(system: &mut BeamDynamics, t: f64, y: &[f64]) -> Result<FirstOr
     let mut g = vec![0.0; 2 * n];
     system
         .residual(t, y, &ydot, &mut g)
-        .map_err(|e| ModesError(format!("residual of the dynamic equations: {e}")))?;
+        .map_err(|e| ModesError::Analysis(format!("residual of the dynamic equations: {e}")))?;
     let (_, a) = jacobians(system, t, y, &ydot)?;
     let lu = a.lu();
     let correction = lu
         .solve(&(-DVector::from_vec(g)))
-        .ok_or_else(|| ModesError("the mass matrix is singular".into()))?;
+        .ok_or_else(|| ModesError::Analysis("the mass matrix is singular".into()))?;
     for (r, c) in ydot.iter_mut().zip(correction.iter()).skip(n) {
         *r += c;
     }
