@@ -117,12 +117,26 @@
 //! last accepted point; a fixed-step call needing more than [`Options::max_steps`] steps is
 //! refused before its first step ([`Error::TooManySteps`]).
 //!
+//! # Fixed steps on a time grid
+//!
+//! In fixed mode the integrator keeps a grid origin `t₀` and an integer step index `j`
+//! ([`TimeGrid`]); at a grid point `t = t₀ + j·dt` exactly. [`Integrator::advance_to`]
+//! with an end `t_end` within `10⁻⁹·dt + 4 ulp` of a grid point `tₖ = t₀ + k·dt`, `k > j`,
+//! takes `k − j` steps of exactly `dt` to `t_{j+1}, …, tₖ` (the integrator's time is then
+//! `tₖ`, not `t_end`): two masters that send the same communication points with different
+//! round-off (`h = 10⁻⁵` or `1.0000000000000001·10⁻⁵`) get the same steps and the same
+//! results bit for bit. An end off the grid (a step shorter than `dt`, or not a multiple of
+//! it) is covered by `n = ⌈(t_end − t)/dt − 10⁻⁹⌉` equal steps of `(t_end − t)/n` that land
+//! on `t_end`, which becomes the grid's origin (`j = 0`); so do [`Integrator::step`] and
+//! [`Integrator::set_state`], and a failed call re-bases the grid where it stopped if that
+//! is off the grid. The grid is part of the [`Snapshot`].
+//!
 //! # Charts, save/restore
 //!
 //! After every accepted step [`ImplicitSystem::accept`] may re-parametrise the state (beam:
 //! fold the incremental rotations `Δc` into the reference rotations, `Δc → 0`); the integrator
 //! continues from the returned `(y, ẏ)`. [`Integrator::save`] / [`Integrator::restore`] capture
-//! the complete state: `(t, y, ẏ)`, the stage increments of the last step (Newton starting
+//! the complete state: `(t, y, ẏ)`, the time grid, the stage increments of the last step (Newton starting
 //! values), the system's chart ([`ImplicitSystem::save_chart`]), the controller and Newton
 //! history (step-size proposal, Gustafsson memory, `η`, `θ`, the step size of the factors) and
 //! the cached Jacobian `(J, M)` whenever the next step would reuse it. [`Snapshot::to_vec`]
@@ -134,6 +148,7 @@
 //! [`Integrator::step`] starts with a fresh Jacobian instead (the snapshot then carries none).
 
 mod band;
+mod grid;
 mod linsys;
 pub mod tableau;
 #[cfg(test)]
@@ -141,6 +156,7 @@ mod tests;
 
 use faer::c64;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+pub use grid::TimeGrid;
 use linsys::{NewtonMatrices, RealSlot};
 use std::cell::OnceCell;
 use std::fmt;
@@ -261,7 +277,10 @@ pub trait ImplicitSystem {
 /// Step-size strategy of [`Integrator::advance_to`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StepMode {
-    /// `advance_to(t_end)` takes `n = ⌈(t_end − t)/h⌉` equal steps that land on `t_end`.
+    /// Steps of exactly `h` on the time grid `t = t₀ + j h`: `advance_to(t_end)` steps to the
+    /// grid point `k` that `t_end` lies on to rounding ([`TimeGrid::point_near`]), else
+    /// takes `n = ⌈(t_end − t)/h − 10⁻⁹⌉` equal steps that land on `t_end` and re-bases the
+    /// grid there (module documentation, "Fixed steps on a time grid").
     Fixed {
         /// Nominal step size.
         h: f64,
@@ -536,6 +555,7 @@ impl History {
 pub struct Snapshot {
     stages: usize,
     t: f64,
+    grid: TimeGrid,
     y: Vec<f64>,
     ydot: Vec<f64>,
     z_prev: Vec<f64>,
@@ -553,7 +573,7 @@ type Jacobians = (SparseColMat<usize, f64>, SparseColMat<usize, f64>);
 const FACTOR_REUSE_REL: f64 = 1e-8;
 
 /// Tag of the serialised snapshot format.
-const SNAPSHOT_TAG: f64 = 5.0e7 + 2.0;
+const SNAPSHOT_TAG: f64 = 5.0e7 + 3.0;
 
 impl Snapshot {
     /// Time of the snapshot.
@@ -577,7 +597,7 @@ impl Snapshot {
         self.jacobian.is_some()
     }
 
-    /// Serialise the snapshot: `[tag, s, n, t, history…, y, ẏ, Z_prev, chart length, chart…,
+    /// Serialise the snapshot: `[tag, s, n, t, grid origin, grid index, history…, y, ẏ, Z_prev, chart length, chart…,
     /// Jacobian flag (0/1), then if 1: ∂g/∂y and ∂g/∂ẏ as sparse matrices]`, each matrix as
     /// `[nnz, column pointers (n + 1), row indices (nnz), values (nnz)]` (indices as exact
     /// integers). The numeric LU factors are not stored: a restored integrator refactorises
@@ -590,13 +610,15 @@ impl Snapshot {
             2 * (self.y.len() + 1) + 4 * (a.val().len() + b.val().len())
         });
         let mut v = Vec::with_capacity(
-            6 + History::LEN + 2 * self.y.len() + self.z_prev.len() + self.chart.len() + jac_len,
+            8 + History::LEN + 2 * self.y.len() + self.z_prev.len() + self.chart.len() + jac_len,
         );
         v.extend_from_slice(&[
             SNAPSHOT_TAG,
             self.stages as f64,
             self.y.len() as f64,
             self.t,
+            self.grid.origin,
+            self.grid.index as f64,
         ]);
         v.extend_from_slice(&self.hist.to_slice());
         v.extend_from_slice(&self.y);
@@ -618,14 +640,21 @@ impl Snapshot {
     /// Inverse of [`to_vec`](Self::to_vec); every count and index is checked.
     pub fn from_slice(data: &[f64]) -> Result<Self, Error> {
         let bad = || Error::Invalid("malformed snapshot".into());
-        let head = 4 + History::LEN;
+        let head = 6 + History::LEN;
         if data.len() < head || data[0] != SNAPSHOT_TAG {
             return Err(bad());
         }
         let s = count(data[1]).ok_or_else(bad)?;
         let n = count(data[2]).ok_or_else(bad)?;
         let t = data[3];
-        let hist = History::from_slice(&data[4..head]);
+        let grid = TimeGrid {
+            origin: data[4],
+            index: count(data[5]).ok_or_else(bad)? as u64,
+        };
+        if !t.is_finite() || !grid.origin.is_finite() {
+            return Err(bad());
+        }
+        let hist = History::from_slice(&data[6..head]);
         let body = (2 + s)
             .checked_mul(n)
             .and_then(|b| b.checked_add(head))
@@ -654,6 +683,7 @@ impl Snapshot {
         Ok(Self {
             stages: s,
             t,
+            grid,
             y: data[head..head + n].to_vec(),
             ydot: data[head + n..head + 2 * n].to_vec(),
             z_prev: data[head + 2 * n..body].to_vec(),
@@ -783,6 +813,8 @@ pub struct Integrator<S: ImplicitSystem> {
     atol: f64,
     kappa: f64,
     t: f64,
+    /// The fixed-step time grid (`t = origin + index·dt` at a grid point).
+    grid: TimeGrid,
     y: Vec<f64>,
     ydot: Vec<f64>,
     /// Stage increments of the last accepted step (extrapolation).
@@ -923,6 +955,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             atol,
             kappa,
             t: t0,
+            grid: TimeGrid::at(t0),
             y: y0.to_vec(),
             ydot: vec![0.0; n],
             z_prev: vec![0.0; s * n],
@@ -1017,6 +1050,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             return Err(Error::Invalid("state has the wrong length".into()));
         }
         self.t = t;
+        self.grid = TimeGrid::at(t);
         self.y.copy_from_slice(y);
         self.hist = History::initial();
         self.factors_valid = false;
@@ -1037,6 +1071,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         Snapshot {
             stages: self.tab.s,
             t: self.t,
+            grid: self.grid,
             y: self.y.clone(),
             ydot: self.ydot.clone(),
             z_prev: self.z_prev.clone(),
@@ -1065,6 +1100,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
         self.system.restore_chart(&snap.chart)?;
         self.t = snap.t;
+        self.grid = snap.grid;
         self.y.copy_from_slice(&snap.y);
         self.ydot.copy_from_slice(&snap.ydot);
         self.z_prev.copy_from_slice(&snap.z_prev);
@@ -1105,30 +1141,66 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
         match self.opts.mode {
             StepMode::Fixed { h } => {
-                let t_start = self.t;
-                let span = t_end - t_start;
-                let count = ((span / h) - 1e-9).ceil().max(1.0);
-                if count > self.opts.max_steps as f64 {
-                    return Err(Error::TooManySteps {
-                        t: self.t,
-                        steps: count,
-                        limit: self.opts.max_steps,
-                    });
+                if self.t != self.grid.time(self.grid.index, h) {
+                    self.grid = TimeGrid::at(self.t);
                 }
-                let hh = span / count;
-                let count = count as usize;
-                for i in 0..count {
-                    let target = if i + 1 == count {
-                        t_end
-                    } else {
-                        t_start + (i + 1) as f64 * hh
-                    };
-                    self.fixed_step(hh, target)?;
+                let result = match self.grid.point_near(t_end, h) {
+                    Some(k) => self.grid_steps(h, k),
+                    None => self.equal_steps(h, t_end),
+                };
+                if self.t != self.grid.time(self.grid.index, h) {
+                    self.grid = TimeGrid::at(self.t);
                 }
-                Ok(())
+                result
             }
             StepMode::Adaptive => self.adaptive_to(t_end),
         }
+    }
+
+    /// Steps of exactly `dt` from the current grid point to grid point `k`, each to
+    /// `t₀ + (j + 1)·dt`.
+    fn grid_steps(&mut self, dt: f64, k: u64) -> Result<(), Error> {
+        let count = k - self.grid.index;
+        if count > self.opts.max_steps as u64 {
+            return Err(Error::TooManySteps {
+                t: self.t,
+                steps: count as f64,
+                limit: self.opts.max_steps,
+            });
+        }
+        while self.grid.index < k {
+            let target = self.grid.time(self.grid.index + 1, dt);
+            self.fixed_step(dt, target)?;
+            self.grid.index += 1;
+        }
+        Ok(())
+    }
+
+    /// `n = ⌈(t_end − t)/dt − 10⁻⁹⌉` equal steps landing on `t_end` (off the grid), which
+    /// is then the grid's new origin.
+    fn equal_steps(&mut self, dt: f64, t_end: f64) -> Result<(), Error> {
+        let t_start = self.t;
+        let span = t_end - t_start;
+        let count = ((span / dt) - 1e-9).ceil().max(1.0);
+        if count > self.opts.max_steps as f64 {
+            return Err(Error::TooManySteps {
+                t: self.t,
+                steps: count,
+                limit: self.opts.max_steps,
+            });
+        }
+        let hh = span / count;
+        let count = count as usize;
+        for i in 0..count {
+            let target = if i + 1 == count {
+                t_end
+            } else {
+                t_start + (i + 1) as f64 * hh
+            };
+            self.fixed_step(hh, target)?;
+        }
+        self.grid = TimeGrid::at(t_end);
+        Ok(())
     }
 
     /// One step of size `h` without error control, in either mode (on Newton failure the step
@@ -1141,7 +1213,9 @@ impl<S: ImplicitSystem> Integrator<S> {
             self.invalidate_jacobian();
         }
         let target = self.t + h;
-        self.fixed_step(h, target)
+        let result = self.fixed_step(h, target);
+        self.grid = TimeGrid::at(self.t);
+        result
     }
 
     // ----------------------------------------------------------------------------------------

@@ -7,7 +7,11 @@
 //! `analysis = "static"`: each step solves the equilibrium under the current inputs, starting
 //! from the previous equilibrium (load continued from the previous inputs to the new ones,
 //! with automatic step cutting). `analysis = "dynamic"`: Radau IIA (2 or 3 stages) with the
-//! fixed internal step dt: a step of h takes ⌈h/dt⌉ equal sub-steps, starting from the
+//! fixed internal step dt on the time grid t = t₀ + j·dt: a step whose end lies on the grid
+//! to rounding takes steps of exactly dt to that grid point (so that two co-simulation
+//! masters passing the same communication points with different round-off get the same
+//! results bit for bit), any other step of h takes ⌈h/dt⌉ equal sub-steps and re-bases the
+//! grid at its end (see [`crate::radau`], "Fixed steps on a time grid"); starting from the
 //! model's `[initial]` conditions (default: at rest in the reference configuration) with the
 //! loads at their input values (applied suddenly at t = 0); with `adaptive = true` the steps
 //! are error-controlled instead and still land exactly on t + h. The integrator keeps its
@@ -298,10 +302,12 @@ impl Simulation {
             )));
         }
         match self.analysis {
-            Analysis::Static => self.static_step(h)?,
+            Analysis::Static => {
+                self.static_step(h)?;
+                self.state.time += h;
+            }
             Analysis::Dynamic => self.dynamic_step(h)?,
         }
-        self.state.time += h;
         Ok(())
     }
 
@@ -323,6 +329,8 @@ impl Simulation {
                     self.state.time
                 )));
             }
+            // the integrator's time: t_end, or the grid point it lies on to rounding
+            self.state.time = integ.t();
         }
         self.state.integrator = Some(integ.save());
         self.record();
