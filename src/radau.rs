@@ -76,7 +76,8 @@
 //! iterations depends on it).
 //!
 //! No heap allocation happens in the step loop (work vectors, LU factors and the faer
-//! workspace are kept), except inside the system's own Jacobian evaluation.
+//! workspace are kept), except at a Jacobian evaluation (the system's own, and the copy of its
+//! linearisation point for the snapshots).
 //!
 //! # Error estimate and step-size control (adaptive mode)
 //!
@@ -138,13 +139,15 @@
 //! continues from the returned `(y, ẏ)`. [`Integrator::save`] / [`Integrator::restore`] capture
 //! the complete state: `(t, y, ẏ)`, the time grid, the stage increments of the last step (Newton starting
 //! values), the system's chart ([`ImplicitSystem::save_chart`]), the controller and Newton
-//! history (step-size proposal, Gustafsson memory, `η`, `θ`, the step size of the factors) and
-//! the cached Jacobian `(J, M)` whenever the next step would reuse it. [`Snapshot::to_vec`]
-//! serialises all of it, the Jacobian as its sparse pattern and values; the LU factors are
-//! recomputed from them on the first step after a restore, deterministically (sequential
-//! faer, symbolic analysis from the pattern alone), so that replays after a restore — in the
-//! same integrator or, from the serialised numbers, in another one — are bit-identical to the
-//! uninterrupted run. With [`Options::refactor_on_advance`] every [`Integrator::advance_to`] /
+//! history (step-size proposal, Gustafsson memory, `η`, `θ`, the step size of the factors) and,
+//! whenever the next step would reuse the cached Jacobian `(J, M)`, the point `(t, y, ẏ)` and
+//! the chart where it was evaluated (in memory also the matrices, shared). [`Snapshot::to_vec`]
+//! serialises all of it in `O(n)` numbers, without the matrices: restoring a serialised
+//! snapshot evaluates the Jacobian again at that point in that chart, and the LU factors are
+//! recomputed on the first step after a restore, deterministically (the system's evaluation
+//! and sequential faer; symbolic analysis from the pattern alone), so that replays after a
+//! restore — in the same integrator or, from the serialised numbers, in another one — are
+//! bit-identical to the uninterrupted run. With [`Options::refactor_on_advance`] every [`Integrator::advance_to`] /
 //! [`Integrator::step`] starts with a fresh Jacobian instead (the snapshot then carries none).
 
 mod band;
@@ -561,12 +564,28 @@ pub struct Snapshot {
     z_prev: Vec<f64>,
     hist: History,
     chart: Vec<f64>,
-    /// The cached `(∂g/∂y, ∂g/∂ẏ)`, shared with the integrator until it re-evaluates them.
+    /// Where the cached Jacobian was evaluated, when the next step would reuse it.
+    linearisation: Option<Arc<Linearisation>>,
+    /// The cached `(∂g/∂y, ∂g/∂ẏ)` themselves, shared with the integrator until it
+    /// re-evaluates them (in memory only: a serialised snapshot re-evaluates them at the
+    /// linearisation point).
     jacobian: Option<Arc<Jacobians>>,
 }
 
 /// The Jacobians `∂g/∂y`, `∂g/∂ẏ` as a snapshot shares them.
 type Jacobians = (SparseColMat<usize, f64>, SparseColMat<usize, f64>);
+
+/// The point `(t, y, ẏ)` where the cached Jacobian was evaluated and the system's chart
+/// then ([`ImplicitSystem::save_chart`]): the system's Jacobians are a function of these
+/// (deterministic, sequential), so [`Integrator::restore`] evaluates the same matrices
+/// bit for bit from them. `O(n)` numbers instead of the matrices' `O(nnz)`.
+#[derive(Clone, Debug, PartialEq)]
+struct Linearisation {
+    t: f64,
+    y: Vec<f64>,
+    ydot: Vec<f64>,
+    chart: Vec<f64>,
+}
 
 /// Step sizes within this relative distance share the Newton matrices (the matrices are an
 /// approximation of the exact Newton Jacobian anyway).
@@ -592,25 +611,28 @@ impl Snapshot {
     }
 
     /// Whether the snapshot carries the cached Jacobian (it does when the next step would reuse
-    /// it; [`to_vec`](Self::to_vec) serialises it).
+    /// it): in memory the matrices, serialised ([`to_vec`](Self::to_vec)) the point where
+    /// they were evaluated.
     pub fn has_jacobian(&self) -> bool {
-        self.jacobian.is_some()
+        self.linearisation.is_some()
     }
 
-    /// Serialise the snapshot: `[tag, s, n, t, grid origin, grid index, history…, y, ẏ, Z_prev, chart length, chart…,
-    /// Jacobian flag (0/1), then if 1: ∂g/∂y and ∂g/∂ẏ as sparse matrices]`, each matrix as
-    /// `[nnz, column pointers (n + 1), row indices (nnz), values (nnz)]` (indices as exact
-    /// integers). The numeric LU factors are not stored: a restored integrator refactorises
-    /// the stored Jacobian with the stored step size of its factors (`h_factor`) before its
-    /// next step, which reproduces them bit for bit (the symbolic analysis depends only on the
-    /// pattern, the sequential numeric factorisation only on the values), so replays are
-    /// bit-identical.
+    /// Serialise the snapshot: `[tag, s, n, t, grid origin, grid index, history…, y, ẏ,
+    /// Z_prev, chart length, chart…, linearisation flag (0/1), then if 1: t, y, ẏ and the
+    /// chart (length, values) where the cached Jacobian was evaluated]` — `O(n)` numbers.
+    /// Neither the Jacobian nor its LU factors are stored: a restored integrator evaluates
+    /// the Jacobian again at the stored point in the stored chart, and refactorises it with
+    /// the stored step size of its factors (`h_factor`) before its next step, which
+    /// reproduces both bit for bit (the system's evaluation is deterministic, the symbolic
+    /// analysis depends only on the pattern, the sequential numeric factorisation only on
+    /// the values), so replays are bit-identical.
     pub fn to_vec(&self) -> Vec<f64> {
-        let jac_len = self.jacobian.as_deref().map_or(0, |(a, b)| {
-            2 * (self.y.len() + 1) + 4 * (a.val().len() + b.val().len())
-        });
+        let lin_len = self
+            .linearisation
+            .as_deref()
+            .map_or(0, |l| 2 + 2 * l.y.len() + l.chart.len());
         let mut v = Vec::with_capacity(
-            8 + History::LEN + 2 * self.y.len() + self.z_prev.len() + self.chart.len() + jac_len,
+            8 + History::LEN + 2 * self.y.len() + self.z_prev.len() + self.chart.len() + lin_len,
         );
         v.extend_from_slice(&[
             SNAPSHOT_TAG,
@@ -626,11 +648,14 @@ impl Snapshot {
         v.extend_from_slice(&self.z_prev);
         v.push(self.chart.len() as f64);
         v.extend_from_slice(&self.chart);
-        match self.jacobian.as_deref() {
-            Some((jy, jyd)) => {
+        match self.linearisation.as_deref() {
+            Some(lin) => {
                 v.push(1.0);
-                write_matrix(&mut v, jy);
-                write_matrix(&mut v, jyd);
+                v.push(lin.t);
+                v.extend_from_slice(&lin.y);
+                v.extend_from_slice(&lin.ydot);
+                v.push(lin.chart.len() as f64);
+                v.extend_from_slice(&lin.chart);
             }
             None => v.push(0.0),
         }
@@ -667,19 +692,12 @@ impl Snapshot {
         if data.len() < chart_end + 1 {
             return Err(bad());
         }
-        let mut rest = &data[chart_end + 1..];
-        let jacobian = match data[chart_end] {
-            0.0 => None,
-            1.0 => {
-                let jy = read_matrix(n, &mut rest).ok_or_else(bad)?;
-                let jyd = read_matrix(n, &mut rest).ok_or_else(bad)?;
-                Some(Arc::new((jy, jyd)))
-            }
+        let rest = &data[chart_end + 1..];
+        let linearisation = match data[chart_end] {
+            0.0 if rest.is_empty() => None,
+            1.0 => Some(Arc::new(read_linearisation(n, rest).ok_or_else(bad)?)),
             _ => return Err(bad()),
         };
-        if !rest.is_empty() {
-            return Err(bad());
-        }
         Ok(Self {
             stages: s,
             t,
@@ -689,63 +707,32 @@ impl Snapshot {
             z_prev: data[head + 2 * n..body].to_vec(),
             hist,
             chart: data[body + 1..chart_end].to_vec(),
-            jacobian,
+            linearisation,
+            jacobian: None,
         })
     }
+}
+
+/// The linearisation point written by [`Snapshot::to_vec`] (`t, y, ẏ, chart length,
+/// chart`), exactly the rest of the data; `None` if the lengths do not fit or a number is not
+/// finite.
+fn read_linearisation(n: usize, data: &[f64]) -> Option<Linearisation> {
+    let head = n.checked_mul(2)?.checked_add(2)?;
+    let chart_len = count(*data.get(head - 1)?)?;
+    if data.len() != head.checked_add(chart_len)? || data.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    Some(Linearisation {
+        t: data[0],
+        y: data[1..1 + n].to_vec(),
+        ydot: data[1 + n..1 + 2 * n].to_vec(),
+        chart: data[head..].to_vec(),
+    })
 }
 
 /// A non-negative integer stored as `f64` (exact below 2⁵³), `None` otherwise.
 fn count(x: f64) -> Option<usize> {
     (x >= 0.0 && x.fract() == 0.0 && x < 9.0e15).then_some(x as usize)
-}
-
-/// Append `[nnz, column pointers, row indices, values]` of `m` (compressed: only the stored
-/// entries of every column).
-fn write_matrix(v: &mut Vec<f64>, m: &SparseColMat<usize, f64>) {
-    let sym = m.symbolic();
-    let nnz = sym.compute_nnz();
-    v.push(nnz as f64);
-    let mut at = 0usize;
-    v.push(0.0);
-    for j in 0..m.ncols() {
-        at += sym.col_range(j).len();
-        v.push(at as f64);
-    }
-    for j in 0..m.ncols() {
-        v.extend(sym.row_idx()[sym.col_range(j)].iter().map(|&r| r as f64));
-    }
-    for j in 0..m.ncols() {
-        v.extend_from_slice(&m.val()[sym.col_range(j)]);
-    }
-}
-
-/// Read an `n × n` matrix written by [`write_matrix`] from the front of `data` (advanced past
-/// it); `None` if anything is out of range (pointers not increasing, rows not strictly
-/// increasing within a column or ≥ n, too few numbers).
-fn read_matrix(n: usize, data: &mut &[f64]) -> Option<SparseColMat<usize, f64>> {
-    let nnz = count(*data.first()?)?;
-    let len = (n + 2).checked_add(nnz.checked_mul(2)?)?;
-    if data.len() < len {
-        return None;
-    }
-    let ptr: Vec<usize> = data[1..n + 2]
-        .iter()
-        .map(|&x| count(x))
-        .collect::<Option<_>>()?;
-    let rows: Vec<usize> = data[n + 2..n + 2 + nnz]
-        .iter()
-        .map(|&x| count(x).filter(|&r| r < n))
-        .collect::<Option<_>>()?;
-    let vals = data[n + 2 + nnz..len].to_vec();
-    if ptr[0] != 0 || ptr[n] != nnz || ptr.windows(2).any(|w| w[0] > w[1]) {
-        return None;
-    }
-    if (0..n).any(|j| rows[ptr[j]..ptr[j + 1]].windows(2).any(|w| w[0] >= w[1])) {
-        return None;
-    }
-    *data = &data[len..];
-    let sym = SymbolicSparseColMat::new_checked(n, n, ptr, None, rows);
-    Some(SparseColMat::new(sym, vals))
 }
 
 /// Why a step attempt failed.
@@ -826,6 +813,8 @@ pub struct Integrator<S: ImplicitSystem> {
     /// A copy of `(jy, jyd)` shared by the snapshots taken since the last evaluation (every
     /// communication point saves one: they share it instead of copying the matrices).
     shared_jacobian: OnceCell<Arc<Jacobians>>,
+    /// Where `(jy, jyd)` were evaluated (for the snapshots).
+    linearisation: Option<Arc<Linearisation>>,
     lin: Option<NewtonMatrices>,
     /// The numeric factorisations match the cached Jacobian and `hist.h_factor`.
     factors_valid: bool,
@@ -963,6 +952,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             jy: empty_matrix(n),
             jyd: empty_matrix(n),
             shared_jacobian: OnceCell::new(),
+            linearisation: None,
             lin: None,
             factors_valid: false,
             work: Work::new(n, s),
@@ -1077,6 +1067,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             z_prev: self.z_prev.clone(),
             hist: self.hist,
             chart,
+            linearisation: self.linearisation.clone().filter(|_| keep_jac),
             jacobian: keep_jac.then(|| {
                 Arc::clone(
                     self.shared_jacobian
@@ -1107,22 +1098,40 @@ impl<S: ImplicitSystem> Integrator<S> {
         self.hist = snap.hist;
         self.factors_valid = false;
         self.shared_jacobian = OnceCell::new();
-        match &snap.jacobian {
-            Some(shared) => {
+        self.linearisation = snap.linearisation.clone();
+        match (&snap.jacobian, &snap.linearisation) {
+            (Some(shared), _) => {
                 self.jy = shared.0.clone();
                 self.jyd = shared.1.clone();
                 self.shared_jacobian = OnceCell::from(Arc::clone(shared));
-                self.update_pattern().map_err(|f| match f {
-                    Failure::Hard(e) => e,
-                    Failure::Soft { reason, .. } => Error::Linear(reason),
-                })?;
             }
-            None => {
+            (None, Some(lin)) => self.relinearise(lin, &snap.chart)?,
+            (None, None) => {
                 self.hist.need_jac = true;
                 self.hist.jac_current = false;
+                return Ok(());
             }
         }
-        Ok(())
+        self.update_pattern().map_err(|f| match f {
+            Failure::Hard(e) => e,
+            Failure::Soft { reason, .. } => Error::Linear(reason),
+        })
+    }
+
+    /// Evaluate the Jacobians again at a snapshot's linearisation point, in the chart they
+    /// were evaluated in (the system's linearisation point is set as then), and go back to
+    /// the snapshot's chart `chart`.
+    fn relinearise(&mut self, lin: &Linearisation, chart: &[f64]) -> Result<(), Error> {
+        self.system.restore_chart(&lin.chart)?;
+        self.counters.jacobians += 1;
+        let clock = Instant::now();
+        let r = self
+            .system
+            .jacobians(lin.t, &lin.y, &lin.ydot, &mut self.jy, &mut self.jyd);
+        self.system.keep_linearisation();
+        self.counters.time.jacobian += since(clock);
+        self.system.restore_chart(chart)?;
+        r.map_err(Error::System)
     }
 
     /// Advance exactly to `t_end` (fixed or adaptive steps, [`Options::mode`]).
@@ -1674,6 +1683,14 @@ impl<S: ImplicitSystem> Integrator<S> {
             None => (self.t, &self.y[..], &self.ydot[..]),
             Some(h) => (self.t + h, &self.work.ys[..], &self.work.k[last..last + n]),
         };
+        let mut chart = Vec::new();
+        self.system.save_chart(&mut chart);
+        self.linearisation = Some(Arc::new(Linearisation {
+            t,
+            y: y.to_vec(),
+            ydot: ydot.to_vec(),
+            chart,
+        }));
         let clock = Instant::now();
         let r = self
             .system
@@ -1826,6 +1843,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         self.ydot.fill(0.0);
         self.counters.jacobians += 1;
         self.shared_jacobian = OnceCell::new();
+        self.linearisation = None;
         self.system
             .jacobians(self.t, &self.y, &self.ydot, &mut self.jy, &mut self.jyd)?;
         self.update_pattern().map_err(as_error)?;

@@ -15,8 +15,9 @@
 //! model's `[initial]` conditions (default: at rest in the reference configuration) with the
 //! loads at their input values (applied suddenly at t = 0); with `adaptive = true` the steps
 //! are error-controlled instead and still land exactly on t + h. The integrator keeps its
-//! Jacobian across steps and communication points; the state (and its serialized form)
-//! carries it, with the step-size history. On failure the state is left at the previous
+//! Jacobian across steps and communication points; the state carries it (its serialized
+//! form the point where it was evaluated, from which a restore evaluates it again), with the
+//! step-size history. On failure the state is left at the previous
 //! point.
 
 use crate::beam::assembly::{BeamModel, BeamState};
@@ -120,8 +121,9 @@ pub struct Simulation {
 }
 
 /// Format of the serialized state: magic with the version in its last byte, then
-/// little-endian f64 arrays. Version 2: the integrator snapshot carries the cached Jacobian.
-const MAGIC: &[u8; 8] = b"BEAMFMU\x02";
+/// little-endian f64 arrays. Version 3: the integrator snapshot carries the time grid, and
+/// the point where the cached Jacobian was evaluated instead of the matrices.
+const MAGIC: &[u8; 8] = b"BEAMFMU\x03";
 
 impl Simulation {
     /// Builds the simulation of a checked model (the beam, its section analysis, the loads
@@ -648,9 +650,19 @@ impl Simulation {
         let model = match &mut self.engine {
             Engine::Static(model) => model.as_mut(),
             Engine::Dynamic(integ) => {
-                if gravity.is_none() {
-                    if let Err(e) = integ.set_tolerances(value, value) {
-                        return refuse(e.to_string());
+                match gravity {
+                    None => {
+                        if let Err(e) = integ.set_tolerances(value, value) {
+                            return refuse(e.to_string());
+                        }
+                    }
+                    // the Jacobian depends on gravity (ẏ − g in the inertial terms): a new
+                    // one, so that the cached one is always a function of its
+                    // linearisation point (which the serialised state keeps instead)
+                    Some(i) => {
+                        if integ.system().model().gravity[i].to_bits() != value.to_bits() {
+                            integ.invalidate_jacobian();
+                        }
                     }
                 }
                 integ.system_mut().model_mut()
@@ -756,16 +768,18 @@ impl Simulation {
         let inputs = take(ni);
         let outputs = take(no);
         let solved = take(ni);
-        let integrator = if dynamic {
+        let mut integrator = if dynamic {
             let rest: Vec<f64> = it.collect();
             Some(Snapshot::from_slice(&rest).map_err(|e| bad(&e.to_string()))?)
         } else {
             None
         };
-        if let (Engine::Dynamic(integ), Some(snap)) = (&mut self.engine, &integrator) {
-            // checks that the snapshot fits this model before anything is changed
+        if let (Engine::Dynamic(integ), Some(snap)) = (&mut self.engine, &mut integrator) {
+            // checks that the snapshot fits this model before anything is changed; the
+            // restored one then carries its re-evaluated Jacobian (evaluated once)
             let current = integ.save();
             integ.restore(snap).map_err(|e| bad(&e.to_string()))?;
+            *snap = integ.save();
             let _ = integ.restore(&current);
         }
         self.state.integrator = integrator;

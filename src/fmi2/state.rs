@@ -29,7 +29,9 @@ pub const MAGIC: &[u8; 8] = b"BEAMFMU\0";
 ///
 /// 2: the simulation state carries the integrator's cached Jacobian (its reuse across
 /// communication steps stays bit-identical after a restore).
-pub const FORMAT_VERSION: u32 = 2;
+/// 3: the fixed-step time grid; the point where that Jacobian was evaluated instead of the
+/// matrices (`O(dofs)` bytes; a restore evaluates it again, bit for bit).
+pub const FORMAT_VERSION: u32 = 3;
 const CHECKSUM_SEED: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// Everything an instance needs to continue from a point.

@@ -804,20 +804,24 @@ fn radau_serialised_snapshot_is_checked() -> Res {
     let mut longer = v.clone();
     longer.push(0.0);
     assert!(Snapshot::from_slice(&longer).is_err());
-    let n = 2;
-    let jac_flag = v.len() - 1 - 2 * (1 + (n + 1) + 2 * 4);
-    for (at, value) in [(jac_flag, 2.0), (jac_flag + 1, 1e300), (jac_flag + 3, -1.0)] {
+    // The tail: linearisation flag, t, y (2), ẏ (2), chart length, chart (φ_ref).
+    let flag = v.len() - 8;
+    assert_eq!(v[flag], 1.0);
+    for (at, value) in [
+        (flag, 2.0),
+        (flag + 1, f64::NAN),
+        (flag + 2, f64::INFINITY),
+        (flag + 6, 1e300),
+        (flag + 6, -1.0),
+        (flag + 6, 2.0),
+        (flag + 6, 0.5),
+    ] {
         let mut w = v.clone();
         w[at] = value;
         assert!(Snapshot::from_slice(&w).is_err(), "position {at} = {value}");
     }
-    // A row index out of range or repeated in a column.
-    let rows = jac_flag + 2 + n + 1;
-    for value in [2.0, 1.0] {
-        let mut w = v.clone();
-        w[rows] = value;
-        assert!(Snapshot::from_slice(&w).is_err(), "row {value}");
-    }
+    // O(n): the serialised snapshot holds no matrix.
+    assert_eq!(v.len(), 6 + History::LEN + (2 + 3) * 2 + 2 + 8);
     Ok(())
 }
 
