@@ -20,39 +20,25 @@ the output's scale (max |x| over both runs, at least 1e-12), and required to be 
 
 - CircularArch (static, crown load 800 below the limit load 897) and PidController: equal
   bit for bit (measured difference 0).
-- The three dynamic FMUs differ, and `test_fmpy_and_libcosim_agree` is an expected failure
-  for them (strict: it fails as soon as they agree). The cause, checked by
-  `test_libcosim_is_reproduced_by_fmpy_with_its_step_arguments` (the FMU is deterministic:
-  fmpy driving it with libcosim's fmi2DoStep arguments reproduces libcosim's outputs bit for
-  bit), is in the step arguments, plus for Rotor the sampling of its rotation vector. The two
-  importers pass different doubles for the same communication points:
-  fmpy t_n = start + n·Δ and h = t_{n+1} − t_n in floating point, libcosim integer
-  nanoseconds converted as t = k·δ/1e9, h = t_{k+1} − t_k (e.g. 0.0048000000000000004 and
-  0.0048 for the third 1.6 ms point). The FMU's sub-steps are (t + h − t_int)/⌈…⌉, so their
-  last bits, and from there the rounding of every step, follow the importer's.
-  Measured (libcosim at stepSize):
-    IBeamCantilever 6.2e-8 (tip.a[1], the axial tip acceleration, 1/850 of the transverse
-      one: rounding of the transverse motion shows in it; tip.v[1] 4.4e-9, tip.u[1] 2.0e-10,
-      every other output ≤ 3.4e-11);
-    Rotor 0.9 (right_end.theta[1..3]: the continuous rotation vector of the spinning end,
-      sampled every 1.6 ms by fmpy and every 0.1 ms by libcosim, near |θ| = 2πk, where
-      src/rotation.rs `unwrap_parameters` documents that it may jump; the other outputs
-      ≤ 4.9e-4, the largest on components of round-off size, e.g. disk.omega[3] ≈ 1e-8 rad/s
-      beside the 24 rad/s spin);
-    LayeredCantilever 1.1 (tip.v[3] at t = 0.9 s; the 89 kN tip load exceeds the
-      cantilever's lateral–torsional buckling load, ≈ 4.01·√(EI33·GJ)/L² = 76 kN, so the
-      out-of-plane motion, zero in exact arithmetic, grows from round-off, and so does any
-      difference between two runs, about as e^(55 t): 4e-16 at 40 ms, 1e-12 at 0.12 s, 1e-2
-      at 0.6 s, O(1) from 0.75 s; the paper's experiment is the first 20 ms).
-  With libcosim on fmpy's communication points (1.6 ms, 1.28 ms) the differences keep their
-  size (IBeamCantilever 6.4e-8, LayeredCantilever 1.3), except the rotation vector's jumps:
-  Rotor's largest is then 5.6e-4. The fix belongs to the FMU's time stepping (internal steps
-  of exactly dt on the grid start + k·dt wherever a communication point lies on it to
-  rounding), not to this test: with dt a power of two, so that the sub-steps are exact
-  whatever the communication step, fmpy runs with communication steps dt and 16·dt
-  (IBeamCantilever, Rotor, 1 s) or dt and 128·dt (LayeredCantilever, 0.5 s, buckled) give
-  the same outputs bit for bit, except Rotor's right_end.theta (its unwrapping depends on
-  the sampling), which would stay an expected failure.
+- The dynamic FMUs agree too, although the two importers pass different doubles for the same
+  communication points (fmpy t_n = start + n·Δ and h = t_{n+1} − t_n in floating point,
+  libcosim integer nanoseconds converted as t = k·δ/1e9, h = t_{k+1} − t_k, e.g.
+  0.0048000000000000004 and 0.0048 for the third 1.6 ms point): the FMU steps on its time
+  grid t = j·dt (src/radau/grid.rs), so a communication point that lies on the grid to
+  rounding is reached by the same steps of exactly dt whatever its last bits. Before the
+  grid, sub-steps of (t + h − t_int)/⌈…⌉ inherited the importer's rounding, and the outputs
+  differed: IBeamCantilever 6.2e-8 (tip.a[1]), LayeredCantilever O(1) from 0.75 s (its 89 kN
+  tip load exceeds the lateral–torsional buckling load ≈ 76 kN, so round-off grows as
+  e^(55 t)); now both are within 1e-12 (measured), and Rotor's outputs are equal bit for bit
+  except one kind.
+- Rotor's right_end.theta[1..3] (the continuous rotation vector of the spinning end) still
+  differ (0.9, measured): fmpy samples it every 1.6 ms, libcosim every 0.1 ms, and its
+  unwrapping near |θ| = 2πk (src/rotation.rs `unwrap_parameters`) depends on the sampling,
+  not on the state. `test_sampled_rotation_vectors_agree` keeps it a strict expected
+  failure; `test_fmpy_and_libcosim_agree` checks every other output.
+  `test_libcosim_is_reproduced_by_fmpy_with_its_step_arguments` checks that the FMU is
+  deterministic (fmpy driving it with libcosim's fmi2DoStep arguments reproduces libcosim's
+  outputs bit for bit).
 
 The default experiments take 0.5–5 s of wall time each, except LayeredCantilever's
 (100 000 steps of 10 µs): 25–40 s in libcosim and 20–25 s in fmpy, run side by side on the
@@ -77,14 +63,12 @@ LIBCOSIM_TIMEOUT = 600  # s; LayeredCantilever takes about 40 s
 REPRODUCED_STEPS = 2000  # libcosim steps replayed through fmpy (all, if fewer)
 
 # the dynamic FMUs whose outputs differ between the importers (module docstring)
-DIFFERENT = {
-    "IBeamCantilever": "rounding of the last bits of the step arguments, amplified in the "
-                       "axial acceleration tip.a[1] (6.2e-8)",
-    "Rotor": "the continuous rotation vector of the spinning end, sampled every 1.6 ms "
-             "(fmpy) or 0.1 ms (libcosim), jumps differently near |theta| = 2 pi k (0.9)",
-    "LayeredCantilever": "lateral-torsional buckling (89 kN > 76 kN) amplifies the "
-                         "last-bit differences of the step arguments to O(1) from 0.75 s",
+SAMPLED = {
+    "Rotor": ("right_end.theta[1]", "right_end.theta[2]", "right_end.theta[3]"),
 }
+SAMPLED_REASON = ("the continuous rotation vector of the spinning end, sampled every 1.6 ms "
+                  "(fmpy) or 0.1 ms (libcosim), unwraps differently near |theta| = 2 pi k "
+                  "(0.9)")
 
 
 class Disagreement(AssertionError):
@@ -254,17 +238,26 @@ def test_default_experiment_runs_to_the_end_in_fmpy_and_libcosim(name):
         assert result[n][0] == columns[n][0], (n, result[n][0], columns[n][0])
 
 
-@pytest.mark.parametrize("name", [
-    pytest.param(n, marks=pytest.mark.xfail(strict=True, raises=Disagreement,
-                                            reason=DIFFERENT[n]))
-    if n in DIFFERENT else n for n in SHIPPED])
-def test_fmpy_and_libcosim_agree(name):
+def check_agreement(name, keep):
+    """Raises Disagreement unless the outputs `keep(name)` selects agree within TOLERANCE."""
     result, (times, columns), _, _ = default_runs(name)
     d = differences(result, columns, common(result, times))
-    worst = sorted(d.items(), key=lambda item: -item[1][0])
+    worst = sorted(((n, v) for n, v in d.items() if keep(n)), key=lambda item: -item[1][0])
+    assert worst, f"{name}: no output to compare"
     if worst[0][1][0] > TOLERANCE:
         raise Disagreement("outputs differ beyond 1e-12 of their scale: " + ", ".join(
             f"{n} {r:.2e} (t = {t:g})" for n, (r, t) in worst[:5] if r > TOLERANCE))
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_fmpy_and_libcosim_agree(name):
+    check_agreement(name, lambda n: n not in SAMPLED.get(name, ()))
+
+
+@pytest.mark.xfail(strict=True, raises=Disagreement, reason=SAMPLED_REASON)
+@pytest.mark.parametrize("name", sorted(SAMPLED))
+def test_sampled_rotation_vectors_agree(name):
+    check_agreement(name, lambda n: n in SAMPLED[name])
 
 
 @pytest.mark.parametrize("name", SHIPPED)
