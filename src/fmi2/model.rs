@@ -28,7 +28,8 @@ pub trait CoSimModel {
     fn set_input(&mut self, i: usize, v: f64);
     /// Outputs at the current time.
     fn outputs(&self) -> &[f64];
-    /// Internal step (s): `advance(h)` takes `ceil(h / dt)` equal sub-steps (fixed steps; ∞
+    /// Internal step (s): `advance(h)` takes steps of exactly `dt` on the grid `j·dt` when
+    /// `t + h` lies on it to rounding, else `ceil(h / dt)` equal sub-steps (fixed steps; ∞
     /// for static or adaptive models without `dt`).
     fn dt(&self) -> f64;
     /// Advances by `h` > 0 with the inputs held; on error the state is unchanged.
