@@ -76,7 +76,8 @@
 //! iterations depends on it).
 //!
 //! No heap allocation happens in the step loop (work vectors, LU factors and the faer
-//! workspace are kept), except inside the system's own Jacobian evaluation.
+//! workspace are kept), except at a Jacobian evaluation (the system's own, and the copy of its
+//! linearisation point for the snapshots).
 //!
 //! # Error estimate and step-size control (adaptive mode)
 //!
@@ -117,31 +118,57 @@
 //! last accepted point; a fixed-step call needing more than [`Options::max_steps`] steps is
 //! refused before its first step ([`Error::TooManySteps`]).
 //!
+//! # Fixed steps on a time grid
+//!
+//! In fixed mode the integrator keeps a grid origin `t₀` and an integer step index `j`
+//! ([`TimeGrid`]); at a grid point `t = t₀ + j·dt` exactly. [`Integrator::advance_to`]
+//! with an end `t_end` within `10⁻⁹·dt + 4 ulp` of a grid point `tₖ = t₀ + k·dt`, `k > j`,
+//! takes `k − j` steps of exactly `dt` to `t_{j+1}, …, tₖ` (the integrator's time is then
+//! `tₖ`, not `t_end`): two masters that send the same communication points with different
+//! round-off (`h = 10⁻⁵` or `1.0000000000000001·10⁻⁵`) get the same steps and the same
+//! results bit for bit. An end off the grid (a step shorter than `dt`, or not a multiple of
+//! it) is covered by `n = ⌈(t_end − t)/dt − 10⁻⁹⌉` equal steps of `(t_end − t)/n` that land
+//! on `t_end`, which becomes the grid's origin (`j = 0`); so do [`Integrator::step`] and
+//! [`Integrator::set_state`], and a failed call re-bases the grid where it stopped if that
+//! is off the grid. The grid is part of the [`Snapshot`].
+//!
 //! # Charts, save/restore
 //!
 //! After every accepted step [`ImplicitSystem::accept`] may re-parametrise the state (beam:
 //! fold the incremental rotations `Δc` into the reference rotations, `Δc → 0`); the integrator
 //! continues from the returned `(y, ẏ)`. [`Integrator::save`] / [`Integrator::restore`] capture
-//! the complete state: `(t, y, ẏ)`, the stage increments of the last step (Newton starting
+//! the complete state: `(t, y, ẏ)`, the time grid, the stage increments of the last step (Newton starting
 //! values), the system's chart ([`ImplicitSystem::save_chart`]), the controller and Newton
-//! history (step-size proposal, Gustafsson memory, `η`, `θ`, the step size of the factors) and
-//! the cached Jacobian `(J, M)` whenever the next step would reuse it. [`Snapshot::to_vec`]
-//! serialises all of it, the Jacobian as its sparse pattern and values; the LU factors are
-//! recomputed from them on the first step after a restore, deterministically (sequential
-//! faer, symbolic analysis from the pattern alone), so that replays after a restore — in the
-//! same integrator or, from the serialised numbers, in another one — are bit-identical to the
-//! uninterrupted run. With [`Options::refactor_on_advance`] every [`Integrator::advance_to`] /
+//! history (step-size proposal, Gustafsson memory, `η`, `θ`, the step size of the factors) and,
+//! whenever the next step would reuse the cached Jacobian `(J, M)`, the point `(t, y, ẏ)` and
+//! the chart where it was evaluated (in memory also the matrices, shared). [`Snapshot::to_vec`]
+//! serialises all of it in `O(n)` numbers, without the matrices: restoring a serialised
+//! snapshot evaluates the Jacobian again at that point in that chart, and the LU factors are
+//! recomputed on the first step after a restore, deterministically (the system's evaluation
+//! and sequential faer; symbolic analysis from the pattern alone), so that replays after a
+//! restore — in the same integrator or, from the serialised numbers, in another one — are
+//! bit-identical to the uninterrupted run. With [`Options::refactor_on_advance`] every [`Integrator::advance_to`] /
 //! [`Integrator::step`] starts with a fresh Jacobian instead (the snapshot then carries none).
 
 mod band;
+mod control;
+mod grid;
 mod linsys;
+mod newton;
+mod options;
+mod snapshot;
 pub mod tableau;
 #[cfg(test)]
 mod tests;
 
 use faer::c64;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+pub use grid::TimeGrid;
 use linsys::{NewtonMatrices, RealSlot};
+use options::{calibrated, gt, validate};
+pub use options::{Counters, Error, Options, StepMode, Timings};
+pub use snapshot::Snapshot;
+use snapshot::{History, Jacobians, Linearisation};
 use std::cell::OnceCell;
 use std::fmt;
 use std::sync::Arc;
@@ -258,464 +285,9 @@ pub trait ImplicitSystem {
     }
 }
 
-/// Step-size strategy of [`Integrator::advance_to`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum StepMode {
-    /// `advance_to(t_end)` takes `n = ⌈(t_end − t)/h⌉` equal steps that land on `t_end`.
-    Fixed {
-        /// Nominal step size.
-        h: f64,
-    },
-    /// Error-controlled steps under `rtol`/`atol`; the remaining interval is split into equal
-    /// steps no larger than the controller's proposal, landing exactly on `t_end`.
-    Adaptive,
-}
-
-/// Integrator options (defaults: 3 stages, adaptive, `rtol = atol = 1e-6`).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Options {
-    /// Number of stages.
-    pub stages: Stages,
-    /// Fixed or adaptive steps.
-    pub mode: StepMode,
-    /// Relative tolerance (> 0). In fixed mode it only scales the Newton stopping test.
-    pub rtol: f64,
-    /// Absolute tolerance (> 0).
-    pub atol: f64,
-    /// Initial step of the adaptive mode; `0` = automatic (`0.01 ‖y₀‖/‖ẏ₀‖`, weighted norms).
-    pub h_init: f64,
-    /// Smallest step size before a failure is reported.
-    pub h_min: f64,
-    /// Largest step size of the adaptive mode.
-    pub h_max: f64,
-    /// Safety factor of the step-size controller.
-    pub safety: f64,
-    /// Smallest step-size ratio `h_new/h` of the controller.
-    pub min_factor: f64,
-    /// Largest step-size ratio `h_new/h` of the controller.
-    pub max_factor: f64,
-    /// Gustafsson's predictive controller (else the classical one).
-    pub predictive: bool,
-    /// Maximum Newton iterations per step.
-    pub max_newton_iter: usize,
-    /// Newton stopping tolerance `κ` in the weighted norm; `None` = RADAU5's
-    /// `min(0.03, √rtol')`. Never below `10ε/rtol'` (roundoff level of the increments).
-    pub newton_tol: Option<f64>,
-    /// Re-evaluate the Jacobian after an accepted step only if the contraction rate exceeded
-    /// this (RADAU5: 0.001; larger = fewer Jacobians, more iterations).
-    pub jacobian_reuse_theta: f64,
-    /// Keep `h` (and the factorisations) when the proposed ratio `h_new/h` is in this band and
-    /// the Jacobian is kept.
-    pub keep_step_band: (f64, f64),
-    /// Start Newton from the extrapolated collocation polynomial of the last step.
-    pub extrapolate: bool,
-    /// Start every `advance_to`/`step` with a fresh Jacobian and factorisation, so that results
-    /// depend only on the serialisable state (FMU rollback/serialisation).
-    pub refactor_on_advance: bool,
-    /// Maximum number of step attempts per `advance_to`.
-    pub max_steps: usize,
-    /// When Newton contracts too slowly or diverges, re-evaluate the Jacobian once at the
-    /// current iterate and go on iterating (instead of giving the attempt up at once).
-    pub refresh_in_step: bool,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Self {
-            stages: Stages::Three,
-            mode: StepMode::Adaptive,
-            rtol: 1e-6,
-            atol: 1e-6,
-            h_init: 0.0,
-            h_min: 1e-14,
-            h_max: f64::INFINITY,
-            safety: 0.9,
-            min_factor: 0.2,
-            max_factor: 8.0,
-            predictive: true,
-            max_newton_iter: 7,
-            newton_tol: None,
-            jacobian_reuse_theta: 1e-3,
-            keep_step_band: (1.0, 1.2),
-            extrapolate: true,
-            refactor_on_advance: false,
-            max_steps: 1_000_000,
-            refresh_in_step: true,
-        }
-    }
-}
-
-/// Work counters (cumulative; [`Integrator::reset_counters`]), the figures RADAU5 and
-/// scipy's `solve_ivp` report, with the wall time of each kind of work in [`Counters::time`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Counters {
-    /// Accepted steps.
-    pub steps: usize,
-    /// Steps rejected by the error test.
-    pub rejected: usize,
-    /// Step attempts abandoned because Newton failed.
-    pub newton_failures: usize,
-    /// Newton iterations (each: `s` residuals and the block solves).
-    pub newton_iterations: usize,
-    /// Residual evaluations.
-    pub residuals: usize,
-    /// Jacobian evaluations.
-    pub jacobians: usize,
-    /// Real numeric LU factorisations.
-    pub lu_real: usize,
-    /// Complex numeric LU factorisations.
-    pub lu_complex: usize,
-    /// Symbolic LU analyses (pattern changes).
-    pub symbolic: usize,
-    /// Solves with the factored matrices (one per real or complex block solve).
-    pub linear_solves: usize,
-    /// Where the wall time went.
-    pub time: Timings,
-}
-
-/// Wall time (s) spent in each kind of work of the integrator.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Timings {
-    /// The system's residual `g(t, y, ẏ)`.
-    pub residual: f64,
-    /// The system's Jacobians `∂g/∂y`, `∂g/∂ẏ` (and the pattern update).
-    pub jacobian: f64,
-    /// Numeric LU factorisations.
-    pub factor: f64,
-    /// Triangular solves.
-    pub solve: f64,
-}
-
 /// Seconds since `start`.
 fn since(start: Instant) -> f64 {
     start.elapsed().as_secs_f64()
-}
-
-/// Integrator errors.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Error {
-    /// The system failed where no smaller step can help (Jacobian, consistent `ẏ₀`, chart).
-    System(SystemError),
-    /// Steps kept failing down to `h_min`; the state is the last accepted point `t`.
-    StepFailed {
-        /// Time of the last accepted point.
-        t: f64,
-        /// Step size of the last attempt.
-        h: f64,
-        /// Reason of the last failure.
-        reason: String,
-    },
-    /// Reaching the end time would take more than [`Options::max_steps`] step attempts
-    /// (fixed steps: refused before the first step).
-    TooManySteps {
-        /// Time reached.
-        t: f64,
-        /// Steps needed (fixed steps) or attempted.
-        steps: f64,
-        /// The limit.
-        limit: usize,
-    },
-    /// Sparse linear algebra failure that no smaller step can cure.
-    Linear(String),
-    /// Invalid input (dimensions, options, end time before the current time, snapshot).
-    Invalid(String),
-}
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::System(e) => write!(f, "system error: {e}"),
-            Error::StepFailed { t, h, reason } => {
-                write!(f, "step failed at t = {t} with h = {h:e} < h_min: {reason}")
-            }
-            Error::TooManySteps { t, steps, limit } => write!(
-                f,
-                "{steps} internal steps exceed the limit of {limit} per call (t = {t})"
-            ),
-            Error::Linear(m) => write!(f, "linear algebra: {m}"),
-            Error::Invalid(m) => write!(f, "invalid input: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for Error {}
-
-impl From<SystemError> for Error {
-    fn from(e: SystemError) -> Self {
-        Error::System(e)
-    }
-}
-
-/// Controller, Newton and Jacobian history: everything besides `(t, y, ẏ)` and the previous
-/// stage increments that influences the next steps.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct History {
-    /// Next step-size proposal (0 = not yet chosen).
-    h: f64,
-    /// Gustafsson memory: last accepted step and its error.
-    h_acc: f64,
-    err_acc: f64,
-    have_acc: bool,
-    /// Newton `η` and `θ` of the last accepted step.
-    eta: f64,
-    theta: f64,
-    /// No step accepted since initialisation.
-    first: bool,
-    /// The last attempt was rejected or failed.
-    last_rejected: bool,
-    /// Evaluate the Jacobian at the start of the next attempt.
-    need_jac: bool,
-    /// The cached Jacobian is fresh: evaluated at the current `(t, y, ẏ)` or at a Newton
-    /// iterate of the attempt from it (re-evaluating it would not help a retry).
-    jac_current: bool,
-    /// Step size of the stored stage increments (extrapolation), 0 = none.
-    h_prev: f64,
-    /// Step size in the Newton matrices `λ/h M + J` of the cached Jacobian, 0 = none.
-    h_factor: f64,
-}
-
-impl History {
-    fn initial() -> Self {
-        Self {
-            h: 0.0,
-            h_acc: 0.0,
-            err_acc: 0.0,
-            have_acc: false,
-            eta: 1.0,
-            theta: 0.0,
-            first: true,
-            last_rejected: false,
-            need_jac: true,
-            jac_current: false,
-            h_prev: 0.0,
-            h_factor: 0.0,
-        }
-    }
-
-    const LEN: usize = 12;
-
-    fn to_slice(self) -> [f64; Self::LEN] {
-        let b = |x: bool| if x { 1.0 } else { 0.0 };
-        [
-            self.h,
-            self.h_acc,
-            self.err_acc,
-            b(self.have_acc),
-            self.eta,
-            self.theta,
-            b(self.first),
-            b(self.last_rejected),
-            b(self.need_jac),
-            b(self.jac_current),
-            self.h_prev,
-            self.h_factor,
-        ]
-    }
-
-    fn from_slice(v: &[f64]) -> Self {
-        let b = |x: f64| x != 0.0;
-        Self {
-            h: v[0],
-            h_acc: v[1],
-            err_acc: v[2],
-            have_acc: b(v[3]),
-            eta: v[4],
-            theta: v[5],
-            first: b(v[6]),
-            last_rejected: b(v[7]),
-            need_jac: b(v[8]),
-            jac_current: b(v[9]),
-            h_prev: v[10],
-            h_factor: v[11],
-        }
-    }
-}
-
-/// Complete integrator state captured by [`Integrator::save`].
-#[derive(Clone, Debug)]
-pub struct Snapshot {
-    stages: usize,
-    t: f64,
-    y: Vec<f64>,
-    ydot: Vec<f64>,
-    z_prev: Vec<f64>,
-    hist: History,
-    chart: Vec<f64>,
-    /// The cached `(∂g/∂y, ∂g/∂ẏ)`, shared with the integrator until it re-evaluates them.
-    jacobian: Option<Arc<Jacobians>>,
-}
-
-/// The Jacobians `∂g/∂y`, `∂g/∂ẏ` as a snapshot shares them.
-type Jacobians = (SparseColMat<usize, f64>, SparseColMat<usize, f64>);
-
-/// Step sizes within this relative distance share the Newton matrices (the matrices are an
-/// approximation of the exact Newton Jacobian anyway).
-const FACTOR_REUSE_REL: f64 = 1e-8;
-
-/// Tag of the serialised snapshot format.
-const SNAPSHOT_TAG: f64 = 5.0e7 + 2.0;
-
-impl Snapshot {
-    /// Time of the snapshot.
-    pub fn t(&self) -> f64 {
-        self.t
-    }
-
-    /// State `y` of the snapshot.
-    pub fn y(&self) -> &[f64] {
-        &self.y
-    }
-
-    /// Derivative `ẏ` of the snapshot.
-    pub fn ydot(&self) -> &[f64] {
-        &self.ydot
-    }
-
-    /// Whether the snapshot carries the cached Jacobian (it does when the next step would reuse
-    /// it; [`to_vec`](Self::to_vec) serialises it).
-    pub fn has_jacobian(&self) -> bool {
-        self.jacobian.is_some()
-    }
-
-    /// Serialise the snapshot: `[tag, s, n, t, history…, y, ẏ, Z_prev, chart length, chart…,
-    /// Jacobian flag (0/1), then if 1: ∂g/∂y and ∂g/∂ẏ as sparse matrices]`, each matrix as
-    /// `[nnz, column pointers (n + 1), row indices (nnz), values (nnz)]` (indices as exact
-    /// integers). The numeric LU factors are not stored: a restored integrator refactorises
-    /// the stored Jacobian with the stored step size of its factors (`h_factor`) before its
-    /// next step, which reproduces them bit for bit (the symbolic analysis depends only on the
-    /// pattern, the sequential numeric factorisation only on the values), so replays are
-    /// bit-identical.
-    pub fn to_vec(&self) -> Vec<f64> {
-        let jac_len = self.jacobian.as_deref().map_or(0, |(a, b)| {
-            2 * (self.y.len() + 1) + 4 * (a.val().len() + b.val().len())
-        });
-        let mut v = Vec::with_capacity(
-            6 + History::LEN + 2 * self.y.len() + self.z_prev.len() + self.chart.len() + jac_len,
-        );
-        v.extend_from_slice(&[
-            SNAPSHOT_TAG,
-            self.stages as f64,
-            self.y.len() as f64,
-            self.t,
-        ]);
-        v.extend_from_slice(&self.hist.to_slice());
-        v.extend_from_slice(&self.y);
-        v.extend_from_slice(&self.ydot);
-        v.extend_from_slice(&self.z_prev);
-        v.push(self.chart.len() as f64);
-        v.extend_from_slice(&self.chart);
-        match self.jacobian.as_deref() {
-            Some((jy, jyd)) => {
-                v.push(1.0);
-                write_matrix(&mut v, jy);
-                write_matrix(&mut v, jyd);
-            }
-            None => v.push(0.0),
-        }
-        v
-    }
-
-    /// Inverse of [`to_vec`](Self::to_vec); every count and index is checked.
-    pub fn from_slice(data: &[f64]) -> Result<Self, Error> {
-        let bad = || Error::Invalid("malformed snapshot".into());
-        let head = 4 + History::LEN;
-        if data.len() < head || data[0] != SNAPSHOT_TAG {
-            return Err(bad());
-        }
-        let s = count(data[1]).ok_or_else(bad)?;
-        let n = count(data[2]).ok_or_else(bad)?;
-        let t = data[3];
-        let hist = History::from_slice(&data[4..head]);
-        let body = (2 + s)
-            .checked_mul(n)
-            .and_then(|b| b.checked_add(head))
-            .ok_or_else(bad)?;
-        if data.len() < body + 1 {
-            return Err(bad());
-        }
-        let chart_len = count(data[body]).ok_or_else(bad)?;
-        let chart_end = body + 1 + chart_len;
-        if data.len() < chart_end + 1 {
-            return Err(bad());
-        }
-        let mut rest = &data[chart_end + 1..];
-        let jacobian = match data[chart_end] {
-            0.0 => None,
-            1.0 => {
-                let jy = read_matrix(n, &mut rest).ok_or_else(bad)?;
-                let jyd = read_matrix(n, &mut rest).ok_or_else(bad)?;
-                Some(Arc::new((jy, jyd)))
-            }
-            _ => return Err(bad()),
-        };
-        if !rest.is_empty() {
-            return Err(bad());
-        }
-        Ok(Self {
-            stages: s,
-            t,
-            y: data[head..head + n].to_vec(),
-            ydot: data[head + n..head + 2 * n].to_vec(),
-            z_prev: data[head + 2 * n..body].to_vec(),
-            hist,
-            chart: data[body + 1..chart_end].to_vec(),
-            jacobian,
-        })
-    }
-}
-
-/// A non-negative integer stored as `f64` (exact below 2⁵³), `None` otherwise.
-fn count(x: f64) -> Option<usize> {
-    (x >= 0.0 && x.fract() == 0.0 && x < 9.0e15).then_some(x as usize)
-}
-
-/// Append `[nnz, column pointers, row indices, values]` of `m` (compressed: only the stored
-/// entries of every column).
-fn write_matrix(v: &mut Vec<f64>, m: &SparseColMat<usize, f64>) {
-    let sym = m.symbolic();
-    let nnz = sym.compute_nnz();
-    v.push(nnz as f64);
-    let mut at = 0usize;
-    v.push(0.0);
-    for j in 0..m.ncols() {
-        at += sym.col_range(j).len();
-        v.push(at as f64);
-    }
-    for j in 0..m.ncols() {
-        v.extend(sym.row_idx()[sym.col_range(j)].iter().map(|&r| r as f64));
-    }
-    for j in 0..m.ncols() {
-        v.extend_from_slice(&m.val()[sym.col_range(j)]);
-    }
-}
-
-/// Read an `n × n` matrix written by [`write_matrix`] from the front of `data` (advanced past
-/// it); `None` if anything is out of range (pointers not increasing, rows not strictly
-/// increasing within a column or ≥ n, too few numbers).
-fn read_matrix(n: usize, data: &mut &[f64]) -> Option<SparseColMat<usize, f64>> {
-    let nnz = count(*data.first()?)?;
-    let len = (n + 2).checked_add(nnz.checked_mul(2)?)?;
-    if data.len() < len {
-        return None;
-    }
-    let ptr: Vec<usize> = data[1..n + 2]
-        .iter()
-        .map(|&x| count(x))
-        .collect::<Option<_>>()?;
-    let rows: Vec<usize> = data[n + 2..n + 2 + nnz]
-        .iter()
-        .map(|&x| count(x).filter(|&r| r < n))
-        .collect::<Option<_>>()?;
-    let vals = data[n + 2 + nnz..len].to_vec();
-    if ptr[0] != 0 || ptr[n] != nnz || ptr.windows(2).any(|w| w[0] > w[1]) {
-        return None;
-    }
-    if (0..n).any(|j| rows[ptr[j]..ptr[j + 1]].windows(2).any(|w| w[0] >= w[1])) {
-        return None;
-    }
-    *data = &data[len..];
-    let sym = SymbolicSparseColMat::new_checked(n, n, ptr, None, rows);
-    Some(SparseColMat::new(sym, vals))
 }
 
 /// Why a step attempt failed.
@@ -783,6 +355,8 @@ pub struct Integrator<S: ImplicitSystem> {
     atol: f64,
     kappa: f64,
     t: f64,
+    /// The fixed-step time grid (`t = origin + index·dt` at a grid point).
+    grid: TimeGrid,
     y: Vec<f64>,
     ydot: Vec<f64>,
     /// Stage increments of the last accepted step (extrapolation).
@@ -794,6 +368,8 @@ pub struct Integrator<S: ImplicitSystem> {
     /// A copy of `(jy, jyd)` shared by the snapshots taken since the last evaluation (every
     /// communication point saves one: they share it instead of copying the matrices).
     shared_jacobian: OnceCell<Arc<Jacobians>>,
+    /// Where `(jy, jyd)` were evaluated (for the snapshots).
+    linearisation: Option<Arc<Linearisation>>,
     lin: Option<NewtonMatrices>,
     /// The numeric factorisations match the cached Jacobian and `hist.h_factor`.
     factors_valid: bool,
@@ -809,72 +385,9 @@ fn empty_matrix(n: usize) -> SparseColMat<usize, f64> {
     )
 }
 
-/// `out = A x`.
-fn sp_mul(a: &SparseColMat<usize, f64>, x: &[f64], out: &mut [f64]) {
-    out.fill(0.0);
-    let sym = a.symbolic();
-    let (rows, vals) = (sym.row_idx(), a.val());
-    for (j, &xj) in x.iter().enumerate() {
-        for p in sym.col_range(j) {
-            out[rows[p]] += vals[p] * xj;
-        }
-    }
-}
-
-/// Newton weights of the velocities `w` of a second-order system `y = [q; w]`: at least the
-/// weight of their position over `h`, `s_w ← max(s_w, s_q/h)`. A velocity error `δw` moves the
-/// next step's positions by `h δw`, so `s_q/h` is the velocity accuracy that the position
-/// tolerance asks for; without it, the velocities of stiff modes (`ωh ≫ 1`, damped by the
-/// L-stable method, `w ≈ λ q` with `λ ~ 1/h`) would demand position increments `1/(ωh)` below
-/// the tolerance, and simplified Newton would stall on round-off-level nonlinearities of those
-/// modes. RADAU5 scales its index-2 components by `1/h` for the same reason (Hairer & Wanner,
-/// *Solving ODEs II*, §VII.3–4). Only the Newton stopping test uses these weights.
-fn velocity_weights(scale: &mut [f64], h: f64) {
-    let half = scale.len() / 2;
-    let (q, w) = scale.split_at_mut(half);
-    for (sw, sq) in w.iter_mut().zip(q.iter()) {
-        *sw = sw.max(sq / h);
-    }
-}
-
 /// The most halvings of a fixed step on Newton failures (`h/2¹²`) before the step is reported
 /// failed ([`Error::StepFailed`]): a step that needs more is not a question of its size.
 const MAX_STEP_CUTS: i32 = 12;
-
-/// Weighted RMS norm `√(Σ (vᵢ/wᵢ)² / len)` over a vector made of blocks of `w.len()`.
-fn wrms(v: &[f64], w: &[f64]) -> f64 {
-    let n = w.len();
-    let sum: f64 = v
-        .chunks(n)
-        .map(|blk| {
-            blk.iter()
-                .zip(w)
-                .map(|(x, s)| (x / s) * (x / s))
-                .sum::<f64>()
-        })
-        .sum();
-    (sum / v.len().max(1) as f64).sqrt()
-}
-
-/// `outᵢ = f Σⱼ cᵢⱼ srcⱼ` for the stage-major blocks `outᵢ`, `srcⱼ` of length `n` (the number
-/// of blocks is `out.len()/n`, at most 3).
-fn combine(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
-    for (ci, oi) in c.iter().zip(out.chunks_exact_mut(n)) {
-        let mut blocks = ci.iter().zip(src.chunks_exact(n));
-        if let Some((&c0, s0)) = blocks.next() {
-            let w = f * c0;
-            for (o, x) in oi.iter_mut().zip(s0) {
-                *o = w * x;
-            }
-        }
-        for (&cij, sj) in blocks {
-            let w = f * cij;
-            for (o, x) in oi.iter_mut().zip(sj) {
-                *o += w * x;
-            }
-        }
-    }
-}
 
 impl<S: ImplicitSystem> Integrator<S> {
     /// New integrator at `(t0, y0)`; `ẏ₀` is computed from `g(t₀, y₀, ẏ₀) = 0`.
@@ -923,6 +436,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             atol,
             kappa,
             t: t0,
+            grid: TimeGrid::at(t0),
             y: y0.to_vec(),
             ydot: vec![0.0; n],
             z_prev: vec![0.0; s * n],
@@ -930,6 +444,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             jy: empty_matrix(n),
             jyd: empty_matrix(n),
             shared_jacobian: OnceCell::new(),
+            linearisation: None,
             lin: None,
             factors_valid: false,
             work: Work::new(n, s),
@@ -1017,6 +532,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             return Err(Error::Invalid("state has the wrong length".into()));
         }
         self.t = t;
+        self.grid = TimeGrid::at(t);
         self.y.copy_from_slice(y);
         self.hist = History::initial();
         self.factors_valid = false;
@@ -1037,11 +553,13 @@ impl<S: ImplicitSystem> Integrator<S> {
         Snapshot {
             stages: self.tab.s,
             t: self.t,
+            grid: self.grid,
             y: self.y.clone(),
             ydot: self.ydot.clone(),
             z_prev: self.z_prev.clone(),
             hist: self.hist,
             chart,
+            linearisation: self.linearisation.clone().filter(|_| keep_jac),
             jacobian: keep_jac.then(|| {
                 Arc::clone(
                     self.shared_jacobian
@@ -1065,28 +583,47 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
         self.system.restore_chart(&snap.chart)?;
         self.t = snap.t;
+        self.grid = snap.grid;
         self.y.copy_from_slice(&snap.y);
         self.ydot.copy_from_slice(&snap.ydot);
         self.z_prev.copy_from_slice(&snap.z_prev);
         self.hist = snap.hist;
         self.factors_valid = false;
         self.shared_jacobian = OnceCell::new();
-        match &snap.jacobian {
-            Some(shared) => {
+        self.linearisation = snap.linearisation.clone();
+        match (&snap.jacobian, &snap.linearisation) {
+            (Some(shared), _) => {
                 self.jy = shared.0.clone();
                 self.jyd = shared.1.clone();
                 self.shared_jacobian = OnceCell::from(Arc::clone(shared));
-                self.update_pattern().map_err(|f| match f {
-                    Failure::Hard(e) => e,
-                    Failure::Soft { reason, .. } => Error::Linear(reason),
-                })?;
             }
-            None => {
+            (None, Some(lin)) => self.relinearise(lin, &snap.chart)?,
+            (None, None) => {
                 self.hist.need_jac = true;
                 self.hist.jac_current = false;
+                return Ok(());
             }
         }
-        Ok(())
+        self.update_pattern().map_err(|f| match f {
+            Failure::Hard(e) => e,
+            Failure::Soft { reason, .. } => Error::Linear(reason),
+        })
+    }
+
+    /// Evaluate the Jacobians again at a snapshot's linearisation point, in the chart they
+    /// were evaluated in (the system's linearisation point is set as then), and go back to
+    /// the snapshot's chart `chart`.
+    fn relinearise(&mut self, lin: &Linearisation, chart: &[f64]) -> Result<(), Error> {
+        self.system.restore_chart(&lin.chart)?;
+        self.counters.jacobians += 1;
+        let clock = Instant::now();
+        let r = self
+            .system
+            .jacobians(lin.t, &lin.y, &lin.ydot, &mut self.jy, &mut self.jyd);
+        self.system.keep_linearisation();
+        self.counters.time.jacobian += since(clock);
+        self.system.restore_chart(chart)?;
+        r.map_err(Error::System)
     }
 
     /// Advance exactly to `t_end` (fixed or adaptive steps, [`Options::mode`]).
@@ -1105,30 +642,66 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
         match self.opts.mode {
             StepMode::Fixed { h } => {
-                let t_start = self.t;
-                let span = t_end - t_start;
-                let count = ((span / h) - 1e-9).ceil().max(1.0);
-                if count > self.opts.max_steps as f64 {
-                    return Err(Error::TooManySteps {
-                        t: self.t,
-                        steps: count,
-                        limit: self.opts.max_steps,
-                    });
+                if self.t != self.grid.time(self.grid.index, h) {
+                    self.grid = TimeGrid::at(self.t);
                 }
-                let hh = span / count;
-                let count = count as usize;
-                for i in 0..count {
-                    let target = if i + 1 == count {
-                        t_end
-                    } else {
-                        t_start + (i + 1) as f64 * hh
-                    };
-                    self.fixed_step(hh, target)?;
+                let result = match self.grid.point_near(t_end, h) {
+                    Some(k) => self.grid_steps(h, k),
+                    None => self.equal_steps(h, t_end),
+                };
+                if self.t != self.grid.time(self.grid.index, h) {
+                    self.grid = TimeGrid::at(self.t);
                 }
-                Ok(())
+                result
             }
             StepMode::Adaptive => self.adaptive_to(t_end),
         }
+    }
+
+    /// Steps of exactly `dt` from the current grid point to grid point `k`, each to
+    /// `t₀ + (j + 1)·dt`.
+    fn grid_steps(&mut self, dt: f64, k: u64) -> Result<(), Error> {
+        let count = k - self.grid.index;
+        if count > self.opts.max_steps as u64 {
+            return Err(Error::TooManySteps {
+                t: self.t,
+                steps: count as f64,
+                limit: self.opts.max_steps,
+            });
+        }
+        while self.grid.index < k {
+            let target = self.grid.time(self.grid.index + 1, dt);
+            self.fixed_step(dt, target)?;
+            self.grid.index += 1;
+        }
+        Ok(())
+    }
+
+    /// `n = ⌈(t_end − t)/dt − 10⁻⁹⌉` equal steps landing on `t_end` (off the grid), which
+    /// is then the grid's new origin.
+    fn equal_steps(&mut self, dt: f64, t_end: f64) -> Result<(), Error> {
+        let t_start = self.t;
+        let span = t_end - t_start;
+        let count = ((span / dt) - 1e-9).ceil().max(1.0);
+        if count > self.opts.max_steps as f64 {
+            return Err(Error::TooManySteps {
+                t: self.t,
+                steps: count,
+                limit: self.opts.max_steps,
+            });
+        }
+        let hh = span / count;
+        let count = count as usize;
+        for i in 0..count {
+            let target = if i + 1 == count {
+                t_end
+            } else {
+                t_start + (i + 1) as f64 * hh
+            };
+            self.fixed_step(hh, target)?;
+        }
+        self.grid = TimeGrid::at(t_end);
+        Ok(())
     }
 
     /// One step of size `h` without error control, in either mode (on Newton failure the step
@@ -1141,7 +714,9 @@ impl<S: ImplicitSystem> Integrator<S> {
             self.invalidate_jacobian();
         }
         let target = self.t + h;
-        self.fixed_step(h, target)
+        let result = self.fixed_step(h, target);
+        self.grid = TimeGrid::at(self.t);
+        result
     }
 
     // ----------------------------------------------------------------------------------------
@@ -1203,144 +778,6 @@ impl<S: ImplicitSystem> Integrator<S> {
         Ok(())
     }
 
-    /// Error-controlled steps up to `t_end`.
-    fn adaptive_to(&mut self, t_end: f64) -> Result<(), Error> {
-        if self.hist.h <= 0.0 {
-            self.hist.h = self.initial_step(t_end - self.t);
-        }
-        let mut attempts = 0usize;
-        while self.t < t_end {
-            attempts += 1;
-            if attempts > self.opts.max_steps {
-                return Err(Error::TooManySteps {
-                    t: self.t,
-                    steps: attempts as f64,
-                    limit: self.opts.max_steps,
-                });
-            }
-            let h_plan = self.hist.h.min(self.opts.h_max);
-            let (h, t_to) = self.distribute(h_plan, t_end);
-            let outcome = match self.newton(h) {
-                Ok(conv) => self.error_test(h, t_to, &conv),
-                Err(Failure::Hard(e)) => return Err(e),
-                Err(Failure::Soft { factor, reason }) => {
-                    self.counters.newton_failures += 1;
-                    self.hist.last_rejected = true;
-                    if !self.hist.jac_current {
-                        self.hist.need_jac = true;
-                    }
-                    self.hist.h = h * factor;
-                    Err(reason)
-                }
-            };
-            match outcome {
-                Ok(()) => {
-                    // A step shortened to fit the interval says nothing against the plan.
-                    if h < h_plan && self.hist.h >= h {
-                        self.hist.h = self.hist.h.max(h_plan);
-                    }
-                }
-                Err(reason) => {
-                    if self.hist.h < self.opts.h_min {
-                        return Err(Error::StepFailed {
-                            t: self.t,
-                            h: self.hist.h,
-                            reason,
-                        });
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// Step size and end point of the next step towards `t_end`: the remaining interval is
-    /// split into `m = ⌈remaining/h_plan − 10⁻⁴⌉` equal steps (a step may be stretched by at
-    /// most 10⁻⁴ of itself in total, as RADAU5 stretches its last step; equal steps keep the
-    /// factorisations valid across the interval, where a clipped last step would cost two
-    /// refactorisations per interval). With `h_plan` equal to the previous step, `m` drops by
-    /// one and `h` is unchanged.
-    fn distribute(&self, h_plan: f64, t_end: f64) -> (f64, f64) {
-        let remaining = t_end - self.t;
-        let m = (remaining / h_plan - 1e-4).ceil();
-        if m <= 1.0 {
-            (remaining, t_end)
-        } else {
-            let h = remaining / m;
-            (h, self.t + h)
-        }
-    }
-
-    /// Automatic initial step `0.01 ‖y₀‖/‖ẏ₀‖` (weighted RMS norms), `10⁻⁶` if either is tiny.
-    fn initial_step(&self, span: f64) -> f64 {
-        if self.opts.h_init > 0.0 {
-            return self.opts.h_init.min(span);
-        }
-        let w: Vec<f64> = self
-            .y
-            .iter()
-            .map(|y| self.atol + self.rtol * y.abs())
-            .collect();
-        let d0 = wrms(&self.y, &w);
-        let d1 = wrms(&self.ydot, &w);
-        let h = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        };
-        h.min(span).min(self.opts.h_max).max(self.opts.h_min)
-    }
-
-    /// Error test of a converged step; accepts it or prepares the retry. `Err` = rejected.
-    fn error_test(&mut self, h: f64, t_to: f64, conv: &Converged) -> Result<(), String> {
-        let err = match self.estimate(h) {
-            Ok(e) => e.max(1e-10),
-            Err(reason) => {
-                self.hist.last_rejected = true;
-                self.hist.h = 0.5 * h;
-                return Err(reason);
-            }
-        };
-        let o = &self.opts;
-        let p = self.tab.est_power;
-        let kmax = o.max_newton_iter as f64;
-        let fac = o
-            .safety
-            .min(o.safety * (2.0 * kmax + 1.0) / (2.0 * kmax + conv.iterations as f64));
-        let (qmin, qmax) = (1.0 / o.max_factor, 1.0 / o.min_factor);
-        let mut quot = (err.powf(1.0 / p) / fac).clamp(qmin, qmax);
-        if err < 1.0 {
-            if o.predictive && self.hist.have_acc {
-                let gus = (self.hist.h_acc / h) * (err * err / self.hist.err_acc).powf(1.0 / p)
-                    / o.safety;
-                quot = quot.max(gus.clamp(qmin, qmax));
-            }
-            let mut h_new = h / quot;
-            self.hist.h_acc = h;
-            self.hist.err_acc = err.max(1e-2);
-            self.hist.have_acc = true;
-            if self.hist.last_rejected {
-                h_new = h_new.min(h);
-            }
-            self.accept_step(h, t_to, conv);
-            let ratio = h_new / h;
-            let (lo, hi) = self.opts.keep_step_band;
-            if !self.hist.need_jac && ratio >= lo && ratio <= hi {
-                h_new = h;
-            }
-            self.hist.h = h_new.min(self.opts.h_max);
-            Ok(())
-        } else {
-            self.counters.rejected += 1;
-            self.hist.h = if self.hist.first { 0.1 * h } else { h / quot };
-            self.hist.last_rejected = true;
-            if !self.hist.jac_current {
-                self.hist.need_jac = true;
-            }
-            Err(format!("error estimate {err:.3e} ≥ 1"))
-        }
-    }
-
     /// Commit a converged step of size `h` ending at `t_to` (state from `work.z`, `work.k`).
     fn accept_step(&mut self, h: f64, t_to: f64, conv: &Converged) {
         let n = self.n;
@@ -1364,503 +801,4 @@ impl<S: ImplicitSystem> Integrator<S> {
         self.counters.steps += 1;
         self.system.accept(self.t, &mut self.y, &mut self.ydot);
     }
-
-    // ----------------------------------------------------------------------------------------
-    // Newton
-    // ----------------------------------------------------------------------------------------
-
-    /// Solve the stage equations for a step of size `h` from the current state into
-    /// `work.z` (increments) and `work.k` (derivatives). Does not modify the accepted state.
-    fn newton(&mut self, h: f64) -> Result<Converged, Failure> {
-        if self.hist.need_jac {
-            self.evaluate_jacobian()?;
-        }
-        // Reuse the factorisations for step sizes equal up to roundoff (e.g. `span/count`).
-        let hf = self.hist.h_factor;
-        let h_mat = if hf > 0.0 && (h - hf).abs() <= FACTOR_REUSE_REL * h {
-            hf
-        } else {
-            h
-        };
-        if !self.factors_valid || h_mat != hf {
-            self.factor(h_mat)?;
-        }
-        self.starting_values(h);
-        self.system.magnitudes(&self.y, &mut self.work.e1);
-        for (w, m) in self.work.scale.iter_mut().zip(&self.work.e1) {
-            *w = self.atol + self.rtol * m;
-        }
-        if self.lin.as_ref().is_some_and(|l| l.second_order()) {
-            velocity_weights(&mut self.work.scale, h);
-        }
-        let kmax = self.opts.max_newton_iter;
-        let mut eta = self.hist.eta.max(f64::EPSILON).powf(0.8);
-        let mut theta = self.hist.theta;
-        let mut prev_norm = 0.0;
-        let mut refreshed = false;
-        let (mut it, mut total) = (0, 0);
-        while it < kmax {
-            it += 1;
-            total += 1;
-            self.stage_derivatives(h);
-            self.stage_residuals(h)?;
-            self.newton_increment()?;
-            self.counters.newton_iterations += 1;
-            let norm = wrms(&self.work.dz, &self.work.scale);
-            if !norm.is_finite() {
-                return Err(soft(0.5, "non-finite Newton increment"));
-            }
-            let mut slow = None;
-            if it > 1 {
-                theta = if prev_norm > 0.0 {
-                    norm / prev_norm
-                } else {
-                    0.0
-                };
-                if theta >= 0.99 {
-                    slow = Some(soft(0.5, format!("Newton diverges (θ = {theta:.3})")));
-                } else {
-                    eta = theta / (1.0 - theta);
-                    let predicted = eta * norm * theta.powi((kmax - 1 - it) as i32) / self.kappa;
-                    if it < kmax && predicted >= 1.0 {
-                        let q = predicted.clamp(1e-4, 20.0);
-                        let factor =
-                            (0.8 * q.powf(-1.0 / (4.0 + (kmax - 1 - it) as f64))).clamp(0.1, 0.9);
-                        slow = Some(soft(
-                            factor,
-                            format!("Newton converges too slowly (θ = {theta:.3})"),
-                        ));
-                    }
-                }
-            }
-            if let Some(failure) = slow {
-                if refreshed || !self.opts.refresh_in_step {
-                    return Err(failure);
-                }
-                // Keep a contracting increment; then linearise again where the iterate is.
-                if theta < 1.0 {
-                    for (z, d) in self.work.z.iter_mut().zip(&self.work.dz) {
-                        *z += d;
-                    }
-                }
-                self.refresh_at_iterate(h)?;
-                refreshed = true;
-                (it, prev_norm) = (0, 0.0);
-                eta = eta.max(f64::EPSILON).powf(0.8);
-                continue;
-            }
-            for (z, d) in self.work.z.iter_mut().zip(&self.work.dz) {
-                *z += d;
-            }
-            if eta * norm <= self.kappa {
-                self.stage_derivatives(h);
-                return Ok(Converged {
-                    iterations: total,
-                    eta,
-                    theta,
-                });
-            }
-            prev_norm = norm;
-        }
-        Err(soft(
-            0.5,
-            format!("no Newton convergence in {total} iterations"),
-        ))
-    }
-
-    /// Re-evaluate `J`, `M` at the current Newton iterate of the last stage,
-    /// `(t₀ + h, y₀ + Z_s, K_s)` (`c_s = 1`), and refactor: the simplified Newton iteration
-    /// may use any fixed matrix close to the stage equations' derivative, and the end of the
-    /// step is where a step that moves the linearisation point far (large rotations of a
-    /// beam turn the directions of its stiff axial and shear terms) converges from, and
-    /// where the next step starts.
-    fn refresh_at_iterate(&mut self, h: f64) -> Result<(), Failure> {
-        let n = self.n;
-        let last = (self.tab.s - 1) * n;
-        self.stage_derivatives(h);
-        for k in 0..n {
-            self.work.ys[k] = self.y[k] + self.work.z[last + k];
-        }
-        self.linearise(Some(h))
-            .map_err(|e| soft(0.5, format!("Jacobian at the Newton iterate: {e}")))?;
-        self.update_pattern()?;
-        self.factor(h)
-    }
-
-    /// Newton starting values in `work.z`.
-    fn starting_values(&mut self, h: f64) {
-        let n = self.n;
-        if self.opts.extrapolate && self.hist.h_prev > 0.0 {
-            let w = self.tab.extrapolation_weights(h / self.hist.h_prev);
-            combine(&mut self.work.z, &w, &self.z_prev, n, 1.0);
-        } else {
-            for (zi, ci) in self.work.z.chunks_exact_mut(n).zip(self.tab.c) {
-                for (z, yd) in zi.iter_mut().zip(&self.ydot) {
-                    *z = ci * h * yd;
-                }
-            }
-        }
-    }
-
-    /// `K = (A⁻¹ ⊗ I) Z / h` into `work.k`.
-    fn stage_derivatives(&mut self, h: f64) {
-        combine(
-            &mut self.work.k,
-            &self.tab.a_inv,
-            &self.work.z,
-            self.n,
-            1.0 / h,
-        );
-    }
-
-    /// `Gᵢ = g(t₀ + cᵢ h, y₀ + Zᵢ, Kᵢ)` into `work.g`.
-    fn stage_residuals(&mut self, h: f64) -> Result<(), Failure> {
-        let n = self.n;
-        for i in 0..self.tab.s {
-            for k in 0..n {
-                self.work.ys[k] = self.y[k] + self.work.z[i * n + k];
-            }
-            let range = i * n..(i + 1) * n;
-            self.counters.residuals += 1;
-            let clock = Instant::now();
-            let r = self.system.residual(
-                self.t + self.tab.c[i] * h,
-                &self.work.ys,
-                &self.work.k[range.clone()],
-                &mut self.work.g[range.clone()],
-            );
-            self.counters.time.residual += since(clock);
-            r.map_err(|e| soft(0.5, format!("residual: {e}")))?;
-            self.work.rotated[i] = self.system.stage_basis(i);
-            if self.work.g[range].iter().any(|v| !v.is_finite()) {
-                return Err(soft(0.5, "non-finite residual"));
-            }
-        }
-        Ok(())
-    }
-
-    /// `ΔZ = −(T ⊗ I)(I ⊗ J + Λ/h ⊗ M)⁻¹ (T⁻¹ ⊗ I) G` into `work.dz`.
-    fn newton_increment(&mut self) -> Result<(), Failure> {
-        let n = self.n;
-        let w = &mut self.work;
-        // G_i ← P_iᵀ G_i (stage bases), then R = −(T⁻¹ ⊗ I) G into dz.
-        for (i, gi) in w.g.chunks_exact_mut(n).enumerate() {
-            if w.rotated[i] {
-                self.system.apply_stage_basis(i, gi, true);
-            }
-        }
-        combine(&mut w.dz, &self.tab.t_inv, &w.g, n, -1.0);
-        let lin = self
-            .lin
-            .as_mut()
-            .ok_or_else(|| Failure::Hard(Error::Linear("no matrices".into())))?;
-        let fc = self.tab.first_complex;
-        let clock = Instant::now();
-        if self.tab.gamma.is_some() {
-            self.counters.linear_solves += 1;
-            lin.solve_real(RealSlot::Newton, &mut w.dz[..n])
-                .map_err(hard)?;
-        }
-        let (re, im) = w.dz[fc * n..(fc + 2) * n].split_at_mut(n);
-        self.counters.linear_solves += 1;
-        lin.solve_complex(re, im).map_err(hard)?;
-        self.counters.time.solve += since(clock);
-        // ΔZ = (T ⊗ I) ΔW, using g as scratch; ΔZ_i ← P_i ΔZ_i.
-        w.g.copy_from_slice(&w.dz);
-        combine(&mut w.dz, &self.tab.t, &w.g, n, 1.0);
-        for (i, zi) in w.dz.chunks_exact_mut(n).enumerate() {
-            if w.rotated[i] {
-                self.system.apply_stage_basis(i, zi, false);
-            }
-        }
-        Ok(())
-    }
-
-    // ----------------------------------------------------------------------------------------
-    // Jacobian and factorisations
-    // ----------------------------------------------------------------------------------------
-
-    /// Evaluate `J`, `M` at the current point.
-    fn evaluate_jacobian(&mut self) -> Result<(), Failure> {
-        self.linearise(None)
-            .map_err(|e| Failure::Hard(Error::System(e)))?;
-        self.update_pattern()
-    }
-
-    /// Evaluate `J`, `M` at the current point (`None`) or at the last stage's Newton iterate
-    /// `(t₀ + h, y₀ + Z_s, K_s)` (`Some(h)`, with `work.ys` and `work.k` up to date), and tell
-    /// the system it is the linearisation point of the Newton matrices.
-    fn linearise(&mut self, iterate: Option<f64>) -> Result<(), SystemError> {
-        let n = self.n;
-        let last = (self.tab.s - 1) * n;
-        self.counters.jacobians += 1;
-        self.shared_jacobian = OnceCell::new();
-        self.factors_valid = false;
-        let (t, y, ydot) = match iterate {
-            None => (self.t, &self.y[..], &self.ydot[..]),
-            Some(h) => (self.t + h, &self.work.ys[..], &self.work.k[last..last + n]),
-        };
-        let clock = Instant::now();
-        let r = self
-            .system
-            .jacobians(t, y, ydot, &mut self.jy, &mut self.jyd);
-        self.system.keep_linearisation();
-        self.counters.time.jacobian += since(clock);
-        r?;
-        self.hist.need_jac = false;
-        self.hist.jac_current = true;
-        Ok(())
-    }
-
-    /// Check the Jacobian dimensions and (re)build the union pattern if it changed.
-    fn update_pattern(&mut self) -> Result<(), Failure> {
-        let n = self.n;
-        for m in [&self.jy, &self.jyd] {
-            if m.nrows() != n || m.ncols() != n {
-                return Err(Failure::Hard(Error::Invalid(format!(
-                    "Jacobian is {}×{}, expected {n}×{n}",
-                    m.nrows(),
-                    m.ncols()
-                ))));
-            }
-        }
-        if !self
-            .lin
-            .as_ref()
-            .is_some_and(|l| l.matches(&self.jy, &self.jyd))
-        {
-            self.lin = None;
-            self.counters.symbolic += 1;
-            self.lin = Some(
-                NewtonMatrices::new(&self.jy, &self.jyd)
-                    .map_err(|e| Failure::Hard(Error::Linear(e.0)))?,
-            );
-        }
-        Ok(())
-    }
-
-    /// Factorise the Newton matrices (and the `s = 2` estimator filter) for step `h`.
-    fn factor(&mut self, h: f64) -> Result<(), Failure> {
-        let clock = Instant::now();
-        let r = self.factor_matrices(h);
-        self.counters.time.factor += since(clock);
-        r
-    }
-
-    /// [`factor`](Self::factor) without the clock.
-    fn factor_matrices(&mut self, h: f64) -> Result<(), Failure> {
-        self.factors_valid = false;
-        let lin = self
-            .lin
-            .as_mut()
-            .ok_or_else(|| Failure::Hard(Error::Linear("no matrices".into())))?;
-        let tab = &self.tab;
-        if let Some(g) = tab.gamma {
-            self.counters.lu_real += 1;
-            lin.factor_real(RealSlot::Newton, g / h, 1.0, &self.jy, &self.jyd)
-                .map_err(lu_failure)?;
-        } else if self.opts.mode == StepMode::Adaptive {
-            self.counters.lu_real += 1;
-            lin.factor_real(
-                RealSlot::Estimator,
-                tab.est_lambda / h,
-                1.0,
-                &self.jy,
-                &self.jyd,
-            )
-            .map_err(lu_failure)?;
-        }
-        self.counters.lu_complex += 1;
-        lin.factor_complex(c64::new(tab.alpha / h, tab.beta / h), &self.jy, &self.jyd)
-            .map_err(lu_failure)?;
-        self.hist.h_factor = h;
-        self.factors_valid = true;
-        Ok(())
-    }
-
-    /// Filtered error estimate (module documentation) of the converged step in `work`.
-    fn estimate(&mut self, h: f64) -> Result<f64, String> {
-        let (n, s) = (self.n, self.tab.s);
-        let slot = if self.tab.gamma.is_some() {
-            RealSlot::Newton
-        } else {
-            RealSlot::Estimator
-        };
-        let last = (s - 1) * n;
-        let w = &mut self.work;
-        // e1 = Σⱼ dⱼ Zⱼ / h, e2 = M e1 (kept), e3 = M ẏ₀ + e2.
-        let d = [self.tab.est_d, [0.0; 3], [0.0; 3]];
-        combine(&mut w.e1, &d, &w.z, n, 1.0 / h);
-        sp_mul(&self.jyd, &w.e1, &mut w.e2);
-        sp_mul(&self.jyd, &self.ydot, &mut w.e3);
-        for (a, b) in w.e3.iter_mut().zip(&w.e2) {
-            *a += b;
-        }
-        let lin = self.lin.as_mut().ok_or("no matrices")?;
-        // the filter solve in the last stage's basis, as the Newton solves
-        let basis = w.rotated[s - 1].then_some(s - 1);
-        self.counters.linear_solves += 1;
-        solve_in_basis(lin, &self.system, basis, slot, &mut w.e3)?;
-        // weights from the larger magnitude at y₀ (e1) and at y₁ = y₀ + Z_s (into scale)
-        self.system.magnitudes(&self.y, &mut w.e1);
-        for (k, y1) in w.ys.iter_mut().enumerate() {
-            *y1 = self.y[k] + w.z[last + k];
-        }
-        self.system.magnitudes(&w.ys, &mut w.scale);
-        for (sc, m0) in w.scale.iter_mut().zip(&w.e1) {
-            *sc = self.atol + self.rtol * sc.max(*m0);
-        }
-        let mut err = wrms(&w.e3, &w.scale);
-        if err >= 1.0 && (self.hist.first || self.hist.last_rejected) {
-            // Second estimate with f(t₀, y₀ + err) = −g(t₀, y₀ + err, 0).
-            for k in 0..n {
-                w.ys[k] = self.y[k] + w.e3[k];
-            }
-            w.e1.fill(0.0);
-            self.counters.residuals += 1;
-            if self
-                .system
-                .residual(self.t, &w.ys, &w.e1, &mut w.e3)
-                .is_ok()
-            {
-                for (a, b) in w.e3.iter_mut().zip(&w.e2) {
-                    *a = b - *a;
-                }
-                self.counters.linear_solves += 1;
-                solve_in_basis(lin, &self.system, basis, slot, &mut w.e3)?;
-                let second = wrms(&w.e3, &w.scale);
-                if second.is_finite() {
-                    err = second;
-                }
-            }
-        }
-        if err.is_finite() {
-            Ok(err)
-        } else {
-            Err("non-finite error estimate".into())
-        }
-    }
-
-    /// Solve `g(t, y, ẏ) = 0` for `ẏ` by Newton with `M = ∂g/∂ẏ` (exact in one iteration for
-    /// `g` affine in `ẏ`; a second one refines roundoff).
-    fn consistent_ydot(&mut self) -> Result<(), Error> {
-        let n = self.n;
-        let as_error = |f: Failure| match f {
-            Failure::Hard(e) => e,
-            Failure::Soft { reason, .. } => Error::Linear(reason),
-        };
-        self.ydot.fill(0.0);
-        self.counters.jacobians += 1;
-        self.shared_jacobian = OnceCell::new();
-        self.system
-            .jacobians(self.t, &self.y, &self.ydot, &mut self.jy, &mut self.jyd)?;
-        self.update_pattern().map_err(as_error)?;
-        let lin = self
-            .lin
-            .as_mut()
-            .ok_or_else(|| Error::Linear("no matrices".into()))?;
-        self.counters.lu_real += 1;
-        lin.factor_real(RealSlot::Newton, 1.0, 0.0, &self.jy, &self.jyd)
-            .map_err(|e| Error::Linear(format!("mass matrix: {}", e.0)))?;
-        let mut g = vec![0.0; n];
-        for _ in 0..2 {
-            self.counters.residuals += 1;
-            self.system.residual(self.t, &self.y, &self.ydot, &mut g)?;
-            lin.solve_real(RealSlot::Newton, &mut g)
-                .map_err(|e| Error::Linear(e.0))?;
-            for (v, d) in self.ydot.iter_mut().zip(&g) {
-                *v -= d;
-            }
-        }
-        if self.ydot.iter().any(|v| !v.is_finite()) {
-            return Err(Error::Linear(
-                "singular mass matrix: no consistent ẏ₀".into(),
-            ));
-        }
-        self.factors_valid = false;
-        self.hist.need_jac = true;
-        self.hist.jac_current = false;
-        Ok(())
-    }
-}
-
-/// `v ← P (λM + J)⁻¹ Pᵀ v` with the stage basis `P` of `basis` (identity for `None`).
-fn solve_in_basis<S: ImplicitSystem>(
-    lin: &mut NewtonMatrices,
-    system: &S,
-    basis: Option<usize>,
-    slot: RealSlot,
-    v: &mut [f64],
-) -> Result<(), String> {
-    if let Some(i) = basis {
-        system.apply_stage_basis(i, v, true);
-    }
-    lin.solve_real(slot, v).map_err(|e| e.0)?;
-    if let Some(i) = basis {
-        system.apply_stage_basis(i, v, false);
-    }
-    Ok(())
-}
-
-fn soft(factor: f64, reason: impl Into<String>) -> Failure {
-    Failure::Soft {
-        factor,
-        reason: reason.into(),
-    }
-}
-
-fn hard(e: linsys::LinearError) -> Failure {
-    Failure::Hard(Error::Linear(e.0))
-}
-
-/// A failed numeric factorisation depends on `h`: retry smaller.
-fn lu_failure(e: linsys::LinearError) -> Failure {
-    soft(0.5, e.0)
-}
-
-/// `a > b`, false for NaN (keeps the validation below NaN-proof and readable).
-fn gt(a: f64, b: f64) -> bool {
-    a > b
-}
-
-/// The calibrated tolerances `rtol'`, `atol'` and the Newton tolerance `κ` of `s` stages.
-fn calibrated(opts: &Options, s: usize) -> (f64, f64, f64) {
-    let rtol = 0.1 * opts.rtol.powf((s + 1) as f64 / (2 * s) as f64);
-    let atol = rtol * opts.atol / opts.rtol;
-    // Below 10ε/rtol' the increments are roundoff and θ is noise (RADAU5's floor).
-    let floor = 10.0 * f64::EPSILON / rtol;
-    let kappa = opts
-        .newton_tol
-        .unwrap_or_else(|| 0.03f64.min(rtol.sqrt()))
-        .max(floor);
-    (rtol, atol, kappa)
-}
-
-fn validate(o: &Options) -> Result<(), Error> {
-    let bad = |m: &str| Err(Error::Invalid(m.into()));
-    if !gt(o.rtol, 10.0 * f64::EPSILON) || !gt(o.atol, 0.0) {
-        return bad("tolerances must be positive (rtol > 10ε)");
-    }
-    if let StepMode::Fixed { h } = o.mode {
-        if !gt(h, 0.0) || !h.is_finite() {
-            return bad("fixed step must be positive");
-        }
-    }
-    if !gt(o.h_min, 0.0) || !gt(o.h_max, o.h_min) {
-        return bad("need 0 < h_min < h_max");
-    }
-    let in_range = |x: f64, lo: f64, hi: f64| gt(x, lo) && x <= hi;
-    if !in_range(o.safety, 0.0, 1.0)
-        || !in_range(o.min_factor, 0.0, 1.0 - f64::EPSILON)
-        || !gt(o.max_factor, 1.0)
-    {
-        return bad("controller factors out of range");
-    }
-    if o.max_newton_iter < 1 {
-        return bad("max_newton_iter must be ≥ 1");
-    }
-    if o.newton_tol.is_some_and(|k| !gt(k, 0.0)) {
-        return bad("newton_tol must be positive");
-    }
-    Ok(())
 }
