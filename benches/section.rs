@@ -1,7 +1,8 @@
 //! Section-analysis timings: the paper's 192-Q8 four-layer section and sections of
 //! about 20 000 elements. Goals: under 3 ms for the 192-Q8 section and under 0.5 s for
 //! 20 000 Q8, on one core.
-//! Run: `cargo bench --bench section`.
+//! Run: `cargo bench --bench section`; `cargo bench --bench section -- Q8 --runs 1` times only
+//! the cases whose name contains `Q8`, once each (for `valgrind --tool=callgrind` counts).
 
 use beamfmu::section::generate::{self, Layer};
 use beamfmu::section::{analyze, ElementKind, Material, Mesh};
@@ -34,6 +35,19 @@ fn time(mesh: &Mesh, materials: &[Material], runs: usize) -> f64 {
 }
 
 fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let runs_arg = args
+        .iter()
+        .position(|a| a == "--runs")
+        .and_then(|i| args.get(i + 1))
+        .map(|r| r.parse::<usize>().expect("--runs takes a count"));
+    // cargo bench passes `--bench`; any other argument that is not `--runs N` filters by name
+    let filter: Vec<&String> = args
+        .iter()
+        .enumerate()
+        .filter(|&(i, a)| !a.starts_with("--") && (i == 0 || args[i - 1] != "--runs"))
+        .map(|(_, a)| a)
+        .collect();
     let cases = [
         ("paper 192 Q8 (8 x 24)", 8, 6, ElementKind::Q8, 50),
         ("20 000 Q4 (100 x 200)", 100, 50, ElementKind::Q4, 3),
@@ -44,6 +58,10 @@ fn main() {
         "section", "elements", "dofs", "best time"
     );
     for (name, nx, per_layer, kind, runs) in cases {
+        if !filter.iter().all(|f| name.contains(f.as_str())) {
+            continue;
+        }
+        let runs = runs_arg.unwrap_or(runs);
         let (mesh, materials) = four_layer(nx, per_layer, kind);
         let t = time(&mesh, &materials, runs);
         println!(
