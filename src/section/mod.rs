@@ -2,6 +2,7 @@
 //! (Wang 2015 §2.3, Yu 2002) giving the Timoshenko stiffness C*, the sectional mass M* and
 //! the recovery of 3D warping and strain. No beam, no FFI.
 
+pub mod element;
 pub mod generate;
 pub mod gmsh;
 pub mod material;

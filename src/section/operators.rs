@@ -12,7 +12,7 @@
 //! exactly two non-zero rows and each column of Γl S one; the kernels below use that.
 
 use super::shape::{MappedPoint, MAX_NODES};
-use nalgebra::{Matrix6, SMatrix};
+use nalgebra::SMatrix;
 
 /// Largest number of element dofs.
 pub const MAX_DOFS: usize = 3 * MAX_NODES;
@@ -22,14 +22,20 @@ pub type M64 = SMatrix<f64, 6, 4>;
 
 /// Γε at (x2, x3): a 6×4 matrix.
 pub fn gamma_eps(x: [f64; 2]) -> M64 {
-    let [x2, x3] = x;
-    let mut g = M64::zeros();
-    g[(0, 0)] = 1.0;
-    g[(0, 2)] = x3;
-    g[(0, 3)] = -x2;
-    g[(1, 1)] = -x3;
-    g[(2, 1)] = x2;
-    g
+    let rows = gamma_eps_affine([1.0, x[0], x[1]]);
+    M64::from_fn(|r, c| if r < 3 { rows[r][c] } else { 0.0 })
+}
+
+/// The non-zero rows 0..3 of Γε with its entries 1, x2, x3 replaced by `m` = (m0, m2, m3).
+/// Γε is affine in (x2, x3), so `gamma_eps_affine([∫f, ∫f x2, ∫f x3])` = ∫f Γε; with
+/// m = (1, x2, x3) it is Γε at the point.
+pub fn gamma_eps_affine(m: [f64; 3]) -> [[f64; 4]; 3] {
+    let [m0, m2, m3] = m;
+    [
+        [m0, 0.0, m3, -m2],
+        [0.0, -m3, 0.0, 0.0],
+        [0.0, m2, 0.0, 0.0],
+    ]
 }
 
 /// The column of Γh S for one element dof: two rows and their values.
@@ -69,17 +75,6 @@ pub fn gamma_h(p: &MappedPoint, n: usize) -> [HColumn; MAX_DOFS] {
         };
     }
     cols
-}
-
-/// D times each column of Γh S (a 6-vector per dof).
-pub fn d_times_h(d: &Matrix6<f64>, cols: &[HColumn]) -> [[f64; 6]; MAX_DOFS] {
-    let mut out = [[0.0; 6]; MAX_DOFS];
-    for (o, c) in out.iter_mut().zip(cols) {
-        for (r, v) in o.iter_mut().enumerate() {
-            *v = c.vals[0] * d[(r, c.rows[0])] + c.vals[1] * d[(r, c.rows[1])];
-        }
-    }
-    out
 }
 
 /// Γh S applied to element values `v` (dofs × 4): the 6×4 strain of the warping modes.

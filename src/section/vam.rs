@@ -5,7 +5,9 @@
 //!
 //! With w = S V and the operators of [`super::operators`], the section energy gives
 //!   E = ∫(ΓhS)ᵀD(ΓhS), Dhε = ∫(ΓhS)ᵀDΓε, Dεε = ∫ΓεᵀDΓε,
-//!   Dhl = ∫(ΓhS)ᵀD(ΓlS), Dlε = ∫(ΓlS)ᵀDΓε, Dll = ∫(ΓlS)ᵀD(ΓlS).
+//!   Dhl = ∫(ΓhS)ᵀD(ΓlS), Dlε = ∫(ΓlS)ᵀDΓε, Dll = ∫(ΓlS)ᵀD(ΓlS);
+//!   E, Dhε and Dlε element by element as shape-function integrals times constant blocks
+//!   of D ([`super::element`]), the products with Dhl and Dll by quadrature of S V0.
 //! 1. Classical: E V0 = −Dhε, A = Dεε + V0ᵀDhε.
 //! 2. First order (strain derivatives), from the Euler–Lagrange equation of the energy after
 //!    integration by parts along x1: E V1 = Dhlᵀ V0 + Dlε − Dhl V0.
@@ -19,9 +21,10 @@
 //!    inverse is C* = [[X, Y], [Yᵀ, G]] with G⁻¹ = Qᵀ(C − BᵀA⁻¹B)Q, Y = −BᵀQG and
 //!    X = A + YG⁻¹Yᵀ, reordered into [γ11, 2γ12, 2γ13, κ1, κ2, κ3].
 
+use super::element::{MaterialBlocks, ShapeIntegrals};
 use super::material::Material;
 use super::mesh::{Mesh, MeshError};
-use super::operators::{d_times_h, gamma_eps, gamma_h, h_times, l_times, MAX_DOFS};
+use super::operators::gamma_eps;
 use super::shape::MAX_NODES;
 use super::warping::{tr_mul, EnergyAssembly, WarpingSolver};
 use nalgebra::{DMatrix, Matrix2, Matrix4, Matrix6, SMatrix};
@@ -133,64 +136,43 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
         .collect();
     let n = 3 * mesh.nodes.len();
 
-    // --- pass 1: E, Dhε, Dεε, mass integrals, HΨ
-    let mut assembly = EnergyAssembly::new(
-        &mesh.nodes,
-        mesh.elements.iter().map(|e| e.nodes.as_slice()),
-        warping_decoupled(&d),
-    );
+    // --- pass 1: E, Dhε, Dlε, Dεε, mass integrals, HΨ
+    let elements: Vec<&[usize]> = mesh.elements.iter().map(|e| e.nodes.as_slice()).collect();
+    let mut assembly = EnergyAssembly::new(&mesh.nodes, &elements, warping_decoupled(&d));
     let mut d_he = DMatrix::<f64>::zeros(n, 4);
+    let mut d_le = DMatrix::<f64>::zeros(n, 4);
     let mut d_ee = Matrix4::<f64>::zeros();
     let mut h_psi = DMatrix::<f64>::zeros(n, 4);
     let mut mass = MassIntegrals::default();
-    let mut ke = [[0.0; MAX_DOFS]; MAX_DOFS];
-    let mut dofs = Vec::new();
     for (el, de) in mesh.elements.iter().zip(&d) {
-        let nn = el.kind.node_count();
-        let nd = 3 * nn;
-        let xy = mesh.element_coords(el);
-        element_dofs(&el.nodes, &mut dofs);
-        for row in ke.iter_mut().take(nd) {
-            row[..nd].fill(0.0);
-        }
-        let mut d_he_e = [[0.0; 4]; MAX_DOFS];
-        // ∫N, ∫N x2, ∫N x3 of each node
-        let mut n_moments = [[0.0; 3]; MAX_NODES];
+        let xy = element_coords(mesh, el);
+        let blocks = MaterialBlocks::new(de);
+        let mut integrals = ShapeIntegrals::new(el.nodes.len());
         let rho = materials[el.material].density;
+        let d00 = de.fixed_view::<3, 3>(0, 0);
         for &(xi, eta, w) in el.kind.quadrature() {
-            let p = el.kind.map(&xy, xi, eta);
+            let p = el.kind.map(&xy[..el.nodes.len()], xi, eta);
             let wd = w * p.det;
-            let cols = gamma_h(&p, nn);
-            let dcols = d_times_h(de, &cols[..nd]);
-            // Γε is zero below row 3: D Γε needs D's first three columns, Γεᵀ D Γε its 3×3 corner
+            integrals.add(&p, wd);
+            // Γε is zero below row 3: Γεᵀ D Γε needs D's 3×3 corner
             let ge = gamma_eps(p.x).fixed_rows::<3>(0).into_owned();
-            let dge = de.fixed_columns::<3>(0) * ge;
-            for i in 0..nd {
-                for j in i..nd {
-                    ke[i][j] += wd * cols[i].dot(|r| dcols[j][r]);
-                }
-                for (c, v) in d_he_e[i].iter_mut().enumerate() {
-                    *v += wd * cols[i].dot(|r| dge[(r, c)]);
-                }
-            }
-            d_ee += ge.transpose() * dge.fixed_rows::<3>(0) * wd;
+            d_ee += ge.transpose() * (d00 * ge) * wd;
             mass.add(p.x, rho * wd, wd);
-            for (k, m) in n_moments.iter_mut().take(nn).enumerate() {
-                let nw = p.n[k] * wd;
-                m[0] += nw;
-                m[1] += nw * p.x[0];
-                m[2] += nw * p.x[1];
+        }
+        for (k, &a) in el.nodes.iter().enumerate() {
+            for (l, &b) in el.nodes.iter().enumerate().skip(k) {
+                assembly.add_block(a, b, &integrals.energy_block(&blocks, k, l));
             }
+            add_node_rows(&mut d_he, a, &integrals.d_h_eps(&blocks, k));
+            add_node_rows(&mut d_le, a, &integrals.d_l_eps(&blocks, k));
+            // HΨ: H = ∫SᵀS times the rigid modes Ψ (columns below)
+            let [m0, m2, m3] = integrals.n_moments(k);
+            h_psi[(3 * a, 0)] += m0;
+            h_psi[(3 * a + 1, 1)] += m0;
+            h_psi[(3 * a + 2, 2)] += m0;
+            h_psi[(3 * a + 1, 3)] -= m3;
+            h_psi[(3 * a + 2, 3)] += m2;
         }
-        scatter4(&dofs, &d_he_e, &mut d_he);
-        for (&node, m) in el.nodes.iter().zip(&n_moments) {
-            h_psi[(3 * node, 0)] += m[0];
-            h_psi[(3 * node + 1, 1)] += m[0];
-            h_psi[(3 * node + 2, 2)] += m[0];
-            h_psi[(3 * node + 1, 3)] -= m[2];
-            h_psi[(3 * node + 2, 3)] += m[1];
-        }
-        assembly.add_upper(&el.nodes, &ke);
     }
     let mut psi = DMatrix::<f64>::zeros(n, 4);
     for (k, x) in mesh.nodes.iter().enumerate() {
@@ -213,11 +195,9 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
 
     // --- pass 2: products with Dhl, Dlε, Dll
     let first = first_order_terms(mesh, &d, &v0);
-    let v1 = solve_first_order(&solver, &first);
-    let b = to4(&tr_mul(&v0, &first.dhl_v0)) + to4(&tr_mul(&first.dle, &v0));
-    let c = sym4(
-        &(first.v0_dll_v0 + to4(&tr_mul(&v1, &(&first.dhl_v0 + &first.dhlt_v0 + &first.dle)))),
-    );
+    let v1 = solve_first_order(&solver, &first, &d_le);
+    let b = to4(&tr_mul(&v0, &first.dhl_v0)) + to4(&tr_mul(&d_le, &v0));
+    let c = sym4(&(first.v0_dll_v0 + to4(&tr_mul(&v1, &(&first.dhl_v0 + &first.dhlt_v0 + &d_le)))));
 
     // --- Timoshenko transformation
     let q = a_inv * equilibrium_qe();
@@ -259,13 +239,22 @@ pub(super) fn element_dofs(nodes: &[usize], dofs: &mut Vec<usize>) {
     dofs.extend(nodes.iter().flat_map(|&n| [3 * n, 3 * n + 1, 3 * n + 2]));
 }
 
-/// Adds element rows `local` (element dofs × 4) into the rows `dofs` of `global`.
-fn scatter4(dofs: &[usize], local: &[[f64; 4]], global: &mut DMatrix<f64>) {
-    for (&g, row) in dofs.iter().zip(local) {
+/// Adds the 3×4 rows of a node (`rows[i]` to row 3 `node` + i) into `global` (dofs × 4).
+fn add_node_rows(global: &mut DMatrix<f64>, node: usize, rows: &[[f64; 4]; 3]) {
+    for (i, row) in rows.iter().enumerate() {
         for (c, &v) in row.iter().enumerate() {
-            global[(g, c)] += v;
+            global[(3 * node + i, c)] += v;
         }
     }
+}
+
+/// The coordinates of an element's nodes (the first `el.nodes.len()` entries).
+fn element_coords(mesh: &Mesh, el: &super::mesh::Element) -> [[f64; 2]; MAX_NODES] {
+    let mut xy = [[0.0; 2]; MAX_NODES];
+    for (p, &a) in xy.iter_mut().zip(&el.nodes) {
+        *p = mesh.nodes[a];
+    }
+    xy
 }
 
 /// Whether no element's D couples the strains of the antiplane warping w1 (2ε12, 2ε13) with
@@ -285,70 +274,98 @@ fn sym4(m: &Matrix4<f64>) -> Matrix4<f64> {
     0.5 * (m + m.transpose())
 }
 
-/// The terms of the first-order problem: Dhl V0, Dhlᵀ V0, Dlε (dofs × 4) and V0ᵀ Dll V0.
+/// The terms of the first-order problem: Dhl V0, Dhlᵀ V0 (dofs × 4) and V0ᵀ Dll V0.
 struct FirstOrder {
     dhl_v0: DMatrix<f64>,
     dhlt_v0: DMatrix<f64>,
-    dle: DMatrix<f64>,
     v0_dll_v0: Matrix4<f64>,
 }
 
+/// Dhl V0 = ∫(ΓhS)ᵀ D (ΓlS V0), Dhlᵀ V0 = ∫(ΓlS)ᵀ D (ΓhS V0) and V0ᵀDllV0 =
+/// ∫(ΓlS V0)ᵀ D (ΓlS V0), by quadrature of the warping u = S V0 (3×4: Γl S V0 is u in
+/// rows 0..3) and its in-plane strain Γh S V0 (6×4) at each point. Node k's rows are then
+/// (ΓhS_k)ᵀ(D ΓlS V0) = ∂2N_k (D ΓlSV0)[r2] + ∂3N_k (D ΓlSV0)[r3] and
+/// (ΓlS_k)ᵀ(D ΓhS V0) = N_k (D ΓhSV0)[0..3], with r2 = (1, 3, 4), r3 = (2, 4, 5) the rows
+/// of [`super::operators::gamma_h`].
 fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> FirstOrder {
     let n = v0.nrows();
     let mut out = FirstOrder {
         dhl_v0: DMatrix::zeros(n, 4),
         dhlt_v0: DMatrix::zeros(n, 4),
-        dle: DMatrix::zeros(n, 4),
         v0_dll_v0: Matrix4::zeros(),
     };
-    let mut dofs = Vec::new();
-    let mut v0e = [[0.0; 4]; MAX_DOFS];
     for (el, de) in mesh.elements.iter().zip(d) {
-        let nn = el.kind.node_count();
-        let nd = 3 * nn;
-        let xy = mesh.element_coords(el);
-        element_dofs(&el.nodes, &mut dofs);
-        for (row, &g) in v0e.iter_mut().zip(&dofs) {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v = v0[(g, c)];
+        let nn = el.nodes.len();
+        let xy = element_coords(mesh, el);
+        // V0 at the element's nodes: v0e[k][i] = row 3 node(k) + i
+        let mut v0e = [[[0.0; 4]; 3]; MAX_NODES];
+        for (vk, &a) in v0e.iter_mut().zip(&el.nodes) {
+            for (i, vi) in vk.iter_mut().enumerate() {
+                *vi = std::array::from_fn(|c| v0[(3 * a + i, c)]);
             }
         }
-        let mut dhl_v0 = [[0.0; 4]; MAX_DOFS];
-        let mut dhlt_v0 = [[0.0; 4]; MAX_DOFS];
-        let mut dle = [[0.0; 4]; MAX_DOFS];
+        let mut dhl_v0 = [[[0.0; 4]; 3]; MAX_NODES];
+        let mut dhlt_v0 = [[[0.0; 4]; 3]; MAX_NODES];
         for &(xi, eta, w) in el.kind.quadrature() {
-            let p = el.kind.map(&xy, xi, eta);
+            let p = el.kind.map(&xy[..nn], xi, eta);
             let wd = w * p.det;
-            let cols = gamma_h(&p, nn);
-            // Γl S V0 and Γε are zero below row 3, and Γl S picks rows 0..3 of what it
-            // multiplies: the products skip those zero rows and unused rows
-            let l_v0 = l_times(&p, &v0e[..nd]).fixed_rows::<3>(0).into_owned(); // Γl S V0
-            let bh_v0 = h_times(&cols[..nd], &v0e[..nd]); // Γh S V0
-            let d_l_v0 = de.fixed_columns::<3>(0) * l_v0;
-            let d_bh_v0 = de.fixed_rows::<3>(0) * bh_v0;
-            let dge = de.fixed_view::<3, 3>(0, 0) * gamma_eps(p.x).fixed_rows::<3>(0);
-            for i in 0..nd {
-                let (k, comp) = (i / 3, i % 3);
-                let nk = p.n[k] * wd;
-                for c in 0..4 {
-                    // (Γh S)ᵀ D Γl S V0, (Γl S)ᵀ D Γh S V0 and (Γl S)ᵀ D Γε
-                    dhl_v0[i][c] += wd * cols[i].dot(|r| d_l_v0[(r, c)]);
-                    dhlt_v0[i][c] += nk * d_bh_v0[(comp, c)];
-                    dle[i][c] += nk * dge[(comp, c)];
+            // u = Γl S V0 (rows 0..3) and h = Γh S V0 (rows 1..6; row 0 is zero)
+            let mut u = [[0.0; 4]; 3];
+            let mut h = [[0.0; 4]; 6];
+            for (k, vk) in v0e.iter().enumerate().take(nn) {
+                let (nk, [a, c]) = (p.n[k], p.dn[k]);
+                for j in 0..4 {
+                    for i in 0..3 {
+                        u[i][j] += nk * vk[i][j];
+                    }
+                    h[1][j] += a * vk[0][j];
+                    h[2][j] += c * vk[0][j];
+                    h[3][j] += a * vk[1][j];
+                    h[4][j] += c * vk[1][j] + a * vk[2][j];
+                    h[5][j] += c * vk[2][j];
                 }
             }
-            out.v0_dll_v0 += l_v0.transpose() * d_l_v0.fixed_rows::<3>(0) * wd;
+            // wd D u (6×4, D's first three columns) and wd D[0..3] h (3×4)
+            let mut du = [[0.0; 4]; 6];
+            for (r, row) in du.iter_mut().enumerate() {
+                for (j, v) in row.iter_mut().enumerate() {
+                    *v = wd * (de[(r, 0)] * u[0][j] + de[(r, 1)] * u[1][j] + de[(r, 2)] * u[2][j]);
+                }
+            }
+            let mut dh = [[0.0; 4]; 3];
+            for (r, row) in dh.iter_mut().enumerate() {
+                for (j, v) in row.iter_mut().enumerate() {
+                    *v = wd * (1..6).map(|q| de[(r, q)] * h[q][j]).sum::<f64>();
+                }
+            }
+            for (a, row) in out.v0_dll_v0.row_iter_mut().enumerate() {
+                for (b, v) in row.into_iter().enumerate() {
+                    *v += u[0][a] * du[0][b] + u[1][a] * du[1][b] + u[2][a] * du[2][b];
+                }
+            }
+            for k in 0..nn {
+                let (nk, [a, c]) = (p.n[k], p.dn[k]);
+                for j in 0..4 {
+                    dhl_v0[k][0][j] += a * du[1][j] + c * du[2][j];
+                    dhl_v0[k][1][j] += a * du[3][j] + c * du[4][j];
+                    dhl_v0[k][2][j] += a * du[4][j] + c * du[5][j];
+                    for i in 0..3 {
+                        dhlt_v0[k][i][j] += nk * dh[i][j];
+                    }
+                }
+            }
         }
-        scatter4(&dofs, &dhl_v0[..nd], &mut out.dhl_v0);
-        scatter4(&dofs, &dhlt_v0[..nd], &mut out.dhlt_v0);
-        scatter4(&dofs, &dle[..nd], &mut out.dle);
+        for (k, &a) in el.nodes.iter().enumerate() {
+            add_node_rows(&mut out.dhl_v0, a, &dhl_v0[k]);
+            add_node_rows(&mut out.dhlt_v0, a, &dhlt_v0[k]);
+        }
     }
     out
 }
 
 /// E V1 = Dhlᵀ V0 + Dlε − Dhl V0.
-fn solve_first_order(solver: &WarpingSolver, t: &FirstOrder) -> DMatrix<f64> {
-    solver.solve(&(&t.dhlt_v0 + &t.dle - &t.dhl_v0))
+fn solve_first_order(solver: &WarpingSolver, t: &FirstOrder, d_le: &DMatrix<f64>) -> DMatrix<f64> {
+    solver.solve(&(&t.dhlt_v0 + d_le - &t.dhl_v0))
 }
 
 /// Places X (classical block), Y (coupling) and G (shear block) into the 6×6 order.

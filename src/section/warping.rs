@@ -14,7 +14,6 @@
 //! antiplane warping w1 with the in-plane (w2, w3) (isotropic materials, orthotropic ones with
 //! an axis along x1), E is block diagonal and its two blocks are factored apart.
 
-use super::operators::MAX_DOFS;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::PermRef;
 use faer::sparse::linalg::amd;
@@ -91,11 +90,7 @@ impl EnergyAssembly {
     /// Prepares the assembly for a mesh with these node coordinates and element node lists.
     /// With `decoupled`, the w1–(w2, w3) entries of E are known to vanish and are left out, so
     /// that E factors as two independent blocks (a third of the flops of the coupled matrix).
-    pub fn new<'a>(
-        nodes: &[[f64; 2]],
-        elements: impl Iterator<Item = &'a [usize]>,
-        decoupled: bool,
-    ) -> Self {
+    pub fn new(nodes: &[[f64; 2]], elements: &[&[usize]], decoupled: bool) -> Self {
         let n = 3 * nodes.len();
         let pinned = pinned_dofs(nodes);
         let mut free = vec![0; n];
@@ -111,7 +106,7 @@ impl EnergyAssembly {
         // upper node adjacency (including the node itself), sorted
         let mut adjacency: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
         for el in elements {
-            for &a in el {
+            for &a in *el {
                 adjacency[a].extend(el.iter().filter(|&&m| m >= a));
             }
         }
@@ -135,31 +130,22 @@ impl EnergyAssembly {
         }
     }
 
-    /// Adds an element matrix over the element nodes `el`, given by its upper triangle
-    /// `ke[i][j]`, j ≥ i (element-local dof indices, three a node).
-    pub fn add_upper(&mut self, el: &[usize], ke: &[[f64; MAX_DOFS]; MAX_DOFS]) {
-        for (p, &a) in el.iter().enumerate() {
-            for (q, &b) in el.iter().enumerate().skip(p) {
-                let (lo, hi) = (a.min(b), a.max(b));
-                let list = &self.nbr[self.nbr_ptr[lo]..self.nbr_ptr[lo + 1]];
-                let Ok(k) = list.binary_search(&hi) else {
-                    continue;
-                };
-                let block = &mut self.blocks[self.nbr_ptr[lo] + k];
-                for i in 0..3 {
-                    for j in 0..3 {
-                        // entry (3p + i, 3q + j) of ke, from the upper triangle
-                        let v = if p == q && j < i {
-                            ke[3 * p + j][3 * p + i]
-                        } else {
-                            ke[3 * p + i][3 * q + j]
-                        };
-                        if a <= b {
-                            block[i][j] += v;
-                        } else {
-                            block[j][i] += v;
-                        }
-                    }
+    /// Adds `block` to the 3×3 block E[3a..3a+3, 3b..3b+3] of the nodes `a` and `b` (which
+    /// share an element), and so its transpose to E[3b.., 3a..]. For a = b only the upper
+    /// triangle of `block` is used.
+    pub fn add_block(&mut self, a: usize, b: usize, block: &[[f64; 3]; 3]) {
+        let (lo, hi) = (a.min(b), a.max(b));
+        let start = self.nbr_ptr[lo];
+        let Ok(k) = self.nbr[start..self.nbr_ptr[lo + 1]].binary_search(&hi) else {
+            return;
+        };
+        let stored = &mut self.blocks[start + k];
+        for i in 0..3 {
+            for j in 0..3 {
+                if a <= b {
+                    stored[i][j] += block[i][j];
+                } else {
+                    stored[j][i] += block[i][j];
                 }
             }
         }
