@@ -654,7 +654,24 @@ impl<S: ImplicitSystem> Integrator<S> {
                 }
                 result
             }
-            StepMode::Adaptive => self.adaptive_to(t_end),
+            StepMode::Adaptive => match self.opts.communication_grid {
+                Some(period) => {
+                    if self.t != self.grid.time(self.grid.index, period) {
+                        self.grid = TimeGrid::at(self.t);
+                    }
+                    let result = match self.grid.point_near(t_end, period) {
+                        Some(k) => self
+                            .adaptive_to(self.grid.time(k, period))
+                            .map(|()| self.grid.index = k),
+                        None => self.adaptive_to(t_end),
+                    };
+                    if self.t != self.grid.time(self.grid.index, period) {
+                        self.grid = TimeGrid::at(self.t);
+                    }
+                    result
+                }
+                None => self.adaptive_to(t_end),
+            },
         }
     }
 

@@ -867,6 +867,8 @@ fn integrator_options(s: &crate::model::Solver) -> Options {
         rtol: s.tolerance,
         atol: s.atol.unwrap_or(s.tolerance),
         h_init: if s.adaptive { s.dt.unwrap_or(0.0) } else { 0.0 },
+        // the DefaultExperiment's stepSize: its multiples are met exactly whatever the master
+        communication_grid: if s.adaptive { s.dt } else { None },
         h_min: s.dt_min.unwrap_or(defaults.h_min),
         h_max: s.dt_max.unwrap_or(defaults.h_max),
         jacobian_reuse_theta: JACOBIAN_REUSE_THETA,

@@ -33,6 +33,12 @@ pub struct Options {
     pub atol: f64,
     /// Initial step of the adaptive mode; `0` = automatic (`0.01 ‖y₀‖/‖ẏ₀‖`, weighted norms).
     pub h_init: f64,
+    /// Adaptive mode: the period `Δ` of the communication points on which the results must
+    /// not depend on the master's round-off. An end time within `10⁻⁹·Δ + 4 ulp` of a point
+    /// `t₀ + k·Δ` of the time grid ([`TimeGrid::point_near`](super::TimeGrid::point_near))
+    /// is taken as that point, so masters that count time differently (fmpy `n·Δ`, libcosim
+    /// whole nanoseconds) ask for the same doubles. `None`: every end time as given.
+    pub communication_grid: Option<f64>,
     /// Smallest step size before a failure is reported.
     pub h_min: f64,
     /// Largest step size of the adaptive mode.
@@ -76,6 +82,7 @@ impl Default for Options {
             rtol: 1e-6,
             atol: 1e-6,
             h_init: 0.0,
+            communication_grid: None,
             h_min: 1e-14,
             h_max: f64::INFINITY,
             safety: 0.9,
@@ -212,6 +219,11 @@ pub(super) fn validate(o: &Options) -> Result<(), Error> {
     let bad = |m: &str| Err(Error::Invalid(m.into()));
     if !gt(o.rtol, 10.0 * f64::EPSILON) || !gt(o.atol, 0.0) {
         return bad("tolerances must be positive (rtol > 10ε)");
+    }
+    if o.communication_grid
+        .is_some_and(|g| !(gt(g, 0.0) && g.is_finite()))
+    {
+        return bad("the communication grid's period must be positive and finite");
     }
     if let StepMode::Fixed { h } = o.mode {
         if !gt(h, 0.0) || !h.is_finite() {

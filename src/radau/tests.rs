@@ -1222,3 +1222,39 @@ fn radau_grid_rollback_across_a_rebasing_is_bit_identical() -> Res {
     );
     Ok(())
 }
+
+#[test]
+fn radau_adaptive_communication_grid_makes_masters_agree_bit_for_bit() -> Res {
+    // Error-controlled steps: without the grid the step sequence follows the master's last
+    // bits (a different end time changes the last step and, through the controller, all
+    // later ones); with it, ends within rounding of k·Δ are k·Δ exactly.
+    let period: f64 = 1e-3;
+    let ns = |k: usize| (k as f64 * 1_000_000.0) / 1e9;
+    let run =
+        |grid: Option<f64>, next: &dyn Fn(f64, usize) -> f64| -> Result<Vec<Vec<u64>>, Error> {
+            let o = Options {
+                communication_grid: grid,
+                ..opts(Stages::Three, StepMode::Adaptive, 1e-6, 1e-6)
+            };
+            let mut int = Integrator::new(Pendulum::new(Chart::Conformal), 0.0, &[2.5, 0.0], o)?;
+            let mut out = Vec::new();
+            for n in 1..=300 {
+                int.advance_to(next(int.t(), n))?;
+                out.push(bits(&int));
+            }
+            Ok(out)
+        };
+    let fmpy = |_: f64, n: usize| n as f64 * period;
+    let libcosim = |t: f64, n: usize| t + (ns(n) - ns(n - 1));
+    assert_eq!(
+        run(Some(period), &fmpy)?,
+        run(Some(period), &libcosim)?,
+        "fmpy's and libcosim's step arguments on the grid"
+    );
+    assert_ne!(
+        run(None, &fmpy)?,
+        run(None, &libcosim)?,
+        "without the grid the masters' round-off shows"
+    );
+    Ok(())
+}
