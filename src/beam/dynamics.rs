@@ -384,9 +384,36 @@ impl BeamDynamics {
     }
 }
 
+/// Visits the entries of the 3×3 block `rbᵀ m cb` placed at node `nr`'s components
+/// `ar..ar + 3` (rows) and node `nc`'s `ac..ac + 3` (columns) of the free-dof numbering,
+/// held components skipped: `visit(free row, free column, value)`. `rb`, `cb` map the nodes'
+/// dof bases to global components.
+pub(crate) fn block_entries(
+    free: &[[usize; 6]],
+    (nr, ar): (usize, usize),
+    (nc, ac): (usize, usize),
+    (rb, cb): (&Matrix3<f64>, &Matrix3<f64>),
+    m: &Matrix3<f64>,
+    mut visit: impl FnMut(usize, usize, f64),
+) {
+    let t = rb.transpose() * m * cb;
+    for i in 0..3 {
+        let fr = free[nr][ar + i];
+        if fr == HELD {
+            continue;
+        }
+        for j in 0..3 {
+            let fc = free[nc][ac + j];
+            if fc != HELD {
+                visit(fr, fc, t[(i, j)]);
+            }
+        }
+    }
+}
+
 /// Pushes `m` (3×3) at (row dof block, column dof block) of the free-dof numbering, with row
 /// and column offsets into the 2n system; `rb`, `cb`: the bases mapping local to global
-/// components of rows and columns (the block is `rbᵀ m cb`).
+/// components of rows and columns (the block is `rbᵀ m cb`; zeros are not pushed).
 #[allow(clippy::too_many_arguments)]
 fn push3(
     out: &mut Vec<Triplet<usize, usize, f64>>,
@@ -397,19 +424,11 @@ fn push3(
     cb: &Matrix3<f64>,
     m: &Matrix3<f64>,
 ) {
-    let t = rb.transpose() * m * cb;
-    for i in 0..3 {
-        let fr = free[nr][ar + i];
-        if fr == HELD {
-            continue;
+    block_entries(free, (nr, ar), (nc, ac), (rb, cb), m, |r, c, v| {
+        if v != 0.0 {
+            out.push(Triplet::new(row_off + r, col_off + c, v));
         }
-        for j in 0..3 {
-            let fc = free[nc][ac + j];
-            if fc != HELD && t[(i, j)] != 0.0 {
-                out.push(Triplet::new(row_off + fr, col_off + fc, t[(i, j)]));
-            }
-        }
-    }
+    });
 }
 
 impl ImplicitSystem for BeamDynamics {

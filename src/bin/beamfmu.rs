@@ -708,7 +708,7 @@ fn plot_command(
     file: &Path,
     field: Option<&str>,
 ) -> Result<(), String> {
-    use beamfmu::viz::{raster, section_plot};
+    use beamfmu::viz::section_plot;
     let model = model::load(path).map_err(|e| e.to_string())?;
     let chosen = chosen_sections(&model, path, only).map_err(|e| e.to_string())?;
     let [index] = chosen[..] else {
@@ -731,22 +731,7 @@ fn plot_command(
     let analysis = beamfmu::section::analyze(mesh, materials).map_err(|e| e.to_string())?;
     let svg = section_plot::section_svg(&section.name, &analysis, materials, field.as_ref())
         .map_err(|e| e.to_string())?;
-    let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
-    let bytes = match ext.to_ascii_lowercase().as_str() {
-        "svg" => svg.into_bytes(),
-        "png" => raster::svg_to_png(&svg).map_err(|e| e.to_string())?,
-        _ => {
-            return Err(format!(
-                "--plot {}: the file name must end in .svg or .png",
-                file.display()
-            ))
-        }
-    };
-    if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
-    }
-    std::fs::write(file, bytes).map_err(|e| format!("{}: cannot write: {e}", file.display()))?;
+    write_picture(file, &svg)?;
     eprintln!("wrote {}", file.display());
     Ok(())
 }

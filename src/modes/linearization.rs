@@ -15,7 +15,7 @@
 
 use super::ModesError;
 use crate::beam::assembly::HELD;
-use crate::beam::dynamics::BeamDynamics;
+use crate::beam::dynamics::{block_entries, BeamDynamics};
 use crate::radau::ImplicitSystem;
 use crate::rotation::skew;
 use faer::sparse::SparseColMat;
@@ -77,19 +77,9 @@ fn add_block(
     cb: &Matrix3<f64>,
     m: &Matrix3<f64>,
 ) {
-    let t = rb.transpose() * m * cb;
-    for i in 0..3 {
-        let fr = free[nr][ar + i];
-        if fr == HELD {
-            continue;
-        }
-        for j in 0..3 {
-            let fc = free[nc][ac + j];
-            if fc != HELD {
-                out[(ro + fr, co + fc)] += t[(i, j)];
-            }
-        }
-    }
+    block_entries(free, (nr, ar), (nc, ac), (rb, cb), m, |r, c, v| {
+        out[(ro + r, co + c)] += v;
+    });
 }
 
 /// The linearization of `system`'s equations about (t, y): y holds the state of motion (e.g.
