@@ -871,6 +871,7 @@ fn integrator_options(s: &crate::model::Solver) -> Options {
         communication_grid: if s.adaptive { s.dt } else { None },
         h_min: s.dt_min.unwrap_or(defaults.h_min),
         h_max: s.dt_max.unwrap_or(defaults.h_max),
+        max_steps: s.max_steps,
         jacobian_reuse_theta: JACOBIAN_REUSE_THETA,
         ..defaults
     }

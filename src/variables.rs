@@ -183,7 +183,7 @@ pub enum ParameterPath {
     },
     /// A `[solver]` setting.
     Solver {
-        /// `dt`, `tolerance` or `gravity`.
+        /// `dt`, `tolerance`, `max_steps` or `gravity`.
         key: &'static str,
         /// Array component (0-based) for `gravity`.
         component: Option<usize>,
@@ -481,6 +481,25 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
         open: OpenBounds::MAX,
         tunable: true,
     });
+    if model.solver.analysis == crate::model::Analysis::Dynamic {
+        out.push(Parameter {
+            name: "solver.max_steps".into(),
+            path: ParameterPath::Solver {
+                key: "max_steps",
+                component: None,
+            },
+            start: model.solver.max_steps as f64,
+            description: "most internal steps one DoStep may take (a whole number): a \
+                          communication step needing more returns fmi2Error at once"
+                .into(),
+            unit: DIMENSIONLESS,
+            display_unit: None,
+            min: Some(1.0),
+            max: Some(crate::model::MAX_STEPS_LIMIT as f64),
+            open: OpenBounds::default(),
+            tunable: false,
+        });
+    }
     let file_gravity = doc
         .get("solver")
         .and_then(|s| s.get("gravity"))

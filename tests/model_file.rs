@@ -734,3 +734,38 @@ fn adaptive_steps_and_damping_keys() {
         "unknown field `stiff`",
     );
 }
+
+#[test]
+fn max_steps_bounds_the_work_of_one_communication_step() {
+    use beamfmu::simulation::Simulation;
+    // default 10⁶; a whole number in [1, 1e12], else refused at its key
+    assert_eq!(
+        parse_text(CONTRACT_EXAMPLE)
+            .expect("model")
+            .solver
+            .max_steps,
+        1_000_000
+    );
+    for bad in ["0", "2.5", "1e13", "-3"] {
+        let text = edited("dt = 1.0e-5", &format!("dt = 1.0e-5\nmax_steps = {bad}"));
+        assert_error(&text, "max_steps =", "solver.max_steps", "whole number");
+    }
+    // with max_steps = 10 a step of 10 dt runs, one of 20 dt is refused at once, naming the
+    // count and the limit, and the state stays where it was
+    let text = edited("dt = 1.0e-5", "dt = 1.0e-5\nmax_steps = 10");
+    let m = parse_text(&text).expect("model");
+    assert_eq!(m.solver.max_steps, 10);
+    let mut sim = Simulation::from_model(&m).expect("simulation");
+    sim.advance(1e-4).expect("10 steps of dt");
+    let before = sim.outputs().to_vec();
+    let e = sim
+        .advance(2e-4)
+        .expect_err("20 steps of dt exceed the limit");
+    assert!(
+        e.to_string()
+            .contains("20 internal steps exceed the limit of 10 per call"),
+        "{e}"
+    );
+    assert_eq!(sim.outputs(), &before[..]);
+    assert!((sim.time() - 1e-4).abs() < 1e-15);
+}

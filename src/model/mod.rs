@@ -71,6 +71,7 @@ mod properties;
 mod schema;
 mod shape;
 mod validate;
+pub use validate::{DEFAULT_MAX_STEPS, MAX_STEPS_LIMIT};
 
 pub use controller::{is_controller, parse_controller, Controller};
 pub use error::ModelError;

@@ -403,6 +403,9 @@ pub struct Solver {
     pub dt_min: Option<f64>,
     /// See `dt_min`.
     pub dt_max: Option<f64>,
+    /// Most internal step attempts one communication step (`advance(h)`) may take, in
+    /// `1..=MAX_STEPS_LIMIT`; more is refused at once, with the count and the limit.
+    pub max_steps: usize,
     /// Rayleigh damping.
     pub damping: RayleighDamping,
 }

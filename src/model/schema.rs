@@ -639,6 +639,8 @@ pub(crate) struct SolverEntry {
     pub dt_min: Option<f64>,
     /// Largest adaptive step (s).
     pub dt_max: Option<f64>,
+    /// Most internal step attempts one communication step may take (an integer).
+    pub max_steps: Option<f64>,
     /// Rayleigh damping, default none.
     #[serde(default)]
     pub damping: DampingEntry,
@@ -672,6 +674,7 @@ impl Default for SolverEntry {
             atol: None,
             dt_min: None,
             dt_max: None,
+            max_steps: None,
             damping: DampingEntry::default(),
         }
     }

@@ -266,8 +266,13 @@ pub(crate) fn fixity(key: &str, s: &SupportEntry) -> Checked<Fixity> {
     }
 }
 
+/// Default of `[solver] max_steps`: internal steps per communication step.
+pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
+/// Largest `[solver] max_steps` (a bound on the work of one call whatever the file says).
+pub const MAX_STEPS_LIMIT: usize = 1_000_000_000_000;
+
 /// `dt > 0`, `0 < tolerance < 1`; `atol`, `dt_min < dt_max` positive and only with
-/// `adaptive`; damping coefficients ≥ 0.
+/// `adaptive`; damping coefficients ≥ 0; `max_steps` a whole number in `[1, 1e12]`.
 pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
     if let Some(dt) = s.dt {
         positive("solver.dt".to_string(), dt)?;
@@ -298,6 +303,16 @@ pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
             ));
         }
     }
+    let max_steps = match s.max_steps {
+        None => DEFAULT_MAX_STEPS,
+        Some(v) if v.fract() == 0.0 && (1.0..=MAX_STEPS_LIMIT as f64).contains(&v) => v as usize,
+        Some(v) => {
+            return Err(Fault::new(
+                "solver.max_steps",
+                format!("must be a whole number in [1, {MAX_STEPS_LIMIT:e}], got {v}"),
+            ))
+        }
+    };
     for (key, v) in [("stiffness", s.damping.stiffness), ("mass", s.damping.mass)] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(Fault::new(
@@ -316,6 +331,7 @@ pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
         atol: s.atol,
         dt_min: s.dt_min,
         dt_max: s.dt_max,
+        max_steps,
         damping: RayleighDamping {
             stiffness: s.damping.stiffness,
             mass: s.damping.mass,
