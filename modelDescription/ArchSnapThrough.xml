@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ArchSnapThrough" guid="{6bcc5bd6-a6a8-1b4a-b2cb-a1f46a291913}" description="Dynamic snap-through of a clamped-hinged circular arch under a rising crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="ArchSnapThrough" guid="{9da20ff9-911b-772b-ab29-7b96621e0cc0}" description="Dynamic snap-through of a clamped-hinged circular arch under a rising crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="ArchSnapThrough" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -241,6 +241,10 @@
     <ScalarVariable name="solver.tolerance" valueReference="44" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on); valid range [0.00000000000001, 1) (bounds excluded)" causality="parameter" variability="tunable">
       <Real unit="1" min="1e-14" max="1" start="0.0001"/>
     </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="solver.max_steps" valueReference="45" description="most internal steps one DoStep may take (a whole number): a communication step needing more is refused at once (fmi2Discard, the state kept)" causality="parameter" variability="fixed">
+      <Real unit="1" min="1" max="1000000000000" start="1000000"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -280,40 +284,40 @@
       <Unknown index="40" dependencies="1 2 3 4 5 6"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="41 42 43 44 45"/>
-      <Unknown index="8" dependencies="41 42 43 44 45"/>
-      <Unknown index="9" dependencies="41 42 43 44 45"/>
-      <Unknown index="10" dependencies="41 42 43 44 45"/>
-      <Unknown index="11" dependencies="41 42 43 44 45"/>
-      <Unknown index="12" dependencies="41 42 43 44 45"/>
-      <Unknown index="13" dependencies="41 42 43 44 45"/>
-      <Unknown index="14" dependencies="41 42 43 44 45"/>
-      <Unknown index="15" dependencies="41 42 43 44 45"/>
-      <Unknown index="16" dependencies="41 42 43 44 45"/>
-      <Unknown index="17" dependencies="41 42 43 44 45"/>
-      <Unknown index="18" dependencies="41 42 43 44 45"/>
-      <Unknown index="19" dependencies="41 42 43 44 45"/>
-      <Unknown index="20" dependencies="41 42 43 44 45"/>
-      <Unknown index="21" dependencies="41 42 43 44 45"/>
-      <Unknown index="22" dependencies="41 42 43 44 45"/>
-      <Unknown index="23" dependencies="41 42 43 44 45"/>
-      <Unknown index="24" dependencies="41 42 43 44 45"/>
-      <Unknown index="25" dependencies="41 42 43 44 45"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 41 42 43 44 45"/>
+      <Unknown index="7" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="8" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="9" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="10" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="11" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="12" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="13" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="14" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="15" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="16" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="17" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="18" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="19" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="20" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="21" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="22" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="23" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="24" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="25" dependencies="41 42 43 44 45 46"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 41 42 43 44 45 46"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

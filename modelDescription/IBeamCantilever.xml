@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IBeamCantilever" guid="{d212bbb7-67aa-9064-d42c-92c615a00d7d}" description="Steel cantilever of IPE 200 section (Gmsh mesh) under a sudden 10 kN tip load" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="IBeamCantilever" guid="{513131d3-59dc-4c74-634c-73838288d043}" description="Steel cantilever of IPE 200 section (Gmsh mesh) under a sudden 10 kN tip load" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="IBeamCantilever" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -217,6 +217,10 @@
     <ScalarVariable name="solver.tolerance" valueReference="38" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on); valid range [0.00000000000001, 1) (bounds excluded)" causality="parameter" variability="tunable">
       <Real unit="1" min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="solver.max_steps" valueReference="39" description="most internal steps one DoStep may take (a whole number): a communication step needing more is refused at once (fmi2Discard, the state kept)" causality="parameter" variability="fixed">
+      <Real unit="1" min="1" max="1000000000000" start="1000000"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -250,34 +254,34 @@
       <Unknown index="34" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="35 36 37 38 39"/>
-      <Unknown index="8" dependencies="35 36 37 38 39"/>
-      <Unknown index="9" dependencies="35 36 37 38 39"/>
-      <Unknown index="10" dependencies="35 36 37 38 39"/>
-      <Unknown index="11" dependencies="35 36 37 38 39"/>
-      <Unknown index="12" dependencies="35 36 37 38 39"/>
-      <Unknown index="13" dependencies="35 36 37 38 39"/>
-      <Unknown index="14" dependencies="35 36 37 38 39"/>
-      <Unknown index="15" dependencies="35 36 37 38 39"/>
-      <Unknown index="16" dependencies="35 36 37 38 39"/>
-      <Unknown index="17" dependencies="35 36 37 38 39"/>
-      <Unknown index="18" dependencies="35 36 37 38 39"/>
-      <Unknown index="19" dependencies="35 36 37 38 39"/>
-      <Unknown index="20" dependencies="35 36 37 38 39"/>
-      <Unknown index="21" dependencies="35 36 37 38 39"/>
-      <Unknown index="22" dependencies="35 36 37 38 39"/>
-      <Unknown index="23" dependencies="35 36 37 38 39"/>
-      <Unknown index="24" dependencies="35 36 37 38 39"/>
-      <Unknown index="25" dependencies="35 36 37 38 39"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 35 36 37 38 39"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 35 36 37 38 39"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 35 36 37 38 39"/>
-      <Unknown index="29" dependencies="35 36 37 38 39"/>
-      <Unknown index="30" dependencies="35 36 37 38 39"/>
-      <Unknown index="31" dependencies="35 36 37 38 39"/>
-      <Unknown index="32" dependencies="35 36 37 38 39"/>
-      <Unknown index="33" dependencies="35 36 37 38 39"/>
-      <Unknown index="34" dependencies="35 36 37 38 39"/>
+      <Unknown index="7" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="8" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="9" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="10" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="11" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="12" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="13" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="14" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="15" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="16" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="17" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="18" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="19" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="20" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="21" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="22" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="23" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="24" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="25" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 35 36 37 38 39 40"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 35 36 37 38 39 40"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 35 36 37 38 39 40"/>
+      <Unknown index="29" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="30" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="31" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="32" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="33" dependencies="35 36 37 38 39 40"/>
+      <Unknown index="34" dependencies="35 36 37 38 39 40"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

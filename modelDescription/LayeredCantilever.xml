@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LayeredCantilever" guid="{ec8e0cb7-ae5e-0d04-cad0-5c7c5c3ee0c9}" description="Four-layer cantilever under a sudden tip load (Wang 2015, example 1)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="LayeredCantilever" guid="{a91b157a-62c7-18f5-be4c-a1cdbce1c532}" description="Four-layer cantilever under a sudden tip load (Wang 2015, example 1)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="LayeredCantilever" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -253,6 +253,10 @@
     <ScalarVariable name="solver.tolerance" valueReference="47" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on); valid range [0.00000000000001, 1) (bounds excluded)" causality="parameter" variability="tunable">
       <Real unit="1" min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="solver.max_steps" valueReference="48" description="most internal steps one DoStep may take (a whole number): a communication step needing more is refused at once (fmi2Discard, the state kept)" causality="parameter" variability="fixed">
+      <Real unit="1" min="1" max="1000000000000" start="1000000"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -292,40 +296,40 @@
       <Unknown index="40" dependencies="1 2 3 4 5 6"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="8" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="9" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="10" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="11" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="12" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="13" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="14" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="15" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="16" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="17" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="18" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="19" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="20" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="21" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="22" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="23" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="24" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="25" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
-      <Unknown index="29" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="30" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="31" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="32" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="33" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="34" dependencies="41 42 43 44 45 46 47 48"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48"/>
+      <Unknown index="7" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="8" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="9" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="10" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="11" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="12" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="13" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="14" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="15" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="16" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="17" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="18" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="19" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="20" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="21" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="22" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="23" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="24" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="25" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="29" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="30" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="31" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="32" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="33" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="34" dependencies="41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 41 42 43 44 45 46 47 48 49"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Rotor" guid="{be49663f-f270-4e5e-8130-ec537925ed7d}" description="Jeffcott rotor: flexible shaft, mid-span disk, driven and free revolute joints on bearings (Wang 2015, example 3)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="Rotor" guid="{7a59a4a4-a0f8-34a0-4d2b-15140ed024e1}" description="Jeffcott rotor: flexible shaft, mid-span disk, driven and free revolute joints on bearings (Wang 2015, example 3)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Rotor" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -369,6 +369,10 @@
     <ScalarVariable name="solver.tolerance" valueReference="76" description="relative tolerance of the solver&apos;s Newton iterations (tunable: used from the next step on); valid range [0.00000000000001, 1) (bounds excluded)" causality="parameter" variability="tunable">
       <Real unit="1" min="1e-14" max="1" start="1e-8"/>
     </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="solver.max_steps" valueReference="77" description="most internal steps one DoStep may take (a whole number): a communication step needing more is refused at once (fmi2Discard, the state kept)" causality="parameter" variability="fixed">
+      <Real unit="1" min="1" max="1000000000000" start="1000000"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -440,72 +444,72 @@
       <Unknown index="72" dependencies="1 2 3 4 5 6"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="73 74 75 76 77"/>
-      <Unknown index="8" dependencies="73 74 75 76 77"/>
-      <Unknown index="9" dependencies="73 74 75 76 77"/>
-      <Unknown index="10" dependencies="73 74 75 76 77"/>
-      <Unknown index="11" dependencies="73 74 75 76 77"/>
-      <Unknown index="12" dependencies="73 74 75 76 77"/>
-      <Unknown index="13" dependencies="73 74 75 76 77"/>
-      <Unknown index="14" dependencies="73 74 75 76 77"/>
-      <Unknown index="15" dependencies="73 74 75 76 77"/>
-      <Unknown index="16" dependencies="73 74 75 76 77"/>
-      <Unknown index="17" dependencies="73 74 75 76 77"/>
-      <Unknown index="18" dependencies="73 74 75 76 77"/>
-      <Unknown index="19" dependencies="73 74 75 76 77"/>
-      <Unknown index="20" dependencies="73 74 75 76 77"/>
-      <Unknown index="21" dependencies="73 74 75 76 77"/>
-      <Unknown index="22" dependencies="73 74 75 76 77"/>
-      <Unknown index="23" dependencies="73 74 75 76 77"/>
-      <Unknown index="24" dependencies="73 74 75 76 77"/>
-      <Unknown index="25" dependencies="73 74 75 76 77"/>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 73 74 75 76 77"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 73 74 75 76 77"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 73 74 75 76 77"/>
-      <Unknown index="29" dependencies="73 74 75 76 77"/>
-      <Unknown index="30" dependencies="73 74 75 76 77"/>
-      <Unknown index="31" dependencies="73 74 75 76 77"/>
-      <Unknown index="32" dependencies="73 74 75 76 77"/>
-      <Unknown index="33" dependencies="73 74 75 76 77"/>
-      <Unknown index="34" dependencies="73 74 75 76 77"/>
-      <Unknown index="35" dependencies="73 74 75 76 77"/>
-      <Unknown index="36" dependencies="73 74 75 76 77"/>
-      <Unknown index="37" dependencies="73 74 75 76 77"/>
-      <Unknown index="38" dependencies="73 74 75 76 77"/>
-      <Unknown index="39" dependencies="73 74 75 76 77"/>
-      <Unknown index="40" dependencies="73 74 75 76 77"/>
-      <Unknown index="41" dependencies="73 74 75 76 77"/>
-      <Unknown index="42" dependencies="73 74 75 76 77"/>
-      <Unknown index="43" dependencies="73 74 75 76 77"/>
-      <Unknown index="44" dependencies="73 74 75 76 77"/>
-      <Unknown index="45" dependencies="73 74 75 76 77"/>
-      <Unknown index="46" dependencies="73 74 75 76 77"/>
-      <Unknown index="47" dependencies="73 74 75 76 77"/>
-      <Unknown index="48" dependencies="1 2 3 4 5 6 73 74 75 76 77"/>
-      <Unknown index="49" dependencies="1 2 3 4 5 6 73 74 75 76 77"/>
-      <Unknown index="50" dependencies="1 2 3 4 5 6 73 74 75 76 77"/>
-      <Unknown index="51" dependencies="73 74 75 76 77"/>
-      <Unknown index="52" dependencies="73 74 75 76 77"/>
-      <Unknown index="53" dependencies="73 74 75 76 77"/>
-      <Unknown index="54" dependencies="73 74 75 76 77"/>
-      <Unknown index="55" dependencies="73 74 75 76 77"/>
-      <Unknown index="56" dependencies="73 74 75 76 77"/>
-      <Unknown index="57" dependencies="73 74 75 76 77"/>
-      <Unknown index="58" dependencies="73 74 75 76 77"/>
-      <Unknown index="59" dependencies="73 74 75 76 77"/>
-      <Unknown index="60" dependencies="73 74 75 76 77"/>
-      <Unknown index="61" dependencies="73 74 75 76 77"/>
-      <Unknown index="62" dependencies="73 74 75 76 77"/>
-      <Unknown index="63" dependencies="73 74 75 76 77"/>
-      <Unknown index="64" dependencies="73 74 75 76 77"/>
-      <Unknown index="65" dependencies="73 74 75 76 77"/>
-      <Unknown index="66" dependencies="73 74 75 76 77"/>
-      <Unknown index="67" dependencies="73 74 75 76 77"/>
-      <Unknown index="68" dependencies="73 74 75 76 77"/>
-      <Unknown index="69" dependencies="73 74 75 76 77"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 73 74 75 76 77"/>
-      <Unknown index="71" dependencies="1 2 3 4 5 6 73 74 75 76 77"/>
-      <Unknown index="72" dependencies="1 2 3 4 5 6 73 74 75 76 77"/>
+      <Unknown index="7" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="8" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="9" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="10" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="11" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="12" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="13" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="14" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="15" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="16" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="17" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="18" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="19" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="20" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="21" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="22" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="23" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="24" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="25" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 73 74 75 76 77 78"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 73 74 75 76 77 78"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 73 74 75 76 77 78"/>
+      <Unknown index="29" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="30" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="31" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="32" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="33" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="34" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="35" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="36" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="37" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="38" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="39" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="40" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="41" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="42" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="43" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="44" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="45" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="46" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="47" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 73 74 75 76 77 78"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 73 74 75 76 77 78"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 73 74 75 76 77 78"/>
+      <Unknown index="51" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="52" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="53" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="54" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="55" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="56" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="57" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="58" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="59" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="60" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="61" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="62" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="63" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="64" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="65" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="66" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="67" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="68" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="69" dependencies="73 74 75 76 77 78"/>
+      <Unknown index="70" dependencies="1 2 3 4 5 6 73 74 75 76 77 78"/>
+      <Unknown index="71" dependencies="1 2 3 4 5 6 73 74 75 76 77 78"/>
+      <Unknown index="72" dependencies="1 2 3 4 5 6 73 74 75 76 77 78"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

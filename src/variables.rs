@@ -490,7 +490,8 @@ pub fn parameters(text: &str, model: &Model) -> Result<Vec<Parameter>, String> {
             },
             start: model.solver.max_steps as f64,
             description: "most internal steps one DoStep may take (a whole number): a \
-                          communication step needing more returns fmi2Error at once"
+                          communication step needing more is refused at once (fmi2Discard, \
+                          the state kept)"
                 .into(),
             unit: DIMENSIONLESS,
             display_unit: None,
