@@ -6,7 +6,7 @@ The load is the model's ramp P(t) = 1000 (0.85 + 0.15 t) on the crown. The jump 
 output interval in which the crown moves by more than a tenth of the radius.
 
 Usage: python scripts/arch_snap.py [--t-end 1.0] [--out docs/arch_snap.png]
-       [--work out/arch_snap]   (takes about 20 s of CPU)
+       [--work out/arch_snap]   (takes about 10 s of CPU)
 """
 import argparse
 import csv
