@@ -642,32 +642,24 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
         match self.opts.mode {
             StepMode::Fixed { h } => {
-                if self.t != self.grid.time(self.grid.index, h) {
-                    self.grid = TimeGrid::at(self.t);
-                }
+                self.rebase_off_grid(h);
                 let result = match self.grid.point_near(t_end, h) {
                     Some(k) => self.grid_steps(h, k),
                     None => self.equal_steps(h, t_end),
                 };
-                if self.t != self.grid.time(self.grid.index, h) {
-                    self.grid = TimeGrid::at(self.t);
-                }
+                self.rebase_off_grid(h);
                 result
             }
             StepMode::Adaptive => match self.opts.communication_grid {
                 Some(period) => {
-                    if self.t != self.grid.time(self.grid.index, period) {
-                        self.grid = TimeGrid::at(self.t);
-                    }
+                    self.rebase_off_grid(period);
                     let result = match self.grid.point_near(t_end, period) {
                         Some(k) => self
                             .adaptive_to(self.grid.time(k, period))
                             .map(|()| self.grid.index = k),
                         None => self.adaptive_to(t_end),
                     };
-                    if self.t != self.grid.time(self.grid.index, period) {
-                        self.grid = TimeGrid::at(self.t);
-                    }
+                    self.rebase_off_grid(period);
                     result
                 }
                 None => self.adaptive_to(t_end),
@@ -675,17 +667,31 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
     }
 
+    /// Re-bases the time grid of step `period` at the current time if that is off the grid.
+    fn rebase_off_grid(&mut self, period: f64) {
+        if self.t != self.grid.time(self.grid.index, period) {
+            self.grid = TimeGrid::at(self.t);
+        }
+    }
+
+    /// `Err(TooManySteps)` when `steps` (planned steps or attempts of one call) exceed
+    /// [`Options::max_steps`].
+    fn within_step_limit(&self, steps: f64) -> Result<(), Error> {
+        if steps > self.opts.max_steps as f64 {
+            return Err(Error::TooManySteps {
+                t: self.t,
+                steps,
+                limit: self.opts.max_steps,
+            });
+        }
+        Ok(())
+    }
+
     /// Steps of exactly `dt` from the current grid point to grid point `k`, each to
     /// `t₀ + (j + 1)·dt`.
     fn grid_steps(&mut self, dt: f64, k: u64) -> Result<(), Error> {
         let count = k - self.grid.index;
-        if count > self.opts.max_steps as u64 {
-            return Err(Error::TooManySteps {
-                t: self.t,
-                steps: count as f64,
-                limit: self.opts.max_steps,
-            });
-        }
+        self.within_step_limit(count as f64)?;
         while self.grid.index < k {
             let target = self.grid.time(self.grid.index + 1, dt);
             self.fixed_step(dt, target)?;
@@ -700,13 +706,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         let t_start = self.t;
         let span = t_end - t_start;
         let count = ((span / dt) - 1e-9).ceil().max(1.0);
-        if count > self.opts.max_steps as f64 {
-            return Err(Error::TooManySteps {
-                t: self.t,
-                steps: count,
-                limit: self.opts.max_steps,
-            });
-        }
+        self.within_step_limit(count)?;
         let hh = span / count;
         let count = count as usize;
         for i in 0..count {
@@ -758,13 +758,7 @@ impl<S: ImplicitSystem> Integrator<S> {
                 (hh, self.t + hh)
             };
             attempts += 1;
-            if attempts > self.opts.max_steps {
-                return Err(Error::TooManySteps {
-                    t: self.t,
-                    steps: attempts as f64,
-                    limit: self.opts.max_steps,
-                });
-            }
+            self.within_step_limit(attempts as f64)?;
             match self.newton(h_try) {
                 Ok(conv) => {
                     self.accept_step(h_try, t_to, &conv);

@@ -13,13 +13,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         let mut attempts = 0usize;
         while self.t < t_end {
             attempts += 1;
-            if attempts > self.opts.max_steps {
-                return Err(Error::TooManySteps {
-                    t: self.t,
-                    steps: attempts as f64,
-                    limit: self.opts.max_steps,
-                });
-            }
+            self.within_step_limit(attempts as f64)?;
             let h_plan = self.hist.h.min(self.opts.h_max);
             let (h, t_to) = self.distribute(h_plan, t_end);
             let outcome = match self.newton(h) {
