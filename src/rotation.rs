@@ -24,6 +24,10 @@
 use nalgebra::{Matrix3, RealField, Vector3};
 use std::f64::consts::{PI, TAU};
 
+mod exponential;
+
+pub use exponential::{angular_rates, tangent};
+
 /// Below this norm, `atan(x)/x` and `tan(x)/x` use their Taylor series (truncation ≈ 1e-34).
 const SERIES_LIMIT: f64 = 1e-8;
 

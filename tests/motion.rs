@@ -383,12 +383,16 @@ fn motion_support_errors_are_located() {
         assert!(e.message.contains(message), "{e}");
         assert!(e.line.is_some(), "{e}");
     }
-    // a dynamic analysis is refused at the support's motion key
+    // in a dynamic analysis the support also takes its rates and accelerations
     let dynamic = base.replace("analysis = \"static\"", "analysis = \"dynamic\"\ndt = 1e-3");
     let model = parse(&dynamic).unwrap();
-    let e = Simulation::from_model(&model).err().expect("refused");
-    assert_eq!(e.key, "support[2].motion", "{e}");
-    assert!(e.message.contains("static analyses only"), "{e}");
+    let sim = Simulation::from_model(&model).unwrap();
+    let motion: Vec<String> = sim
+        .input_names()
+        .into_iter()
+        .filter(|n| n.starts_with("tip."))
+        .collect();
+    assert_eq!(motion, ["tip.u[3]", "tip.v[3]", "tip.a[3]"]);
 }
 
 /// The modelDescription.xml of a motion-driven model: the prescribed displacement is an input

@@ -7,7 +7,9 @@
 
 use super::element::{BeamElement, NodalState, SectionState};
 use super::geometry::BeamGeometry;
-use super::parts::{DrivePart, MotionPart, NodeConstraint, PointLoad, RigidBodyPart};
+use super::parts::{
+    DrivePart, MotionPart, NodeConstraint, PointLoad, PrescribedMotion, RigidBodyPart,
+};
 use super::spring::{EndState, SpringPart};
 use crate::rotation::{compose, from_rotation_vector, rotation_matrix, skew};
 use faer::sparse::{SparseColMat, Triplet};
@@ -154,12 +156,11 @@ impl BeamModel {
         &self.motions
     }
 
-    /// Sets the prescribed displacement and rotation vector of motion `k` and imposes them
-    /// on the state (the free dofs keep their values).
-    pub fn set_motion(&mut self, k: usize, displacement: Vector3<f64>, rotation: Vector3<f64>) {
+    /// Sets the prescribed motion of motion support `k` and imposes it on the state at the
+    /// model's time (the free dofs keep their values).
+    pub fn set_motion(&mut self, k: usize, value: PrescribedMotion) {
         if let Some(m) = self.motions.get_mut(k) {
-            m.displacement = displacement;
-            m.rotation = rotation;
+            m.value = value;
         }
         self.apply_drives();
     }
@@ -172,13 +173,14 @@ impl BeamModel {
         }
         for m in &self.motions {
             let x0 = self.geometry.nodes[m.node];
+            let [u, ..] = m.value.translation(self.time);
             for a in 0..3 {
                 if m.held[a] {
-                    self.state.x[m.node][a] = x0[a] + m.displacement[a];
+                    self.state.x[m.node][a] = x0[a] + u[a];
                 }
             }
             if m.held[3] {
-                self.state.c[m.node] = from_rotation_vector(&m.rotation);
+                self.state.c[m.node] = m.value.rotation(self.time)[0];
             }
         }
     }

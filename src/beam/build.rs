@@ -189,8 +189,7 @@ pub fn build(model: &Model) -> Result<Beam, ModelError> {
                     MotionPart {
                         node,
                         held: c.held,
-                        displacement: Vector3::zeros(),
-                        rotation: Vector3::zeros(),
+                        value: Default::default(),
                     },
                 ));
             }

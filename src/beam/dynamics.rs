@@ -10,7 +10,9 @@
 //! After every accepted step the increments are folded into the rotations, R_n+1 = R(Δc) R_n,
 //! and Δc restarts from 0 (with Δċ = ω, as H(0) = I): rotations of any size, no singularity.
 //! Driven nodes have no rotation dofs: their R(t), ω(t), α(t) are prescribed
-//! ([`DrivePart`](super::parts::DrivePart)) and enter the inertial and spring forces.
+//! ([`DrivePart`](super::parts::DrivePart)) and enter the inertial and spring forces; so do
+//! the held components of motion-driven supports, x(t), ẋ, ẍ and R(t), ω, α
+//! ([`PrescribedMotion`](super::parts::PrescribedMotion)).
 
 use super::assembly::{BeamModel, HELD};
 use super::element::{Damping, NodalRates, NodalState, MAX_NODES};
@@ -328,6 +330,18 @@ impl BeamDynamics {
         for dr in &model.drives {
             d.omega[dr.node] = dr.angular_velocity(t);
             d.alpha[dr.node] = dr.angular_acceleration(t);
+        }
+        for m in &model.motions {
+            let [_, v, a] = m.value.translation(t);
+            for k in (0..3).filter(|&k| m.held[k]) {
+                d.v[m.node][k] = v[k];
+                d.acc[m.node][k] = a[k] - gravity[k];
+            }
+            if m.held[3] {
+                let [_, w, alpha] = m.value.rotation(t);
+                d.omega[m.node] = w;
+                d.alpha[m.node] = alpha;
+            }
         }
     }
 
@@ -756,8 +770,8 @@ impl ImplicitSystem for BeamDynamics {
 }
 
 impl BeamDynamics {
-    /// Velocities (ẋ, ω) of every node from y (global components; driven nodes: ω at the
-    /// model's time).
+    /// Velocities (ẋ, ω) of every node from y (global components; driven nodes and the held
+    /// components of motion-driven supports: prescribed, at the model's time).
     pub fn velocities(&self, y: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
         let n = self.n();
         let t = self.model.time();
@@ -781,13 +795,23 @@ impl BeamDynamics {
         for dr in &self.model.drives {
             out[dr.node].1 = dr.angular_velocity(t);
         }
+        for m in &self.model.motions {
+            let [_, v, _] = m.value.translation(t);
+            for k in (0..3).filter(|&k| m.held[k]) {
+                out[m.node].0[k] = v[k];
+            }
+            if m.held[3] {
+                out[m.node].1 = m.value.rotation(t)[1];
+            }
+        }
         out
     }
 
-    /// Translational accelerations ẍ of every node from ẏ (global components).
+    /// Translational accelerations ẍ of every node from ẏ (global components; the held
+    /// components of motion-driven supports: prescribed, at the model's time).
     pub fn accelerations(&self, ydot: &[f64]) -> Vec<Vector3<f64>> {
         let n = self.n();
-        (0..self.x0.len())
+        let mut out: Vec<_> = (0..self.x0.len())
             .map(|node| {
                 let mut a = Vector3::zeros();
                 for k in 0..3 {
@@ -798,7 +822,14 @@ impl BeamDynamics {
                 }
                 a
             })
-            .collect()
+            .collect();
+        for m in &self.model.motions {
+            let [_, _, a] = m.value.translation(self.model.time());
+            for k in (0..3).filter(|&k| m.held[k]) {
+                out[m.node][k] = a[k];
+            }
+        }
+        out
     }
 
     /// Node-wise dynamic forces M a + gyroscopic + damping + f_int − f_ext (eq. 37–38, global

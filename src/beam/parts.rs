@@ -146,19 +146,69 @@ impl DrivePart {
 }
 
 /// A motion-driven support's node: the held inertial components of its displacement are
-/// x = X0 + u, and with its rotation held (all three components) R = exp(θ̃) (WM parameters
-/// [`crate::rotation::from_rotation_vector`]); the free components evolve as unknowns. The
-/// values are set from the FMU inputs and imposed whenever the state or the time is set.
+/// x = X0 + u(t), and with its rotation held (all three components) R(t); the free components
+/// evolve as unknowns. The values ([`PrescribedMotion`]) are set from the FMU inputs and
+/// imposed whenever the state or the time is set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MotionPart {
     /// Global node.
     pub node: usize,
     /// The driven components [u1, u2, u3, θ1, θ2, θ3] (the rotations all or none).
     pub held: [bool; 6],
-    /// Prescribed displacement u (m; only the held components act).
+    /// The prescribed motion (only the held components act).
+    pub value: PrescribedMotion,
+}
+
+/// A prescribed motion over a communication step from its start `start` = t_k: the
+/// displacement is the quadratic u(t) = u_k + v_k τ + a_k τ²/2, τ = t − t_k, and the rotation
+/// R(t) = exp(φ̃(τ)) exp(θ̃_k) with the spatial rotation vector φ(τ) = ω_k τ + α_k τ²/2, whose
+/// angular velocity and acceleration are those of [`crate::rotation::angular_rates`]
+/// (ω(t_k) = ω_k, α(t_k) = α_k; about a fixed axis exactly ω_k + α_k τ and α_k). In statics
+/// the rates are zero and the motion is (u_k, θ_k).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PrescribedMotion {
+    /// u_k (m).
     pub displacement: Vector3<f64>,
-    /// Prescribed rotation vector θ (rad; acts when the rotation is held).
+    /// v_k (m/s).
+    pub velocity: Vector3<f64>,
+    /// a_k (m/s²).
+    pub acceleration: Vector3<f64>,
+    /// θ_k, the rotation vector at t_k (rad).
     pub rotation: Vector3<f64>,
+    /// ω_k, spatial (rad/s).
+    pub angular_velocity: Vector3<f64>,
+    /// α_k (rad/s²).
+    pub angular_acceleration: Vector3<f64>,
+    /// t_k (s).
+    pub start: f64,
+}
+
+impl PrescribedMotion {
+    /// (u, u̇, ü) at time t.
+    pub fn translation(&self, t: f64) -> [Vector3<f64>; 3] {
+        let tau = t - self.start;
+        let a = self.acceleration;
+        let v = self.velocity + a * tau;
+        [self.displacement + (self.velocity + v) * (0.5 * tau), v, a]
+    }
+
+    /// The rotation R(t) (WM parameters) with its spatial ω and α at time t.
+    pub fn rotation(&self, t: f64) -> [Vector3<f64>; 3] {
+        use crate::rotation::{angular_rates, compose, from_rotation_vector};
+        let tau = t - self.start;
+        let alpha = self.angular_acceleration;
+        let rate = self.angular_velocity + alpha * tau;
+        let phi = (self.angular_velocity + rate) * (0.5 * tau);
+        let (w, a) = angular_rates(&phi, &rate, &alpha);
+        let start = from_rotation_vector(&self.rotation);
+        // (statics, and every step's start: R(t_k) exactly)
+        let c = if phi == Vector3::zeros() {
+            start
+        } else {
+            compose(&from_rotation_vector(&phi), &start)
+        };
+        [c, w, a]
+    }
 }
 
 /// A force and moment shared by nodes with weights: a point load at a station with the

@@ -30,6 +30,7 @@ use crate::beam::element::Damping;
 use crate::beam::equilibrium::{evaluation, newton};
 use crate::beam::initial::{initial_velocities, massless_dof, static_equilibrium};
 use crate::beam::output::OutputTracker;
+use crate::beam::parts::PrescribedMotion;
 use crate::model::{Analysis, ErrorNorm, Integrator as Scheme, Model, ModelError, RevoluteDrive};
 use crate::radau::ImplicitSystem;
 use crate::radau::{Counters, Integrator, Options, Snapshot, Stages, StepMode};
@@ -133,25 +134,31 @@ impl Simulation {
                 inputs.push(start);
             }
         }
-        let driven = model
-            .supports
-            .iter()
-            .enumerate()
-            .filter_map(|(i, s)| s.motion.as_ref().map(|m| (i, m)));
-        for ((i, start), (name, part)) in driven.zip(&beam.motions) {
-            if model.solver.analysis == Analysis::Dynamic {
-                return Err(model.error(
-                    &format!("support[{}].motion", i + 1),
-                    "motion-driven supports are available in static analyses only \
-                     (`[solver] analysis = \"static\"`)",
-                ));
-            }
-            let values = start.displacement.iter().chain(&start.rotation);
-            for (a, (v, held)) in values.zip(part.held).enumerate() {
-                if held {
-                    let quantity = if a < 3 { "u" } else { "theta" };
-                    input_names.push(format!("{name}.{quantity}[{}]", a % 3 + 1));
-                    inputs.push(*v);
+        let driven = model.supports.iter().filter_map(|s| s.motion.as_ref());
+        let dynamic = model.solver.analysis == Analysis::Dynamic;
+        for (start, (name, part)) in driven.zip(&beam.motions) {
+            let starts = [
+                start
+                    .displacement
+                    .iter()
+                    .chain(&start.rotation)
+                    .copied()
+                    .collect(),
+                vec![0.0; 6],
+                vec![0.0; 6],
+            ];
+            for (group, values) in
+                MOTION_INPUTS
+                    .iter()
+                    .zip(starts)
+                    .take(if dynamic { 3 } else { 1 })
+            {
+                for (a, (v, held)) in values.iter().zip(part.held).enumerate() {
+                    if held {
+                        let quantity = if a < 3 { group.0 } else { group.1 };
+                        input_names.push(format!("{name}.{quantity}[{}]", a % 3 + 1));
+                        inputs.push(*v);
+                    }
                 }
             }
         }
@@ -159,11 +166,12 @@ impl Simulation {
             loads: beam.loads.iter().map(|(_, i)| *i).collect(),
             torques: beam.torques.iter().map(|(_, i, a)| (*i, *a)).collect(),
             motions: beam.motions.iter().map(|(_, m)| m.held).collect(),
+            rates: dynamic,
         };
         let analysis = model.solver.analysis;
         let dt = model.solver.dt.unwrap_or(f64::INFINITY);
         if analysis == Analysis::Dynamic {
-            ports.apply(&mut beam.model, &inputs);
+            ports.apply_at(&mut beam.model, &inputs, 0.0);
             start_dynamics(model, &mut beam)?;
         }
         let mut tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone())
@@ -314,8 +322,9 @@ impl Simulation {
         let Engine::Dynamic(integ) = &mut self.engine else {
             return Err(SimulationError("not a dynamic simulation".into()));
         };
+        let start = integ.t();
         self.ports
-            .apply(integ.system_mut().model_mut(), &self.state.inputs);
+            .apply_at(integ.system_mut().model_mut(), &self.state.inputs, start);
         let t_end = self.state.time + h;
         if h > 0.0 {
             let tracker = &mut self.state.tracker;
@@ -361,13 +370,15 @@ impl Simulation {
     /// at the current state, so a load change at a communication point changes them at once)
     /// and the reactions `<support>.F[i]`, `.M[i]` (inertial forces of those accelerations,
     /// and a load at the support itself); the state outputs (u, theta, q, x, v, omega,
-    /// strains) are functions of y only.
+    /// strains) are functions of y only — unless the model has motion-driven supports,
+    /// whose inputs move their nodes and so every output near them: then all of them.
     pub fn feedthrough(&self) -> Vec<bool> {
-        let names = self.output_names();
-        match self.analysis {
-            Analysis::Static => vec![true; names.len()],
-            Analysis::Dynamic => names.iter().map(|n| has_feedthrough(n)).collect(),
-        }
+        self.output_names().iter().map(|n| self.feeds(n)).collect()
+    }
+
+    /// Whether output `name` depends directly on the inputs ([`Simulation::feedthrough`]).
+    fn feeds(&self, name: &str) -> bool {
+        self.analysis == Analysis::Static || !self.ports.motions.is_empty() || has_feedthrough(name)
     }
 
     /// The consistent ẏ at the integrator's current (t, y) under the current inputs:
@@ -382,7 +393,8 @@ impl Simulation {
         let y = integ.y().to_vec();
         let n = y.len();
         let system = integ.system_mut();
-        self.ports.apply(system.model_mut(), &self.state.inputs);
+        self.ports
+            .apply_at(system.model_mut(), &self.state.inputs, t);
         let zero = vec![0.0; n];
         let mut g0 = vec![0.0; n];
         system
@@ -447,15 +459,16 @@ impl Simulation {
         };
         let t = integ.t();
         let system = integ.system_mut();
-        self.ports.apply(system.model_mut(), inputs);
+        self.ports.apply_at(system.model_mut(), inputs, t);
         // a copy of the tracker: the rotation unwrapping must not advance
         let mut tracker = self.state.tracker.clone();
         let all = dynamic_outputs(system, &mut tracker, t, y, ydot);
-        self.ports.apply(system.model_mut(), &self.state.inputs);
+        self.ports
+            .apply_at(system.model_mut(), &self.state.inputs, t);
         names
             .iter()
             .enumerate()
-            .filter(|(_, n)| has_feedthrough(n))
+            .filter(|(_, n)| self.feeds(n))
             .filter_map(|(k, _)| all.get(k).map(|&v| (k, v)))
             .collect()
     }
@@ -477,7 +490,12 @@ impl Simulation {
     /// exact to round-off. At fixed y the feedthrough outputs are affine in (ẏ, u) (the
     /// accelerations linear in ẍ, the reactions' inertial forces linear in the accelerations,
     /// their external part linear in the loads), so the central difference along
-    /// (∂ẏ/∂u_j, e_j) is their exact derivative to round-off as well.
+    /// (∂ẏ/∂u_j, e_j) is their exact derivative to round-off as well. The inputs of a
+    /// motion-driven support move its node at fixed free dofs: the derivatives are the
+    /// instantaneous stiffness (u, θ), damping and gyroscopic (v, ω) and mass (a, α) seen
+    /// by the master; g is not affine in u, θ, ω, so their central differences take the
+    /// step d = 1e-6 max(1, |u_j|) (truncation O(d²), round-off O(ε/d): about 1e-10
+    /// relative).
     fn feedthrough_jacobian(&mut self) -> Result<DMatrix<f64>, SimulationError> {
         let (ni, no) = (self.state.inputs.len(), self.state.outputs.len());
         let mut j = DMatrix::zeros(no, ni);
@@ -487,7 +505,13 @@ impl Simulation {
         let scale = u0.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1.0);
         let d = 1e-3 * scale;
         let zero = vec![0.0; n];
+        let first_motion = self.ports.first_motion();
         for c in 0..ni {
+            let d = if c >= first_motion {
+                1e-6 * u0[c].abs().max(1.0)
+            } else {
+                d
+            };
             let mut g = [vec![0.0; n], vec![0.0; n]];
             for (s, gs) in [d, -d].into_iter().zip(g.iter_mut()) {
                 let mut u = u0.clone();
@@ -496,9 +520,9 @@ impl Simulation {
                     return Ok(j);
                 };
                 let system = integ.system_mut();
-                self.ports.apply(system.model_mut(), &u);
+                self.ports.apply_at(system.model_mut(), &u, rates.t);
                 let r = system.residual(rates.t, &rates.y, &zero, gs);
-                self.ports.apply(system.model_mut(), &u0);
+                self.ports.apply_at(system.model_mut(), &u0, rates.t);
                 r.map_err(|e| SimulationError(format!("residual at the current state: {e}")))?;
             }
             let dg = DVector::from_iterator(n, (0..n).map(|i| (g[0][i] - g[1][i]) / (2.0 * d)));
@@ -712,7 +736,9 @@ struct ConsistentRates {
 /// Where the inputs go: 6 per load (force, moment; file order, distributed loads after
 /// the point loads), then one per torque-driven revolute (its point load's moment is the
 /// torque times the axis), then per motion-driven support one per driven component
-/// (`u[i]` of the held displacements, then `theta[1..3]` if the rotation is held).
+/// (`u[i]` of the held displacements, then `theta[1..3]` if the rotation is held), in
+/// dynamics followed by as many rates (`v[i]`, `omega[1..3]`) and as many accelerations
+/// (`a[i]`, `alpha[1..3]`).
 #[derive(Clone, Debug)]
 struct Ports {
     /// Point-load index of each load.
@@ -721,11 +747,27 @@ struct Ports {
     torques: Vec<(usize, Vector3<f64>)>,
     /// The driven components of each motion-driven support (the model's motion order).
     motions: Vec<[bool; 6]>,
+    /// Whether the motions have rate and acceleration inputs (dynamics).
+    rates: bool,
 }
 
+/// The quantities of a motion-driven support's inputs: (displacement, rotation) for the
+/// value, its rate and its second rate.
+pub(crate) const MOTION_INPUTS: [(&str, &str); 3] =
+    [("u", "theta"), ("v", "omega"), ("a", "alpha")];
+
 impl Ports {
-    /// Sets the model's load values and prescribed motions from an input vector.
+    /// Sets the model's load values and prescribed motions from an input vector, the
+    /// motions starting at the model's time (statics).
     fn apply(&self, model: &mut BeamModel, values: &[f64]) {
+        let t = model.time();
+        self.apply_at(model, values, t);
+    }
+
+    /// Sets the model's load values from an input vector, and its prescribed motions as
+    /// starting at time `start` with the input values (see
+    /// [`crate::beam::parts::PrescribedMotion`]).
+    fn apply_at(&self, model: &mut BeamModel, values: &[f64], start: f64) {
         let point = model.loads_mut();
         for (k, index) in self.loads.iter().enumerate() {
             let v = &values[6 * k..6 * k + 6];
@@ -737,16 +779,28 @@ impl Ports {
             point[*index].moment = axis * values[first + k];
         }
         let mut next = self.first_motion();
+        let groups = if self.rates { 3 } else { 1 };
         for (k, held) in self.motions.iter().enumerate() {
-            let mut v = [0.0; 6];
-            for (x, _) in v.iter_mut().zip(held).filter(|(_, &h)| h) {
-                *x = values[next];
-                next += 1;
+            let mut v = [[0.0; 6]; 3];
+            for group in v.iter_mut().take(groups) {
+                for (x, _) in group.iter_mut().zip(held).filter(|(_, &h)| h) {
+                    *x = values[next];
+                    next += 1;
+                }
             }
+            let three =
+                |g: usize, from: usize| Vector3::new(v[g][from], v[g][from + 1], v[g][from + 2]);
             model.set_motion(
                 k,
-                Vector3::new(v[0], v[1], v[2]),
-                Vector3::new(v[3], v[4], v[5]),
+                PrescribedMotion {
+                    displacement: three(0, 0),
+                    rotation: three(0, 3),
+                    velocity: three(1, 0),
+                    angular_velocity: three(1, 3),
+                    acceleration: three(2, 0),
+                    angular_acceleration: three(2, 3),
+                    start,
+                },
             );
         }
     }
@@ -757,15 +811,18 @@ impl Ports {
     }
 
     /// The motion (index in the model) and component (0..3 displacement, 3..6 rotation)
-    /// that input `i` drives, if it is a motion input.
+    /// whose value (not rate) input `i` drives, if any.
     fn motion_input(&self, i: usize) -> Option<(usize, usize)> {
         let mut next = self.first_motion();
+        let groups = if self.rates { 3 } else { 1 };
         for (k, held) in self.motions.iter().enumerate() {
-            for (a, _) in held.iter().enumerate().filter(|(_, &h)| h) {
-                if next == i {
-                    return Some((k, a));
+            for group in 0..groups {
+                for (a, _) in held.iter().enumerate().filter(|(_, &h)| h) {
+                    if next == i {
+                        return (group == 0).then_some((k, a));
+                    }
+                    next += 1;
                 }
-                next += 1;
             }
         }
         None

@@ -143,7 +143,10 @@ fn motion_response(
         // T(θ) e_j: the inverse of T⁻¹, whose columns are the increments of θ per unit
         // spatial increment
         let t_inv = nalgebra::Matrix3::from_fn(|r, col| {
-            crate::rotation::rotation_vector_increment(&part.rotation, &Vector3::ith(col, 1.0))[r]
+            crate::rotation::rotation_vector_increment(
+                &part.value.rotation,
+                &Vector3::ith(col, 1.0),
+            )[r]
         });
         let t = t_inv.try_inverse().ok_or_else(|| {
             crate::statics::Failure::SingularTangent(

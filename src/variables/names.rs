@@ -119,6 +119,36 @@ pub fn describe_input(name: &str, follower: bool) -> (String, Option<&'static st
             ),
             Some("rad"),
         ),
+        "v" | "a" => (
+            format!(
+                "{object}: prescribed {} of the support's node along i{} (inertial), at the \
+                 start of each step",
+                if quantity == "v" {
+                    "velocity"
+                } else {
+                    "acceleration"
+                },
+                index.unwrap_or(0)
+            ),
+            Some(if quantity == "v" { "m/s" } else { "m/s2" }),
+        ),
+        "omega" | "alpha" => (
+            format!(
+                "{object}: prescribed angular {} of the support's section frame, i{} \
+                 component (inertial), at the start of each step",
+                if quantity == "omega" {
+                    "velocity"
+                } else {
+                    "acceleration"
+                },
+                index.unwrap_or(0)
+            ),
+            Some(if quantity == "omega" {
+                "rad/s"
+            } else {
+                "rad/s2"
+            }),
+        ),
         _ => (format!("input {name}"), None),
     }
 }
