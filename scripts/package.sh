@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the command-line tool and the FMU library, and packages every shipped model
 # (fmu/<Name>/model.toml) as out/fmu/<Name>.fmu, and the FMU tests' model as
-# out/test-fmu/StaticCantilever.fmu.
+# out/test-fmu/StaticCantilever.fmu and out/test-fmu/SlewingBeam.fmu.
 # The FMU library is built without the tool's feature `cli` (exporter, pictures and their
 # crates) in its own target directory, and packaged stripped (objcopy --strip-unneeded: the
 # debug information and the local symbols; the exported fmi2 symbols stay), the debug part
@@ -36,3 +36,4 @@ for model in fmu/*/model.toml; do
   fi
 done
 "$target/release/beamfmu" export tests/models/fmu_static.toml -o out/test-fmu/StaticCantilever.fmu --binary "$lib"
+"$target/release/beamfmu" export tests/models/slewing_beam.toml -o out/test-fmu/SlewingBeam.fmu --binary "$lib"

@@ -62,6 +62,16 @@ pub const UNITS: &[Unit] = &[
         display: &[],
     },
     Unit {
+        name: "rad/s2",
+        base: &[("rad", 1), ("s", -2)],
+        display: &[],
+    },
+    Unit {
+        name: "J",
+        base: &[("kg", 1), ("m", 2), ("s", -2)],
+        display: &[],
+    },
+    Unit {
         name: "N",
         base: &[("kg", 1), ("m", 1), ("s", -2)],
         display: &[DisplayUnit {

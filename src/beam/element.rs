@@ -779,6 +779,20 @@ impl BeamElement {
         out
     }
 
+    /// The strain energy ½ ∫ εᵀ C* ε ds at the stiffness Gauss points (eq. 30's energy, of
+    /// which the internal forces are the derivative along the nodal increments).
+    pub fn strain_energy(&self, s: NodalState<'_>) -> f64 {
+        let ip = self.interpolation(s.c);
+        self.gauss
+            .iter()
+            .zip(&self.eps0)
+            .map(|(gp, eps0)| {
+                let st = self.state_at(s.x, &ip, &gp.n, &gp.dn, eps0);
+                0.5 * gp.weight * st.strain.dot(&st.loads)
+            })
+            .sum()
+    }
+
     /// The undeformed section frame Λ0(ξ) (the interpolated reference frames).
     pub fn reference_frame_at(&self, xi: f64) -> Matrix3<f64> {
         let zero = vec![Vector3::zeros(); self.x0.len()];

@@ -5,6 +5,7 @@ pub mod assembly;
 pub mod build;
 pub mod dynamics;
 pub mod element;
+mod energy;
 pub mod equilibrium;
 pub mod geometry;
 pub mod initial;

@@ -132,6 +132,14 @@ pub fn strain_names(name: &str) -> Vec<String> {
         .collect()
 }
 
+/// The energy output names of `[energy] name`.
+pub fn energy_names(name: &str) -> Vec<String> {
+    ["kinetic_energy", "strain_energy"]
+        .iter()
+        .map(|q| format!("{name}.{q}"))
+        .collect()
+}
+
 /// Tracks the outputs along a path (load or time), keeping the rotation vectors continuous.
 #[derive(Clone, Debug)]
 pub struct OutputTracker {
@@ -139,6 +147,8 @@ pub struct OutputTracker {
     sensors: Vec<(String, SensorPlace)>,
     strain_points: Vec<StrainProbe>,
     reactions: Vec<(String, NodeConstraint)>,
+    /// The prefix of the energy outputs, if any.
+    energy: Option<String>,
     unwrap: Vec<RotationVectorUnwrapper>,
 }
 
@@ -154,8 +164,16 @@ impl OutputTracker {
             sensors,
             strain_points,
             reactions: Vec::new(),
+            energy: None,
             unwrap,
         }
+    }
+
+    /// The same, with the energy outputs `<name>.kinetic_energy`, `<name>.strain_energy`
+    /// (last), when `name` is given.
+    pub fn with_energy(mut self, name: Option<String>) -> Self {
+        self.energy = name;
+        self
     }
 
     /// The same, with the reaction outputs of these named supports (after the strains).
@@ -198,6 +216,9 @@ impl OutputTracker {
         }
         for (r, _) in &self.reactions {
             names.extend(reaction_names(r));
+        }
+        if let Some(e) = &self.energy {
+            names.extend(energy_names(e));
         }
         names
     }
@@ -269,6 +290,14 @@ impl OutputTracker {
         for (_, support) in &self.reactions {
             out.extend(reaction(support, &forces[support.node]));
         }
+        if self.energy.is_some() {
+            let kinetic = rates.map_or(0.0, |r| {
+                let v: Vec<_> = r.iter().map(|&(v, w, _)| (v, w)).collect();
+                model.kinetic_energy(&v)
+            });
+            out.push(kinetic);
+            out.push(model.strain_energy());
+        }
         out
     }
 
@@ -325,6 +354,11 @@ impl OutputTracker {
         }
         for (_, support) in &self.reactions {
             out.extend(reaction(support, &dforces[support.node]));
+        }
+        if self.energy.is_some() {
+            // at rest in statics
+            out.push(0.0);
+            out.push(model.strain_energy_derivative(dn));
         }
         out
     }

@@ -143,6 +143,17 @@ impl SpringPart {
         ]
     }
 
+    /// The elastic energy ½ eᵀ K e, e = [Λ_aᵀ (x_b − x_a) − frameᵀ offset; frameᵀ ψ],
+    /// ψ the rotation vector of R_aᵀ R_b: the potential of the elastic part of
+    /// [`SpringPart::forces`] (the damping part does no conservative work).
+    pub fn energy(&self, a: &EndState<f64>, b: &EndState<f64>) -> f64 {
+        let lam_a = rotation_matrix(&a.c) * self.frame;
+        let e_t = lam_a.transpose() * (b.x - a.x) - self.frame.transpose() * self.offset;
+        let psi = self.frame.transpose() * rotation_vector(&relative(&a.c, &b.c));
+        let e = Vector6::new(e_t[0], e_t[1], e_t[2], psi[0], psi[1], psi[2]);
+        0.5 * e.dot(&(self.stiffness * e))
+    }
+
     /// End forces [f_a, m_a, f_b, m_b].
     pub fn forces(&self, a: &EndState<f64>, b: &EndState<f64>) -> [f64; 12] {
         self.forces_generic(a, b)
@@ -226,15 +237,6 @@ mod tests {
         )
     }
 
-    /// ½ eᵀ K e at the ends' positions and rotations.
-    fn energy(s: &SpringPart, a: &EndState<f64>, b: &EndState<f64>) -> f64 {
-        let lam_a = rotation_matrix(&a.c) * s.frame;
-        let e_t = lam_a.transpose() * (b.x - a.x) - s.frame.transpose() * s.offset;
-        let psi = s.frame.transpose() * rotation_vector(&relative(&a.c, &b.c));
-        let e = Vector6::new(e_t[0], e_t[1], e_t[2], psi[0], psi[1], psi[2]);
-        0.5 * e.dot(&(s.stiffness * e))
-    }
-
     /// The ends moved by h in dof `col` (0..12: x_a, θ_a, x_b, θ_b).
     fn moved(a: &EndState<f64>, b: &EndState<f64>, col: usize, h: f64) -> [EndState<f64>; 2] {
         let mut e = [*a, *b];
@@ -261,7 +263,7 @@ mod tests {
         for col in 0..12 {
             let [ap, bp] = moved(&a, &b, col, h);
             let [am, bm] = moved(&a, &b, col, -h);
-            let de = (energy(&s, &ap, &bp) - energy(&s, &am, &bm)) / (2.0 * h);
+            let de = (s.energy(&ap, &bp) - s.energy(&am, &bm)) / (2.0 * h);
             assert!(
                 (de - f[col]).abs() < 1e-7 * (1.0 + f[col].abs()),
                 "col {col}"

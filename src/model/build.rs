@@ -55,6 +55,7 @@ pub(crate) fn build(file: &ModelFile, base_dir: &Path, locator: Locator) -> Chec
         revolutes: parts.revolutes,
         sensors: parts.sensors,
         strain_points: parts.strain_points,
+        energy: file.energy.as_ref().map(|e| e.name.clone()),
         solver,
         initial: super::joints::initial(file.initial.as_ref())?,
         locator,

@@ -121,6 +121,8 @@ pub struct Model {
     pub sensors: Vec<Sensor>,
     /// The `[[strain_point]]`s.
     pub strain_points: Vec<StrainPoint>,
+    /// `[energy] name`: the prefix of the energy outputs, if any.
+    pub energy: Option<String>,
     /// `[solver]`, with defaults.
     pub solver: Solver,
     /// `[initial]`, with defaults (at rest).

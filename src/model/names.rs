@@ -73,6 +73,7 @@ const SUPPORT: &[&str] = &["F", "M"];
 const MOTION_SUPPORT: &[&str] = &["F", "M", "u", "theta", "v", "omega", "a", "alpha"];
 const DISTRIBUTED_LOAD: &[&str] = &["f", "m"];
 const REVOLUTE: &[&str] = &["torque"];
+const ENERGY: &[&str] = &["kinetic_energy", "strain_energy"];
 const ISOTROPIC: &[&str] = &["E", "nu", "rho"];
 const ORTHOTROPIC: &[&str] = &["E", "G", "nu", "rho"];
 
@@ -118,6 +119,9 @@ pub(crate) fn check_fmu_variables(file: &ModelFile) -> Checked {
     }
     for (i, p) in file.strain_point.iter().enumerate() {
         parts.push((format!("strain_point[{}]", i + 1), &p.name, STRAIN_POINT));
+    }
+    if let Some(e) = &file.energy {
+        parts.push(("energy".to_string(), &e.name, ENERGY));
     }
     let mut owners: HashMap<(&str, &str), &str> = HashMap::new();
     for (part, name, quantities) in &parts {

@@ -51,6 +51,16 @@ pub(crate) struct ModelFile {
     /// `[solver]`.
     #[serde(default)]
     pub solver: SolverEntry,
+    /// `[energy]`: the energy outputs.
+    pub energy: Option<EnergyEntry>,
+}
+
+/// `[energy]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct EnergyEntry {
+    /// Name: the FMU outputs `<name>.kinetic_energy`, `<name>.strain_energy`.
+    pub name: String,
 }
 
 /// `[model]`.

@@ -63,6 +63,9 @@ fn names(file: &ModelFile) -> Checked {
         }
         check_unique(table, names)?;
     }
+    if let Some(e) = &file.energy {
+        check_identifier("energy.name", &e.name)?;
+    }
     let sections = indexed(file.section.iter().map(|s| Some(&*s.name)));
     if let Some(&(i, _)) = sections.iter().find(|(_, name)| name.trim().is_empty()) {
         return Err(Fault::new(

@@ -175,7 +175,8 @@ impl Simulation {
             start_dynamics(model, &mut beam)?;
         }
         let mut tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone())
-            .with_reactions(beam.reactions.clone());
+            .with_reactions(beam.reactions.clone())
+            .with_energy(model.energy.clone());
         let beam_state = beam.model.state().clone();
         let outputs = tracker.record(&beam.model);
         let (engine, integrator) = match analysis {

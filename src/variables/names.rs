@@ -63,6 +63,16 @@ pub fn describe_output(name: &str) -> (String, Option<&'static str>, Option<&'st
             None,
         ),
         "F" => (axis("support reaction force"), Some("N"), None),
+        "kinetic_energy" => (
+            format!("{object}: kinetic energy of the beam and rigid bodies"),
+            Some("J"),
+            None,
+        ),
+        "strain_energy" => (
+            format!("{object}: elastic energy of the beam and springs"),
+            Some("J"),
+            None,
+        ),
         "M" => (axis("support reaction moment"), Some("N.m"), None),
         "eps11" | "eps22" | "eps33" => (
             format!("{object}: normal strain {quantity} (3D, deformed section frame)"),
