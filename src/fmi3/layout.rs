@@ -1,7 +1,8 @@
 //! The FMI 3.0 variables of an FMU, made from its [`VariableTable`]: the independent
 //! variable `time` with value reference 0, then the table's variables with value reference
 //! `table reference + 1`; the components `<name>[1]` … `<name>[n]` of a sensor's `u`,
-//! `theta`, `q`, `x`, `v`, `omega`, `a`, a support's `F`, `M` and a load's `F`, `M` make
+//! `theta`, `q`, `x`, `v`, `omega`, `a`, a support's `F`, `M` (and a motion-driven one's
+//! `u`, `theta`, `v`, `omega`, `a`, `alpha`) and a load's `F`, `M` make
 //! one `Float64` array `<name>` of dimension `n` (3, or 4 for the quaternion `q`), with the
 //! value reference of its first component + 1 (FMI 3.0 §2.4.7.1: an array variable is read
 //! and written as its elements in row-major order).
@@ -14,7 +15,7 @@ pub const TIME_REFERENCE: u32 = 0;
 
 /// The quantities whose components become one array variable.
 const ARRAY_QUANTITIES: &[&str] = &[
-    "u", "theta", "q", "x", "v", "omega", "a", "F", "M", "f", "m",
+    "u", "theta", "q", "x", "v", "omega", "a", "alpha", "F", "M", "f", "m",
 ];
 
 /// One FMI 3.0 variable: a scalar (one table entry) or an array of table entries.
