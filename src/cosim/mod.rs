@@ -7,7 +7,7 @@
 pub mod model;
 pub mod source;
 
-pub use model::{CoSimModel, ModelKind};
+pub use model::{CoSimModel, ModelKind, StepObserver};
 pub use source::{ModelSource, RESOURCE_MODEL_FILE};
 
 /// Picks the kind of a model file from its text: the registration point through which the

@@ -5,6 +5,12 @@
 use super::source::ModelSource;
 use crate::variables::{Parameter, VariableTable};
 use nalgebra::DMatrix;
+use std::ops::ControlFlow;
+
+/// What [`CoSimModel::advance_observed`] calls after each accepted internal step:
+/// `observe(τ, outputs)` with `τ` the time since the start of the call (s) and the outputs
+/// at that step; [`ControlFlow::Break`] stops the call there.
+pub type StepObserver<'a> = dyn FnMut(f64, &[f64]) -> ControlFlow<()> + 'a;
 
 /// A model advancing in time with held inputs, as a co-simulation slave sees it.
 ///
@@ -33,6 +39,20 @@ pub trait CoSimModel {
     fn dt(&self) -> f64;
     /// Advances by `h` > 0 with the inputs held; on error the state is unchanged.
     fn advance(&mut self, h: f64) -> Result<(), String>;
+    /// [`CoSimModel::advance`], calling `observe` after each accepted internal step with
+    /// the outputs of that step; when it answers [`ControlFlow::Break`] the call ends there
+    /// and returns `Break`, leaving the model at that step (a consistent state: later calls
+    /// continue from it as from a communication point there). `Continue` when `h` was
+    /// covered. On error the state is the one before the call. By default one internal step
+    /// (the whole of `advance`, observed at `τ = h`).
+    fn advance_observed(
+        &mut self,
+        h: f64,
+        observe: &mut StepObserver<'_>,
+    ) -> Result<ControlFlow<()>, String> {
+        self.advance(h)?;
+        Ok(observe(h, self.outputs()))
+    }
     /// What building the model took apart from the whole (logged at instantiation), e.g. the
     /// section analysis; none by default.
     fn build_note(&self) -> Option<String> {

@@ -12,11 +12,59 @@
 //!   ([`Simulation::update_feedthrough`]), and their derivatives follow ∂ẏ/∂u = M⁻¹ ∂f/∂u.
 //!
 //! Both in [`Simulation::output_input_jacobian`].
+//!
+//! Observed steps ([`CoSimModel::advance_observed`], FMI 3.0 intermediate update): with
+//! fixed steps the internal steps are taken one [`Simulation::advance`] at a time, each
+//! recording the outputs before the observer sees them. A call interrupted at a grid point
+//! gives the uninterrupted run's results bit for bit (the time grid of `crate::radau`), so
+//! an observed step equals a plain one, every observation equals a run with a
+//! communication point there, and stopping early leaves exactly that run's state. Off the
+//! grid (`t + h` not on it to rounding) the sub-steps are the `⌈remaining/dt − 10⁻⁹⌉` equal
+//! steps of the plain call, counted again from each step: equal to rounding (one sub-step,
+//! `h < dt`: bit for bit). With error
+//! control, and in statics, the internal steps are not the caller's to take: one
+//! observation at the end of the call (the default).
 
-use crate::cosim::CoSimModel;
+use crate::cosim::{CoSimModel, StepObserver};
 use crate::model::{Analysis, Model};
 use crate::simulation::Simulation;
 use nalgebra::DMatrix;
+use std::ops::ControlFlow;
+
+/// Whether `t` has reached `end` on a grid of step `dt`: within `10⁻⁹·dt + 4 ulp`, the
+/// tolerance within which the integrator's fixed steps end on a grid point rather than at
+/// the requested time (`crate::radau::TimeGrid::point_near`).
+fn reached(t: f64, end: f64, dt: f64) -> bool {
+    end - t <= 1e-9 * dt + 4.0 * f64::EPSILON * t.abs().max(end.abs())
+}
+
+/// The fixed internal steps of `advance(h)` one at a time, observed after each (module
+/// documentation); on error the state before the call is restored.
+fn advance_stepwise(
+    sim: &mut Simulation,
+    h: f64,
+    dt: f64,
+    observe: &mut StepObserver<'_>,
+) -> Result<ControlFlow<()>, String> {
+    let start = sim.time();
+    let end = start + h;
+    let before = sim.snapshot();
+    let mut remaining = h;
+    loop {
+        let n = (remaining / dt - 1e-9).ceil().max(1.0);
+        if let Err(e) = sim.advance(remaining / n) {
+            sim.restore(&before);
+            return Err(e.to_string());
+        }
+        if observe(sim.time() - start, sim.outputs()).is_break() {
+            return Ok(ControlFlow::Break(()));
+        }
+        if reached(sim.time(), end, dt) {
+            return Ok(ControlFlow::Continue(()));
+        }
+        remaining = end - sim.time();
+    }
+}
 
 /// Builds the beam simulation of `model`.
 pub fn build(model: &Model) -> Result<Box<dyn CoSimModel>, String> {
@@ -52,6 +100,19 @@ impl CoSimModel for Simulation {
     }
     fn advance(&mut self, h: f64) -> Result<(), String> {
         Simulation::advance(self, h).map_err(|e| e.to_string())
+    }
+    fn advance_observed(
+        &mut self,
+        h: f64,
+        observe: &mut StepObserver<'_>,
+    ) -> Result<ControlFlow<()>, String> {
+        match self.fixed_step() {
+            Some(dt) => advance_stepwise(self, h, dt, observe),
+            None => {
+                CoSimModel::advance(self, h)?;
+                Ok(observe(h, Simulation::outputs(self)))
+            }
+        }
     }
     fn steps_taken(&self) -> usize {
         self.counters().map_or(0, |c| c.steps)

@@ -255,6 +255,19 @@ impl Simulation {
         self.dt
     }
 
+    /// The internal step of a dynamic analysis with fixed steps (`dt` without `adaptive`),
+    /// whose internal steps a caller can take one [`Simulation::advance`] at a time; `None`
+    /// in statics and with error control.
+    pub fn fixed_step(&self) -> Option<f64> {
+        match &self.engine {
+            Engine::Dynamic(integ) => match integ.options().mode {
+                StepMode::Fixed { h } => Some(h),
+                StepMode::Adaptive => None,
+            },
+            Engine::Static(_) => None,
+        }
+    }
+
     /// The beam's nodal state at the current time (positions and rotations).
     pub fn beam_state(&self) -> &BeamState {
         &self.state.beam
