@@ -863,3 +863,460 @@ fn distributed_loads_are_arrays_with_their_start_values() {
     );
     assert!(xml.contains("start=\"0 0.5 -1\""));
 }
+
+/// What the tests' `intermediateUpdate` callback ([`on_update`]) sees and does, per
+/// `instanceEnvironment`.
+#[derive(Default)]
+struct Updates {
+    /// The instance the callback reads from.
+    instance: usize,
+    /// The outputs it reads at every update (value references, elements).
+    refs: Vec<u32>,
+    n: usize,
+    /// Per update: the time, the flags (setRequested, getAllowed, stepFinished,
+    /// canReturnEarly), the status of fmi3GetFloat64 and the outputs read.
+    seen: Vec<(f64, [bool; 4], Fmi3Status, Vec<f64>)>,
+    /// Ask for an early return at the first update at or after `.0`, with
+    /// earlyReturnTime `.1`.
+    request: Option<(f64, f64)>,
+    /// Try the calls Intermediate Update Mode refuses (statuses in `probes`).
+    probe: bool,
+    probes: Vec<(&'static str, Fmi3Status)>,
+}
+
+static UPDATES: Mutex<Vec<(usize, Updates)>> = Mutex::new(Vec::new());
+
+fn with_updates<T>(env: usize, f: impl FnOnce(&mut Updates) -> T) -> T {
+    let mut all = UPDATES.lock().unwrap_or_else(|e| e.into_inner());
+    if !all.iter().any(|(e, _)| *e == env) {
+        all.push((env, Updates::default()));
+    }
+    f(&mut all.iter_mut().find(|(e, _)| *e == env).unwrap().1)
+}
+
+/// The calls Intermediate Update Mode must refuse, made from inside the callback.
+unsafe fn probe(f: Fmi3Instance) -> Vec<(&'static str, Fmi3Status)> {
+    let (mut b1, mut b2, mut b3, mut last) = (false, false, false, 0.0);
+    let mut v = [0.0; 3];
+    let mut state: Fmi3FmuState = std::ptr::null_mut();
+    let force = [0.0, 0.0, -1.0];
+    let statuses = unsafe {
+        vec![
+            (
+                "fmi3DoStep",
+                fmi3DoStep(f, 0.0, 1e-3, false, &mut b1, &mut b2, &mut b3, &mut last),
+            ),
+            (
+                "fmi3SetFloat64",
+                fmi3SetFloat64(f, [TIP_F].as_ptr(), 1, force.as_ptr(), 3),
+            ),
+            (
+                "fmi3GetFloat64 of an input",
+                fmi3GetFloat64(f, [TIP_F].as_ptr(), 1, v.as_mut_ptr(), 3),
+            ),
+            (
+                "fmi3GetFloat64 of time",
+                fmi3GetFloat64(f, [0].as_ptr(), 1, v.as_mut_ptr(), 1),
+            ),
+            (
+                "fmi3GetFloat64 with a wrong nValues",
+                fmi3GetFloat64(f, [TIP_U].as_ptr(), 1, v.as_mut_ptr(), 2),
+            ),
+            ("fmi3GetFMUState", fmi3GetFMUState(f, &mut state)),
+            ("fmi3Terminate", fmi3Terminate(f)),
+            ("fmi3Reset", fmi3Reset(f)),
+            ("fmi3EnterEventMode", fmi3EnterEventMode(f)),
+            (
+                "fmi3SetInt32",
+                fmi3SetInt32(f, [1].as_ptr(), 1, [0].as_ptr(), 1),
+            ),
+        ]
+    };
+    // fmi3FreeInstance inside the callback is ignored: the step goes on
+    unsafe { fmi3FreeInstance(f) };
+    statuses
+}
+
+unsafe extern "C" fn on_update(
+    env: Fmi3InstanceEnvironment,
+    t: Fmi3Float64,
+    set_requested: Fmi3Boolean,
+    get_allowed: Fmi3Boolean,
+    step_finished: Fmi3Boolean,
+    can_return_early: Fmi3Boolean,
+    early_return_requested: *mut Fmi3Boolean,
+    early_return_time: *mut Fmi3Float64,
+) {
+    let env = env as usize;
+    let (f, refs, n, probing) = with_updates(env, |u| (u.instance, u.refs.clone(), u.n, u.probe));
+    let f = f as Fmi3Instance;
+    let mut v = vec![f64::NAN; n];
+    let s = unsafe { fmi3GetFloat64(f, refs.as_ptr(), refs.len(), v.as_mut_ptr(), n) };
+    let probes = if probing {
+        unsafe { probe(f) }
+    } else {
+        Vec::new()
+    };
+    with_updates(env, |u| {
+        let flags = [set_requested, get_allowed, step_finished, can_return_early];
+        u.seen.push((t, flags, s, v));
+        u.probes.extend(probes);
+        if let Some((from, at)) = u.request {
+            if t >= from - 1e-12 {
+                unsafe {
+                    *early_return_requested = true;
+                    *early_return_time = at;
+                }
+                u.request = None;
+            }
+        }
+    });
+}
+
+/// The dynamic cantilever with the callback [`on_update`] reading every output, as
+/// `instanceEnvironment` `env`, initialized.
+fn observed(dir: &str, env: usize, early_return_allowed: bool) -> Fmu {
+    let res = resources(dir, true);
+    let name = CString::new("fmi3 observed").unwrap();
+    let token = CString::new(token(&res)).unwrap();
+    let path = CString::new(format!("{}/", res.display())).unwrap();
+    let (refs, n) = outputs(&res);
+    let i = unsafe {
+        fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            path.as_ptr(),
+            false,
+            false,
+            false,
+            early_return_allowed,
+            refs.as_ptr(),
+            refs.len(),
+            env as Fmi3InstanceEnvironment,
+            Some(log_message),
+            Some(on_update),
+        )
+    };
+    assert!(!i.is_null(), "{:?}", log_for(env));
+    with_updates(env, |u| {
+        u.instance = i as usize;
+        u.refs = refs;
+        u.n = n;
+    });
+    let f = Fmu(i);
+    init(&f);
+    f
+}
+
+/// fmi3DoStep returning (status, earlyReturn, lastSuccessfulTime).
+fn step_early(f: &Fmu, t: f64, h: f64) -> (Fmi3Status, bool, f64) {
+    let (mut event, mut terminate, mut early, mut last) = (true, true, true, f64::NAN);
+    let s = unsafe {
+        fmi3DoStep(
+            f.0,
+            t,
+            h,
+            false,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        )
+    };
+    assert!(!event && !terminate, "no events");
+    (s, early, last)
+}
+
+fn seen_times(env: usize) -> Vec<f64> {
+    with_updates(env, |u| u.seen.iter().map(|s| s.0).collect())
+}
+
+/// A plain instance stepped through `points` (communication points from 0), with every
+/// output after each step.
+fn reference_run(dir: &str, env: usize, points: &[f64]) -> Vec<Vec<f64>> {
+    let res = resources(dir, true);
+    let f = instantiate_with(&res, &token(&res), env, false).unwrap();
+    init(&f);
+    let refs = outputs(&res);
+    let mut t = 0.0;
+    points
+        .iter()
+        .map(|&p| {
+            assert_eq!(step(&f, t, p - t), (Fmi3Status::Ok, p));
+            t = p;
+            get_n(&f, &refs.0, refs.1).1
+        })
+        .collect()
+}
+
+#[test]
+fn intermediate_updates_come_at_every_internal_step_with_that_steps_outputs() {
+    let env = 401;
+    let f = observed("observed", env, false);
+    // a request without earlyReturnAllowed is ignored
+    with_updates(env, |u| u.request = Some((2e-3, 2e-3)));
+    assert_eq!(step_early(&f, 0.0, 5e-3), (Fmi3Status::Ok, false, 5e-3));
+    assert_eq!(step_early(&f, 5e-3, 3e-3), (Fmi3Status::Ok, false, 8e-3));
+    // dt = 1 ms: the grid times, exactly in the first step (from 0)
+    let times = seen_times(env);
+    assert_eq!(times.len(), 8, "{times:?}");
+    for (k, t) in times.iter().enumerate() {
+        let grid = (k + 1) as f64 * 1e-3;
+        if k < 5 {
+            assert_eq!(*t, grid, "update {k}");
+        } else {
+            assert!((t - grid).abs() <= 1e-15, "update {k}: {t} vs {grid}");
+        }
+    }
+    let reference = reference_run(
+        "observed ref",
+        402,
+        &[1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3, 7e-3, 8e-3],
+    );
+    with_updates(env, |u| {
+        for (k, (_, flags, status, values)) in u.seen.iter().enumerate() {
+            assert_eq!(*flags, [false, true, true, false], "update {k}");
+            assert_eq!(*status, Fmi3Status::Ok, "update {k}");
+            // equal to a run with communication points at the internal steps
+            assert!(max_difference(values, &reference[k]) <= 1e-12, "update {k}");
+            assert_eq!(bits(values), bits(&reference[k]), "update {k}");
+        }
+        let tip = &u.seen[7].3[..3];
+        assert!(tip[2] < -1e-6, "the tip moves down under its load: {tip:?}");
+    });
+    // and the observed steps end where plain ones do, bit for bit
+    let refs = outputs(&resources("observed", true));
+    assert_eq!(bits(&get_n(&f, &refs.0, refs.1).1), bits(&reference[7]));
+    // off the grid: ⌈2.5 − 10⁻⁹⌉ = 3 equal internal steps of 2.5/3 ms
+    assert_eq!(
+        step_early(&f, 8e-3, 2.5e-3),
+        (Fmi3Status::Ok, false, 10.5e-3)
+    );
+    let times = seen_times(env);
+    assert_eq!(times.len(), 11);
+    for (j, t) in times[8..].iter().enumerate() {
+        let expected = 8e-3 + (j + 1) as f64 * 2.5e-3 / 3.0;
+        assert!((t - expected).abs() <= 1e-15, "{t} vs {expected}");
+    }
+    let off_grid = reference_run(
+        "observed ref 2",
+        403,
+        &[5e-3, 8e-3, 8e-3 + 2.5e-3 / 3.0, 8e-3 + 5e-3 / 3.0, 10.5e-3],
+    );
+    with_updates(env, |u| {
+        for j in 0..3 {
+            assert!(max_difference(&u.seen[8 + j].3, &off_grid[2 + j]) <= 1e-12);
+        }
+    });
+    let last = get_n(&f, &refs.0, refs.1).1;
+    let plain = reference_run("observed ref 3", 404, &[5e-3, 8e-3, 10.5e-3]);
+    assert!(max_difference(&last, &plain[2]) <= 1e-12);
+}
+
+#[test]
+fn an_early_return_stops_at_the_internal_step_and_continues_like_a_communication_point() {
+    let refs = outputs(&resources("early", true));
+    // at an internal step: the FMU returns there
+    let env = 411;
+    let f = observed("early", env, true);
+    with_updates(env, |u| u.request = Some((3e-3, 3e-3)));
+    assert_eq!(step_early(&f, 0.0, 10e-3), (Fmi3Status::Ok, true, 3e-3));
+    assert_eq!(seen_times(env), vec![1e-3, 2e-3, 3e-3]);
+    with_updates(env, |u| {
+        assert!(u.seen.iter().all(|s| s.1 == [false, true, true, true]))
+    });
+    assert_eq!(get_n(&f, &[0], 1), (Fmi3Status::Ok, vec![3e-3]), "time");
+    // the next step starts at lastSuccessfulTime
+    assert_eq!(step_early(&f, 0.0, 10e-3).0, Fmi3Status::Error);
+    assert!(messages_contain(
+        env,
+        Fmi3Status::Error,
+        "currentCommunicationPoint 0 is not the FMU's time 0.003"
+    ));
+    assert_eq!(step_early(&f, 3e-3, 7e-3), (Fmi3Status::Ok, false, 10e-3));
+    assert_eq!(seen_times(env).len(), 10, "no update twice");
+    let reference = reference_run("early ref", 412, &[3e-3, 10e-3]);
+    assert_eq!(bits(&get_n(&f, &refs.0, refs.1).1), bits(&reference[1]));
+
+    // between internal steps (2.4 ms): at the accepted step before, 2 ms; the importer's
+    // own step to 2.4 ms is one shortened internal step
+    let env = 413;
+    let g = observed("early between", env, true);
+    with_updates(env, |u| u.request = Some((2e-3, 2.4e-3)));
+    let (t1, t2) = (2e-3, 2e-3 + 0.4e-3);
+    assert_eq!(step_early(&g, 0.0, 10e-3), (Fmi3Status::Ok, true, t1));
+    assert_eq!(step_early(&g, t1, t2 - t1), (Fmi3Status::Ok, false, t2));
+    assert_eq!(seen_times(env), vec![1e-3, t1, t2]);
+    let at_t2 = get_n(&g, &refs.0, refs.1).1;
+    assert_eq!(
+        step_early(&g, t2, 10e-3 - t2),
+        (Fmi3Status::Ok, false, 10e-3)
+    );
+    let reference = reference_run("early between ref", 414, &[t1, t2, 10e-3]);
+    assert_eq!(
+        bits(&at_t2),
+        bits(&reference[1]),
+        "one shortened step: bit for bit"
+    );
+    // then 8 equal steps off the grid, counted again from each: equal to rounding
+    for (a, b) in get_n(&g, &refs.0, refs.1).1.iter().zip(&reference[2]) {
+        assert!((a - b).abs() <= 1e-12 * b.abs().max(1e-9), "{a} vs {b}");
+    }
+
+    // earlyReturnTime at the end of the step (or later): no early return
+    let env = 415;
+    let h = observed("early late", env, true);
+    with_updates(env, |u| u.request = Some((1e-3, 5e-3)));
+    assert_eq!(step_early(&h, 0.0, 5e-3), (Fmi3Status::Ok, false, 5e-3));
+    assert_eq!(seen_times(env).len(), 5);
+    // a request at the step's last internal step is no early return either
+    with_updates(env, |u| u.request = Some((6e-3, 6e-3)));
+    assert_eq!(step_early(&h, 5e-3, 1e-3), (Fmi3Status::Ok, false, 6e-3));
+}
+
+#[test]
+fn calls_inside_the_callback_other_than_getting_outputs_are_refused() {
+    use beamfmu::fmi3::{Func3, Phase3};
+    // the state table of Intermediate Update Mode: the getters only
+    let all = [
+        Func3::FreeInstance,
+        Func3::SetDebugLogging,
+        Func3::EnterInitializationMode,
+        Func3::ExitInitializationMode,
+        Func3::Terminate,
+        Func3::Reset,
+        Func3::Set("fmi3SetFloat64"),
+        Func3::FmuState("fmi3GetFMUState"),
+        Func3::Derivative("fmi3GetDirectionalDerivative"),
+        Func3::DoStep,
+        Func3::Unsupported("fmi3EnterEventMode"),
+    ];
+    for f in all {
+        assert!(!f.allowed(Phase3::IntermediateUpdateMode), "{f:?}");
+    }
+    assert!(Func3::Get("fmi3GetFloat64").allowed(Phase3::IntermediateUpdateMode));
+    assert!(Func3::FreeInstance.allowed(Phase3::Fatal));
+
+    let env = 421;
+    let f = observed("refused", env, true);
+    with_updates(env, |u| u.probe = true);
+    assert_eq!(step_early(&f, 0.0, 2e-3), (Fmi3Status::Ok, false, 2e-3));
+    let probes = with_updates(env, |u| std::mem::take(&mut u.probes));
+    assert_eq!(probes.len(), 20, "ten calls at each of two updates");
+    for (what, status) in &probes {
+        assert_eq!(*status, Fmi3Status::Error, "{what}");
+    }
+    for text in [
+        "fmi3DoStep: illegal call sequence: not allowed in state Intermediate Update Mode",
+        "fmi3SetFloat64: illegal call sequence: not allowed in state Intermediate Update Mode",
+        "fmi3FreeInstance: illegal call sequence",
+        "fmi3Terminate: illegal call sequence",
+        "fmi3GetFloat64: value reference 1 is not an output",
+        "fmi3GetFloat64: `time` is not an intermediate variable",
+        "fmi3GetFloat64: nValues is 2",
+    ] {
+        assert!(messages_contain(env, Fmi3Status::Error, text), "{text}");
+    }
+    // the outputs were read all the same, and the instance goes on (not freed, not stepped
+    // twice, no input set)
+    with_updates(env, |u| {
+        assert!(u.seen.iter().all(|s| s.2 == Fmi3Status::Ok));
+        u.probe = false;
+    });
+    assert_eq!(
+        get_n(&f, &[TIP_F], 3),
+        (Fmi3Status::Ok, vec![0.0, 0.0, -20.0])
+    );
+    assert_eq!(step_early(&f, 2e-3, 1e-3), (Fmi3Status::Ok, false, 3e-3));
+    assert_eq!(seen_times(env), vec![1e-3, 2e-3, 3e-3]);
+
+    // requiredIntermediateVariables must be outputs
+    let res = resources("required", true);
+    let (name, tok) = (
+        CString::new("r").unwrap(),
+        CString::new(token(&res)).unwrap(),
+    );
+    let path = CString::new(format!("{}/", res.display())).unwrap();
+    let i = unsafe {
+        fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            tok.as_ptr(),
+            path.as_ptr(),
+            false,
+            false,
+            false,
+            true,
+            [TIP_U, TIP_F].as_ptr(),
+            2,
+            422 as Fmi3InstanceEnvironment,
+            Some(log_message),
+            Some(on_update),
+        )
+    };
+    assert!(i.is_null());
+    assert!(messages_contain(
+        422,
+        Fmi3Status::Error,
+        "requiredIntermediateVariables: value reference 1 is not an output"
+    ));
+}
+
+#[test]
+fn a_panic_inside_an_observed_step_is_fatal_and_caught() {
+    use beamfmu::fmi3::{Instance3, Logger3};
+    use std::ops::ControlFlow;
+    let messages = std::rc::Rc::new(std::cell::RefCell::new(Vec::<(Fmi3Status, String)>::new()));
+    let instance = |dir: &str, kind: Box<dyn beamfmu::cosim::ModelKind>, source| {
+        let m = messages.clone();
+        let sink = Box::new(move |s: Fmi3Status, _: &str, text: &str| {
+            m.borrow_mut().push((s, text.into()))
+        });
+        let mut i = Instance3::new(
+            dir,
+            None,
+            source,
+            kind,
+            Logger3::new(Some(sink), false),
+            false,
+        )
+        .unwrap();
+        assert_eq!(i.enter_initialization_mode(None, 0.0, None), Fmi3Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Fmi3Status::Ok);
+        i
+    };
+    // in the model
+    let source = ModelSource::from_resources(&resources("observed panic", true)).unwrap();
+    let kind = Box::new(Panicking(beamfmu::models::kind_of(&source)));
+    let mut i = instance("p", kind, source);
+    let (mut last, mut early) = (f64::NAN, false);
+    let mut calls = 0;
+    let mut observe = |_: f64, _: &[f64]| {
+        calls += 1;
+        ControlFlow::Continue(())
+    };
+    let s = i.do_step_observed(0.0, 1e-3, &mut last, &mut early, &mut observe);
+    assert_eq!(s, Fmi3Status::Fatal);
+    assert_eq!(calls, 0);
+    assert!(messages
+        .borrow()
+        .iter()
+        .any(|(s, m)| *s == Fmi3Status::Fatal
+            && m.contains("fmi3DoStep: internal error (panic: solver bug under test")));
+    // in the observer (the importer's side of the C layer)
+    let source = ModelSource::from_resources(&resources("observer panic", true)).unwrap();
+    let kind = beamfmu::models::kind_of(&source);
+    let mut i = instance("q", kind, source);
+    let mut observe = |t: f64, _: &[f64]| -> ControlFlow<()> {
+        if t > 1.5e-3 {
+            panic!("observer bug under test");
+        }
+        ControlFlow::Continue(())
+    };
+    let s = i.do_step_observed(0.0, 3e-3, &mut last, &mut early, &mut observe);
+    assert_eq!(s, Fmi3Status::Fatal);
+    assert!(messages
+        .borrow()
+        .iter()
+        .any(|(_, m)| m.contains("panic: observer bug under test")));
+    assert_eq!(i.reset(), Fmi3Status::Fatal, "poisoned");
+}

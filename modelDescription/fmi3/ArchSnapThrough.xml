@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="ArchSnapThrough" instantiationToken="{9da20ff9-911b-772b-ab29-7b96621e0cc0}" description="Dynamic snap-through of a clamped-hinged circular arch under a rising crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
-  <CoSimulation modelIdentifier="ArchSnapThrough" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
+  <CoSimulation modelIdentifier="ArchSnapThrough" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="true" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="true" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -71,47 +71,47 @@
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 7 to 9 -->
-    <Float64 name="crown.u" valueReference="7" description="crown: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="crown.u" valueReference="7" description="crown: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 10 to 12 -->
-    <Float64 name="crown.theta" valueReference="10" description="crown: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad" displayUnit="deg">
+    <Float64 name="crown.theta" valueReference="10" description="crown: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad" displayUnit="deg">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 13 to 16 -->
-    <Float64 name="crown.q" valueReference="13" description="crown: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" unit="1">
+    <Float64 name="crown.q" valueReference="13" description="crown: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" intermediateUpdate="true" unit="1">
       <Dimension start="4"/>
     </Float64>
     <!--FMI 2.0 index 17 to 19 -->
-    <Float64 name="crown.x" valueReference="17" description="crown: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="crown.x" valueReference="17" description="crown: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 20 to 22 -->
-    <Float64 name="crown.v" valueReference="20" description="crown: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s">
+    <Float64 name="crown.v" valueReference="20" description="crown: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 23 to 25 -->
-    <Float64 name="crown.omega" valueReference="23" description="crown: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s">
+    <Float64 name="crown.omega" valueReference="23" description="crown: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad/s" displayUnit="deg/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 26 to 28 -->
-    <Float64 name="crown.a" valueReference="26" description="crown: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s2">
+    <Float64 name="crown.a" valueReference="26" description="crown: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s2">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 29 to 31 -->
-    <Float64 name="clamp.F" valueReference="29" description="clamp: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N">
+    <Float64 name="clamp.F" valueReference="29" description="clamp: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 32 to 34 -->
-    <Float64 name="clamp.M" valueReference="32" description="clamp: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N.m">
+    <Float64 name="clamp.M" valueReference="32" description="clamp: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N.m">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 35 to 37 -->
-    <Float64 name="hinge.F" valueReference="35" description="hinge: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N">
+    <Float64 name="hinge.F" valueReference="35" description="hinge: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 38 to 40 -->
-    <Float64 name="hinge.M" valueReference="38" description="hinge: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N.m">
+    <Float64 name="hinge.M" valueReference="38" description="hinge: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N.m">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 41 -->

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="CircularArch" instantiationToken="{f12ef82a-2346-f816-d759-8dbd5104bdcf}" description="Clamped-hinged circular arch under a crown load (Wang 2015, example 2)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
-  <CoSimulation modelIdentifier="CircularArch" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
+  <CoSimulation modelIdentifier="CircularArch" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="true" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="true" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -60,35 +60,35 @@
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 7 to 9 -->
-    <Float64 name="crown.u" valueReference="7" description="crown: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="crown.u" valueReference="7" description="crown: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 10 to 12 -->
-    <Float64 name="crown.theta" valueReference="10" description="crown: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad" displayUnit="deg">
+    <Float64 name="crown.theta" valueReference="10" description="crown: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad" displayUnit="deg">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 13 to 16 -->
-    <Float64 name="crown.q" valueReference="13" description="crown: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" unit="1">
+    <Float64 name="crown.q" valueReference="13" description="crown: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" intermediateUpdate="true" unit="1">
       <Dimension start="4"/>
     </Float64>
     <!--FMI 2.0 index 17 to 19 -->
-    <Float64 name="crown.x" valueReference="17" description="crown: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="crown.x" valueReference="17" description="crown: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 20 to 22 -->
-    <Float64 name="clamp.F" valueReference="20" description="clamp: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N">
+    <Float64 name="clamp.F" valueReference="20" description="clamp: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 23 to 25 -->
-    <Float64 name="clamp.M" valueReference="23" description="clamp: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N.m">
+    <Float64 name="clamp.M" valueReference="23" description="clamp: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N.m">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 26 to 28 -->
-    <Float64 name="hinge.F" valueReference="26" description="hinge: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N">
+    <Float64 name="hinge.F" valueReference="26" description="hinge: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 29 to 31 -->
-    <Float64 name="hinge.M" valueReference="29" description="hinge: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N.m">
+    <Float64 name="hinge.M" valueReference="29" description="hinge: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N.m">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 32 -->

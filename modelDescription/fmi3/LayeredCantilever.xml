@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="LayeredCantilever" instantiationToken="{a91b157a-62c7-18f5-be4c-a1cdbce1c532}" description="Four-layer cantilever under a sudden tip load (Wang 2015, example 1)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
-  <CoSimulation modelIdentifier="LayeredCantilever" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
+  <CoSimulation modelIdentifier="LayeredCantilever" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="true" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="true" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -71,51 +71,51 @@
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 7 to 9 -->
-    <Float64 name="tip.u" valueReference="7" description="tip: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="tip.u" valueReference="7" description="tip: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 10 to 12 -->
-    <Float64 name="tip.theta" valueReference="10" description="tip: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad" displayUnit="deg">
+    <Float64 name="tip.theta" valueReference="10" description="tip: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad" displayUnit="deg">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 13 to 16 -->
-    <Float64 name="tip.q" valueReference="13" description="tip: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" unit="1">
+    <Float64 name="tip.q" valueReference="13" description="tip: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" intermediateUpdate="true" unit="1">
       <Dimension start="4"/>
     </Float64>
     <!--FMI 2.0 index 17 to 19 -->
-    <Float64 name="tip.x" valueReference="17" description="tip: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="tip.x" valueReference="17" description="tip: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 20 to 22 -->
-    <Float64 name="tip.v" valueReference="20" description="tip: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s">
+    <Float64 name="tip.v" valueReference="20" description="tip: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 23 to 25 -->
-    <Float64 name="tip.omega" valueReference="23" description="tip: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s">
+    <Float64 name="tip.omega" valueReference="23" description="tip: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad/s" displayUnit="deg/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 26 to 28 -->
-    <Float64 name="tip.a" valueReference="26" description="tip: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s2">
+    <Float64 name="tip.a" valueReference="26" description="tip: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s2">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 29 -->
-    <Float64 name="p1.eps11" valueReference="29" description="p1: normal strain eps11 (3D, deformed section frame)" causality="output" variability="continuous" unit="1"/>
+    <Float64 name="p1.eps11" valueReference="29" description="p1: normal strain eps11 (3D, deformed section frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="1"/>
     <!--FMI 2.0 index 30 -->
-    <Float64 name="p1.eps22" valueReference="30" description="p1: normal strain eps22 (3D, deformed section frame)" causality="output" variability="continuous" unit="1"/>
+    <Float64 name="p1.eps22" valueReference="30" description="p1: normal strain eps22 (3D, deformed section frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="1"/>
     <!--FMI 2.0 index 31 -->
-    <Float64 name="p1.eps33" valueReference="31" description="p1: normal strain eps33 (3D, deformed section frame)" causality="output" variability="continuous" unit="1"/>
+    <Float64 name="p1.eps33" valueReference="31" description="p1: normal strain eps33 (3D, deformed section frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="1"/>
     <!--FMI 2.0 index 32 -->
-    <Float64 name="p1.gamma23" valueReference="32" description="p1: engineering shear strain gamma23 (3D, deformed section frame)" causality="output" variability="continuous" unit="1"/>
+    <Float64 name="p1.gamma23" valueReference="32" description="p1: engineering shear strain gamma23 (3D, deformed section frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="1"/>
     <!--FMI 2.0 index 33 -->
-    <Float64 name="p1.gamma13" valueReference="33" description="p1: engineering shear strain gamma13 (3D, deformed section frame)" causality="output" variability="continuous" unit="1"/>
+    <Float64 name="p1.gamma13" valueReference="33" description="p1: engineering shear strain gamma13 (3D, deformed section frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="1"/>
     <!--FMI 2.0 index 34 -->
-    <Float64 name="p1.gamma12" valueReference="34" description="p1: engineering shear strain gamma12 (3D, deformed section frame)" causality="output" variability="continuous" unit="1"/>
+    <Float64 name="p1.gamma12" valueReference="34" description="p1: engineering shear strain gamma12 (3D, deformed section frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="1"/>
     <!--FMI 2.0 index 35 to 37 -->
-    <Float64 name="root.F" valueReference="35" description="root: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N">
+    <Float64 name="root.F" valueReference="35" description="root: support reaction force, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 38 to 40 -->
-    <Float64 name="root.M" valueReference="38" description="root: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="N.m">
+    <Float64 name="root.M" valueReference="38" description="root: support reaction moment, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="N.m">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 41 -->

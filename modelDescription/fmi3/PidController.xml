@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="PidController" instantiationToken="{e68ff71d-9925-063e-aa2e-8664ca0f47df}" description="PID controller: actuation = kp e + ki integral(e) + kd de/dt (filtered), e = setpoint - measurement, clamped, with anti-windup" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
-  <CoSimulation modelIdentifier="PidController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
+  <CoSimulation modelIdentifier="PidController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="true" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="true" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
@@ -38,7 +38,7 @@
     <!--FMI 2.0 index 2 -->
     <Float64 name="setpoint" valueReference="2" description="setpoint of the controlled quantity; error = setpoint - measurement" causality="input" variability="continuous" unit="m/s" start="0"/>
     <!--FMI 2.0 index 3 -->
-    <Float64 name="actuation" valueReference="3" description="actuation: PID law of the error, clamped to [actuation_min, actuation_max]" causality="output" variability="continuous" unit="N"/>
+    <Float64 name="actuation" valueReference="3" description="actuation: PID law of the error, clamped to [actuation_min, actuation_max]" causality="output" variability="continuous" intermediateUpdate="true" unit="N"/>
     <!--FMI 2.0 index 4 -->
     <Float64 name="controller.kp" valueReference="4" description="proportional gain kp: actuation per unit error" causality="parameter" variability="fixed" start="300"/>
     <!--FMI 2.0 index 5 -->

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="Rotor" instantiationToken="{7a59a4a4-a0f8-34a0-4d2b-15140ed024e1}" description="Jeffcott rotor: flexible shaft, mid-span disk, driven and free revolute joints on bearings (Wang 2015, example 3)" generationTool="beamfmu 0.1.0" variableNamingConvention="structured">
-  <CoSimulation modelIdentifier="Rotor" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
+  <CoSimulation modelIdentifier="Rotor" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="true" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="true" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -71,87 +71,87 @@
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 7 to 9 -->
-    <Float64 name="disk.u" valueReference="7" description="disk: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="disk.u" valueReference="7" description="disk: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 10 to 12 -->
-    <Float64 name="disk.theta" valueReference="10" description="disk: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad" displayUnit="deg">
+    <Float64 name="disk.theta" valueReference="10" description="disk: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad" displayUnit="deg">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 13 to 16 -->
-    <Float64 name="disk.q" valueReference="13" description="disk: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" unit="1">
+    <Float64 name="disk.q" valueReference="13" description="disk: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" intermediateUpdate="true" unit="1">
       <Dimension start="4"/>
     </Float64>
     <!--FMI 2.0 index 17 to 19 -->
-    <Float64 name="disk.x" valueReference="17" description="disk: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="disk.x" valueReference="17" description="disk: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 20 to 22 -->
-    <Float64 name="disk.v" valueReference="20" description="disk: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s">
+    <Float64 name="disk.v" valueReference="20" description="disk: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 23 to 25 -->
-    <Float64 name="disk.omega" valueReference="23" description="disk: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s">
+    <Float64 name="disk.omega" valueReference="23" description="disk: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad/s" displayUnit="deg/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 26 to 28 -->
-    <Float64 name="disk.a" valueReference="26" description="disk: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s2">
+    <Float64 name="disk.a" valueReference="26" description="disk: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s2">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 29 to 31 -->
-    <Float64 name="left_joint.u" valueReference="29" description="left_joint: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="left_joint.u" valueReference="29" description="left_joint: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 32 to 34 -->
-    <Float64 name="left_joint.theta" valueReference="32" description="left_joint: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad" displayUnit="deg">
+    <Float64 name="left_joint.theta" valueReference="32" description="left_joint: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad" displayUnit="deg">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 35 to 38 -->
-    <Float64 name="left_joint.q" valueReference="35" description="left_joint: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" unit="1">
+    <Float64 name="left_joint.q" valueReference="35" description="left_joint: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" intermediateUpdate="true" unit="1">
       <Dimension start="4"/>
     </Float64>
     <!--FMI 2.0 index 39 to 41 -->
-    <Float64 name="left_joint.x" valueReference="39" description="left_joint: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="left_joint.x" valueReference="39" description="left_joint: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 42 to 44 -->
-    <Float64 name="left_joint.v" valueReference="42" description="left_joint: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s">
+    <Float64 name="left_joint.v" valueReference="42" description="left_joint: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 45 to 47 -->
-    <Float64 name="left_joint.omega" valueReference="45" description="left_joint: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s">
+    <Float64 name="left_joint.omega" valueReference="45" description="left_joint: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad/s" displayUnit="deg/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 48 to 50 -->
-    <Float64 name="left_joint.a" valueReference="48" description="left_joint: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s2">
+    <Float64 name="left_joint.a" valueReference="48" description="left_joint: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s2">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 51 to 53 -->
-    <Float64 name="right_end.u" valueReference="51" description="right_end: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="right_end.u" valueReference="51" description="right_end: displacement of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 54 to 56 -->
-    <Float64 name="right_end.theta" valueReference="54" description="right_end: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad" displayUnit="deg">
+    <Float64 name="right_end.theta" valueReference="54" description="right_end: rotation vector of the section, undeformed to deformed, unwrapped in time, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad" displayUnit="deg">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 57 to 60 -->
-    <Float64 name="right_end.q" valueReference="57" description="right_end: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" unit="1">
+    <Float64 name="right_end.q" valueReference="57" description="right_end: unit quaternion of the deformed section frame: components 1 to 4 (1: scalar part, 2 to 4: vector part)" causality="output" variability="continuous" intermediateUpdate="true" unit="1">
       <Dimension start="4"/>
     </Float64>
     <!--FMI 2.0 index 61 to 63 -->
-    <Float64 name="right_end.x" valueReference="61" description="right_end: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m" displayUnit="mm">
+    <Float64 name="right_end.x" valueReference="61" description="right_end: position of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m" displayUnit="mm">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 64 to 66 -->
-    <Float64 name="right_end.v" valueReference="64" description="right_end: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s">
+    <Float64 name="right_end.v" valueReference="64" description="right_end: velocity of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 67 to 69 -->
-    <Float64 name="right_end.omega" valueReference="67" description="right_end: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="rad/s" displayUnit="deg/s">
+    <Float64 name="right_end.omega" valueReference="67" description="right_end: angular velocity of the section, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="rad/s" displayUnit="deg/s">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 70 to 72 -->
-    <Float64 name="right_end.a" valueReference="70" description="right_end: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" unit="m/s2">
+    <Float64 name="right_end.a" valueReference="70" description="right_end: acceleration of the reference line, i1 to i3 components (inertial frame)" causality="output" variability="continuous" intermediateUpdate="true" unit="m/s2">
       <Dimension start="3"/>
     </Float64>
     <!--FMI 2.0 index 73 -->

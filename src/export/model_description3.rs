@@ -2,8 +2,10 @@
 //! FMI 3.0 [`Layout`] (FMI 3.0 §2.4): `fmiVersion="3.0"`, the table's GUID as
 //! `instantiationToken`, the independent variable `time` (value reference 0), one
 //! `<Float64>` per scalar and per array (with `<Dimension start="n"/>` and the elements'
-//! start values in order), and the model structure with value references. Deterministic,
-//! like the 2.0 one.
+//! start values in order; outputs with `intermediateUpdate="true"`), and the model
+//! structure with value references. Intermediate update and early return on request
+//! (`providesIntermediateUpdate`, `canReturnEarlyAfterIntermediateUpdate`: `crate::fmi3::intermediate`).
+//! Deterministic, like the 2.0 one.
 
 use super::model_description::{empty, end, start, W};
 use super::number;
@@ -66,9 +68,11 @@ fn write(w: &mut W, t: &VariableTable, layout: &Layout) -> io::Result<()> {
             ("providesPerElementDependencies", no()),
             ("canHandleVariableCommunicationStepSize", yes()),
             ("maxOutputDerivativeOrder", "0".into()),
-            ("providesIntermediateUpdate", no()),
+            // the callback at every internal step (fmi3::intermediate)
+            ("providesIntermediateUpdate", yes()),
+            // early only when the importer asks, in the callback
             ("mightReturnEarlyFromDoStep", no()),
-            ("canReturnEarlyAfterIntermediateUpdate", no()),
+            ("canReturnEarlyAfterIntermediateUpdate", yes()),
             ("hasEventMode", no()),
             ("providesEvaluateDiscreteStates", no()),
         ],
@@ -184,6 +188,10 @@ fn write_variable(w: &mut W, t: &VariableTable, v: &Variable3) -> io::Result<()>
         ("causality", first.causality.as_str().into()),
         ("variability", first.variability.as_str().into()),
     ];
+    if first.causality == Causality::Output {
+        // readable in Intermediate Update Mode, at every internal step
+        attrs.push(("intermediateUpdate", "true".into()));
+    }
     if let Some(u) = first.unit {
         attrs.push(("unit", u.into()));
     }

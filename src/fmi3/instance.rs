@@ -24,10 +24,13 @@ use crate::cosim::{CoSimModel, ModelKind, ModelSource};
 use crate::variables::{Causality, VariableTable};
 use nalgebra::DMatrix;
 use std::collections::HashMap;
+use std::ops::ControlFlow;
 
-/// States of the Co-Simulation state machine used here (FMI 3.0 §4.3.1; Event Mode,
-/// Configuration Mode and Intermediate Update Mode are not entered: `hasEventMode` and
-/// `providesIntermediateUpdate` are false).
+/// States of the Co-Simulation state machine used here (FMI 3.0 §4.3.1; Event Mode and
+/// Configuration Mode are not entered: `hasEventMode` is false and there are no structural
+/// parameters). Intermediate Update Mode is the importer's view from inside the
+/// `intermediateUpdate` callback during fmi3DoStep (`fmi3::intermediate`); the instance
+/// itself stays in Step Mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase3 {
     /// After fmi3InstantiateCoSimulation or fmi3Reset.
@@ -36,6 +39,8 @@ pub enum Phase3 {
     InitializationMode,
     /// Ready for fmi3DoStep.
     StepMode,
+    /// Inside the importer's `intermediateUpdate` callback during fmi3DoStep.
+    IntermediateUpdateMode,
     /// After fmi3Terminate.
     Terminated,
     /// A call failed with fmi3Error and left the instance unusable.
@@ -51,6 +56,7 @@ impl Phase3 {
             Phase3::Instantiated => "Instantiated",
             Phase3::InitializationMode => "Initialization Mode",
             Phase3::StepMode => "Step Mode",
+            Phase3::IntermediateUpdateMode => "Intermediate Update Mode",
             Phase3::Terminated => "Terminated",
             Phase3::Error => "error",
             Phase3::Fatal => "fatal",
@@ -63,13 +69,15 @@ impl Phase3 {
             Phase3::Instantiated => 1,
             Phase3::InitializationMode => 2,
             Phase3::StepMode => 3,
+            Phase3::IntermediateUpdateMode => 4,
             Phase3::Terminated => 5,
             Phase3::Error => 6,
             Phase3::Fatal => 7,
         }
     }
 
-    /// The phase of a serialized code (not error or fatal: states are saved without them).
+    /// The phase of a serialized code (not error, fatal or Intermediate Update Mode: states
+    /// are not saved in them).
     pub fn from_code(c: u8) -> Option<Phase3> {
         [
             Phase3::Instantiated,
@@ -85,6 +93,8 @@ impl Phase3 {
 /// The instance-bound FMI 3.0 functions, for the table of allowed calls.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Func3 {
+    /// fmi3FreeInstance.
+    FreeInstance,
     /// fmi3SetDebugLogging.
     SetDebugLogging,
     /// fmi3EnterInitializationMode.
@@ -113,6 +123,7 @@ impl Func3 {
     /// The C function's name.
     pub fn name(self) -> &'static str {
         match self {
+            Func3::FreeInstance => "fmi3FreeInstance",
             Func3::SetDebugLogging => "fmi3SetDebugLogging",
             Func3::EnterInitializationMode => "fmi3EnterInitializationMode",
             Func3::ExitInitializationMode => "fmi3ExitInitializationMode",
@@ -128,10 +139,21 @@ impl Func3 {
     }
 
     /// Whether the standard allows the call in `phase` (FMI 3.0 §4.3.1, the state machine
-    /// of Co-Simulation; with event mode off, fmi3ExitInitializationMode leads to Step Mode).
+    /// of Co-Simulation; with event mode off, fmi3ExitInitializationMode leads to Step Mode;
+    /// in Intermediate Update Mode only the getters, `intermediateVariableGetAllowed` being
+    /// true and `intermediateVariableSetRequested` false, and of them only outputs: see
+    /// `fmi3::intermediate`).
     pub fn allowed(self, phase: Phase3) -> bool {
         use Phase3::*;
         let ok: &[Phase3] = match self {
+            Func3::FreeInstance => &[
+                Instantiated,
+                InitializationMode,
+                StepMode,
+                Terminated,
+                Error,
+                Fatal,
+            ],
             Func3::SetDebugLogging | Func3::Reset | Func3::FmuState(_) | Func3::Unsupported(_) => {
                 &[
                     Instantiated,
@@ -144,9 +166,14 @@ impl Func3 {
             Func3::EnterInitializationMode => &[Instantiated],
             Func3::ExitInitializationMode => &[InitializationMode],
             Func3::Terminate => &[StepMode],
-            Func3::Get(_) | Func3::Derivative(_) => {
-                &[InitializationMode, StepMode, Terminated, Error]
-            }
+            Func3::Get(_) => &[
+                InitializationMode,
+                StepMode,
+                IntermediateUpdateMode,
+                Terminated,
+                Error,
+            ],
+            Func3::Derivative(_) => &[InitializationMode, StepMode, Terminated, Error],
             Func3::Set(_) => &[Instantiated, InitializationMode, StepMode],
             Func3::DoStep => &[StepMode],
         };
@@ -167,6 +194,10 @@ pub enum Fault3 {
 
 /// The result of an instance method's body.
 pub type Outcome3<T = ()> = Result<T, Fault3>;
+
+/// What [`Instance3::do_step_observed`] calls after each internal step: `(t, outputs)`;
+/// [`ControlFlow::Break`] asks for an early return there.
+pub type IntermediateObserver<'a> = dyn FnMut(f64, &[f64]) -> ControlFlow<()> + 'a;
 
 fn bits_equal(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
@@ -582,6 +613,35 @@ impl Instance3 {
     /// time (`tc + h == tc` in floating point), a `tc` that is not the FMU's time or a step
     /// past stopTime is refused with fmi3Error and changes nothing.
     pub fn do_step(&mut self, tc: f64, h: f64, last_successful_time: &mut f64) -> Fmi3Status {
+        let mut early = false;
+        self.step(tc, h, last_successful_time, &mut early, None)
+    }
+
+    /// fmi3DoStep with the importer's `intermediateUpdate` callback: `observe(t, outputs)`
+    /// after every accepted internal step (`t` its time, from `tc`), and
+    /// [`ControlFlow::Break`] ends the step there: `early` is then true and the FMU's time
+    /// and `lastSuccessfulTime` are `t` (the next fmi3DoStep starts there). A break at the
+    /// step's last internal step is no early return. Otherwise as [`Instance3::do_step`].
+    pub fn do_step_observed(
+        &mut self,
+        tc: f64,
+        h: f64,
+        last_successful_time: &mut f64,
+        early: &mut bool,
+        observe: &mut IntermediateObserver<'_>,
+    ) -> Fmi3Status {
+        self.step(tc, h, last_successful_time, early, Some(observe))
+    }
+
+    fn step(
+        &mut self,
+        tc: f64,
+        h: f64,
+        last_successful_time: &mut f64,
+        early: &mut bool,
+        observe: Option<&mut IntermediateObserver<'_>>,
+    ) -> Fmi3Status {
+        *early = false;
         let status = self.guarded(Func3::DoStep, |s| {
             if !(h > 0.0 && h.is_finite()) {
                 return Err(Fault3::Rejected(format!(
@@ -621,11 +681,38 @@ impl Instance3 {
                 Fault3::Rejected(format!("a tunable parameter cannot be applied: {e}"))
             })?;
             let steps_before = s.sim.steps_taken();
-            match s.sim.advance(h) {
-                Ok(()) => {
+            let advanced = match observe {
+                None => s.sim.advance(h).map(|()| None),
+                Some(observe) => {
+                    let mut at = h;
+                    let mut watch = |tau: f64, outputs: &[f64]| {
+                        at = tau;
+                        observe(tc + tau, outputs)
+                    };
+                    let flow = s.sim.advance_observed(h, &mut watch);
+                    // a stop before the end, beyond the rounding of the grid's snapping
+                    let before_end = h - at > 1e-9 * h.min(s.sim.dt());
+                    flow.map(|f| (f.is_break() && before_end).then_some(at))
+                }
+            };
+            match advanced {
+                Ok(stopped) => {
                     s.outputs_stale = false;
-                    s.time = tc + h;
+                    s.time = tc + stopped.unwrap_or(h);
                     s.last_successful_time = s.time;
+                    if stopped.is_some() {
+                        *early = true;
+                        s.log(
+                            Fmi3Status::Ok,
+                            "logEvents",
+                            &format!(
+                                "early return at t = {} (requested in the intermediateUpdate \
+                                 callback), before the step's end {}",
+                                s.time,
+                                tc + h
+                            ),
+                        );
+                    }
                     if s.logger.is_enabled("logSolver") {
                         let n = s.sim.steps_taken() - steps_before;
                         s.log(

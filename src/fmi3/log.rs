@@ -4,6 +4,7 @@
 
 use super::ffi::Fmi3Status;
 use crate::fmi2::instance::LOG_CATEGORIES;
+use std::rc::Rc;
 
 /// Receives `(status, category, message)`; the C layer forwards to the importer's callback.
 pub type LogSink3 = Box<dyn Fn(Fmi3Status, &str, &str)>;
@@ -17,9 +18,11 @@ pub fn categories() -> Vec<(&'static str, String)> {
         .collect()
 }
 
-/// Message filter and sink.
+/// Message filter and sink; a clone shares the sink (the view of Intermediate Update Mode
+/// logs through it while the instance is inside fmi3DoStep).
+#[derive(Clone)]
 pub struct Logger3 {
-    sink: Option<LogSink3>,
+    sink: Option<Rc<LogSink3>>,
     enabled: Vec<bool>,
 }
 
@@ -27,7 +30,7 @@ impl Logger3 {
     /// A logger with every category on (`logging_on`) or off.
     pub fn new(sink: Option<LogSink3>, logging_on: bool) -> Self {
         Logger3 {
-            sink,
+            sink: sink.map(Rc::new),
             enabled: vec![logging_on; LOG_CATEGORIES.len()],
         }
     }

@@ -1,6 +1,7 @@
 //! The FMI 3.0 Co-Simulation interface, exported by the same cdylib as FMI 2.0 and made
 //! from the same model files: C types (`ffi`), the exported `fmi3*` functions
-//! (`functions`), the instance with its state machine (`instance`), its variable access
+//! (`functions`), the instance with its state machine (`instance`), Intermediate Update
+//! Mode (`intermediate`), its variable access
 //! and derivatives (`values`) and FMU states (`states`), the FMI 3.0 variables with arrays
 //! (`layout`) and the logger (`log`).
 //!
@@ -12,6 +13,7 @@
 pub mod ffi;
 pub mod functions;
 pub mod instance;
+pub mod intermediate;
 pub mod layout;
 pub mod log;
 pub mod states;

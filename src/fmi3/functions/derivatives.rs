@@ -23,7 +23,7 @@ unsafe fn derivative(
     sensitivity: *mut Fmi3Float64,
     n_sensitivity: usize,
 ) -> Fmi3Status {
-    with_instance(instance, |i| {
+    with_instance(instance, Func3::Derivative(func), |i| {
         let f = Func3::Derivative(func);
         // SAFETY: FMI 3.0 §2.2.11: `unknowns` holds `nUnknowns` values (NULL, alignment, size
         // checked).

@@ -18,10 +18,11 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
 
 /// `fmi3InstantiateCoSimulation`: checks the name and token, reads the model file
 /// `model.toml` in `resourcePath` (an absolute path; a `file:` URI is accepted too) and
-/// builds the model. NULL (with a logged reason) on any failure, and if the importer asks
-/// for event mode or intermediate variables (`hasEventMode` and
-/// `providesIntermediateUpdate` are false); `earlyReturnAllowed` and the
-/// `intermediateUpdate` callback are accepted and not used (steps always reach their end).
+/// builds the model. NULL (with a logged reason) on any failure, if the importer asks for
+/// event mode (`hasEventMode` is false) or if a `requiredIntermediateVariables` entry is not
+/// an output (only outputs have `intermediateUpdate="true"`). The `intermediateUpdate`
+/// callback, if given, is called at every internal step of fmi3DoStep, which returns early
+/// where it asks to if `earlyReturnAllowed` (`fmi3::intermediate`).
 ///
 /// # Safety
 /// See the module documentation.
@@ -33,12 +34,12 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _visible: Fmi3Boolean,
     loggingOn: Fmi3Boolean,
     eventModeUsed: Fmi3Boolean,
-    _earlyReturnAllowed: Fmi3Boolean,
-    _requiredIntermediateVariables: *const Fmi3ValueReference,
+    earlyReturnAllowed: Fmi3Boolean,
+    requiredIntermediateVariables: *const Fmi3ValueReference,
     nRequiredIntermediateVariables: usize,
     instanceEnvironment: Fmi3InstanceEnvironment,
     logMessage: Option<Fmi3LogMessageCallback>,
-    _intermediateUpdate: Option<Fmi3IntermediateUpdateCallback>,
+    intermediateUpdate: Option<Fmi3IntermediateUpdateCallback>,
 ) -> Fmi3Instance {
     let logger = || {
         Logger3::new(
@@ -60,11 +61,18 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 "eventModeUsed: this FMU has no event mode (hasEventMode=\"false\")".into(),
             );
         }
-        if nRequiredIntermediateVariables > 0 {
-            return fail(
-                "requiredIntermediateVariables: this FMU provides no intermediate update".into(),
-            );
-        }
+        // SAFETY: FMI 3.0 §4.2.1: `requiredIntermediateVariables` holds
+        // `nRequiredIntermediateVariables` values (NULL, alignment, size checked).
+        let required = match unsafe {
+            slice_arg(
+                requiredIntermediateVariables,
+                nRequiredIntermediateVariables,
+                "requiredIntermediateVariables",
+            )
+        } {
+            Ok(r) => r.to_vec(),
+            Err(m) => return fail(m),
+        };
         // SAFETY: FMI 3.0 §2.3.1: instanceName is a NUL-terminated string; str_arg checks NULL.
         let name = match unsafe { str_arg(instanceName, "instanceName") } {
             Ok(n) => n,
@@ -90,11 +98,24 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         };
         let kind = crate::MODEL_KINDS(&source);
         // Instance3::new logs its failures
-        Instance3::new(name, Some(token), source, kind, logger(), loggingOn).ok()
+        let instance = Instance3::new(name, Some(token), source, kind, logger(), loggingOn).ok()?;
+        let readable = instance.intermediate_outputs();
+        if let Some(vr) = required.iter().find(|vr| !readable.contains_key(vr)) {
+            return fail(format!(
+                "requiredIntermediateVariables: value reference {vr} is not an output (only \
+                 outputs have intermediateUpdate=\"true\")"
+            ));
+        }
+        let importer = intermediateUpdate.map(|callback| Importer3 {
+            callback,
+            environment: instanceEnvironment,
+            early_return_allowed: earlyReturnAllowed,
+        });
+        Some(Handle3::new(instance, importer))
     });
     match made {
-        Ok(Some(instance)) => {
-            let c: Fmi3Instance = Box::into_raw(Box::new(instance)).cast();
+        Ok(Some(handle)) => {
+            let c: Fmi3Instance = Box::into_raw(Box::new(handle)).cast();
             live().push(c as usize);
             c
         }
@@ -183,14 +204,24 @@ pub unsafe extern "C" fn fmi3FreeInstance(instance: Fmi3Instance) {
         let mut live = live();
         match live.iter().position(|&p| p == instance as usize) {
             Some(k) => {
+                // SAFETY: in LIVE, so a Box<Handle3> not yet freed; only shared references
+                // to the handle are made (its mutable parts are in cells).
+                let handle = unsafe { &*(instance as *const Handle3) };
+                let view = handle.view.try_borrow();
+                if let Ok(Some(view)) = view.as_deref() {
+                    // inside its own fmi3DoStep's callback: freeing it now would pull the
+                    // instance from under the step
+                    view.refuse(Func3::FreeInstance);
+                    return;
+                }
                 live.swap_remove(k);
             }
             None => return,
         }
     }
-    // SAFETY: it was in LIVE (checked and removed above), so a Box<Instance3> from
+    // SAFETY: it was in LIVE (checked and removed above), so a Box<Handle3> from
     // fmi3InstantiateCoSimulation not yet freed, and it is freed only this once.
-    let boxed = unsafe { Box::from_raw(instance as *mut Instance3) };
+    let boxed = unsafe { Box::from_raw(instance as *mut Handle3) };
     // a panic while dropping has no instance left to log through: it is only kept quiet
     let _ = catch(move || drop(boxed));
 }
@@ -206,7 +237,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     nCategories: usize,
     categories: *const Fmi3String,
 ) -> Fmi3Status {
-    with_instance(instance, |i| {
+    with_instance(instance, Func3::SetDebugLogging, |i| {
         let f = Func3::SetDebugLogging;
         // SAFETY: FMI 3.0 §2.3.1: `categories` holds `nCategories` values (NULL, alignment,
         // size checked).
@@ -228,5 +259,5 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
 /// See the module documentation.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
-    with_instance(instance, |i| i.reset())
+    with_instance(instance, Func3::Reset, |i| i.reset())
 }

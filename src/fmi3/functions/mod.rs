@@ -26,11 +26,13 @@
 
 use super::ffi::*;
 use super::instance::{Func3, Instance3};
+use super::intermediate::{Importer3, IntermediateView};
 use super::log::{LogSink3, Logger3};
 use crate::cosim::ModelSource;
 use crate::fmi2::ffi::{slice_arg, slice_mut_arg, str_arg};
 use crate::fmi2::panic::catch;
 use crate::fmi2::uri::resource_path;
+use std::cell::{RefCell, UnsafeCell};
 use std::ffi::{c_char, CString};
 use std::sync::Mutex;
 
@@ -54,23 +56,72 @@ fn live() -> std::sync::MutexGuard<'static, Vec<usize>> {
     LIVE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// Runs `f` on the instance behind `instance`; NULL or an instance that is not live gives
-/// fmi3Error (there is nowhere to log). A panic outside [`Instance3::guarded`] (in an
-/// argument conversion) poisons the instance like one inside it.
-fn with_instance(
+/// What an `fmi3Instance` points to: the instance, the importer's `intermediateUpdate`
+/// callback, and while fmi3DoStep is inside that callback the view its calls see
+/// (Intermediate Update Mode). The instance is in an `UnsafeCell` so that a call made from
+/// inside the callback can read the view through a shared `&Handle3` while fmi3DoStep
+/// holds the instance mutably: such a call never touches the instance.
+pub(crate) struct Handle3 {
+    instance: UnsafeCell<Instance3>,
+    importer: Option<Importer3>,
+    view: RefCell<Option<IntermediateView>>,
+}
+
+impl Handle3 {
+    /// A handle of `instance` with the importer's callback, if it gave one.
+    pub(crate) fn new(instance: Instance3, importer: Option<Importer3>) -> Handle3 {
+        Handle3 {
+            instance: UnsafeCell::new(instance),
+            importer,
+            view: RefCell::new(None),
+        }
+    }
+}
+
+/// Runs `f` on the instance behind `instance`, or `on_view` on the view of Intermediate
+/// Update Mode while its fmi3DoStep is inside the importer's callback; NULL or an instance
+/// that is not live gives fmi3Error (there is nowhere to log). A panic outside
+/// [`Instance3::guarded`] (in an argument conversion) poisons the instance like one inside
+/// it.
+fn with_instance_or_view(
     instance: Fmi3Instance,
-    f: impl FnOnce(&mut Instance3) -> Fmi3Status,
+    on_view: impl FnOnce(&IntermediateView) -> Fmi3Status,
+    f: impl FnOnce(&mut Instance3, &Handle3) -> Fmi3Status,
 ) -> Fmi3Status {
     if instance.is_null() || !live().contains(&(instance as usize)) {
         return Fmi3Status::Error;
     }
-    // SAFETY: non-null and in LIVE, so a Box<Instance3> from fmi3InstantiateCoSimulation not
-    // yet freed; an importer never calls one instance from two threads at once (FMI 3.0).
-    let i = unsafe { &mut *(instance as *mut Instance3) };
-    match catch(|| f(&mut *i)) {
+    // SAFETY: non-null and in LIVE, so a Box<Handle3> from fmi3InstantiateCoSimulation not
+    // yet freed; only shared references to the handle itself are made (its mutable parts are
+    // in cells).
+    let handle = unsafe { &*(instance as *const Handle3) };
+    match handle.view.try_borrow() {
+        Ok(view) => {
+            if let Some(view) = view.as_ref() {
+                return catch(|| on_view(view)).unwrap_or_else(|panic| view.panicked(&panic));
+            }
+        }
+        // only while fmi3DoStep sets or clears the view, never during the callback
+        Err(_) => return Fmi3Status::Error,
+    }
+    // SAFETY: no view is set, so no fmi3DoStep of this instance is inside the importer's
+    // callback: nothing else holds the instance (an importer never calls one instance from
+    // two threads at once, FMI 3.0).
+    let i = unsafe { &mut *handle.instance.get() };
+    match catch(|| f(&mut *i, handle)) {
         Ok(status) => status,
         Err(panic) => i.poison("an FMI function", &panic),
     }
+}
+
+/// [`with_instance_or_view`] for a function that Intermediate Update Mode does not allow
+/// (`func`, refused there with fmi3Error).
+fn with_instance(
+    instance: Fmi3Instance,
+    func: Func3,
+    f: impl FnOnce(&mut Instance3) -> Fmi3Status,
+) -> Fmi3Status {
+    with_instance_or_view(instance, |v| v.refuse(func), |i, _| f(i))
 }
 
 /// Refuses a call for an argument problem (after the state-machine check).

@@ -24,7 +24,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     instance: Fmi3Instance,
     FMUState: *mut Fmi3FmuState,
 ) -> Fmi3Status {
-    with_instance(instance, |i| {
+    with_instance(instance, Func3::FmuState("fmi3GetFMUState"), |i| {
         if FMUState.is_null() {
             return reject(
                 i,
@@ -52,7 +52,9 @@ pub unsafe extern "C" fn fmi3SetFMUState(
     instance: Fmi3Instance,
     FMUState: Fmi3FmuState,
 ) -> Fmi3Status {
-    with_instance(instance, |i| i.set_fmu_state(handle(FMUState)))
+    with_instance(instance, Func3::FmuState("fmi3SetFMUState"), |i| {
+        i.set_fmu_state(handle(FMUState))
+    })
 }
 
 /// `fmi3FreeFMUState`: frees `*FMUState` and sets it to NULL; NULL is ignored.
@@ -64,7 +66,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     instance: Fmi3Instance,
     FMUState: *mut Fmi3FmuState,
 ) -> Fmi3Status {
-    with_instance(instance, |i| {
+    with_instance(instance, Func3::FmuState("fmi3FreeFMUState"), |i| {
         if FMUState.is_null() {
             return reject(
                 i,
@@ -95,17 +97,21 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     FMUState: Fmi3FmuState,
     size: *mut usize,
 ) -> Fmi3Status {
-    with_instance(instance, |i| {
-        if size.is_null() {
-            let f = Func3::FmuState("fmi3SerializedFMUStateSize");
-            return reject(i, f, "size is NULL".into());
-        }
-        let mut n = 0;
-        let status = i.serialized_size(handle(FMUState), &mut n);
-        // SAFETY: non-null (checked above); FMI 3.0 §2.2.7: `size` is a writable size_t.
-        unsafe { *size = n };
-        status
-    })
+    with_instance(
+        instance,
+        Func3::FmuState("fmi3SerializedFMUStateSize"),
+        |i| {
+            if size.is_null() {
+                let f = Func3::FmuState("fmi3SerializedFMUStateSize");
+                return reject(i, f, "size is NULL".into());
+            }
+            let mut n = 0;
+            let status = i.serialized_size(handle(FMUState), &mut n);
+            // SAFETY: non-null (checked above); FMI 3.0 §2.2.7: `size` is a writable size_t.
+            unsafe { *size = n };
+            status
+        },
+    )
 }
 
 /// `fmi3SerializeFMUState`.
@@ -119,7 +125,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     serializedState: *mut Fmi3Byte,
     size: usize,
 ) -> Fmi3Status {
-    with_instance(instance, |i| {
+    with_instance(instance, Func3::FmuState("fmi3SerializeFMUState"), |i| {
         let f = Func3::FmuState("fmi3SerializeFMUState");
         // SAFETY: FMI 3.0 §2.2.7: `serializedState` has room for `size` bytes (NULL and size
         // checked).
@@ -141,7 +147,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     FMUState: *mut Fmi3FmuState,
 ) -> Fmi3Status {
-    with_instance(instance, |i| {
+    with_instance(instance, Func3::FmuState("fmi3DeserializeFMUState"), |i| {
         let f = Func3::FmuState("fmi3DeserializeFMUState");
         // SAFETY: FMI 3.0 §2.2.7: `serializedState` holds `size` bytes (NULL and size checked).
         let bytes = arg!(i, f, unsafe {

@@ -18,7 +18,9 @@ macro_rules! unsupported {
         /// See the module documentation.
         #[no_mangle]
         pub unsafe extern "C" fn $name(instance: Fmi3Instance $(, $arg: $ty)*) -> Fmi3Status {
-            with_instance(instance, |i| i.unsupported(stringify!($name), $why))
+            with_instance(instance, Func3::Unsupported(stringify!($name)), |i| {
+                i.unsupported(stringify!($name), $why)
+            })
         }
     };
 }

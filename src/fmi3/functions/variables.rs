@@ -19,18 +19,31 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut Fmi3Float64,
     nValues: usize,
 ) -> Fmi3Status {
-    with_instance(instance, |i| {
-        let f = Func3::Get("fmi3GetFloat64");
-        // SAFETY: FMI 3.0 §2.2.6.2: `valueReferences` holds `nValueReferences` values (NULL,
-        // alignment, size checked).
-        let vr = arg!(i, f, unsafe {
-            slice_arg(valueReferences, nValueReferences, "valueReferences")
-        });
-        // SAFETY: FMI 3.0 §2.2.6.2: `values` has room for `nValues` values (NULL, alignment,
-        // size checked).
-        let values = arg!(i, f, unsafe { slice_mut_arg(values, nValues, "values") });
-        i.get_float64(vr, values)
-    })
+    let f = Func3::Get("fmi3GetFloat64");
+    with_instance_or_view(
+        instance,
+        |view| {
+            // SAFETY: as below.
+            let vr = unsafe { slice_arg(valueReferences, nValueReferences, "valueReferences") };
+            // SAFETY: as below.
+            let out = unsafe { slice_mut_arg(values, nValues, "values") };
+            match (vr, out) {
+                (Ok(vr), Ok(out)) => view.get_float64(vr, out),
+                (Err(m), _) | (_, Err(m)) => view.reject(f, &m),
+            }
+        },
+        |i, _| {
+            // SAFETY: FMI 3.0 §2.2.6.2: `valueReferences` holds `nValueReferences` values
+            // (NULL, alignment, size checked).
+            let vr = arg!(i, f, unsafe {
+                slice_arg(valueReferences, nValueReferences, "valueReferences")
+            });
+            // SAFETY: FMI 3.0 §2.2.6.2: `values` has room for `nValues` values (NULL,
+            // alignment, size checked).
+            let values = arg!(i, f, unsafe { slice_mut_arg(values, nValues, "values") });
+            i.get_float64(vr, values)
+        },
+    )
 }
 
 /// `fmi3SetFloat64`.
@@ -45,7 +58,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const Fmi3Float64,
     nValues: usize,
 ) -> Fmi3Status {
-    with_instance(instance, |i| {
+    with_instance(instance, Func3::Set("fmi3SetFloat64"), |i| {
         let f = Func3::Set("fmi3SetFloat64");
         // SAFETY: FMI 3.0 §2.2.6.2: `valueReferences` holds `nValueReferences` values (NULL,
         // alignment, size checked).
@@ -75,9 +88,12 @@ macro_rules! other_type {
             nValueReferences: usize,
             $($arg: $ty),*
         ) -> Fmi3Status {
-            with_instance(instance, |i| {
-                i.other_type(Func3::$func(stringify!($name)), $kind, nValueReferences)
-            })
+            let f = Func3::$func(stringify!($name));
+            with_instance_or_view(
+                instance,
+                |view| view.other_type(f, $kind, nValueReferences),
+                |i, _| i.other_type(f, $kind, nValueReferences),
+            )
         }
     };
 }
