@@ -1,5 +1,6 @@
-//! Intermediate Update Mode (FMI 3.0 §4.2.2, the `intermediateUpdate` callback): the
-//! importer's callback and what its calls see while fmi3DoStep is inside it.
+//! Intermediate Update Mode (FMI 3.0, Co-Simulation, "State: Intermediate Update Mode", the
+//! `intermediateUpdate` callback): the importer's callback and what its calls see while
+//! fmi3DoStep is inside it.
 //!
 //! fmi3DoStep calls the callback after every accepted internal step of the model
 //! ([`crate::cosim::CoSimModel::advance_observed`]) with `intermediateUpdateTime` = that
@@ -15,8 +16,8 @@
 //! An early return (`earlyReturnRequested`, allowed by `earlyReturnAllowed`) ends the step
 //! at the internal step just shown, whatever `earlyReturnTime` in `[tc, tc + h)` (the
 //! standard lets the FMU compute up to `earlyReturnTime`, it does not oblige it): that is an
-//! accepted state the importer has seen, equal bit for bit to a run with a communication
-//! point there, and never a partial step that could still fail after the return was
+//! accepted state the importer has seen, equal to a run with a communication point there
+//! (bit for bit with fixed steps on the grid), and never a partial step that could still fail after the return was
 //! promised. An importer that wants `earlyReturnTime` itself reaches it with one more
 //! fmi3DoStep (with fixed steps a step shorter than `dt`, off the grid, as any such
 //! communication point). A request with `earlyReturnTime` at or beyond the end of the step
@@ -61,7 +62,7 @@ impl Importer3 {
     pub fn call(&self, t: f64) -> Answer3 {
         let mut requested: Fmi3Boolean = false;
         let mut time: Fmi3Float64 = t;
-        // SAFETY: FMI 3.0 §4.2.2: the importer's fmi3IntermediateUpdateCallback, called with
+        // SAFETY: FMI 3.0 (Intermediate Update Mode): the importer's callback, called with
         // its own instanceEnvironment and two writable output arguments that outlive the call.
         unsafe {
             (self.callback)(

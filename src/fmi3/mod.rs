@@ -1,9 +1,9 @@
 //! The FMI 3.0 Co-Simulation interface, exported by the same cdylib as FMI 2.0 and made
 //! from the same model files: C types (`ffi`), the exported `fmi3*` functions
-//! (`functions`), the instance with its state machine (`instance`), Intermediate Update
-//! Mode (`intermediate`), its variable access
-//! and derivatives (`values`) and FMU states (`states`), the FMI 3.0 variables with arrays
-//! (`layout`) and the logger (`log`).
+//! (`functions`), the instance with its state machine (`instance`), its variable access
+//! and derivatives (`values`) and FMU states (`states`), Intermediate Update Mode and early
+//! return (`intermediate`), the FMI 3.0 variables with arrays (`layout`) and the logger
+//! (`log`).
 //!
 //! It uses the model side of the 2.0 layer through its public items only: the kinds of
 //! model file ([`crate::MODEL_KINDS`], [`crate::cosim::ModelKind`],

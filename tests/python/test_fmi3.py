@@ -140,3 +140,54 @@ def test_fmi3_state_serialization_continues_in_a_second_instance(tmp_path):
     assert results[-1][2] < results[0][2] < 0.0, "a growing downward tip load"
     a.freeInstance()
     b.freeInstance()
+
+
+def test_fmi3_intermediate_updates_and_early_return_in_fmpy(tmp_path):
+    """fmpy's intermediateUpdate callback: called at every internal step (dt = 1 ms) with
+    that step's outputs, readable from inside the callback; an early return requested at
+    3 ms ends the 5 ms step there, and the next step continues from it."""
+    text = (ROOT / "tests" / "models" / "fmu_static.toml").read_text()
+    text = text.replace('analysis = "static"', 'analysis = "dynamic"').replace(
+        "dt = 0.01", "dt = 0.001")
+    model = tmp_path / "model.toml"
+    model.write_text(text)
+    fmu = export3(model, tmp_path / "Dynamic3.fmu")
+    md = read_model_description(str(fmu))
+    assert md.coSimulation.providesIntermediateUpdate
+    assert md.coSimulation.canReturnEarlyAfterIntermediateUpdate
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unzipped = extract(str(fmu), str(tmp_path / "unzipped"))
+
+    def slave(instance, **kwargs):
+        s = FMU3Slave(guid=md.instantiationToken, unzipDirectory=unzipped,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance)
+        s.instantiate(**kwargs)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        return s
+
+    seen = []
+    holder = {}
+
+    def on_update(env, t, set_requested, get_allowed, finished, can_return_early,
+                  early_return_requested, early_return_time):
+        seen.append((t, set_requested, get_allowed, finished, can_return_early,
+                     holder["s"].getFloat64([vr["tip.u"]], 3)))
+        if abs(t - 3e-3) < 1e-12:
+            early_return_requested[0] = True
+            early_return_time[0] = t
+
+    s = slave("observed", earlyReturnAllowed=True, intermediateUpdate=on_update,
+              requiredIntermediateVariables=[vr["tip.u"]])
+    holder["s"] = s
+    assert s.doStep(0.0, 5e-3) == (False, False, True, 3e-3)
+    assert s.doStep(3e-3, 2e-3) == (False, False, False, 5e-3)
+    times = [x[0] for x in seen]
+    assert np.allclose(times, [1e-3, 2e-3, 3e-3, 4e-3, 5e-3], rtol=0, atol=1e-15), times
+    assert all(x[1:5] == (False, True, True, True) for x in seen)
+
+    plain = slave("plain")
+    for k in range(5):
+        plain.doStep(k * 1e-3, 1e-3)
+        assert seen[k][5] == plain.getFloat64([vr["tip.u"]], 3), k
+    assert seen[4][5][2] < -1e-6, "the tip moves down under its load"
