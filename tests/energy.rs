@@ -3,30 +3,12 @@
 //! Castigliano's ∂U/∂M = the tip rotation), against the kinetic energy of a rigid rotation,
 //! and the energy balance of a slewing beam driven by a motion-driven hub.
 
-use beamfmu::model::{self, Model};
+use beamfmu::model;
 use beamfmu::simulation::Simulation;
+
+mod common;
+use common::simulation::{index, output, set, simulation};
 use std::path::Path;
-
-fn simulation(text: &str) -> Simulation {
-    let model: Model = model::parse(text, "energy.toml", Path::new(".")).unwrap();
-    Simulation::from_model(&model).unwrap()
-}
-
-fn index(names: &[String], name: &str) -> usize {
-    names
-        .iter()
-        .position(|n| n == name)
-        .unwrap_or_else(|| panic!("no variable {name} in {names:?}"))
-}
-
-fn output(sim: &Simulation, name: &str) -> f64 {
-    sim.outputs()[index(&sim.output_names(), name)]
-}
-
-fn set(sim: &mut Simulation, name: &str, value: f64) {
-    let i = index(&sim.input_names(), name);
-    sim.set_input(i, value);
-}
 
 /// A cantilever L = 2 along i1 (8 cubic elements, given section EA = GA = 1e9, EI = GJ = 1e3,
 /// m = 1 kg/m, rotary inertia 1e-2 kg·m), clamped at the root, with `extra` tables.

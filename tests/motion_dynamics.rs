@@ -6,10 +6,11 @@
 //! under base excitation, against a driven revolute joint, and through the directional
 //! derivatives (the instantaneous stiffness, damping and mass seen by the master).
 
-use beamfmu::model::{self, Model};
 use beamfmu::simulation::Simulation;
+
+mod common;
+use common::simulation::{index, output, set, simulation};
 use std::f64::consts::PI;
-use std::path::Path;
 
 /// Bending stiffness EI (N·m²) and mass per length m (kg/m) of the test cantilever; the
 /// shear and axial stiffnesses are 1e6 times stiffer, the rotary inertia 1e-6 m·L²: an
@@ -55,27 +56,6 @@ tolerance = 1e-10
 {extra}
 "#
     )
-}
-
-fn simulation(text: &str) -> Simulation {
-    let model: Model = model::parse(text, "motion_dynamics.toml", Path::new(".")).unwrap();
-    Simulation::from_model(&model).unwrap()
-}
-
-fn index(names: &[String], name: &str) -> usize {
-    names
-        .iter()
-        .position(|n| n == name)
-        .unwrap_or_else(|| panic!("no variable {name} in {names:?}"))
-}
-
-fn output(sim: &Simulation, name: &str) -> f64 {
-    sim.outputs()[index(&sim.output_names(), name)]
-}
-
-fn set(sim: &mut Simulation, name: &str, value: f64) {
-    let i = index(&sim.input_names(), name);
-    sim.set_input(i, value);
 }
 
 /// A prescribed base motion u3(t) with its rate and acceleration.

@@ -1,12 +1,13 @@
 //! Shared helpers of the tests: a small stand-in simulation for the FMI machinery, the test
-//! model's paths; model files with parameters (`models`), numeric comparisons (`numeric`)
-//! and the command line (`cli`).
+//! model's paths; model files with parameters (`models`), numeric comparisons (`numeric`),
+//! simulations driven by variable names (`simulation`) and the command line (`cli`).
 #![allow(dead_code)]
 
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod models;
 pub mod numeric;
+pub mod simulation;
 
 use beamfmu::fmi2::{CoSimModel, Instance, LogSink, Logger, ModelSource};
 use beamfmu::model::Model;
