@@ -128,20 +128,8 @@ fn set(f: &Fmu, vrs: &[u32], v: &[f64]) -> Fmi3Status {
 }
 
 fn step(f: &Fmu, t: f64, h: f64) -> (Fmi3Status, f64) {
-    let (mut event, mut terminate, mut early, mut last) = (true, true, true, f64::NAN);
-    let s = unsafe {
-        fmi3DoStep(
-            f.0,
-            t,
-            h,
-            false,
-            &mut event,
-            &mut terminate,
-            &mut early,
-            &mut last,
-        )
-    };
-    assert!(!event && !terminate && !early, "no events, no early return");
+    let (s, early, last) = step_early(f, t, h);
+    assert!(!early, "no early return");
     (s, last)
 }
 
