@@ -171,6 +171,7 @@ pub use snapshot::Snapshot;
 use snapshot::{History, Jacobians, Linearisation};
 use std::cell::OnceCell;
 use std::fmt;
+use std::ops::ControlFlow;
 use std::sync::Arc;
 use std::time::Instant;
 pub use tableau::Stages;
@@ -344,8 +345,9 @@ impl Work {
     }
 }
 
-/// What [`Integrator::advance_observed`] calls after each accepted step: `(system, t, y)`.
-pub type Observer<'a, S> = dyn FnMut(&mut S, f64, &[f64]) + 'a;
+/// What [`Integrator::advance_observed`] calls after each accepted step:
+/// `(system, t, y, ẏ)`; [`ControlFlow::Break`] ends the call at that step.
+pub type Observer<'a, S> = dyn FnMut(&mut S, f64, &[f64], &[f64]) -> ControlFlow<()> + 'a;
 
 /// Radau IIA integrator for an [`ImplicitSystem`].
 pub struct Integrator<S: ImplicitSystem> {
@@ -631,17 +633,22 @@ impl<S: ImplicitSystem> Integrator<S> {
 
     /// Advance exactly to `t_end` (fixed or adaptive steps, [`Options::mode`]).
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), Error> {
-        self.advance_observed(t_end, &mut |_, _, _| {})
+        self.advance_observed(t_end, &mut |_, _, _, _| ControlFlow::Continue(()))
+            .map(|_| ())
     }
 
-    /// [`Integrator::advance_to`], calling `observe(system, t, y)` after every accepted
+    /// [`Integrator::advance_to`], calling `observe(system, t, y, ẏ)` after every accepted
     /// internal step (e.g. to follow a quantity along the path at the resolution of the
-    /// steps, independent of where the caller samples).
+    /// steps, independent of where the caller samples). When it answers
+    /// [`ControlFlow::Break`] the call ends at that step and returns `Break`: the state is
+    /// that accepted step, from which later calls continue as from a communication point
+    /// there (off the time grid: the grid is re-based at it). `Continue` when `t_end` was
+    /// reached.
     pub fn advance_observed(
         &mut self,
         t_end: f64,
         observe: &mut Observer<'_, S>,
-    ) -> Result<(), Error> {
+    ) -> Result<ControlFlow<()>, Error> {
         if !t_end.is_finite() || t_end < self.t {
             return Err(Error::Invalid(format!(
                 "end time {t_end} before the current time {}",
@@ -649,7 +656,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             )));
         }
         if t_end == self.t {
-            return Ok(());
+            return Ok(ControlFlow::Continue(()));
         }
         if self.opts.refactor_on_advance {
             self.invalidate_jacobian();
@@ -668,9 +675,13 @@ impl<S: ImplicitSystem> Integrator<S> {
                 Some(period) => {
                     self.rebase_off_grid(period);
                     let result = match self.grid.point_near(t_end, period) {
-                        Some(k) => self
-                            .adaptive_to(self.grid.time(k, period), observe)
-                            .map(|()| self.grid.index = k),
+                        Some(k) => {
+                            let flow = self.adaptive_to(self.grid.time(k, period), observe)?;
+                            if flow.is_continue() {
+                                self.grid.index = k;
+                            }
+                            Ok(flow)
+                        }
                         None => self.adaptive_to(t_end, observe),
                     };
                     self.rebase_off_grid(period);
@@ -703,15 +714,26 @@ impl<S: ImplicitSystem> Integrator<S> {
 
     /// Steps of exactly `dt` from the current grid point to grid point `k`, each to
     /// `t₀ + (j + 1)·dt`.
-    fn grid_steps(&mut self, dt: f64, k: u64, observe: &mut Observer<'_, S>) -> Result<(), Error> {
+    fn grid_steps(
+        &mut self,
+        dt: f64,
+        k: u64,
+        observe: &mut Observer<'_, S>,
+    ) -> Result<ControlFlow<()>, Error> {
         let count = k - self.grid.index;
         self.within_step_limit(count as f64)?;
         while self.grid.index < k {
             let target = self.grid.time(self.grid.index + 1, dt);
-            self.fixed_step(dt, target, observe)?;
+            if self.fixed_step(dt, target, observe)?.is_break() {
+                // on the next grid point only if the step reached it
+                if self.t == target {
+                    self.grid.index += 1;
+                }
+                return Ok(ControlFlow::Break(()));
+            }
             self.grid.index += 1;
         }
-        Ok(())
+        Ok(ControlFlow::Continue(()))
     }
 
     /// `n = ⌈(t_end − t)/dt − 10⁻⁹⌉` equal steps landing on `t_end` (off the grid), which
@@ -721,7 +743,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         dt: f64,
         t_end: f64,
         observe: &mut Observer<'_, S>,
-    ) -> Result<(), Error> {
+    ) -> Result<ControlFlow<()>, Error> {
         let t_start = self.t;
         let span = t_end - t_start;
         let count = ((span / dt) - 1e-9).ceil().max(1.0);
@@ -734,10 +756,12 @@ impl<S: ImplicitSystem> Integrator<S> {
             } else {
                 t_start + (i + 1) as f64 * hh
             };
-            self.fixed_step(hh, target, observe)?;
+            if self.fixed_step(hh, target, observe)?.is_break() {
+                return Ok(ControlFlow::Break(()));
+            }
         }
         self.grid = TimeGrid::at(t_end);
-        Ok(())
+        Ok(ControlFlow::Continue(()))
     }
 
     /// One step of size `h` without error control, in either mode (on Newton failure the step
@@ -750,9 +774,9 @@ impl<S: ImplicitSystem> Integrator<S> {
             self.invalidate_jacobian();
         }
         let target = self.t + h;
-        let result = self.fixed_step(h, target, &mut |_, _, _| {});
+        let result = self.fixed_step(h, target, &mut |_, _, _, _| ControlFlow::Continue(()));
         self.grid = TimeGrid::at(self.t);
-        result
+        result.map(|_| ())
     }
 
     // ----------------------------------------------------------------------------------------
@@ -768,7 +792,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         h: f64,
         target: f64,
         observe: &mut Observer<'_, S>,
-    ) -> Result<(), Error> {
+    ) -> Result<ControlFlow<()>, Error> {
         let mut hh = h;
         let mut first_try = true;
         let mut attempts = 0usize;
@@ -786,7 +810,9 @@ impl<S: ImplicitSystem> Integrator<S> {
             match self.newton(h_try) {
                 Ok(conv) => {
                     self.accept_step(h_try, t_to, &conv);
-                    observe(&mut self.system, self.t, &self.y);
+                    if observe(&mut self.system, self.t, &self.y, &self.ydot).is_break() {
+                        return Ok(ControlFlow::Break(()));
+                    }
                     first_try = false;
                     hh = (2.0 * h_try).min(h);
                 }
@@ -811,7 +837,7 @@ impl<S: ImplicitSystem> Integrator<S> {
                 }
             }
         }
-        Ok(())
+        Ok(ControlFlow::Continue(()))
     }
 
     /// Commit a converged step of size `h` ending at `t_to` (state from `work.z`, `work.k`).

@@ -964,7 +964,27 @@ unsafe extern "C" fn on_update(
 /// The dynamic cantilever with the callback [`on_update`] reading every output, as
 /// `instanceEnvironment` `env`, initialized.
 fn observed(dir: &str, env: usize, early_return_allowed: bool) -> Fmu {
+    observed_in(&resources(dir, true), env, early_return_allowed)
+}
+
+/// [`resources`] of the dynamic bar under error control (`adaptive = true`, tolerance 1e-6,
+/// first step and communication grid `dt` = 1 ms).
+fn adaptive_resources(dir: &str) -> PathBuf {
     let res = resources(dir, true);
+    let text = model_text(true)
+        .replace(
+            "analysis = \"dynamic\"",
+            "analysis = \"dynamic\"\nadaptive = true",
+        )
+        .replace("tolerance = 1.0e-9", "tolerance = 1.0e-6");
+    assert!(text.contains("adaptive = true"));
+    std::fs::write(res.join("model.toml"), text).unwrap();
+    res
+}
+
+/// [`observed`] with the model of `res`.
+fn observed_in(res: &Path, env: usize, early_return_allowed: bool) -> Fmu {
+    let res = res.to_path_buf();
     let name = CString::new("fmi3 observed").unwrap();
     let token = CString::new(token(&res)).unwrap();
     let path = CString::new(format!("{}/", res.display())).unwrap();
@@ -1307,4 +1327,41 @@ fn a_panic_inside_an_observed_step_is_fatal_and_caught() {
         .iter()
         .any(|(_, m)| m.contains("panic: observer bug under test")));
     assert_eq!(i.reset(), Fmi3Status::Fatal, "poisoned");
+}
+
+/// With error control the updates come at the integrator's own accepted steps: more than
+/// one in a 10 ms step, increasing, the last at the step's end with the outputs read after
+/// it. An early return at the third of them leaves the FMU at that time with the outputs the
+/// callback saw there (bit for bit), and the run continued to 10 ms agrees with the
+/// uninterrupted one to the tolerance (1e-6; its later step sizes are the controller's).
+#[test]
+fn with_error_control_the_updates_come_at_the_integrators_own_steps() {
+    let env = 431;
+    let res = adaptive_resources("adaptive");
+    let (refs, n) = outputs(&res);
+    let f = observed_in(&res, env, true);
+    assert_eq!(step_early(&f, 0.0, 10e-3), (Fmi3Status::Ok, false, 10e-3));
+    let times = seen_times(env);
+    println!("{} updates, the first at {}", times.len(), times[0]);
+    assert!(times.len() > 2, "{times:?}");
+    assert!(times.windows(2).all(|w| w[0] < w[1]), "{times:?}");
+    assert_eq!(*times.last().unwrap(), 10e-3);
+    let end = get_n(&f, &refs, n).1;
+    with_updates(env, |u| {
+        assert_eq!(bits(&u.seen.last().unwrap().3), bits(&end))
+    });
+
+    let env = 432;
+    let g = observed_in(&adaptive_resources("adaptive early"), env, true);
+    with_updates(env, |u| u.request = Some((times[2], times[2])));
+    assert_eq!(step_early(&g, 0.0, 10e-3), (Fmi3Status::Ok, true, times[2]));
+    let seen = with_updates(env, |u| u.seen[2].3.clone());
+    assert_eq!(bits(&get_n(&g, &refs, n).1), bits(&seen));
+    assert_eq!(
+        step_early(&g, times[2], 10e-3 - times[2]),
+        (Fmi3Status::Ok, false, 10e-3)
+    );
+    let scale = end.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let continued = get_n(&g, &refs, n).1;
+    assert!(max_difference(&continued, &end) < 1e-6 * scale);
 }

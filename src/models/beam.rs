@@ -21,9 +21,11 @@
 //! communication point there, and stopping early leaves exactly that run's state. Off the
 //! grid (`t + h` not on it to rounding) the sub-steps are the `⌈remaining/dt − 10⁻⁹⌉` equal
 //! steps of the plain call, counted again from each step: equal to rounding (one sub-step,
-//! `h < dt`: bit for bit). With error
-//! control, and in statics, the internal steps are not the caller's to take: one
-//! observation at the end of the call (the default).
+//! `h < dt`: bit for bit). With error control the integrator observes its own accepted
+//! steps ([`Simulation::advance_observed`]): stopping at one leaves the state there, as a
+//! communication point there would (the step sizes that follow are the controller's, so a
+//! continued run agrees with an uninterrupted one to the tolerance, not bit for bit). In
+//! statics: one observation at the end of the call.
 
 use crate::cosim::{CoSimModel, StepObserver};
 use crate::model::{Analysis, Model};
@@ -108,9 +110,11 @@ impl CoSimModel for Simulation {
     ) -> Result<ControlFlow<()>, String> {
         match self.fixed_step() {
             Some(dt) => advance_stepwise(self, h, dt, observe),
+            // error control (and statics: once): the integrator's own accepted steps
             None => {
-                CoSimModel::advance(self, h)?;
-                Ok(observe(h, Simulation::outputs(self)))
+                let start = self.time();
+                Simulation::advance_observed(self, h, &mut |t, outputs| observe(t - start, outputs))
+                    .map_err(|e| e.to_string())
             }
         }
     }

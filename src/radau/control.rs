@@ -10,7 +10,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         &mut self,
         t_end: f64,
         observe: &mut Observer<'_, S>,
-    ) -> Result<(), Error> {
+    ) -> Result<ControlFlow<()>, Error> {
         if self.hist.h <= 0.0 {
             self.hist.h = self.initial_step(t_end - self.t);
         }
@@ -35,7 +35,9 @@ impl<S: ImplicitSystem> Integrator<S> {
             };
             match outcome {
                 Ok(()) => {
-                    observe(&mut self.system, self.t, &self.y);
+                    if observe(&mut self.system, self.t, &self.y, &self.ydot).is_break() {
+                        return Ok(ControlFlow::Break(()));
+                    }
                     // A step shortened to fit the interval says nothing against the plan.
                     if h < h_plan && self.hist.h >= h {
                         self.hist.h = self.hist.h.max(h_plan);
@@ -52,7 +54,7 @@ impl<S: ImplicitSystem> Integrator<S> {
                 }
             }
         }
-        Ok(())
+        Ok(ControlFlow::Continue(()))
     }
 
     /// Step size and end point of the next step towards `t_end`: the remaining interval is

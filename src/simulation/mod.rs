@@ -38,12 +38,17 @@ use crate::statics::{Evaluation, LinearSolver, LoadStepping, ProblemError, Stati
 use faer::sparse::SparseColMat;
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::fmt;
+use std::ops::ControlFlow;
 
 mod codec;
 mod statics;
 mod statistics;
 
 pub use statistics::Statistics;
+
+/// What [`Simulation::advance_observed`] calls after each accepted internal step:
+/// `(t, outputs)`.
+pub type StepWatch<'a> = dyn FnMut(f64, &[f64]) -> ControlFlow<()> + 'a;
 
 /// Why a step failed; the simulation state is unchanged.
 #[derive(Clone, Debug, PartialEq)]
@@ -310,6 +315,22 @@ impl Simulation {
 
     /// Advances by `h` ≥ 0. On error the state is unchanged.
     pub fn advance(&mut self, h: f64) -> Result<(), SimulationError> {
+        self.check_step(h)?;
+        match self.analysis {
+            Analysis::Static => {
+                self.static_step(h)?;
+                self.state.time += h;
+            }
+            Analysis::Dynamic => {
+                // without a watcher the call always reaches t + h
+                let _ = self.dynamic_step(h, None)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The step size is finite and ≥ 0, the inputs finite.
+    fn check_step(&self, h: f64) -> Result<(), SimulationError> {
         if !(h.is_finite() && h >= 0.0) {
             return Err(SimulationError(format!(
                 "step size must be finite and ≥ 0, got {h}"
@@ -321,18 +342,37 @@ impl Simulation {
                 self.input_names[i], self.state.inputs[i]
             )));
         }
-        match self.analysis {
-            Analysis::Static => {
-                self.static_step(h)?;
-                self.state.time += h;
-            }
-            Analysis::Dynamic => self.dynamic_step(h)?,
-        }
         Ok(())
     }
 
-    /// Integrates over [t, t + h] with the inputs held.
-    fn dynamic_step(&mut self, h: f64) -> Result<(), SimulationError> {
+    /// [`Simulation::advance`], calling `watch(t, outputs)` after every accepted internal
+    /// step of a dynamic analysis with that step's outputs (a static one: once, at the end);
+    /// when it answers [`ControlFlow::Break`] the call ends at that step, which becomes the
+    /// current time, and returns `Break`. On error the state is unchanged.
+    pub fn advance_observed(
+        &mut self,
+        h: f64,
+        watch: &mut StepWatch<'_>,
+    ) -> Result<ControlFlow<()>, SimulationError> {
+        match self.analysis {
+            Analysis::Static => {
+                self.advance(h)?;
+                Ok(watch(self.state.time, &self.state.outputs))
+            }
+            Analysis::Dynamic => {
+                self.check_step(h)?;
+                self.dynamic_step(h, Some(watch))
+            }
+        }
+    }
+
+    /// Integrates over [t, t + h] with the inputs held, calling `watch` (if any) after each
+    /// accepted internal step.
+    fn dynamic_step(
+        &mut self,
+        h: f64,
+        mut watch: Option<&mut StepWatch<'_>>,
+    ) -> Result<ControlFlow<()>, SimulationError> {
         let Engine::Dynamic(integ) = &mut self.engine else {
             return Err(SimulationError("not a dynamic simulation".into()));
         };
@@ -340,30 +380,39 @@ impl Simulation {
         self.ports
             .apply_at(integ.system_mut().model_mut(), &self.state.inputs, start);
         let t_end = self.state.time + h;
+        let mut flow = ControlFlow::Continue(());
         if h > 0.0 {
             let tracker = &mut self.state.tracker;
             let thetas = tracker.thetas();
             // the rotation vectors are unwrapped at every internal step (sampling-independent)
-            let mut follow = |system: &mut BeamDynamics, t: f64, y: &[f64]| {
+            let mut follow = |system: &mut BeamDynamics, t: f64, y: &[f64], ydot: &[f64]| {
                 system.sync(t, y);
                 tracker.follow(system.model());
-            };
-            if let Err(e) = integ.advance_observed(t_end, &mut follow) {
-                tracker.set_thetas(&thetas);
-                if let Some(snap) = &self.state.integrator {
-                    let _ = integ.restore(snap);
+                match watch.as_mut() {
+                    Some(w) => w(t, &dynamic_outputs(system, tracker, t, y, ydot)),
+                    None => ControlFlow::Continue(()),
                 }
-                return Err(SimulationError(format!(
-                    "time integration failed in [{}, {t_end}]: {e}",
-                    self.state.time
-                )));
+            };
+            match integ.advance_observed(t_end, &mut follow) {
+                Ok(f) => flow = f,
+                Err(e) => {
+                    tracker.set_thetas(&thetas);
+                    if let Some(snap) = &self.state.integrator {
+                        let _ = integ.restore(snap);
+                    }
+                    return Err(SimulationError(format!(
+                        "time integration failed in [{}, {t_end}]: {e}",
+                        self.state.time
+                    )));
+                }
             }
-            // the integrator's time: t_end, or the grid point it lies on to rounding
+            // the integrator's time: t_end, the grid point it lies on to rounding, or the
+            // step where the watcher stopped
             self.state.time = integ.t();
         }
         self.state.integrator = Some(integ.save());
         self.record();
-        Ok(())
+        Ok(flow)
     }
 
     /// Outputs of the dynamic state (positions from y, rates and reactions from y and ẏ).
