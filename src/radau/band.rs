@@ -357,41 +357,57 @@ impl Band {
         rhs: &mut [c64],
         work: (&mut [f64], &mut [f64]),
     ) {
+        let (wr, wi) = work;
+        for ((a, b), &old) in wr.iter_mut().zip(wi.iter_mut()).zip(&self.perm) {
+            (*a, *b) = (rhs[old].re, rhs[old].im);
+        }
+        self.complex_sweeps(f, wr, wi);
+        for ((&a, &b), &old) in wr.iter().zip(wi.iter()).zip(&self.perm) {
+            rhs[old] = c64::new(a, b);
+        }
+    }
+
+    /// [`solve_complex`](Self::solve_complex) of `b = re + i im`, the parts apart (`x` on
+    /// return in `re`, `im`): the same sweeps without a complex vector in between.
+    pub fn solve_complex_parts(
+        &self,
+        f: &BandFactors<c64>,
+        (re, im): (&mut [f64], &mut [f64]),
+        work: &mut (Vec<f64>, Vec<f64>),
+    ) {
+        let (wr, wi) = (&mut work.0[..self.n], &mut work.1[..self.n]);
+        for ((a, b), &old) in wr.iter_mut().zip(wi.iter_mut()).zip(&self.perm) {
+            (*a, *b) = (re[old], im[old]);
+        }
+        self.complex_sweeps(f, wr, wi);
+        for ((&a, &b), &old) in wr.iter().zip(wi.iter()).zip(&self.perm) {
+            (re[old], im[old]) = (a, b);
+        }
+    }
+
+    /// The two triangular sweeps of a complex solve on the permuted parts `wr + i wi`.
+    fn complex_sweeps(&self, f: &BandFactors<c64>, wr: &mut [f64], wi: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2 (checked on the line above).
             #[allow(unsafe_code)]
             unsafe {
-                self.solve_complex_avx2(f, rhs, work)
+                self.complex_sweeps_avx2(f, wr, wi)
             };
             return;
         }
-        self.solve_complex_sweeps(f, rhs, work);
+        self.complex_sweeps_inline(f, wr, wi);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn solve_complex_avx2(
-        &self,
-        f: &BandFactors<c64>,
-        rhs: &mut [c64],
-        work: (&mut [f64], &mut [f64]),
-    ) {
-        self.solve_complex_sweeps(f, rhs, work);
+    fn complex_sweeps_avx2(&self, f: &BandFactors<c64>, wr: &mut [f64], wi: &mut [f64]) {
+        self.complex_sweeps_inline(f, wr, wi);
     }
 
     #[inline(always)]
-    fn solve_complex_sweeps(
-        &self,
-        f: &BandFactors<c64>,
-        rhs: &mut [c64],
-        work: (&mut [f64], &mut [f64]),
-    ) {
+    fn complex_sweeps_inline(&self, f: &BandFactors<c64>, wr: &mut [f64], wi: &mut [f64]) {
         let (n, p, q) = (self.n, self.p, self.q);
-        let (wr, wi) = work;
-        for ((a, b), &old) in wr.iter_mut().zip(wi.iter_mut()).zip(&self.perm) {
-            (*a, *b) = (rhs[old].re, rhs[old].im);
-        }
         let (cr, ci) = (&f.re, &f.im);
         for j in 0..n {
             let m = self.l_len[j];
@@ -429,9 +445,6 @@ impl Band {
                 *a -= ur * xr - ui * xi;
                 *b -= ur * xi + ui * xr;
             }
-        }
-        for ((&a, &b), &old) in wr.iter().zip(wi.iter()).zip(&self.perm) {
-            rhs[old] = c64::new(a, b);
         }
     }
 }
@@ -614,6 +627,16 @@ mod tests {
             .map(|(a, b)| (*a - *b).abs1())
             .fold(0.0, f64::max);
         assert!(err < 1e-13, "{err}");
+        // the solve on the parts apart gives the same bits
+        let mut rhs = matvec(&ptr, &rows, &cv, &xc);
+        let (mut re, mut im): (Vec<f64>, Vec<f64>) = rhs.iter().map(|v| (v.re, v.im)).unzip();
+        band.solve_complex(&fc, &mut rhs, (&mut wr, &mut wi));
+        let mut work = (vec![0.0; n], vec![0.0; n]);
+        band.solve_complex_parts(&fc, (&mut re, &mut im), &mut work);
+        assert!(rhs
+            .iter()
+            .zip(re.iter().zip(&im))
+            .all(|(c, (r, i))| c.re == *r && c.im == *i));
     }
 
     #[test]

@@ -177,6 +177,8 @@ struct Lu {
     cplx_on_band: bool,
     sparse: Option<SparseLu>,
     work: (Vec<f64>, Vec<f64>),
+    /// Right-hand side of the sparse complex solve of [`Lu::solve_complex_parts`].
+    cwork: Vec<c64>,
 }
 
 impl Lu {
@@ -197,6 +199,7 @@ impl Lu {
             cplx_on_band: false,
             sparse,
             work: (vec![0.0; n], vec![0.0; n]),
+            cwork: Vec::with_capacity(n),
         })
     }
 
@@ -260,6 +263,26 @@ impl Lu {
             }
             (_, Some(lu)) => solve_lu(&lu.symbolic, &lu.cplx_lu, rhs, &mut lu.mem),
             _ => {}
+        }
+    }
+
+    /// [`solve_complex`](Self::solve_complex) of `re + i im`, the parts kept apart: the band
+    /// solve works on them directly (no complex vector in between).
+    fn solve_complex_parts(&mut self, re: &mut [f64], im: &mut [f64]) {
+        match &self.band {
+            Some(band) if self.cplx_on_band => {
+                band.solve_complex_parts(&self.band_cplx, (re, im), &mut self.work)
+            }
+            _ => {
+                let mut rhs = std::mem::take(&mut self.cwork);
+                rhs.clear();
+                rhs.extend(re.iter().zip(im.iter()).map(|(&r, &i)| c64::new(r, i)));
+                self.solve_complex(&mut rhs);
+                for ((c, r), i) in rhs.iter().zip(re.iter_mut()).zip(im.iter_mut()) {
+                    (*r, *i) = (c.re, c.im);
+                }
+                self.cwork = rhs;
+            }
         }
     }
 }
@@ -373,6 +396,27 @@ impl<T: Entry> BlockValues<T> {
     }
 }
 
+/// The real and imaginary parts of the complex `A` and `C` apart, for the solves: the
+/// products `C r₁`, `A x` of a solve then run on the parts of the right-hand side as they
+/// come, with the arithmetic of `c64` (`(a + ib)(x + iy) = (ax − by) + i(ay + bx)`), so the
+/// results are those of the complex form bit for bit.
+#[derive(Default)]
+struct SplitBlocks {
+    a: (Vec<f64>, Vec<f64>),
+    c: (Vec<f64>, Vec<f64>),
+}
+
+impl SplitBlocks {
+    fn set(&mut self, blocks: &BlockValues<c64>) {
+        for (parts, values) in [(&mut self.a, &blocks.a), (&mut self.c, &blocks.c)] {
+            parts.0.clear();
+            parts.0.extend(values.iter().map(|v| v.re));
+            parts.1.clear();
+            parts.1.extend(values.iter().map(|v| v.im));
+        }
+    }
+}
+
 /// The reduced form `S = B + C A` (module documentation) of a second-order system.
 struct Reduced {
     /// `n/2`.
@@ -391,6 +435,8 @@ struct Reduced {
     lu: Lu,
     real: [BlockValues<f64>; 2],
     cplx: BlockValues<c64>,
+    /// `cplx` by parts, for [`Reduced::solve_complex_parts`].
+    cplx_parts: SplitBlocks,
     b_vals: (Vec<f64>, Vec<c64>),
     s_vals: (Vec<f64>, Vec<c64>),
 }
@@ -475,6 +521,7 @@ impl Reduced {
             lu: Lu::new(h, (s_ptr, s_rows))?,
             real: [BlockValues::new(na, nc), BlockValues::new(na, nc)],
             cplx: BlockValues::new(na, nc),
+            cplx_parts: SplitBlocks::default(),
             b_vals: (vec![0.0; nb], vec![c64::new(0.0, 0.0); nb]),
             s_vals: (vec![0.0; ns], vec![c64::new(0.0, 0.0); ns]),
             a_pat,
@@ -515,7 +562,7 @@ impl Reduced {
 
     /// With `x` = `v[..h]`, `z` = `v[h..]` on entry `[r₁; r₂]`: `x ← r₂ + C r₁` (the caller
     /// then solves `S x = …` in place), using `blocks.c`.
-    fn reduce_rhs<T: Entry>(&self, blocks: &BlockValues<T>, v: &mut [T]) {
+    fn reduce_rhs(&self, blocks: &BlockValues<f64>, v: &mut [f64]) {
         let (r1, r2) = v.split_at_mut(self.h);
         let (ptr, rows) = &self.c_pat;
         for (&x, col) in r1.iter().zip(ptr.windows(2)) {
@@ -529,16 +576,60 @@ impl Reduced {
     }
 
     /// After the solve of `v[..h]` (= x) with `v[h..]` = r₁: `v[h..] ← A x − r₁`.
-    fn expand<T: Entry>(&self, blocks: &BlockValues<T>, v: &mut [T]) {
+    fn expand(&self, blocks: &BlockValues<f64>, v: &mut [f64]) {
         let (x, z) = v.split_at_mut(self.h);
         for zi in z.iter_mut() {
-            *zi = T::real(0.0) - *zi;
+            *zi = 0.0 - *zi;
         }
         let (ptr, rows) = &self.a_pat;
         for (&xj, col) in x.iter().zip(ptr.windows(2)) {
             let entries = col[0]..col[1];
             for (&row, &value) in rows[entries.clone()].iter().zip(&blocks.a[entries]) {
                 z[row] += value * xj;
+            }
+        }
+    }
+
+    /// The complex solve of the reduced form on `re + i im` in place, the parts apart:
+    /// [`reduce_rhs`](Self::reduce_rhs), the solve of `S`, [`expand`](Self::expand), with the
+    /// operations of `c64` in the same order.
+    fn solve_complex_parts(&mut self, re: &mut [f64], im: &mut [f64]) {
+        let h = self.h;
+        let ((c_re, c_im), (a_re, a_im)) = (&self.cplx_parts.c, &self.cplx_parts.a);
+        {
+            let (r1, r2) = re.split_at_mut(h);
+            let (i1, i2) = im.split_at_mut(h);
+            let (ptr, rows) = &self.c_pat;
+            for ((&xr, &xi), col) in r1.iter().zip(i1.iter()).zip(ptr.windows(2)) {
+                let entries = col[0]..col[1];
+                for ((&row, &vr), &vi) in rows[entries.clone()]
+                    .iter()
+                    .zip(&c_re[entries.clone()])
+                    .zip(&c_im[entries])
+                {
+                    r2[row] += vr * xr - vi * xi;
+                    i2[row] += vr * xi + vi * xr;
+                }
+            }
+            r1.swap_with_slice(r2);
+            i1.swap_with_slice(i2);
+        }
+        self.lu.solve_complex_parts(&mut re[..h], &mut im[..h]);
+        let (xr, zr) = re.split_at_mut(h);
+        let (xi, zi) = im.split_at_mut(h);
+        for (r, i) in zr.iter_mut().zip(zi.iter_mut()) {
+            (*r, *i) = (0.0 - *r, 0.0 - *i);
+        }
+        let (ptr, rows) = &self.a_pat;
+        for ((&vr, &vi), col) in xr.iter().zip(xi.iter()).zip(ptr.windows(2)) {
+            let entries = col[0]..col[1];
+            for ((&row, &ar), &ai) in rows[entries.clone()]
+                .iter()
+                .zip(&a_re[entries.clone()])
+                .zip(&a_im[entries])
+            {
+                zr[row] += ar * vr - ai * vi;
+                zi[row] += ar * vi + ai * vr;
             }
         }
     }
@@ -676,6 +767,7 @@ impl NewtonMatrices {
             );
             r.assemble_s(lambda, j, m, &mut blocks, &mut b, &mut s);
             let result = r.lu.factor_complex(&s);
+            r.cplx_parts.set(&blocks);
             r.cplx = blocks;
             r.b_vals.1 = b;
             r.s_vals.1 = s;
@@ -718,18 +810,15 @@ impl NewtonMatrices {
         if re.len() != self.n || im.len() != self.n {
             return Err(LinearError("wrong right-hand side length".into()));
         }
+        if let (Form::Reduced, Some(r)) = (self.cplx_form, &mut self.reduced) {
+            r.solve_complex_parts(re, im);
+            return Ok(());
+        }
         for ((c, &r), &i) in self.cbuf.iter_mut().zip(re.iter()).zip(im.iter()) {
             *c = c64::new(r, i);
         }
-        match (self.cplx_form, &mut self.reduced, &mut self.full) {
-            (Form::Reduced, Some(r), _) => {
-                let blocks = std::mem::replace(&mut r.cplx, BlockValues::new(0, 0));
-                r.reduce_rhs(&blocks, &mut self.cbuf);
-                r.lu.solve_complex(&mut self.cbuf[..r.h]);
-                r.expand(&blocks, &mut self.cbuf);
-                r.cplx = blocks;
-            }
-            (Form::Full, _, Some(f)) => f.lu.solve_complex(&mut self.cbuf),
+        match (self.cplx_form, &mut self.full) {
+            (Form::Full, Some(f)) => f.lu.solve_complex(&mut self.cbuf),
             _ => return Err(LinearError("complex factorisation not available".into())),
         }
         for ((c, r), i) in self.cbuf.iter().zip(re.iter_mut()).zip(im.iter_mut()) {

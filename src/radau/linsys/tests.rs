@@ -99,6 +99,49 @@ fn a_matrix_the_band_lu_cannot_take_unpivoted_is_solved_by_the_sparse_lu() {
 }
 
 #[test]
+fn the_complex_solve_by_parts_equals_the_complex_solve_on_the_band_and_the_sparse_lu() {
+    // [[0, 2, 0], [1, 0, 0], [0, 0, 3]] (+ i on the diagonal for the second matrix)
+    let pattern = (vec![0, 2, 4, 5], vec![0, 1, 0, 1, 2]);
+    let c = |re: f64, im: f64| c64::new(re, im);
+    for (vals, on_band) in [
+        (
+            [
+                c(0.0, 0.0),
+                c(1.0, 0.5),
+                c(2.0, -1.0),
+                c(0.0, 0.0),
+                c(3.0, 1.0),
+            ],
+            false,
+        ),
+        (
+            [
+                c(4.0, 1.0),
+                c(1.0, 0.5),
+                c(2.0, -1.0),
+                c(5.0, 1.0),
+                c(3.0, 1.0),
+            ],
+            true,
+        ),
+    ] {
+        let mut lu = Lu::new(3, pattern.clone()).expect("analysis");
+        lu.factor_complex(&vals).expect("factor");
+        assert_eq!(lu.cplx_on_band, on_band);
+        let mut rhs = vec![c(4.0, -1.0), c(1.0, 2.0), c(6.0, 0.5)];
+        let (mut re, mut im): (Vec<f64>, Vec<f64>) = rhs.iter().map(|v| (v.re, v.im)).unzip();
+        lu.solve_complex(&mut rhs);
+        lu.solve_complex_parts(&mut re, &mut im);
+        for ((v, r), i) in rhs.iter().zip(&re).zip(&im) {
+            assert_eq!((v.re, v.im), (*r, *i));
+        }
+        // and it solves: residual of row 2 (3 + i) x₂ = 6 + 0.5i
+        let x2 = c(re[2], im[2]) * c(3.0, 1.0);
+        assert!((x2.re - 6.0).abs() < 1e-14 && (x2.im - 0.5).abs() < 1e-14);
+    }
+}
+
+#[test]
 fn reduced_and_full_solves_solve_the_newton_systems() {
     // exact −I: the reduced form (half the dimension) serves μ = 1, the full one μ = 0
     let (j, m) = system(12, 1.0);
