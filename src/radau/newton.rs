@@ -449,8 +449,18 @@ pub(super) fn wrms(v: &[f64], w: &[f64]) -> f64 {
 }
 
 /// `outᵢ = f Σⱼ cᵢⱼ srcⱼ` for the stage-major blocks `outᵢ`, `srcⱼ` of length `n` (the number
-/// of blocks is `out.len()/n`, at most 3).
+/// of blocks is `out.len()/n`, at most 3). Each sum is formed as `(f cᵢ₁) src₁ + (f cᵢ₂) src₂
+/// + …` from the left; two or three blocks in one pass over the components ([`combine2`],
+/// [`combine3`]).
 pub(super) fn combine(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
+    if out.len() == 3 * n && src.len() == 3 * n {
+        combine3(out, c, src, n, f);
+        return;
+    }
+    if out.len() == 2 * n && src.len() == 2 * n {
+        combine2(out, c, src, n, f);
+        return;
+    }
     for (ci, oi) in c.iter().zip(out.chunks_exact_mut(n)) {
         let mut blocks = ci.iter().zip(src.chunks_exact(n));
         if let Some((&c0, s0)) = blocks.next() {
@@ -464,6 +474,47 @@ pub(super) fn combine(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64)
             for (o, x) in oi.iter_mut().zip(sj) {
                 *o += w * x;
             }
+        }
+    }
+}
+
+/// [`combine`] of two blocks in one pass (see [`combine3`]).
+fn combine2(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
+    let w = c.map(|ci| ci.map(|cij| f * cij));
+    let (o0, o1) = out.split_at_mut(n);
+    let (s0, s1) = src.split_at(n);
+    for (((a, b), &x0), &x1) in o0.iter_mut().zip(o1.iter_mut()).zip(s0).zip(s1) {
+        let mut v = w[0][0] * x0;
+        v += w[0][1] * x1;
+        *a = v;
+        let mut v = w[1][0] * x0;
+        v += w[1][1] * x1;
+        *b = v;
+    }
+}
+
+/// [`combine`] of three blocks in one pass: component `k` of the three outputs from
+/// component `k` of the three sources, the same products summed in the same order.
+fn combine3(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
+    let w = c.map(|ci| ci.map(|cij| f * cij));
+    let (o0, rest) = out.split_at_mut(n);
+    let (o1, o2) = rest.split_at_mut(n);
+    let (s0, rest) = src.split_at(n);
+    let (s1, s2) = rest.split_at(n);
+    for (((((a, b), c), &x0), &x1), &x2) in o0
+        .iter_mut()
+        .zip(o1.iter_mut())
+        .zip(o2.iter_mut())
+        .zip(s0)
+        .zip(s1)
+        .zip(s2)
+    {
+        let x = [x0, x1, x2];
+        for (o, wi) in [a, b, c].into_iter().zip(&w) {
+            let mut v = wi[0] * x[0];
+            v += wi[1] * x[1];
+            v += wi[2] * x[2];
+            *o = v;
         }
     }
 }
