@@ -5,7 +5,7 @@
 //! Dofs per node: displacement increments (inertial) and spatial rotation increments δθ
 //! (R ← exp(δθ̃) R), in the node's constraint basis; held components are removed.
 
-use super::element::{BeamElement, NodalState, SectionState};
+use super::element::{BeamElement, NodalState, SectionState, MAX_NODES};
 use super::geometry::BeamGeometry;
 use super::parts::{DrivePart, MotionPart, NodeConstraint, PointLoad, RigidBodyPart};
 use super::spring::{EndState, SpringPart};
@@ -394,6 +394,16 @@ impl BeamModel {
     pub fn section_at(&self, e: usize, xi: f64) -> SectionState<f64> {
         let (x, c) = self.element_state(e);
         self.elements[e].section_at(NodalState { x: &x, c: &c }, xi)
+    }
+
+    /// The section frame at element `e`, ξ: that of [`section_at`](Self::section_at) alone.
+    pub fn frame_at(&self, e: usize, xi: f64) -> Matrix3<f64> {
+        let nodes = &self.geometry.elements[e].nodes;
+        let mut c = [Vector3::zeros(); MAX_NODES];
+        for (ci, &i) in c.iter_mut().zip(nodes) {
+            *ci = self.state.c[i];
+        }
+        self.elements[e].frame_at(&c[..nodes.len()], xi)
     }
 
     /// The undeformed section frame at element `e`, ξ.

@@ -781,15 +781,20 @@ impl BeamElement {
 
     /// The undeformed section frame Λ0(ξ) (the interpolated reference frames).
     pub fn reference_frame_at(&self, xi: f64) -> Matrix3<f64> {
-        let zero = vec![Vector3::zeros(); self.x0.len()];
-        self.section_at(
-            NodalState {
-                x: &self.x0,
-                c: &zero,
-            },
-            xi,
-        )
-        .frame
+        self.frame_at(&[Vector3::zeros(); MAX_NODES][..self.nodes()], xi)
+    }
+
+    /// The section frame Λ(ξ) = Λ_r R(Σ N_i(ξ) l_i) for nodal rotations `c` (R_i) alone:
+    /// the frame of [`section_at`](Self::section_at), bit for bit, without its positions,
+    /// strains and loads.
+    pub fn frame_at(&self, c: &[Vector3<f64>], xi: f64) -> Matrix3<f64> {
+        let (n, _) = lagrange(self.order, xi);
+        let ip = self.interpolation(c);
+        let mut l = Vector3::zeros();
+        for (li, &ni) in ip.local.iter().zip(&n).take(c.len()) {
+            l += li * ni;
+        }
+        ip.frame_r * rotation_matrix(&l)
     }
 
     /// The section state at ξ ∈ [−1, 1] (position, frame, strains and loads).

@@ -55,6 +55,17 @@ pub fn pose(model: &BeamModel, place: &SensorPlace) -> Pose {
     }
 }
 
+/// The rotation of the section at `place` from its reference frame: the `rotation` of
+/// [`pose`] alone (the same bits), without the positions and strains.
+pub fn rotation(model: &BeamModel, place: &SensorPlace) -> Matrix3<f64> {
+    match place {
+        SensorPlace::Beam(p) => {
+            model.frame_at(p.element, p.xi) * model.reference_frame_at(p.element, p.xi).transpose()
+        }
+        SensorPlace::Node { node, .. } => crate::rotation::rotation_matrix(&model.state().c[*node]),
+    }
+}
+
 /// The pose of the beam at `place`.
 pub fn beam_pose(model: &BeamModel, place: &Place) -> Pose {
     let s = model.section_at(place.element, place.xi);
@@ -208,7 +219,7 @@ impl OutputTracker {
     /// on how often the outputs are sampled.
     pub fn follow(&mut self, model: &BeamModel) {
         for ((_, place), unwrap) in self.sensors.iter().zip(&mut self.unwrap) {
-            unwrap.update_matrix(&pose(model, place).rotation);
+            unwrap.update_matrix(&rotation(model, place));
         }
     }
 
