@@ -56,22 +56,34 @@ struct Corotation {
     stage: [Vec<Matrix3<f64>>; 3],
     /// The nodes that are rotated.
     nodes: Vec<usize>,
+    /// Per rotated node, the positions in y of its translation, rotation, velocity and
+    /// angular-velocity components (three each, in that order).
+    index: Vec<[usize; 12]>,
 }
 
 impl Corotation {
     fn new(model: &BeamModel) -> Self {
         let c = model.state().c.clone();
-        let nodes = (0..c.len())
+        let nodes: Vec<usize> = (0..c.len())
             .filter(|&i| {
                 model.free[i].iter().all(|&f| f != HELD) && model.basis[i] == Matrix3::identity()
             })
             .collect();
         let id = vec![Matrix3::identity(); c.len()];
+        let n = model.n_free;
+        let index = nodes
+            .iter()
+            .map(|&node| {
+                let f = &model.free[node];
+                std::array::from_fn(|k| if k < 6 { f[k] } else { n + f[k - 6] })
+            })
+            .collect();
         Corotation {
             lin_r: c.iter().map(rotation_matrix).collect(),
             lin: c,
             stage: [id.clone(), id.clone(), id],
             nodes,
+            index,
         }
     }
 
@@ -712,20 +724,14 @@ impl ImplicitSystem for BeamDynamics {
     }
 
     fn apply_stage_basis(&self, stage: usize, v: &mut [f64], transpose: bool) {
-        let n = self.n();
         let co = &self.corotation;
-        for &node in &co.nodes {
+        for (&node, index) in co.nodes.iter().zip(&co.index) {
             let p = &co.stage[stage][node];
-            let f = &self.model.free[node];
-            for base in [0, n] {
-                for off in [0, 3] {
-                    let idx = [f[off], f[off + 1], f[off + 2]].map(|i| base + i);
-                    let x = Vector3::new(v[idx[0]], v[idx[1]], v[idx[2]]);
-                    let y = if transpose { p.tr_mul(&x) } else { p * x };
-                    for (k, &i) in idx.iter().enumerate() {
-                        v[i] = y[k];
-                    }
-                }
+            for ijk in index.chunks_exact(3) {
+                let (i, j, k) = (ijk[0], ijk[1], ijk[2]);
+                let x = Vector3::new(v[i], v[j], v[k]);
+                let y = if transpose { p.tr_mul(&x) } else { p * x };
+                (v[i], v[j], v[k]) = (y[0], y[1], y[2]);
             }
         }
     }
