@@ -513,6 +513,8 @@ impl BeamElement {
         let nodes = self.nodes();
         let m = k::<T>(self.mass[(0, 0)]);
         let eta_star = self.eta_star.map(k::<T>);
+        // a section with its mass centre on the reference line (η* = 0) has no η terms
+        let centred = self.eta_star == Vector3::zeros();
         for gp in &self.mass_gauss {
             let (mut l, mut w, mut a, mut al) = (
                 Vector3::zeros(),
@@ -528,12 +530,18 @@ impl BeamElement {
                 al += alpha[i] * ni;
             }
             let frame = ip.frame_r * rotation_matrix(&l);
-            let eta = frame * eta_star;
             // ι v = Λ ι* Λᵀ v
             let iota = |v: &Vector3<T>| frame * mul3(&self.iota_star, &(frame.transpose() * v));
-            // −η̃ ω̇ = −η × ω̇ = ω̇ × η
-            let fi = a * m + al.cross(&eta) + w.cross(&w.cross(&eta));
-            let mi = eta.cross(&a) + iota(&al) + w.cross(&iota(&w));
+            let (fi, mi) = if centred {
+                (a * m, iota(&al) + w.cross(&iota(&w)))
+            } else {
+                let eta = frame * eta_star;
+                // −η̃ ω̇ = −η × ω̇ = ω̇ × η
+                (
+                    a * m + al.cross(&eta) + w.cross(&w.cross(&eta)),
+                    eta.cross(&a) + iota(&al) + w.cross(&iota(&w)),
+                )
+            };
             let wt = k::<T>(gp.weight);
             for i in 0..nodes {
                 let ni = k::<T>(gp.n[i]) * wt;
