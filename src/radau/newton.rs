@@ -483,13 +483,13 @@ fn combine2(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
     let w = c.map(|ci| ci.map(|cij| f * cij));
     let (o0, o1) = out.split_at_mut(n);
     let (s0, s1) = src.split_at(n);
-    for (((a, b), &x0), &x1) in o0.iter_mut().zip(o1.iter_mut()).zip(s0).zip(s1) {
+    for (((p0, p1), &x0), &x1) in o0.iter_mut().zip(o1.iter_mut()).zip(s0).zip(s1) {
         let mut v = w[0][0] * x0;
         v += w[0][1] * x1;
-        *a = v;
+        *p0 = v;
         let mut v = w[1][0] * x0;
         v += w[1][1] * x1;
-        *b = v;
+        *p1 = v;
     }
 }
 
@@ -501,7 +501,7 @@ fn combine3(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
     let (o1, o2) = rest.split_at_mut(n);
     let (s0, rest) = src.split_at(n);
     let (s1, s2) = rest.split_at(n);
-    for (((((a, b), c), &x0), &x1), &x2) in o0
+    for (((((p0, p1), p2), &x0), &x1), &x2) in o0
         .iter_mut()
         .zip(o1.iter_mut())
         .zip(o2.iter_mut())
@@ -510,7 +510,7 @@ fn combine3(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
         .zip(s2)
     {
         let x = [x0, x1, x2];
-        for (o, wi) in [a, b, c].into_iter().zip(&w) {
+        for (o, wi) in [p0, p1, p2].into_iter().zip(&w) {
             let mut v = wi[0] * x[0];
             v += wi[1] * x[1];
             v += wi[2] * x[2];
