@@ -513,6 +513,8 @@ impl BeamElement {
         let nodes = self.nodes();
         let m = k::<T>(self.mass[(0, 0)]);
         let eta_star = self.eta_star.map(k::<T>);
+        // a section with its mass centre on the reference line (η* = 0) has no η terms
+        let centred = self.eta_star == Vector3::zeros();
         for gp in &self.mass_gauss {
             let (mut l, mut w, mut a, mut al) = (
                 Vector3::zeros(),
@@ -528,12 +530,18 @@ impl BeamElement {
                 al += alpha[i] * ni;
             }
             let frame = ip.frame_r * rotation_matrix(&l);
-            let eta = frame * eta_star;
             // ι v = Λ ι* Λᵀ v
             let iota = |v: &Vector3<T>| frame * mul3(&self.iota_star, &(frame.transpose() * v));
-            // −η̃ ω̇ = −η × ω̇ = ω̇ × η
-            let fi = a * m + al.cross(&eta) + w.cross(&w.cross(&eta));
-            let mi = eta.cross(&a) + iota(&al) + w.cross(&iota(&w));
+            let (fi, mi) = if centred {
+                (a * m, iota(&al) + w.cross(&iota(&w)))
+            } else {
+                let eta = frame * eta_star;
+                // −η̃ ω̇ = −η × ω̇ = ω̇ × η
+                (
+                    a * m + al.cross(&eta) + w.cross(&w.cross(&eta)),
+                    eta.cross(&a) + iota(&al) + w.cross(&iota(&w)),
+                )
+            };
             let wt = k::<T>(gp.weight);
             for i in 0..nodes {
                 let ni = k::<T>(gp.n[i]) * wt;
@@ -795,15 +803,20 @@ impl BeamElement {
 
     /// The undeformed section frame Λ0(ξ) (the interpolated reference frames).
     pub fn reference_frame_at(&self, xi: f64) -> Matrix3<f64> {
-        let zero = vec![Vector3::zeros(); self.x0.len()];
-        self.section_at(
-            NodalState {
-                x: &self.x0,
-                c: &zero,
-            },
-            xi,
-        )
-        .frame
+        self.frame_at(&[Vector3::zeros(); MAX_NODES][..self.nodes()], xi)
+    }
+
+    /// The section frame Λ(ξ) = Λ_r R(Σ N_i(ξ) l_i) for nodal rotations `c` (R_i) alone:
+    /// the frame of [`section_at`](Self::section_at), bit for bit, without its positions,
+    /// strains and loads.
+    pub fn frame_at(&self, c: &[Vector3<f64>], xi: f64) -> Matrix3<f64> {
+        let (n, _) = lagrange(self.order, xi);
+        let ip = self.interpolation(c);
+        let mut l = Vector3::zeros();
+        for (li, &ni) in ip.local.iter().zip(&n).take(c.len()) {
+            l += li * ni;
+        }
+        ip.frame_r * rotation_matrix(&l)
     }
 
     /// The section state at ξ ∈ [−1, 1] (position, frame, strains and loads).
