@@ -781,27 +781,40 @@ impl beamfmu::cosim::ModelKind for Panicking {
     }
 }
 
-#[test]
-fn a_panic_in_a_step_is_fatal_for_the_instance_and_logged() {
-    use beamfmu::fmi3::{Instance3, Logger3};
-    let messages = std::rc::Rc::new(std::cell::RefCell::new(Vec::<(Fmi3Status, String)>::new()));
-    let sink = {
-        let m = messages.clone();
-        Box::new(move |s: Fmi3Status, _: &str, text: &str| m.borrow_mut().push((s, text.into())))
-    };
-    let source = ModelSource::from_resources(&resources("panic", true)).unwrap();
-    let kind = Box::new(Panicking(beamfmu::models::kind_of(&source)));
-    let mut i = Instance3::new(
-        "p",
+/// Messages an [`beamfmu::fmi3::Instance3`] logged: (status, text).
+type Messages3 = std::rc::Rc<std::cell::RefCell<Vec<(Fmi3Status, String)>>>;
+
+/// An initialized [`beamfmu::fmi3::Instance3`] of `kind` on `source`, logging into
+/// `messages`.
+fn initialized_instance(
+    name: &str,
+    kind: Box<dyn beamfmu::cosim::ModelKind>,
+    source: ModelSource,
+    messages: &Messages3,
+) -> beamfmu::fmi3::Instance3 {
+    let m = messages.clone();
+    let sink =
+        Box::new(move |s: Fmi3Status, _: &str, text: &str| m.borrow_mut().push((s, text.into())));
+    let mut i = beamfmu::fmi3::Instance3::new(
+        name,
         None,
         source,
         kind,
-        Logger3::new(Some(sink), false),
+        beamfmu::fmi3::Logger3::new(Some(sink), false),
         false,
     )
     .unwrap();
     assert_eq!(i.enter_initialization_mode(None, 0.0, None), Fmi3Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Fmi3Status::Ok);
+    i
+}
+
+#[test]
+fn a_panic_in_a_step_is_fatal_for_the_instance_and_logged() {
+    let messages = Messages3::default();
+    let source = ModelSource::from_resources(&resources("panic", true)).unwrap();
+    let kind = Box::new(Panicking(beamfmu::models::kind_of(&source)));
+    let mut i = initialized_instance("p", kind, source, &messages);
     let mut last = f64::NAN;
     assert_eq!(i.do_step(0.0, 1e-3, &mut last), Fmi3Status::Fatal);
     assert!(messages
@@ -1271,26 +1284,10 @@ fn calls_inside_the_callback_other_than_getting_outputs_are_refused() {
 
 #[test]
 fn a_panic_inside_an_observed_step_is_fatal_and_caught() {
-    use beamfmu::fmi3::{Instance3, Logger3};
     use std::ops::ControlFlow;
-    let messages = std::rc::Rc::new(std::cell::RefCell::new(Vec::<(Fmi3Status, String)>::new()));
+    let messages = Messages3::default();
     let instance = |dir: &str, kind: Box<dyn beamfmu::cosim::ModelKind>, source| {
-        let m = messages.clone();
-        let sink = Box::new(move |s: Fmi3Status, _: &str, text: &str| {
-            m.borrow_mut().push((s, text.into()))
-        });
-        let mut i = Instance3::new(
-            dir,
-            None,
-            source,
-            kind,
-            Logger3::new(Some(sink), false),
-            false,
-        )
-        .unwrap();
-        assert_eq!(i.enter_initialization_mode(None, 0.0, None), Fmi3Status::Ok);
-        assert_eq!(i.exit_initialization_mode(), Fmi3Status::Ok);
-        i
+        initialized_instance(dir, kind, source, &messages)
     };
     // in the model
     let source = ModelSource::from_resources(&resources("observed panic", true)).unwrap();
