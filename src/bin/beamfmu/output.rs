@@ -36,9 +36,11 @@ pub(super) fn csv_header(first: &str, names: &[String]) -> String {
 
 /// One CSV row, every number with 17 significant digits (round-trips exactly).
 pub(super) fn csv_row(csv: &mut String, first: f64, values: &[f64]) {
-    csv.push_str(&format!("{first:.17e}"));
+    use std::fmt::Write;
+    // formatted in place (writing to a String cannot fail)
+    let _ = write!(csv, "{first:.17e}");
     for v in values {
-        csv.push_str(&format!(",{v:.17e}"));
+        let _ = write!(csv, ",{v:.17e}");
     }
     csv.push('\n');
 }
