@@ -25,7 +25,6 @@ pub use super::machine::{Fault, Func, Phase};
 use crate::cosim::{CoSimModel, ModelKind, ModelSource};
 use crate::variables::{Causality, VariableTable};
 use nalgebra::DMatrix;
-use std::collections::HashMap;
 
 fn bits_equal(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
@@ -59,7 +58,7 @@ pub struct Instance {
     logger: Logger,
     logging_on_at_start: bool,
     /// This instance's FMU states by handle ([`new_state_handle`]).
-    states: HashMap<u64, Vec<u8>>,
+    states: crate::cosim::StateStore,
 }
 
 /// The most sub-steps of `solver.dt` one fmi2DoStep may ask for: 2^53, beyond which
@@ -141,7 +140,7 @@ impl Instance {
             outputs_stale,
             logger,
             logging_on_at_start: logging_on,
-            states: HashMap::new(),
+            states: Default::default(),
         };
         instance.log(
             Fmi2Status::Ok,

@@ -23,7 +23,6 @@ use super::log::Logger3;
 use crate::cosim::{CoSimModel, ModelKind, ModelSource};
 use crate::variables::{Causality, VariableTable};
 use nalgebra::DMatrix;
-use std::collections::HashMap;
 use std::ops::ControlFlow;
 
 /// States of the Co-Simulation state machine used here (FMI 3.0 §4.3.1; Event Mode and
@@ -235,7 +234,7 @@ pub struct Instance3 {
     pub(super) logger: Logger3,
     pub(super) logging_on_at_start: bool,
     /// This instance's FMU states by handle.
-    pub(super) states: HashMap<u64, Vec<u8>>,
+    pub(super) states: crate::cosim::StateStore,
 }
 
 impl Instance3 {
@@ -293,7 +292,7 @@ impl Instance3 {
             jacobian: None,
             logger,
             logging_on_at_start: logging_on,
-            states: HashMap::new(),
+            states: Default::default(),
         };
         instance.log(
             Fmi3Status::Ok,
@@ -744,13 +743,6 @@ impl Instance3 {
             Err(Fault3::Rejected(format!(
                 "not supported by this FMU: {why}"
             )))
-        })
-    }
-
-    /// Whether the instance has an FMU state with handle `id`.
-    pub(super) fn state_bytes(&self, id: u64) -> Result<&Vec<u8>, Fault3> {
-        self.states.get(&id).ok_or_else(|| {
-            Fault3::Rejected(format!("FMU state {id:#x} is not one of this instance's"))
         })
     }
 }

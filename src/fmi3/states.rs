@@ -7,16 +7,6 @@
 use super::ffi::Fmi3Status;
 use super::instance::{Fault3, Func3, Instance3, Outcome3, Phase3};
 use crate::fmi2::state::{self, Snapshot};
-use std::sync::atomic::{AtomicU64, Ordering};
-
-/// The next FMU state handle of the process.
-static NEXT_STATE_HANDLE: AtomicU64 = AtomicU64::new(1);
-
-/// A handle no other FMI 3.0 FMU state in the process has had or will have: a freed or
-/// another instance's handle is in no table but its own and is refused, never misread.
-fn new_state_handle() -> u64 {
-    NEXT_STATE_HANDLE.fetch_add(1, Ordering::Relaxed)
-}
 
 impl Instance3 {
     fn state_guid(&self) -> String {
@@ -125,14 +115,8 @@ impl Instance3 {
     /// fmi3GetFMUState: `*id` 0 makes a new state, else that state is overwritten.
     pub fn get_fmu_state(&mut self, id: &mut u64) -> Fmi3Status {
         self.guarded(Func3::FmuState("fmi3GetFMUState"), |s| {
-            if *id != 0 {
-                s.state_bytes(*id)?;
-            }
             let bytes = s.snapshot();
-            if *id == 0 {
-                *id = new_state_handle();
-            }
-            s.states.insert(*id, bytes);
+            s.states.save(id, bytes).map_err(Fault3::Rejected)?;
             s.log(
                 Fmi3Status::Ok,
                 "logEvents",
@@ -145,7 +129,7 @@ impl Instance3 {
     /// fmi3SetFMUState.
     pub fn set_fmu_state(&mut self, id: u64) -> Fmi3Status {
         self.guarded(Func3::FmuState("fmi3SetFMUState"), |s| {
-            let bytes = s.state_bytes(id)?.clone();
+            let bytes = s.states.get(id).map_err(Fault3::Rejected)?.to_vec();
             s.restore(&bytes)?;
             s.log(
                 Fmi3Status::Ok,
@@ -159,8 +143,7 @@ impl Instance3 {
     /// fmi3FreeFMUState.
     pub fn free_fmu_state(&mut self, id: u64) -> Fmi3Status {
         self.guarded(Func3::FmuState("fmi3FreeFMUState"), |s| {
-            s.state_bytes(id)?;
-            s.states.remove(&id);
+            s.states.free(id).map_err(Fault3::Rejected)?;
             Ok(Fmi3Status::Ok)
         })
     }
@@ -168,7 +151,7 @@ impl Instance3 {
     /// fmi3SerializedFMUStateSize.
     pub fn serialized_size(&mut self, id: u64, size: &mut usize) -> Fmi3Status {
         self.guarded(Func3::FmuState("fmi3SerializedFMUStateSize"), |s| {
-            *size = s.state_bytes(id)?.len();
+            *size = s.states.get(id).map_err(Fault3::Rejected)?.len();
             Ok(Fmi3Status::Ok)
         })
     }
@@ -176,15 +159,9 @@ impl Instance3 {
     /// fmi3SerializeFMUState: `out` must have the size fmi3SerializedFMUStateSize gave.
     pub fn serialize(&mut self, id: u64, out: &mut [u8]) -> Fmi3Status {
         self.guarded(Func3::FmuState("fmi3SerializeFMUState"), |s| {
-            let bytes = s.state_bytes(id)?;
-            if out.len() != bytes.len() {
-                return Err(Fault3::Rejected(format!(
-                    "buffer of {} bytes given; the state needs {} (fmi3SerializedFMUStateSize)",
-                    out.len(),
-                    bytes.len()
-                )));
-            }
-            out.copy_from_slice(bytes);
+            s.states
+                .serialize(id, out, "fmi3SerializedFMUStateSize")
+                .map_err(Fault3::Rejected)?;
             Ok(Fmi3Status::Ok)
         })
     }
@@ -198,8 +175,10 @@ impl Instance3 {
             s.sim.check_state_bytes(&snap.simulation).map_err(|e| {
                 Fault3::Rejected(format!("invalid FMU state: the simulation's part: {e}"))
             })?;
-            *id = new_state_handle();
-            s.states.insert(*id, bytes.to_vec());
+            *id = 0;
+            s.states
+                .save(id, bytes.to_vec())
+                .map_err(Fault3::Rejected)?;
             Ok(Fmi3Status::Ok)
         })
     }

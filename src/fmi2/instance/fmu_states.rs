@@ -1,21 +1,9 @@
 //! FMU states: fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate and their serialization,
-//! kept in the instance's table of states by process-unique handles.
+//! kept in the instance's [`StateStore`](crate::cosim::StateStore) by process-unique handles.
 
 use super::{Fault, Func, Instance, Outcome, Phase};
 use crate::fmi2::ffi::Fmi2Status;
 use crate::fmi2::state::{self, Snapshot};
-use std::sync::atomic::{AtomicU64, Ordering};
-
-/// The next FMU state handle of the process.
-static NEXT_STATE_HANDLE: AtomicU64 = AtomicU64::new(1);
-
-/// A handle no other FMU state of any instance in the process has had or will have (FMI
-/// 2.0.2 §2.1.8: an `fmi2FMUstate` is an opaque pointer that only the FMU which made it can
-/// interpret). Handles are never reused, so a freed or another instance's handle is found
-/// in no instance's table but its own and is refused with fmi2Error, never misread.
-fn new_state_handle() -> u64 {
-    NEXT_STATE_HANDLE.fetch_add(1, Ordering::Relaxed)
-}
 
 impl Instance {
     fn snapshot(&self) -> Vec<u8> {
@@ -133,24 +121,12 @@ impl Instance {
         Ok(())
     }
 
-    fn state_bytes(&self, id: u64) -> Result<&Vec<u8>, Fault> {
-        self.states.get(&id).ok_or_else(|| {
-            Fault::Rejected(format!("FMU state {id:#x} is not one of this instance's"))
-        })
-    }
-
     /// fmi2GetFMUstate: saves the state into `*id` (a new handle if `*id` is 0, else
     /// overwrites that handle's state).
     pub fn get_fmu_state(&mut self, id: &mut u64) -> Fmi2Status {
         self.guarded(Func::FmuState("fmi2GetFMUstate"), |s| {
-            if *id != 0 {
-                s.state_bytes(*id)?;
-            }
             let bytes = s.snapshot();
-            if *id == 0 {
-                *id = new_state_handle();
-            }
-            s.states.insert(*id, bytes);
+            s.states.save(id, bytes).map_err(Fault::Rejected)?;
             s.log(
                 Fmi2Status::Ok,
                 "logEvents",
@@ -163,7 +139,7 @@ impl Instance {
     /// fmi2SetFMUstate.
     pub fn set_fmu_state(&mut self, id: u64) -> Fmi2Status {
         self.guarded(Func::FmuState("fmi2SetFMUstate"), |s| {
-            let bytes = s.state_bytes(id)?.clone();
+            let bytes = s.states.get(id).map_err(Fault::Rejected)?.to_vec();
             s.restore(&bytes)?;
             s.log(
                 Fmi2Status::Ok,
@@ -177,8 +153,7 @@ impl Instance {
     /// fmi2FreeFMUstate.
     pub fn free_fmu_state(&mut self, id: u64) -> Fmi2Status {
         self.guarded(Func::FmuState("fmi2FreeFMUstate"), |s| {
-            s.state_bytes(id)?;
-            s.states.remove(&id);
+            s.states.free(id).map_err(Fault::Rejected)?;
             Ok(Fmi2Status::Ok)
         })
     }
@@ -186,7 +161,7 @@ impl Instance {
     /// fmi2SerializedFMUstateSize.
     pub fn serialized_size(&mut self, id: u64, size: &mut usize) -> Fmi2Status {
         self.guarded(Func::FmuState("fmi2SerializedFMUstateSize"), |s| {
-            *size = s.state_bytes(id)?.len();
+            *size = s.states.get(id).map_err(Fault::Rejected)?.len();
             Ok(Fmi2Status::Ok)
         })
     }
@@ -194,15 +169,9 @@ impl Instance {
     /// fmi2SerializeFMUstate into `out`, which must have the serialized size.
     pub fn serialize(&mut self, id: u64, out: &mut [u8]) -> Fmi2Status {
         self.guarded(Func::FmuState("fmi2SerializeFMUstate"), |s| {
-            let bytes = s.state_bytes(id)?;
-            if out.len() != bytes.len() {
-                return Err(Fault::Rejected(format!(
-                    "buffer of {} bytes given; the state needs {} (fmi2SerializedFMUstateSize)",
-                    out.len(),
-                    bytes.len()
-                )));
-            }
-            out.copy_from_slice(bytes);
+            s.states
+                .serialize(id, out, "fmi2SerializedFMUstateSize")
+                .map_err(Fault::Rejected)?;
             Ok(Fmi2Status::Ok)
         })
     }
@@ -215,8 +184,8 @@ impl Instance {
             s.sim.check_state_bytes(&snap.simulation).map_err(|e| {
                 Fault::Rejected(format!("invalid FMU state: the simulation's part: {e}"))
             })?;
-            *id = new_state_handle();
-            s.states.insert(*id, bytes.to_vec());
+            *id = 0;
+            s.states.save(id, bytes.to_vec()).map_err(Fault::Rejected)?;
             Ok(Fmi2Status::Ok)
         })
     }
