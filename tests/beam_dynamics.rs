@@ -465,3 +465,22 @@ fn sub_steps_are_counted_with_a_round_off_tolerance_and_bounded() {
     assert_eq!(sim.time(), t);
     assert_eq!(sim.state_to_bytes(), bytes);
 }
+
+#[test]
+fn the_jacobians_of_every_state_share_one_pattern() {
+    // A sudden 200 N tip load on the 1 m, 10 mm steel cantilever (static deflection P L³/(3 EI)
+    // = 0.38 m, EI = 175 N·m²): a large-deflection response that re-linearises often. The
+    // Jacobians' pattern is the model's, not their values' (an entry zero at rest, as the
+    // off-diagonal of H(Δc) = I at Δc = 0, keeps its place), so one symbolic analysis serves
+    // the whole run instead of one per Jacobian.
+    let mut sim = steel_with_tip_load("dt = 1.0e-4");
+    sim.set_input(index_of(&sim.input_names(), "tip.F[3]"), 200.0);
+    for _ in 0..20 {
+        sim.advance(1e-3).expect("step");
+    }
+    let u3 = sim.outputs()[index_of(&sim.output_names(), "tip.u[3]")];
+    assert!(u3 > 0.1, "a large deflection: {u3}");
+    let c = sim.counters().expect("dynamic");
+    assert!(c.jacobians >= 10, "{c:?}");
+    assert_eq!(c.symbolic, 1, "{c:?}");
+}

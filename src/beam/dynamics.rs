@@ -440,24 +440,64 @@ pub(crate) fn block_entries(
     }
 }
 
+/// Which entries of a block [`push3`] puts into the Jacobian's pattern.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Entries {
+    /// Every entry, zero or not: the block depends on the state, and an entry that is zero in
+    /// one state (H = I at Δc = 0, no gyroscopic terms at rest, a coupling of the straight
+    /// beam) must keep its place, so that the Jacobians of every state share one pattern and
+    /// one symbolic analysis.
+    All,
+    /// The nonzero values only: for a block whose zeros are zero in every state of the model
+    /// (the translational mass m ∫ N_i N_j I; the η terms of a section with η* = 0; the
+    /// velocity columns without damping).
+    Nonzero,
+}
+
+impl Entries {
+    /// `Nonzero` where `constant_zeros`, else `All`.
+    fn unless(constant_zeros: bool) -> Self {
+        if constant_zeros {
+            Entries::Nonzero
+        } else {
+            Entries::All
+        }
+    }
+}
+
 /// Pushes `m` (3×3) at (row dof block, column dof block) of the free-dof numbering, with row
 /// and column offsets into the 2n system; `rb`, `cb`: the bases mapping local to global
-/// components of rows and columns (the block is `rbᵀ m cb`; zeros are not pushed).
+/// components of rows and columns (the block is `rbᵀ m cb`); `entries`: which of them.
 #[allow(clippy::too_many_arguments)]
 fn push3(
     out: &mut Vec<Triplet<usize, usize, f64>>,
     free: &[[usize; 6]],
     (nr, ar, row_off): (usize, usize, usize),
     (nc, ac, col_off): (usize, usize, usize),
-    rb: &Matrix3<f64>,
-    cb: &Matrix3<f64>,
+    (rb, cb): (&Matrix3<f64>, &Matrix3<f64>),
     m: &Matrix3<f64>,
+    entries: Entries,
 ) {
     block_entries(free, (nr, ar), (nc, ac), (rb, cb), m, |r, c, v| {
-        if v != 0.0 {
+        if entries == Entries::All || v != 0.0 {
             out.push(Triplet::new(row_off + r, col_off + c, v));
         }
     });
+}
+
+/// Pushes `s I` at node `node`'s components `a..a + 3` (rows, offset `row_off`) and
+/// `a..a + 3` (columns, offset `col_off`), held components skipped: the diagonal only, the
+/// zeros of a constant multiple of the identity being zero in every state.
+fn push_identity(
+    out: &mut Vec<Triplet<usize, usize, f64>>,
+    free: &[[usize; 6]],
+    (node, a): (usize, usize),
+    (row_off, col_off): (usize, usize),
+    s: f64,
+) {
+    for f in free[node][a..a + 3].iter().filter(|&&f| f != HELD) {
+        out.push(Triplet::new(row_off + f, col_off + f, s));
+    }
 }
 
 impl ImplicitSystem for BeamDynamics {
@@ -526,18 +566,35 @@ impl ImplicitSystem for BeamDynamics {
         let free = &self.model.free;
         let basis = &self.model.basis;
         let id = Matrix3::identity();
+        let damped = self.damping != Damping::default();
         let (mut jy, mut jyd) = (Vec::new(), Vec::new());
         for (node, &b) in basis.iter().enumerate() {
             let h = h_matrix(&d.dc[node]);
             // kinematics, translations: ∂/∂u̇ = I, ∂/∂v = −I
-            push3(&mut jyd, free, (node, 0, 0), (node, 0, 0), &id, &id, &id);
-            push3(&mut jy, free, (node, 0, 0), (node, 0, n), &id, &id, &(-id));
+            push_identity(&mut jyd, free, (node, 0), (0, 0), 1.0);
+            push_identity(&mut jy, free, (node, 0), (0, n), -1.0);
             // rotations: ∂/∂Δċ = H, ∂/∂Δc = ∂(H Δċ)/∂Δc, ∂/∂ω = −I
-            push3(&mut jyd, free, (node, 3, 0), (node, 3, 0), &b, &b, &h);
+            push3(
+                &mut jyd,
+                free,
+                (node, 3, 0),
+                (node, 3, 0),
+                (&b, &b),
+                &h,
+                Entries::All,
+            );
             let dh = h_derivative(&d.dc[node], &d.dc_dot[node]);
-            push3(&mut jy, free, (node, 3, 0), (node, 3, 0), &b, &b, &dh);
+            push3(
+                &mut jy,
+                free,
+                (node, 3, 0),
+                (node, 3, 0),
+                (&b, &b),
+                &dh,
+                Entries::All,
+            );
             // bᵀ (−I) b = −I exactly (the integrator's reduced solve relies on it)
-            push3(&mut jy, free, (node, 3, 0), (node, 3, n), &id, &id, &(-id));
+            push_identity(&mut jy, free, (node, 3), (0, n), -1.0);
         }
         // dynamics: mass (∂/∂[v̇, ω̇]), stiffness, inertia and damping derivatives (∂/∂u,
         // ∂/∂Δc via the spatial increments δθ = H(Δc) δΔc), gyroscopic and damping ∂/∂[v, ω]
@@ -545,6 +602,7 @@ impl ImplicitSystem for BeamDynamics {
             let idx = &self.model.geometry.elements[e].nodes;
             let m = ElementMotion::gather(&self.model, d, idx);
             let t = el.dynamic_tangent(m.state(), &m.rates(), self.damping);
+            let centred = el.mass_centred();
             let blk = |m: &DMatrix<f64>, r: usize, c: usize| -> Matrix3<f64> {
                 Matrix3::from_fn(|i, j| m[(r + i, c + j)])
             };
@@ -556,56 +614,44 @@ impl ImplicitSystem for BeamDynamics {
                         let r = 6 * kr + ro;
                         let (c_t, c_r) = (6 * kc, 6 * kc + 3);
                         let row = (nr, ro, n);
-                        // mass: columns v̇ (identity basis) and ω̇ (basis bc)
-                        push3(
-                            &mut jyd,
-                            free,
-                            row,
-                            (nc, 0, n),
-                            &rb,
-                            &id,
-                            &blk(&t.mass, r, c_t),
-                        );
-                        push3(
-                            &mut jyd,
-                            free,
-                            row,
-                            (nc, 3, n),
-                            &rb,
-                            &bc,
-                            &blk(&t.mass, r, c_r),
-                        );
+                        let translation = ro == 0;
+                        // mass: columns v̇ (identity basis) and ω̇ (basis bc); m ∫ N_i N_j I is
+                        // constant, the η couplings vanish with η*
+                        let m_t = Entries::unless(translation || centred);
+                        let m_r = Entries::unless(translation && centred);
+                        let mass_t = blk(&t.mass, r, c_t);
+                        push3(&mut jyd, free, row, (nc, 0, n), (&rb, &id), &mass_t, m_t);
+                        let mass_r = blk(&t.mass, r, c_r);
+                        push3(&mut jyd, free, row, (nc, 3, n), (&rb, &bc), &mass_r, m_r);
                         // positions: ∂/∂u and ∂/∂θ · H(Δc)
+                        let k_u = blk(&t.position, r, c_t);
                         push3(
                             &mut jy,
                             free,
                             row,
                             (nc, 0, 0),
-                            &rb,
-                            &id,
-                            &blk(&t.position, r, c_t),
+                            (&rb, &id),
+                            &k_u,
+                            Entries::All,
                         );
                         let k_theta = blk(&t.position, r, c_r) * hc;
-                        push3(&mut jy, free, row, (nc, 3, 0), &rb, &bc, &k_theta);
-                        // rates: ∂/∂v and ∂/∂ω
                         push3(
                             &mut jy,
                             free,
                             row,
-                            (nc, 0, n),
-                            &rb,
-                            &id,
-                            &blk(&t.velocity, r, c_t),
+                            (nc, 3, 0),
+                            (&rb, &bc),
+                            &k_theta,
+                            Entries::All,
                         );
-                        push3(
-                            &mut jy,
-                            free,
-                            row,
-                            (nc, 3, n),
-                            &rb,
-                            &bc,
-                            &blk(&t.velocity, r, c_r),
-                        );
+                        // rates: ∂/∂v (damping only) and ∂/∂ω (gyroscopic: the translation
+                        // rows through η only)
+                        let d_v = blk(&t.velocity, r, c_t);
+                        let v_entries = Entries::unless(!damped);
+                        push3(&mut jy, free, row, (nc, 0, n), (&rb, &id), &d_v, v_entries);
+                        let d_w = blk(&t.velocity, r, c_r);
+                        let w_entries = Entries::unless(translation && centred && !damped);
+                        push3(&mut jy, free, row, (nc, 3, n), (&rb, &bc), &d_w, w_entries);
                     }
                 }
             }
@@ -626,16 +672,41 @@ impl ImplicitSystem for BeamDynamics {
                     Matrix3::from_fn(|i, j| m[(ro + i, c0 + j)])
                 };
                 let row = (nd, ro, n);
-                push3(&mut jyd, free, row, (nd, 0, n), &rb, &id, &m3(&mass, 0));
-                push3(&mut jyd, free, row, (nd, 3, n), &rb, &bb, &m3(&mass, 3));
+                let all = Entries::All;
+                push3(
+                    &mut jyd,
+                    free,
+                    row,
+                    (nd, 0, n),
+                    (&rb, &id),
+                    &m3(&mass, 0),
+                    all,
+                );
+                push3(
+                    &mut jyd,
+                    free,
+                    row,
+                    (nd, 3, n),
+                    (&rb, &bb),
+                    &m3(&mass, 3),
+                    all,
+                );
                 let t3 = |m: &nalgebra::SMatrix<f64, 6, 3>| Matrix3::from_fn(|i, j| m[(ro + i, j)]);
-                push3(&mut jy, free, row, (nd, 3, 0), &rb, &bb, &(t3(&dt) * hc));
-                push3(&mut jy, free, row, (nd, 3, n), &rb, &bb, &t3(&dw));
+                push3(
+                    &mut jy,
+                    free,
+                    row,
+                    (nd, 3, 0),
+                    (&rb, &bb),
+                    &(t3(&dt) * hc),
+                    all,
+                );
+                push3(&mut jy, free, row, (nd, 3, n), (&rb, &bb), &t3(&dw), all);
                 if alpha_m != 0.0 {
                     // mass-proportional damping α M [v; ω]
                     for (off, cb) in [(0, id), (3, bb)] {
                         let damp = m3(&mass, off) * alpha_m;
-                        push3(&mut jy, free, row, (nd, off, n), &rb, &cb, &damp);
+                        push3(&mut jy, free, row, (nd, off, n), (&rb, &cb), &damp, all);
                     }
                 }
             }
@@ -661,7 +732,8 @@ impl ImplicitSystem for BeamDynamics {
                             (blk(&k_vel, ro, 0), 0, n, id),
                             (blk(&k_vel, ro, 3), 3, n, bc),
                         ] {
-                            push3(&mut jy, free, (nr, ro, n), (nc, co, off), &rb, &cb, &m);
+                            let (row, col) = ((nr, ro, n), (nc, co, off));
+                            push3(&mut jy, free, row, col, (&rb, &cb), &m, Entries::All);
                         }
                     }
                 }

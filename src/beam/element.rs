@@ -356,6 +356,13 @@ impl BeamElement {
         &self.stiffness
     }
 
+    /// Whether the section's mass centre lies on the reference line (η* = 0): its inertial
+    /// forces then have no η terms, and the couplings of translations and rotations in the
+    /// mass and gyroscopic matrices are zero in every state.
+    pub fn mass_centred(&self) -> bool {
+        self.eta_star == Vector3::zeros()
+    }
+
     /// The reference rotation Λ_r and the local rotations l_i = Λ_rᵀΛ_i for nodal rotations
     /// `c` (R_i) — the Jelenić–Crisfield construction.
     fn interpolation<T: RealField + Copy>(&self, c: &[Vector3<T>]) -> Interpolation<T> {
@@ -514,7 +521,7 @@ impl BeamElement {
         let m = k::<T>(self.mass[(0, 0)]);
         let eta_star = self.eta_star.map(k::<T>);
         // a section with its mass centre on the reference line (η* = 0) has no η terms
-        let centred = self.eta_star == Vector3::zeros();
+        let centred = self.mass_centred();
         for gp in &self.mass_gauss {
             let (mut l, mut w, mut a, mut al) = (
                 Vector3::zeros(),

@@ -396,24 +396,70 @@ impl<T: Entry> BlockValues<T> {
     }
 }
 
-/// The real and imaginary parts of the complex `A` and `C` apart, for the solves: the
-/// products `C r₁`, `A x` of a solve then run on the parts of the right-hand side as they
-/// come, with the arithmetic of `c64` (`(a + ib)(x + iy) = (ax − by) + i(ay + bx)`), so the
-/// results are those of the complex form bit for bit.
+/// The nonzero entries of one block's values (`A` or `C` of a factorisation) by column: what
+/// the products of the solves visit. The block's pattern is that of every state of the model,
+/// so in a given state some of its entries are zero (a beam at rest has no gyroscopic terms);
+/// skipping them changes no result (`x + 0·y = x`), the others keep their order.
 #[derive(Default)]
-struct SplitBlocks {
-    a: (Vec<f64>, Vec<f64>),
-    c: (Vec<f64>, Vec<f64>),
+struct Nonzeros<V> {
+    ptr: Vec<usize>,
+    rows: Vec<usize>,
+    vals: Vec<V>,
 }
 
-impl SplitBlocks {
-    fn set(&mut self, blocks: &BlockValues<c64>) {
-        for (parts, values) in [(&mut self.a, &blocks.a), (&mut self.c, &blocks.c)] {
-            parts.0.clear();
-            parts.0.extend(values.iter().map(|v| v.re));
-            parts.1.clear();
-            parts.1.extend(values.iter().map(|v| v.im));
+impl<V: Copy> Nonzeros<V> {
+    /// The entries of `values` on the pattern `(ptr, rows)`, mapped by `f` to (stored value,
+    /// whether zero); the zero ones are left out.
+    fn set<T: Copy>(&mut self, (ptr, rows): &Csc, values: &[T], f: impl Fn(T) -> (V, bool)) {
+        self.ptr.clear();
+        self.rows.clear();
+        self.vals.clear();
+        self.ptr.push(0);
+        for col in ptr.windows(2) {
+            for (&row, &value) in rows[col[0]..col[1]].iter().zip(&values[col[0]..col[1]]) {
+                let (v, zero) = f(value);
+                if !zero {
+                    self.rows.push(row);
+                    self.vals.push(v);
+                }
+            }
+            self.ptr.push(self.rows.len());
         }
+    }
+
+    /// `(column, rows, values)` of each column.
+    fn columns(&self) -> impl Iterator<Item = (usize, &[usize], &[V])> {
+        self.ptr
+            .windows(2)
+            .enumerate()
+            .map(|(j, p)| (j, &self.rows[p[0]..p[1]], &self.vals[p[0]..p[1]]))
+    }
+}
+
+/// The nonzero entries of `A` and `C` of one factorisation of the reduced form, for its
+/// solves: real values, or the real and imaginary parts of complex ones side by side, so the
+/// products `C r₁`, `A x` run on the parts of the right-hand side as they come, with the
+/// arithmetic of `c64` (`(a + ib)(x + iy) = (ax − by) + i(ay + bx)`) and its results bit for
+/// bit.
+#[derive(Default)]
+struct Products<V> {
+    a: Nonzeros<V>,
+    c: Nonzeros<V>,
+}
+
+impl Products<f64> {
+    fn set(&mut self, (a_pat, c_pat): (&Csc, &Csc), blocks: &BlockValues<f64>) {
+        let f = |v: f64| (v, v == 0.0);
+        self.a.set(a_pat, &blocks.a, f);
+        self.c.set(c_pat, &blocks.c, f);
+    }
+}
+
+impl Products<(f64, f64)> {
+    fn set(&mut self, (a_pat, c_pat): (&Csc, &Csc), blocks: &BlockValues<c64>) {
+        let f = |v: c64| ((v.re, v.im), v.re == 0.0 && v.im == 0.0);
+        self.a.set(a_pat, &blocks.a, f);
+        self.c.set(c_pat, &blocks.c, f);
     }
 }
 
@@ -433,10 +479,12 @@ struct Reduced {
     /// `S[s] += B[b]` for every `(b, s)`.
     b_to_s: Vec<(usize, usize)>,
     lu: Lu,
-    real: [BlockValues<f64>; 2],
+    /// Values of `A` and `C` while a factorisation is assembled.
+    real: BlockValues<f64>,
     cplx: BlockValues<c64>,
-    /// `cplx` by parts, for [`Reduced::solve_complex_parts`].
-    cplx_parts: SplitBlocks,
+    /// What the solves with the two real factorisations and the complex one need.
+    real_products: [Products<f64>; 2],
+    cplx_products: Products<(f64, f64)>,
     b_vals: (Vec<f64>, Vec<c64>),
     s_vals: (Vec<f64>, Vec<c64>),
 }
@@ -519,9 +567,10 @@ impl Reduced {
             product,
             b_to_s,
             lu: Lu::new(h, (s_ptr, s_rows))?,
-            real: [BlockValues::new(na, nc), BlockValues::new(na, nc)],
+            real: BlockValues::new(na, nc),
             cplx: BlockValues::new(na, nc),
-            cplx_parts: SplitBlocks::default(),
+            real_products: Default::default(),
+            cplx_products: Products::default(),
             b_vals: (vec![0.0; nb], vec![c64::new(0.0, 0.0); nb]),
             s_vals: (vec![0.0; ns], vec![c64::new(0.0, 0.0); ns]),
             a_pat,
@@ -561,13 +610,12 @@ impl Reduced {
     }
 
     /// With `x` = `v[..h]`, `z` = `v[h..]` on entry `[r₁; r₂]`: `x ← r₂ + C r₁` (the caller
-    /// then solves `S x = …` in place), using `blocks.c`.
-    fn reduce_rhs(&self, blocks: &BlockValues<f64>, v: &mut [f64]) {
+    /// then solves `S x = …` in place).
+    fn reduce_rhs(&self, p: &Products<f64>, v: &mut [f64]) {
         let (r1, r2) = v.split_at_mut(self.h);
-        let (ptr, rows) = &self.c_pat;
-        for (&x, col) in r1.iter().zip(ptr.windows(2)) {
-            let entries = col[0]..col[1];
-            for (&row, &value) in rows[entries.clone()].iter().zip(&blocks.c[entries]) {
+        for (j, rows, vals) in p.c.columns() {
+            let x = r1[j];
+            for (&row, &value) in rows.iter().zip(vals) {
                 r2[row] += value * x;
             }
         }
@@ -576,15 +624,14 @@ impl Reduced {
     }
 
     /// After the solve of `v[..h]` (= x) with `v[h..]` = r₁: `v[h..] ← A x − r₁`.
-    fn expand(&self, blocks: &BlockValues<f64>, v: &mut [f64]) {
+    fn expand(&self, p: &Products<f64>, v: &mut [f64]) {
         let (x, z) = v.split_at_mut(self.h);
         for zi in z.iter_mut() {
             *zi = 0.0 - *zi;
         }
-        let (ptr, rows) = &self.a_pat;
-        for (&xj, col) in x.iter().zip(ptr.windows(2)) {
-            let entries = col[0]..col[1];
-            for (&row, &value) in rows[entries.clone()].iter().zip(&blocks.a[entries]) {
+        for (j, rows, vals) in p.a.columns() {
+            let xj = x[j];
+            for (&row, &value) in rows.iter().zip(vals) {
                 z[row] += value * xj;
             }
         }
@@ -595,18 +642,13 @@ impl Reduced {
     /// operations of `c64` in the same order.
     fn solve_complex_parts(&mut self, re: &mut [f64], im: &mut [f64]) {
         let h = self.h;
-        let ((c_re, c_im), (a_re, a_im)) = (&self.cplx_parts.c, &self.cplx_parts.a);
+        let p = &self.cplx_products;
         {
             let (r1, r2) = re.split_at_mut(h);
             let (i1, i2) = im.split_at_mut(h);
-            let (ptr, rows) = &self.c_pat;
-            for ((&xr, &xi), col) in r1.iter().zip(i1.iter()).zip(ptr.windows(2)) {
-                let entries = col[0]..col[1];
-                for ((&row, &vr), &vi) in rows[entries.clone()]
-                    .iter()
-                    .zip(&c_re[entries.clone()])
-                    .zip(&c_im[entries])
-                {
+            for (j, rows, vals) in p.c.columns() {
+                let (xr, xi) = (r1[j], i1[j]);
+                for (&row, &(vr, vi)) in rows.iter().zip(vals) {
                     r2[row] += vr * xr - vi * xi;
                     i2[row] += vr * xi + vi * xr;
                 }
@@ -620,14 +662,9 @@ impl Reduced {
         for (r, i) in zr.iter_mut().zip(zi.iter_mut()) {
             (*r, *i) = (0.0 - *r, 0.0 - *i);
         }
-        let (ptr, rows) = &self.a_pat;
-        for ((&vr, &vi), col) in xr.iter().zip(xi.iter()).zip(ptr.windows(2)) {
-            let entries = col[0]..col[1];
-            for ((&row, &ar), &ai) in rows[entries.clone()]
-                .iter()
-                .zip(&a_re[entries.clone()])
-                .zip(&a_im[entries])
-            {
+        for (j, rows, vals) in p.a.columns() {
+            let (vr, vi) = (xr[j], xi[j]);
+            for (&row, &(ar, ai)) in rows.iter().zip(vals) {
                 zr[row] += ar * vr - ai * vi;
                 zi[row] += ar * vi + ai * vr;
             }
@@ -727,14 +764,15 @@ impl NewtonMatrices {
         let k = slot as usize;
         self.real_form[k] = Form::None;
         if let Some(r) = self.reduced_for(mu, j) {
-            let mut blocks = std::mem::replace(&mut r.real[k], BlockValues::new(0, 0));
+            let mut blocks = std::mem::replace(&mut r.real, BlockValues::new(0, 0));
             let (mut b, mut s) = (
                 std::mem::take(&mut r.b_vals.0),
                 std::mem::take(&mut r.s_vals.0),
             );
             r.assemble_s(lambda, j, m, &mut blocks, &mut b, &mut s);
             let result = r.lu.factor_real(k, &s);
-            r.real[k] = blocks;
+            r.real_products[k].set((&r.a_pat, &r.c_pat), &blocks);
+            r.real = blocks;
             r.b_vals.0 = b;
             r.s_vals.0 = s;
             result?;
@@ -767,7 +805,7 @@ impl NewtonMatrices {
             );
             r.assemble_s(lambda, j, m, &mut blocks, &mut b, &mut s);
             let result = r.lu.factor_complex(&s);
-            r.cplx_parts.set(&blocks);
+            r.cplx_products.set((&r.a_pat, &r.c_pat), &blocks);
             r.cplx = blocks;
             r.b_vals.1 = b;
             r.s_vals.1 = s;
@@ -793,11 +831,11 @@ impl NewtonMatrices {
         }
         match (self.real_form[k], &mut self.reduced, &mut self.full) {
             (Form::Reduced, Some(r), _) => {
-                let blocks = std::mem::replace(&mut r.real[k], BlockValues::new(0, 0));
-                r.reduce_rhs(&blocks, rhs);
+                let p = std::mem::take(&mut r.real_products[k]);
+                r.reduce_rhs(&p, rhs);
                 r.lu.solve_real(k, &mut rhs[..r.h]);
-                r.expand(&blocks, rhs);
-                r.real[k] = blocks;
+                r.expand(&p, rhs);
+                r.real_products[k] = p;
             }
             (Form::Full, _, Some(f)) => f.lu.solve_real(k, rhs),
             _ => return Err(LinearError("real factorisation not available".into())),

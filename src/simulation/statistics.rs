@@ -26,6 +26,7 @@ impl fmt::Display for Statistics {
         writeln!(f, "jacobian evaluations: {}", c.jacobians)?;
         writeln!(f, "lu factorisations: {}", c.lu_real + c.lu_complex)?;
         writeln!(f, "  real: {}, complex: {}", c.lu_real, c.lu_complex)?;
+        writeln!(f, "symbolic analyses (pattern changes): {}", c.symbolic)?;
         writeln!(f, "linear solves: {}", c.linear_solves)?;
         writeln!(f, "time residual (s): {:.6}", t.residual)?;
         writeln!(f, "time jacobian (s): {:.6}", t.jacobian)?;
