@@ -34,13 +34,14 @@ pub(super) fn csv_header(first: &str, names: &[String]) -> String {
     csv
 }
 
-/// One CSV row, every number with 17 significant digits (round-trips exactly).
+/// One CSV row, every number in the shortest decimal form that reads back to the same
+/// double (at most 17 significant digits; `{:e}` of the standard library).
 pub(super) fn csv_row(csv: &mut String, first: f64, values: &[f64]) {
     use std::fmt::Write;
     // formatted in place (writing to a String cannot fail)
-    let _ = write!(csv, "{first:.17e}");
+    let _ = write!(csv, "{first:e}");
     for v in values {
-        let _ = write!(csv, ",{v:.17e}");
+        let _ = write!(csv, ",{v:e}");
     }
     csv.push('\n');
 }
