@@ -552,26 +552,48 @@ impl<S: ImplicitSystem> Integrator<S> {
 
     /// Capture the complete state (see the module documentation).
     pub fn save(&self) -> Snapshot {
-        let mut chart = Vec::new();
-        self.system.save_chart(&mut chart);
-        let keep_jac = !self.opts.refactor_on_advance && !self.hist.need_jac && self.lin.is_some();
-        Snapshot {
+        let mut snap = Snapshot {
             stages: self.tab.s,
             t: self.t,
             grid: self.grid,
-            y: self.y.clone(),
-            ydot: self.ydot.clone(),
-            z_prev: self.z_prev.clone(),
+            y: Vec::new(),
+            ydot: Vec::new(),
+            z_prev: Vec::new(),
             hist: self.hist,
-            chart,
-            linearisation: self.linearisation.clone().filter(|_| keep_jac),
-            jacobian: keep_jac.then(|| {
-                Arc::clone(
-                    self.shared_jacobian
-                        .get_or_init(|| Arc::new((self.jy.clone(), self.jyd.clone()))),
-                )
-            }),
-        }
+            chart: Vec::new(),
+            linearisation: None,
+            jacobian: None,
+        };
+        self.save_into(&mut snap);
+        snap
+    }
+
+    /// [`save`](Self::save) into `snap`, reusing its vectors (no allocation once they have
+    /// the sizes of this integrator, except the first share of a new Jacobian).
+    pub fn save_into(&self, snap: &mut Snapshot) {
+        let keep_jac = !self.opts.refactor_on_advance && !self.hist.need_jac && self.lin.is_some();
+        snap.stages = self.tab.s;
+        snap.t = self.t;
+        snap.grid = self.grid;
+        snap.y.clone_from(&self.y);
+        snap.ydot.clone_from(&self.ydot);
+        snap.z_prev.clone_from(&self.z_prev);
+        snap.hist = self.hist;
+        snap.chart.clear();
+        self.system.save_chart(&mut snap.chart);
+        snap.linearisation = self.linearisation.clone().filter(|_| keep_jac);
+        snap.jacobian = keep_jac.then(|| {
+            Arc::clone(
+                self.shared_jacobian
+                    .get_or_init(|| Arc::new((self.jy.clone(), self.jyd.clone()))),
+            )
+        });
+    }
+
+    /// The current time, state and derivative with the system, mutably: what outputs
+    /// computed by the system from the integrator's state need, without copying the state.
+    pub fn state_and_system(&mut self) -> (f64, &[f64], &[f64], &mut S) {
+        (self.t, &self.y, &self.ydot, &mut self.system)
     }
 
     /// Return to a state captured by [`save`](Self::save) (or [`Snapshot::read`]).

@@ -15,13 +15,45 @@ use crate::rotation::{compose, from_rotation_vector, rotation_matrix, skew};
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{Matrix3, Vector3};
 
+/// One element's nodal positions and rotations, element-local order, on the stack.
+pub(crate) struct ElementState {
+    x: [Vector3<f64>; MAX_NODES],
+    c: [Vector3<f64>; MAX_NODES],
+    nodes: usize,
+}
+
+impl ElementState {
+    /// As the element's [`NodalState`].
+    pub(crate) fn nodal(&self) -> NodalState<'_> {
+        NodalState {
+            x: &self.x[..self.nodes],
+            c: &self.c[..self.nodes],
+        }
+    }
+}
+
 /// The nodal state: positions and rotations (WM parameters of R from the undeformed frame).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Debug, Default, PartialEq)]
 pub struct BeamState {
     /// Node positions x_i.
     pub x: Vec<Vector3<f64>>,
     /// Node rotations R_i (|c| ≤ 4).
     pub c: Vec<Vector3<f64>>,
+}
+
+impl Clone for BeamState {
+    fn clone(&self) -> Self {
+        Self {
+            x: self.x.clone(),
+            c: self.c.clone(),
+        }
+    }
+
+    /// Into the vectors of `self` (no allocation at the same node count).
+    fn clone_from(&mut self, source: &Self) {
+        self.x.clone_from(&source.x);
+        self.c.clone_from(&source.c);
+    }
 }
 
 /// The assembled beam.
@@ -280,8 +312,8 @@ impl BeamModel {
         let g = -self.gravity;
         for (e, el) in self.elements.iter().enumerate() {
             let idx = &self.geometry.elements[e].nodes;
-            let (x, c) = self.element_state(e);
-            let st = NodalState { x: &x, c: &c };
+            let es = self.element_state(e);
+            let st = es.nodal();
             let zero = vec![Vector3::zeros(); idx.len()];
             let acc = vec![g; idx.len()];
             let fi = el.inertial_forces(st, &zero, &acc, &zero);
@@ -384,18 +416,23 @@ impl BeamModel {
         &mut self.loads
     }
 
-    pub(crate) fn element_state(&self, e: usize) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
+    /// The positions and rotations of element `e`'s nodes (on the stack).
+    pub(crate) fn element_state(&self, e: usize) -> ElementState {
         let nodes = &self.geometry.elements[e].nodes;
-        (
-            nodes.iter().map(|&i| self.state.x[i]).collect(),
-            nodes.iter().map(|&i| self.state.c[i]).collect(),
-        )
+        let mut s = ElementState {
+            x: [Vector3::zeros(); MAX_NODES],
+            c: [Vector3::zeros(); MAX_NODES],
+            nodes: nodes.len(),
+        };
+        for ((x, c), &i) in s.x.iter_mut().zip(s.c.iter_mut()).zip(nodes) {
+            (*x, *c) = (self.state.x[i], self.state.c[i]);
+        }
+        s
     }
 
     /// The section state at element `e`, ξ.
     pub fn section_at(&self, e: usize, xi: f64) -> SectionState<f64> {
-        let (x, c) = self.element_state(e);
-        self.elements[e].section_at(NodalState { x: &x, c: &c }, xi)
+        self.elements[e].section_at(self.element_state(e).nodal(), xi)
     }
 
     /// The section frame at element `e`, ξ: that of [`section_at`](Self::section_at) alone.
@@ -428,8 +465,24 @@ impl BeamModel {
     /// External nodal loads at λ = 1 (6 per node) at the current time, and for follower
     /// loads their derivative blocks ∂f/∂θ_node (3×3 for the force and the moment rows).
     pub(crate) fn external(&self) -> (Vec<[f64; 6]>, Vec<FollowerBlock>) {
-        let mut f = vec![[0.0; 6]; self.state.x.len()];
+        let mut f = Vec::new();
         let mut d = Vec::new();
+        self.external_into(&mut f, Some(&mut d));
+        (f, d)
+    }
+
+    /// [`external`](Self::external) into `f` (resized to the node count; its allocation
+    /// reused) and, if given, the follower blocks into `d`.
+    pub(crate) fn external_into(
+        &self,
+        f: &mut Vec<[f64; 6]>,
+        mut d: Option<&mut Vec<FollowerBlock>>,
+    ) {
+        f.clear();
+        f.resize(self.state.x.len(), [0.0; 6]);
+        if let Some(d) = d.as_deref_mut() {
+            d.clear();
+        }
         for load in &self.loads {
             let s = load.factor(self.time);
             if s == 0.0 {
@@ -441,7 +494,9 @@ impl BeamModel {
                     let r = rotation_matrix(&self.state.c[node]);
                     let (fr, mr) = (r * load.force * w, r * load.moment * w);
                     // δ(R F0) = δθ × R F0 = −(R F0)~ δθ
-                    d.push((node, -skew(&fr), -skew(&mr)));
+                    if let Some(d) = d.as_deref_mut() {
+                        d.push((node, -skew(&fr), -skew(&mr)));
+                    }
                     (fr, mr)
                 } else {
                     (load.force * w, load.moment * w)
@@ -452,7 +507,6 @@ impl BeamModel {
                 }
             }
         }
-        (f, d)
     }
 
     /// The external load vector f_ext over the free dofs at the current state.
@@ -469,8 +523,8 @@ impl BeamModel {
     pub fn residual(&self, lambda: f64) -> Vec<f64> {
         let mut r = vec![0.0; self.n_free];
         for (e, el) in self.elements.iter().enumerate() {
-            let (x, c) = self.element_state(e);
-            let f = el.internal_forces(NodalState { x: &x, c: &c });
+            let es = self.element_state(e);
+            let f = el.internal_forces(es.nodal());
             for (k, &node) in self.geometry.elements[e].nodes.iter().enumerate() {
                 let v: [f64; 6] = std::array::from_fn(|a| f[6 * k + a]);
                 self.scatter(node, &v, &mut r);
@@ -491,8 +545,8 @@ impl BeamModel {
         let mut r = vec![0.0; self.n_free];
         let mut triplets = Vec::new();
         for (e, el) in self.elements.iter().enumerate() {
-            let (x, c) = self.element_state(e);
-            let (f, kt) = el.internal_forces_and_tangent(NodalState { x: &x, c: &c });
+            let es = self.element_state(e);
+            let (f, kt) = el.internal_forces_and_tangent(es.nodal());
             let nodes = &self.geometry.elements[e].nodes;
             for (k, &node) in nodes.iter().enumerate() {
                 let v: [f64; 6] = std::array::from_fn(|a| f[6 * k + a]);

@@ -34,6 +34,8 @@ pub struct BeamDynamics {
     d: Decoded,
     /// Node-wise dynamic forces (work buffer of the residual).
     forces: Vec<[f64; 6]>,
+    /// Node-wise external loads (work buffer of the residual).
+    fext: Vec<[f64; 6]>,
     /// Assembly of ∂g/∂y and ∂g/∂ẏ from their triplets.
     assembly: [Assembly; 2],
     /// The integrator's Newton bases ([`ImplicitSystem::stage_basis`]).
@@ -236,6 +238,7 @@ impl BeamDynamics {
             damping: Damping::default(),
             d,
             forces: vec![[0.0; 6]; nodes],
+            fext: Vec::with_capacity(nodes),
             assembly: Default::default(),
             corotation: Corotation::new(&model),
             zero_rates: Vec::new(),
@@ -360,11 +363,18 @@ impl BeamDynamics {
     /// Node-wise dynamic forces M a + gyroscopic + damping + f_int − f_ext (global
     /// components) of the decoded state, into `self.forces`.
     fn dynamic_forces(&mut self) {
+        self.dynamic_forces_of(None);
+    }
+
+    /// [`dynamic_forces`](Self::dynamic_forces) of the given elements only (all with `None`),
+    /// the rigid bodies, springs and loads.
+    fn dynamic_forces_of(&mut self, only: Option<&[usize]>) {
         let Self {
             model,
             damping,
             d,
             forces,
+            fext,
             ..
         } = self;
         for f in forces.iter_mut() {
@@ -372,6 +382,9 @@ impl BeamDynamics {
         }
         let mut fe = [0.0; 6 * MAX_NODES];
         for (e, el) in model.elements.iter().enumerate() {
+            if only.is_some_and(|o| !o.contains(&e)) {
+                continue;
+            }
             let idx = &model.geometry.elements[e].nodes;
             let m = ElementMotion::gather(model, d, idx);
             el.dynamic_forces(m.state(), &m.rates(), *damping, &mut fe);
@@ -404,8 +417,8 @@ impl BeamDynamics {
                 }
             }
         }
-        let (fext, _) = model.external();
-        for (o, f) in forces.iter_mut().zip(&fext) {
+        model.external_into(fext, None);
+        for (o, f) in forces.iter_mut().zip(fext.iter()) {
             for a in 0..6 {
                 o[a] -= f[a];
             }
@@ -851,72 +864,73 @@ impl BeamDynamics {
     /// Velocities (ẋ, ω) of every node from y (global components; driven nodes and the held
     /// components of motion-driven supports: prescribed, at the model's time).
     pub fn velocities(&self, y: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {
+        let mut rates = Vec::new();
+        self.rates_into(y, None, &mut rates);
+        rates.into_iter().map(|(v, w, _)| (v, w)).collect()
+    }
+
+    /// Per node (ẋ, ω, ẍ) into `out` (its allocation reused): the velocities of
+    /// [`velocities`](Self::velocities) and the translational accelerations from `ydot` (zero
+    /// without it; the held components of motion-driven supports: prescribed), at the model's
+    /// time.
+    pub fn rates_into(
+        &self,
+        y: &[f64],
+        ydot: Option<&[f64]>,
+        out: &mut Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
+    ) {
         let n = self.n();
         let t = self.model.time();
-        let mut out: Vec<_> = (0..self.x0.len())
-            .map(|node| {
-                let mut v = Vector3::zeros();
-                let mut w = Vector3::zeros();
-                for a in 0..3 {
-                    let f = self.model.free[node][a];
-                    if f != HELD {
-                        v[a] = y[n + f];
-                    }
-                    let f = self.model.free[node][3 + a];
-                    if f != HELD {
-                        w[a] = y[n + f];
-                    }
-                }
-                (v, self.model.basis[node] * w)
-            })
-            .collect();
+        out.clear();
+        out.extend((0..self.x0.len()).map(|node| {
+            let free = &self.model.free[node];
+            let get = |v: &[f64], a: usize| {
+                Vector3::from_fn(|k, _| match free[a + k] {
+                    HELD => 0.0,
+                    f => v[n + f],
+                })
+            };
+            let acc = ydot.map_or(Vector3::zeros(), |yd| get(yd, 0));
+            (get(y, 0), self.model.basis[node] * get(y, 3), acc)
+        }));
         for dr in &self.model.drives {
             out[dr.node].1 = dr.angular_velocity(t);
         }
         for m in &self.model.motions {
-            let [_, v, _] = m.value.translation(t);
+            let [_, v, a] = m.value.translation(t);
             for k in (0..3).filter(|&k| m.held[k]) {
                 out[m.node].0[k] = v[k];
+                if ydot.is_some() {
+                    out[m.node].2[k] = a[k];
+                }
             }
             if m.held[3] {
                 out[m.node].1 = m.value.rotation(t)[1];
             }
         }
-        out
     }
 
-    /// Translational accelerations ẍ of every node from ẏ (global components; the held
-    /// components of motion-driven supports: prescribed, at the model's time).
-    pub fn accelerations(&self, ydot: &[f64]) -> Vec<Vector3<f64>> {
-        let n = self.n();
-        let mut out: Vec<_> = (0..self.x0.len())
-            .map(|node| {
-                let mut a = Vector3::zeros();
-                for k in 0..3 {
-                    let f = self.model.free[node][k];
-                    if f != HELD {
-                        a[k] = ydot[n + f];
-                    }
-                }
-                a
-            })
-            .collect();
-        for m in &self.model.motions {
-            let [_, _, a] = m.value.translation(self.model.time());
-            for k in (0..3).filter(|&k| m.held[k]) {
-                out[m.node][k] = a[k];
-            }
-        }
-        out
-    }
-
-    /// Node-wise dynamic forces M a + gyroscopic + damping + f_int − f_ext (eq. 37–38, global
-    /// components, moments about the node) at (t, y, ẏ), held nodes included: zero at the free
-    /// dofs of a solution, the supports' reactions at the held ones. Sets the model state.
-    pub fn nodal_forces(&mut self, t: f64, y: &[f64], ydot: &[f64]) -> Vec<[f64; 6]> {
+    /// Computes the node-wise dynamic forces M a + gyroscopic + damping + f_int − f_ext
+    /// (eq. 37–38, global components, moments about the node) at (t, y, ẏ), held nodes
+    /// included: zero at the free dofs of a solution, the supports' reactions at the held
+    /// ones ([`nodal_forces`](Self::nodal_forces)). Sets the model state. With `elements`,
+    /// only those elements' forces are added: the sums are then complete (the same bits) at
+    /// the nodes that no other element touches.
+    pub fn compute_nodal_forces(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        ydot: &[f64],
+        elements: Option<&[usize]>,
+    ) {
         self.decode(t, y, ydot);
-        self.dynamic_forces();
-        self.forces.clone()
+        self.dynamic_forces_of(elements);
+    }
+
+    /// The nodal forces of the last [`compute_nodal_forces`](Self::compute_nodal_forces) (or
+    /// residual evaluation).
+    pub fn nodal_forces(&self) -> &[[f64; 6]] {
+        &self.forces
     }
 
     /// Sets the model time and state from (t, y) (for outputs).

@@ -68,15 +68,13 @@ fn legendre(n: usize, x: f64) -> (f64, f64) {
     (p1, d)
 }
 
-/// Lagrange shape functions of order p on equally spaced nodes ξ_i = −1 + 2i/p, and their
-/// ξ-derivatives, at ξ.
-pub fn lagrange(order: usize, xi: f64) -> (Vec<f64>, Vec<f64>) {
-    let nodes: Vec<f64> = (0..=order)
-        .map(|i| -1.0 + 2.0 * i as f64 / order as f64)
-        .collect();
-    let n = nodes.len();
-    let mut val = vec![0.0; n];
-    let mut der = vec![0.0; n];
+/// Lagrange shape functions of order p ≤ 8 on equally spaced nodes ξ_i = −1 + 2i/p, and
+/// their ξ-derivatives, at ξ: entries 0..=p (zero beyond), on the stack.
+pub fn lagrange(order: usize, xi: f64) -> ([f64; MAX_NODES], [f64; MAX_NODES]) {
+    let node = |i: usize| -1.0 + 2.0 * i as f64 / order as f64;
+    let n = order + 1;
+    let mut val = [0.0; MAX_NODES];
+    let mut der = [0.0; MAX_NODES];
     for i in 0..n {
         let mut v = 1.0;
         let mut d = 0.0;
@@ -84,10 +82,10 @@ pub fn lagrange(order: usize, xi: f64) -> (Vec<f64>, Vec<f64>) {
             if j == i {
                 continue;
             }
-            let den = nodes[i] - nodes[j];
+            let den = node(i) - node(j);
             // product rule: d(Π (ξ−ξj)/den) = Σ_k 1/den_k Π_{j≠k} …
-            d = d * (xi - nodes[j]) / den + v / den;
-            v *= (xi - nodes[j]) / den;
+            d = d * (xi - node(j)) / den + v / den;
+            v *= (xi - node(j)) / den;
         }
         val[i] = v;
         der[i] = d;
@@ -308,12 +306,8 @@ impl BeamElement {
             gauss_legendre(points)
                 .into_iter()
                 .map(|(xi, w)| {
-                    let (values, slopes) = lagrange(order, xi);
-                    let (mut n, mut dn) = ([0.0; MAX_NODES], [0.0; MAX_NODES]);
-                    n[..values.len()].copy_from_slice(&values);
-                    for (d, v) in dn.iter_mut().zip(&slopes) {
-                        *d = v / jacobian;
-                    }
+                    let (n, slopes) = lagrange(order, xi);
+                    let dn = slopes.map(|v| v / jacobian);
                     GaussPoint {
                         n,
                         dn,
@@ -794,6 +788,29 @@ impl BeamElement {
         out
     }
 
+    /// qᵀ M q for the consistent mass M of [`mass_matrix`](Self::mass_matrix) and the nodal
+    /// velocities q = [ẋ_i; ω_i] (6 per node), without forming M: with the interpolated
+    /// v = Σ N_i ẋ_i, ω = Σ N_i ω_i at each mass Gauss point,
+    /// [v; ω]ᵀ [[m I, η̃ᵀ], [η̃, ι]] [v; ω] = m v·v + 2 ω·(η × v) + ω·ι ω (twice the kinetic
+    /// energy density of eq. 31).
+    pub fn mass_quadratic(&self, s: NodalState<'_>, q: &[f64]) -> f64 {
+        let ip = self.interpolation(s.c);
+        let m = self.mass[(0, 0)];
+        let mut sum = 0.0;
+        for gp in &self.mass_gauss {
+            let st = self.raw_state(s.x, &ip, &gp.n, &gp.dn);
+            let (mut v, mut w) = (Vector3::zeros(), Vector3::zeros());
+            for (qi, ni) in q.chunks_exact(6).zip(&gp.n) {
+                v += Vector3::new(qi[0], qi[1], qi[2]) * *ni;
+                w += Vector3::new(qi[3], qi[4], qi[5]) * *ni;
+            }
+            let eta = st.frame * self.eta_star;
+            let iota_w = st.frame * (self.iota_star * (st.frame.transpose() * w));
+            sum += gp.weight * (m * v.dot(&v) + 2.0 * w.dot(&eta.cross(&v)) + w.dot(&iota_w));
+        }
+        sum
+    }
+
     /// The strain energy ½ ∫ εᵀ C* ε ds at the stiffness Gauss points (eq. 30's energy, of
     /// which the internal forces are the derivative along the nodal increments).
     pub fn strain_energy(&self, s: NodalState<'_>) -> f64 {
@@ -840,10 +857,15 @@ impl BeamElement {
         xi: f64,
     ) -> SectionState<T> {
         let (n, d) = lagrange(self.order, xi);
-        let dn: Vec<f64> = d.iter().map(|v| v / self.jacobian).collect();
-        let zero = vec![Vector3::zeros(); self.x0.len()];
+        let dn = d.map(|v| v / self.jacobian);
+        let zero = [Vector3::zeros(); MAX_NODES];
         let eps0 = self
-            .raw_state(&self.x0, &self.interpolation(&zero), &n, &dn)
+            .raw_state(
+                &self.x0,
+                &self.interpolation(&zero[..self.x0.len()]),
+                &n,
+                &dn,
+            )
             .strain;
         self.state_at(x, &self.interpolation(c), &n, &dn, &eps0)
     }

@@ -6,8 +6,8 @@
 //! included: they are work done on the beam from outside.
 
 use super::assembly::BeamModel;
-use super::element::NodalState;
-use nalgebra::{DVector, Vector3};
+use super::element::MAX_NODES;
+use nalgebra::Vector3;
 
 impl BeamModel {
     /// The elastic energy U of the elements and springs at the current state (J).
@@ -17,8 +17,8 @@ impl BeamModel {
             .iter()
             .enumerate()
             .map(|(e, el)| {
-                let (x, c) = self.element_state(e);
-                el.strain_energy(NodalState { x: &x, c: &c })
+                let es = self.element_state(e);
+                el.strain_energy(es.nodal())
             })
             .sum();
         let springs: f64 = self
@@ -38,8 +38,8 @@ impl BeamModel {
     pub fn strain_energy_derivative(&self, dn: &[[f64; 6]]) -> f64 {
         let mut sum = 0.0;
         for (e, el) in self.elements.iter().enumerate() {
-            let (x, c) = self.element_state(e);
-            let f = el.internal_forces(NodalState { x: &x, c: &c });
+            let es = self.element_state(e);
+            let f = el.internal_forces(es.nodal());
             for (k, &node) in self.geometry.elements[e].nodes.iter().enumerate() {
                 sum += (0..6).map(|a| f[6 * k + a] * dn[node][a]).sum::<f64>();
             }
@@ -56,19 +56,20 @@ impl BeamModel {
     }
 
     /// The kinetic energy T of the elements and rigid bodies with the nodal velocities
-    /// (ẋ, ω) (global components) at the current state (J).
-    pub fn kinetic_energy(&self, velocities: &[(Vector3<f64>, Vector3<f64>)]) -> f64 {
+    /// `velocity(node)` = (ẋ, ω) (global components) at the current state (J).
+    pub fn kinetic_energy(&self, velocity: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>)) -> f64 {
         let q = |node: usize| {
-            let (v, w) = velocities[node];
+            let (v, w) = velocity(node);
             [v[0], v[1], v[2], w[0], w[1], w[2]]
         };
         let mut t = 0.0;
         for (e, el) in self.elements.iter().enumerate() {
-            let (x, c) = self.element_state(e);
-            let m = el.mass_matrix(NodalState { x: &x, c: &c });
             let nodes = &self.geometry.elements[e].nodes;
-            let qe = DVector::from_iterator(6 * nodes.len(), nodes.iter().flat_map(|&n| q(n)));
-            t += 0.5 * qe.dot(&(&m * &qe));
+            let mut qe = [0.0; 6 * MAX_NODES];
+            for (chunk, &n) in qe.chunks_exact_mut(6).zip(nodes) {
+                chunk.copy_from_slice(&q(n));
+            }
+            t += 0.5 * el.mass_quadratic(self.element_state(e).nodal(), &qe[..6 * nodes.len()]);
         }
         for b in &self.bodies {
             let qb = nalgebra::Vector6::from(q(b.node));

@@ -4,7 +4,6 @@
 //! motion M(y) ẏ = f need M nonsingular).
 
 use super::assembly::{BeamModel, HELD};
-use super::element::NodalState;
 use super::equilibrium::{load_path, StaticBeam};
 use super::output::OutputTracker;
 use crate::model::Initial;
@@ -58,8 +57,8 @@ pub fn massless_dof(model: &BeamModel) -> Option<(usize, usize)> {
         }
     };
     for (e, el) in model.elements.iter().enumerate() {
-        let (x, c) = model.element_state(e);
-        let m = el.mass_matrix(NodalState { x: &x, c: &c });
+        let es = model.element_state(e);
+        let m = el.mass_matrix(es.nodal());
         for (k, &node) in model.geometry.elements[e].nodes.iter().enumerate() {
             add(
                 node,

@@ -5,7 +5,6 @@
 //! thousand dofs.
 
 use super::assembly::BeamModel;
-use super::element::NodalState;
 use nalgebra::{DMatrix, Matrix6};
 use std::fmt;
 
@@ -64,14 +63,12 @@ fn dense(model: &BeamModel, blocks: impl Fn(usize) -> DMatrix<f64>) -> DMatrix<f
 /// Natural frequencies (Hz), ascending, of the model linearized about its current state.
 pub fn natural_frequencies(model: &BeamModel) -> Result<Vec<f64>, ModesError> {
     let k = dense(model, |e| {
-        let (x, c) = model.element_state(e);
-        model.elements[e]
-            .internal_forces_and_tangent(NodalState { x: &x, c: &c })
-            .1
+        let es = model.element_state(e);
+        model.elements[e].internal_forces_and_tangent(es.nodal()).1
     });
     let m = dense(model, |e| {
-        let (x, c) = model.element_state(e);
-        model.elements[e].mass_matrix(NodalState { x: &x, c: &c })
+        let es = model.element_state(e);
+        model.elements[e].mass_matrix(es.nodal())
     });
     let mut m = m;
     let mut triplets = Vec::new();

@@ -18,6 +18,7 @@
 use super::assembly::BeamModel;
 use super::build::{Place, SensorPlace, StrainProbe};
 use super::element::lagrange;
+use super::geometry::BeamGeometry;
 use super::parts::NodeConstraint;
 use crate::rotation::{
     axial, from_matrix, rotation_vector_increment, to_quaternion, RotationVectorUnwrapper,
@@ -158,6 +159,9 @@ pub struct OutputTracker {
     sensors: Vec<(String, SensorPlace)>,
     strain_points: Vec<StrainProbe>,
     reactions: Vec<(String, NodeConstraint)>,
+    /// The elements that touch a node of `reactions`: their forces are all the reactions
+    /// need.
+    reaction_elements: Vec<usize>,
     /// The prefix of the energy outputs, if any.
     energy: Option<String>,
     unwrap: Vec<RotationVectorUnwrapper>,
@@ -175,6 +179,7 @@ impl OutputTracker {
             sensors,
             strain_points,
             reactions: Vec::new(),
+            reaction_elements: Vec::new(),
             energy: None,
             unwrap,
         }
@@ -187,10 +192,26 @@ impl OutputTracker {
         self
     }
 
-    /// The same, with the reaction outputs of these named supports (after the strains).
-    pub fn with_reactions(mut self, reactions: Vec<(String, NodeConstraint)>) -> Self {
+    /// The same, with the reaction outputs of these named supports (after the strains) of a
+    /// beam of geometry `g`.
+    pub fn with_reactions(
+        mut self,
+        reactions: Vec<(String, NodeConstraint)>,
+        g: &BeamGeometry,
+    ) -> Self {
+        self.reaction_elements = (0..g.elements.len())
+            .filter(|&e| {
+                let nodes = &g.elements[e].nodes;
+                reactions.iter().any(|(_, r)| nodes.contains(&r.node))
+            })
+            .collect();
         self.reactions = reactions;
         self
+    }
+
+    /// The elements whose forces the reactions need (those at a supported node).
+    pub fn reaction_elements(&self) -> &[usize] {
+        &self.reaction_elements
     }
 
     /// Whether there are reaction outputs (which need the nodal forces).
@@ -206,7 +227,15 @@ impl OutputTracker {
 
     /// The current continuous rotation vectors, one per sensor.
     pub fn thetas(&self) -> Vec<Vector3<f64>> {
-        self.unwrap.iter().map(|u| u.theta()).collect()
+        let mut out = Vec::new();
+        self.thetas_into(&mut out);
+        out
+    }
+
+    /// [`thetas`](Self::thetas) into `out` (its allocation reused).
+    pub fn thetas_into(&self, out: &mut Vec<Vector3<f64>>) {
+        out.clear();
+        out.extend(self.unwrap.iter().map(|u| u.theta()));
     }
 
     /// Sets the continuous rotation vectors (from [`OutputTracker::thetas`]).
@@ -266,6 +295,19 @@ impl OutputTracker {
         forces: &[[f64; 6]],
     ) -> Vec<f64> {
         let mut out = Vec::new();
+        self.record_into(model, rates, forces, &mut out);
+        out
+    }
+
+    /// [`record_with`](Self::record_with) into `out` (cleared; its allocation reused).
+    pub fn record_into(
+        &mut self,
+        model: &BeamModel,
+        rates: Option<&NodalRates>,
+        forces: &[[f64; 6]],
+        out: &mut Vec<f64>,
+    ) {
+        out.clear();
         for ((_, place), unwrap) in self.sensors.iter().zip(&mut self.unwrap) {
             let p = pose(model, place);
             let theta = unwrap.update(&from_matrix(&p.rotation));
@@ -302,14 +344,11 @@ impl OutputTracker {
             out.extend(reaction(support, &forces[support.node]));
         }
         if self.energy.is_some() {
-            let kinetic = rates.map_or(0.0, |r| {
-                let v: Vec<_> = r.iter().map(|&(v, w, _)| (v, w)).collect();
-                model.kinetic_energy(&v)
-            });
+            let kinetic =
+                rates.map_or(0.0, |r| model.kinetic_energy(|node| (r[node].0, r[node].1)));
             out.push(kinetic);
             out.push(model.strain_energy());
         }
-        out
     }
 
     /// The derivatives of the outputs (order of [`OutputTracker::names`]) along the nodal

@@ -10,7 +10,6 @@
 
 use super::eigen::{Mode, RIGID};
 use crate::beam::assembly::BeamModel;
-use crate::beam::element::NodalState;
 use faer::c64;
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use std::fmt;
@@ -88,8 +87,8 @@ impl Classifier {
         let mut masses = vec![Matrix6::zeros(); nodes];
         let mut frames: Vec<Option<Matrix3<f64>>> = vec![None; nodes];
         for (e, el) in model.elements.iter().enumerate() {
-            let (x, c) = model.element_state(e);
-            let m = el.mass_matrix(NodalState { x: &x, c: &c });
+            let es = model.element_state(e);
+            let m = el.mass_matrix(es.nodal());
             let idx = &model.geometry.elements[e].nodes;
             let order = (idx.len() - 1).max(1) as f64;
             for (k, &node) in idx.iter().enumerate() {

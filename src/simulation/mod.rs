@@ -101,6 +101,10 @@ pub struct Simulation {
     output_time: f64,
     /// Wall time (s) of the cross-section analysis when the model was built.
     section_seconds: f64,
+    /// Work buffers of a communication step (kept: a step allocates nothing): the nodal
+    /// rates of the outputs, the rotation vectors to restore after a failed step.
+    rates: Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
+    thetas: Vec<Vector3<f64>>,
 }
 
 impl Simulation {
@@ -180,7 +184,7 @@ impl Simulation {
             start_dynamics(model, &mut beam)?;
         }
         let mut tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone())
-            .with_reactions(beam.reactions.clone())
+            .with_reactions(beam.reactions.clone(), beam.model.geometry())
             .with_energy(model.energy.clone());
         let beam_state = beam.model.state().clone();
         let outputs = tracker.record(&beam.model);
@@ -227,6 +231,8 @@ impl Simulation {
             resolve: false,
             output_time: 0.0,
             section_seconds,
+            rates: Vec::new(),
+            thetas: Vec::new(),
         };
         sim.record();
         Ok(sim)
@@ -383,7 +389,8 @@ impl Simulation {
         let mut flow = ControlFlow::Continue(());
         if h > 0.0 {
             let tracker = &mut self.state.tracker;
-            let thetas = tracker.thetas();
+            let thetas = &mut self.thetas;
+            tracker.thetas_into(thetas);
             // the rotation vectors are unwrapped at every internal step (sampling-independent)
             let mut follow = |system: &mut BeamDynamics, t: f64, y: &[f64], ydot: &[f64]| {
                 system.sync(t, y);
@@ -396,7 +403,7 @@ impl Simulation {
             match integ.advance_observed(t_end, &mut follow) {
                 Ok(f) => flow = f,
                 Err(e) => {
-                    tracker.set_thetas(&thetas);
+                    tracker.set_thetas(thetas);
                     if let Some(snap) = &self.state.integrator {
                         let _ = integ.restore(snap);
                     }
@@ -410,7 +417,10 @@ impl Simulation {
             // step where the watcher stopped
             self.state.time = integ.t();
         }
-        self.state.integrator = Some(integ.save());
+        match &mut self.state.integrator {
+            Some(snap) => integ.save_into(snap),
+            None => self.state.integrator = Some(integ.save()),
+        }
         self.record();
         Ok(flow)
     }
@@ -419,11 +429,11 @@ impl Simulation {
     fn record(&mut self) {
         let clock = std::time::Instant::now();
         if let Engine::Dynamic(integ) = &mut self.engine {
-            let (t, y) = (integ.t(), integ.y().to_vec());
-            let ydot = integ.ydot().to_vec();
-            let system = integ.system_mut();
-            self.state.outputs = dynamic_outputs(system, &mut self.state.tracker, t, &y, &ydot);
-            self.state.beam = system.model().state().clone();
+            let (t, y, ydot, system) = integ.state_and_system();
+            let state = &mut self.state;
+            let (tracker, out) = (&mut state.tracker, &mut state.outputs);
+            dynamic_outputs_into(system, tracker, (t, y, ydot), &mut self.rates, out);
+            state.beam.clone_from(system.model().state());
         }
         self.output_time += clock.elapsed().as_secs_f64();
     }
@@ -711,21 +721,34 @@ fn dynamic_outputs(
     y: &[f64],
     ydot: &[f64],
 ) -> Vec<f64> {
-    // both set the model state to (t, y): the nodal forces for the reactions, else a sync
-    let forces = if tracker.has_reactions() {
-        system.nodal_forces(t, y, ydot)
+    let mut out = Vec::new();
+    dynamic_outputs_into(system, tracker, (t, y, ydot), &mut Vec::new(), &mut out);
+    out
+}
+
+/// The dynamic outputs at (t, y, ẏ) into `out`, with `rates` a work buffer (both keep their
+/// allocations): the nodal forces for the reactions (of the elements at the supports
+/// only), else a sync of the model state to (t, y); the nodal rates; the tracker's record.
+fn dynamic_outputs_into(
+    system: &mut BeamDynamics,
+    tracker: &mut OutputTracker,
+    (t, y, ydot): (f64, &[f64], &[f64]),
+    rates: &mut Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
+    out: &mut Vec<f64>,
+) {
+    let reactions = tracker.has_reactions();
+    if reactions {
+        system.compute_nodal_forces(t, y, ydot, Some(tracker.reaction_elements()));
     } else {
         system.sync(t, y);
-        Vec::new()
+    }
+    system.rates_into(y, Some(ydot), rates);
+    let forces = if reactions {
+        system.nodal_forces()
+    } else {
+        &[]
     };
-    let vel = system.velocities(y);
-    let acc = system.accelerations(ydot);
-    let rates: Vec<_> = vel
-        .iter()
-        .zip(&acc)
-        .map(|(&(v, w), &a)| (v, w, a))
-        .collect();
-    tracker.record_with(system.model(), Some(&rates), &forces)
+    tracker.record_into(system.model(), Some(rates), forces, out);
 }
 
 /// Calls `f(row, column, value)` for every stored entry of a sparse matrix.

@@ -31,7 +31,7 @@ pub(super) fn static_command(
         ));
     }
     let tracker = OutputTracker::new(beam.sensors.clone(), beam.strain_points.clone())
-        .with_reactions(beam.reactions.clone())
+        .with_reactions(beam.reactions.clone(), beam.model.geometry())
         .with_energy(model.energy.clone());
     let mut problem = equilibrium::StaticBeam::new(&mut beam.model, tracker, 0.0);
     let tolerance = model.solver.tolerance;
