@@ -9,32 +9,39 @@
 // allocator unchanged, counting them.
 #![allow(unsafe_code)]
 
+use beamfmu::fmi2::ffi::Fmi2Status;
+use beamfmu::fmi2::{Instance, Logger, ModelSource};
 use beamfmu::model;
 use beamfmu::simulation::Simulation;
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-/// The system allocator, counting the allocations of the thread that switched it on.
+/// The system allocator, counting the allocations of the thread that switched it on (the
+/// tests run in parallel threads).
 struct Counting;
 
-static COUNTING: AtomicBool = AtomicBool::new(false);
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    if COUNTING.with(Cell::get) {
+        ALLOCATIONS.with(|n| n.set(n.get() + 1));
+    }
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -42,13 +49,13 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Allocations made by `f`.
+/// Allocations made by `f` on this thread.
 fn allocations(f: impl FnOnce()) -> usize {
-    ALLOCATIONS.store(0, Ordering::SeqCst);
-    COUNTING.store(true, Ordering::SeqCst);
+    ALLOCATIONS.with(|n| n.set(0));
+    COUNTING.with(|c| c.set(true));
     f();
-    COUNTING.store(false, Ordering::SeqCst);
-    ALLOCATIONS.load(Ordering::SeqCst)
+    COUNTING.with(|c| c.set(false));
+    ALLOCATIONS.with(Cell::get)
 }
 
 fn simulation(file: &str) -> Simulation {
@@ -92,4 +99,39 @@ fn a_warm_communication_step_allocates_nothing() {
             "{file}: {allocated} allocations in {quiet} steps"
         );
     }
+}
+
+#[test]
+fn a_warm_fmi2_do_step_with_its_outputs_allocates_nothing() {
+    // the same through the FMI 2.0 instance (fmi2DoStep, then fmi2GetReal of every output),
+    // logging off: the Rotor, 1 ms communication steps of 10 internal steps
+    let source = ModelSource::from_file(Path::new("fmu/Rotor/model.toml")).expect("model");
+    let kind = beamfmu::models::kind_of(&source);
+    let logger = Logger::new(None, false);
+    let mut fmu = Instance::of_kind("rotor", None, source, kind, logger, false).expect("instance");
+    assert_eq!(fmu.setup_experiment(None, 0.0, None), Fmi2Status::Ok);
+    assert_eq!(fmu.enter_initialization_mode(), Fmi2Status::Ok);
+    assert_eq!(fmu.exit_initialization_mode(), Fmi2Status::Ok);
+    let table = fmu.table();
+    let outputs: Vec<u32> = (table.inputs..table.inputs + table.outputs)
+        .map(|r| r as u32)
+        .collect();
+    assert!(outputs.len() > 20, "{} outputs", outputs.len());
+    let mut values = vec![0.0; outputs.len()];
+    let mut t = 0.0;
+    let mut step = |fmu: &mut Instance, values: &mut [f64]| {
+        assert_eq!(fmu.do_step(t, 1e-3), Fmi2Status::Ok);
+        t += 1e-3;
+        assert_eq!(fmu.get_real(&outputs, values), Fmi2Status::Ok);
+    };
+    for _ in 0..5 {
+        step(&mut fmu, &mut values);
+    }
+    let n = allocations(|| {
+        for _ in 0..10 {
+            step(&mut fmu, &mut values);
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in 10 fmi2DoStep + fmi2GetReal");
+    assert!(values.iter().all(|v| v.is_finite()));
 }

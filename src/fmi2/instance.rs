@@ -26,10 +26,6 @@ use crate::cosim::{CoSimModel, ModelKind, ModelSource};
 use crate::variables::{Causality, VariableTable};
 use nalgebra::DMatrix;
 
-fn bits_equal(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
-}
-
 /// An FMU instance.
 pub struct Instance {
     name: String,
@@ -377,7 +373,7 @@ impl Instance {
                 .collect();
             s.params = start.clone();
             s.inputs = start_inputs;
-            if s.fixed_equal(&s.built_params, &start) {
+            if s.table.fixed_parameters_equal(&s.built_params, &start) {
                 let pristine = s.pristine.clone();
                 s.sim.state_from_bytes(&pristine).map_err(Fault::Failed)?;
                 s.apply_inputs();
@@ -447,7 +443,10 @@ impl Instance {
     /// Rebuilds if a fixed parameter was set since the last build; before the end of
     /// initialization also applies the tunable ones (after it, they wait for the next step).
     fn ensure_built(&mut self) -> Outcome {
-        if !self.fixed_equal(&self.params, &self.built_params) {
+        if !self
+            .table
+            .fixed_parameters_equal(&self.params, &self.built_params)
+        {
             let p = self.params.clone();
             self.rebuild(&p).map_err(Fault::Failed)?;
         }
@@ -456,18 +455,6 @@ impl Instance {
             self.apply_tunables(&p).map_err(Fault::Failed)?;
         }
         Ok(())
-    }
-
-    /// Whether two parameter vectors agree (bit for bit) in their fixed parameters.
-    fn fixed_equal(&self, a: &[f64], b: &[f64]) -> bool {
-        let fixed = |v: &[f64]| -> Vec<f64> {
-            v.iter()
-                .zip(&self.table.parameters)
-                .filter(|(_, p)| !p.tunable)
-                .map(|(x, _)| *x)
-                .collect()
-        };
-        bits_equal(&fixed(a), &fixed(b))
     }
 
     /// Puts the tunable parameters of `values` into effect in the simulation (those that

@@ -198,10 +198,6 @@ pub type Outcome3<T = ()> = Result<T, Fault3>;
 /// [`ControlFlow::Break`] asks for an early return there.
 pub type IntermediateObserver<'a> = dyn FnMut(f64, &[f64]) -> ControlFlow<()> + 'a;
 
-fn bits_equal(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
-}
-
 /// The most sub-steps of `solver.dt` one fmi3DoStep may ask for: 2^53, beyond which
 /// ⌈h/dt⌉ is no longer an exact integer in f64.
 const MAX_SUB_STEPS: f64 = 9_007_199_254_740_992.0;
@@ -491,7 +487,7 @@ impl Instance3 {
                 .filter(|v| v.causality == Causality::Input)
                 .map(|v| v.start.unwrap_or(0.0))
                 .collect();
-            if s.fixed_equal(&s.built_params, &start) {
+            if s.table.fixed_parameters_equal(&s.built_params, &start) {
                 let pristine = s.pristine.clone();
                 s.sim.state_from_bytes(&pristine).map_err(Fault3::Failed)?;
                 s.apply_inputs();
@@ -559,7 +555,10 @@ impl Instance3 {
     /// Rebuilds if a fixed parameter was set since the last build; before the end of
     /// initialization also applies the tunable ones (after it, they wait for the next step).
     pub(super) fn ensure_built(&mut self) -> Outcome3 {
-        if !self.fixed_equal(&self.params, &self.built_params) {
+        if !self
+            .table
+            .fixed_parameters_equal(&self.params, &self.built_params)
+        {
             let p = self.params.clone();
             self.rebuild(&p).map_err(Fault3::Failed)?;
         }
@@ -571,18 +570,6 @@ impl Instance3 {
             self.apply_tunables(&p).map_err(Fault3::Failed)?;
         }
         Ok(())
-    }
-
-    /// Whether two parameter vectors agree (bit for bit) in their fixed parameters.
-    pub(super) fn fixed_equal(&self, a: &[f64], b: &[f64]) -> bool {
-        let fixed = |v: &[f64]| -> Vec<f64> {
-            v.iter()
-                .zip(&self.table.parameters)
-                .filter(|(_, p)| !p.tunable)
-                .map(|(x, _)| *x)
-                .collect()
-        };
-        bits_equal(&fixed(a), &fixed(b))
     }
 
     /// Puts the tunable parameters of `values` that differ from those in effect into the
@@ -675,8 +662,11 @@ impl Instance3 {
                 }
             }
             s.jacobian = None;
-            let pending = s.params.clone();
-            s.apply_tunables(&pending).map_err(|e| {
+            // the parameters as set, lent to apply_tunables (which does not read them)
+            let pending = std::mem::take(&mut s.params);
+            let applied = s.apply_tunables(&pending);
+            s.params = pending;
+            applied.map_err(|e| {
                 Fault3::Rejected(format!("a tunable parameter cannot be applied: {e}"))
             })?;
             let steps_before = s.sim.steps_taken();

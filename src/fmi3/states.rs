@@ -83,7 +83,10 @@ impl Instance3 {
     fn restore(&mut self, bytes: &[u8]) -> Outcome3 {
         let s = state::decode(&self.state_guid(), bytes).map_err(Fault3::Rejected)?;
         let phase = self.check_snapshot(&s)?;
-        if !self.fixed_equal(&s.built_parameters, &self.built_params) {
+        if !self
+            .table
+            .fixed_parameters_equal(&s.built_parameters, &self.built_params)
+        {
             self.rebuild(&s.built_parameters).map_err(Fault3::Failed)?;
         }
         let before = self.sim.state_to_bytes();

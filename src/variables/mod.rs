@@ -252,3 +252,16 @@ pub struct VariableTable {
     /// The solver's internal step, if the model file gives one.
     pub dt: Option<f64>,
 }
+
+impl VariableTable {
+    /// Whether two vectors of parameter values (in [`VariableTable::parameters`] order)
+    /// agree, bit for bit, in their fixed (non-tunable) parameters: whether a model built
+    /// with one serves the other.
+    pub fn fixed_parameters_equal(&self, a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .zip(&self.parameters)
+                .all(|((x, y), p)| p.tunable || x.to_bits() == y.to_bits())
+    }
+}

@@ -89,7 +89,10 @@ impl Instance {
     fn restore(&mut self, bytes: &[u8]) -> Outcome {
         let s = state::decode(&self.guid, bytes).map_err(Fault::Rejected)?;
         let (phase, last_step) = self.check_snapshot(&s)?;
-        if !self.fixed_equal(&s.built_parameters, &self.built_params) {
+        if !self
+            .table
+            .fixed_parameters_equal(&s.built_parameters, &self.built_params)
+        {
             self.rebuild(&s.built_parameters).map_err(Fault::Failed)?;
         }
         let before = self.sim.state_to_bytes();

@@ -49,8 +49,11 @@ impl Instance {
                 }
             }
             s.jacobian = None;
-            let pending = s.params.clone();
-            s.apply_tunables(&pending).map_err(|e| {
+            // the parameters as set, lent to apply_tunables (which does not read them)
+            let pending = std::mem::take(&mut s.params);
+            let applied = s.apply_tunables(&pending);
+            s.params = pending;
+            applied.map_err(|e| {
                 Fault::Rejected(format!("a tunable parameter cannot be applied: {e}"))
             })?;
             let clock = std::time::Instant::now();
