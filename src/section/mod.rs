@@ -13,7 +13,9 @@ pub use material::{Material, MaterialError};
 pub use mesh::{Element, Mesh, MeshError};
 pub use shape::ElementKind;
 pub mod operators;
+pub mod ordering;
 pub mod recovery;
+pub mod skyline;
 pub mod vam;
 pub mod warping;
 

@@ -9,20 +9,23 @@
 //!   2. E V = F̃ solved with four dofs pinned (F̃ ⊥ ker E, so the pins carry no reaction),
 //!   3. V ← V − Ψ (ΨᵀHΨ)⁻¹ (HΨ)ᵀ V (the unique solution satisfying the constraints).
 //!
-//! The pinned E is symmetric positive definite and factored once by faer's sparse Cholesky,
-//! in the approximate minimum degree order of the node graph. Where no material couples the
+//! The pinned E is symmetric positive definite and factored once: for small sections by the
+//! envelope Cholesky of [`super::skyline`] in the order along the section's longer side, for
+//! the others by faer's supernodal sparse Cholesky in the nested-dissection order of the node
+//! graph ([`super::ordering`]). Where no material couples the
 //! antiplane warping w1 with the in-plane (w2, w3) (isotropic materials, orthotropic ones with
 //! an axis along x1), E is block diagonal and its two blocks are factored apart.
 
+use super::ordering::{nested_dissection, sweep_order, NodeGraph};
+use super::skyline::SkylineCholesky;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::PermRef;
-use faer::sparse::linalg::amd;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
     SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMat, SymbolicSparseColMat, SymbolicSparseColMatRef};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::{Conj, Mat, Par, Side};
 use nalgebra::{DMatrix, Matrix4};
 
@@ -35,9 +38,7 @@ pub struct WarpingSolver {
     /// Free-dof number of each dof, or `usize::MAX` for the four pinned ones.
     free: Vec<usize>,
     n_free: usize,
-    symbolic: SymbolicCholesky<usize>,
-    /// Numeric values of the Cholesky factor.
-    factor: Vec<f64>,
+    factor: Factor,
     /// Nodal values of the rigid modes Ψ (dofs × 4).
     psi: DMatrix<f64>,
     /// HΨ (dofs × 4).
@@ -46,12 +47,41 @@ pub struct WarpingSolver {
     gram_inv: Matrix4<f64>,
 }
 
+/// The Cholesky factor of the pinned E.
+enum Factor {
+    /// The envelope factor in the order along the section's longer side; `row[f]` is the
+    /// row of free dof f.
+    Skyline { l: SkylineCholesky, row: Vec<usize> },
+    /// faer's supernodal factor in nested-dissection order.
+    Supernodal {
+        symbolic: SymbolicCholesky<usize>,
+        values: Vec<f64>,
+    },
+}
+
+/// The envelope factorization is taken when it costs at most this many multiply-adds (a few
+/// milliseconds): up to there it beats the supernodal one, whose symbolic analysis and
+/// per-supernode dense kernels cost more than the flops of small sections (measured with
+/// instruction counts: the paper's 192 Q8, 2.1e6 multiply-adds, …).
+const SKYLINE_MAX_FLOPS: f64 = 2.0e7;
+
+/// The message for a factorization that meets a non-positive pivot.
+fn not_positive_definite(detail: &str) -> WarpingError {
+    WarpingError(format!(
+        "the section energy matrix is not positive definite once the rigid modes are \
+         removed ({detail}); check for materials with zero shear stiffness or elements \
+         joined at a single node"
+    ))
+}
+
 /// Accumulates E over the free dofs as 3×3 node blocks, one per pair of nodes that share an
 /// element (the node adjacency, computed once from the mesh), and turns them into the
 /// compressed-column lower triangle for the factorization.
 pub struct EnergyAssembly {
     free: Vec<usize>,
     n_free: usize,
+    /// Node coordinates (x2, x3), for the ordering.
+    coords: Vec<[f64; 2]>,
     /// Whether E couples no antiplane warping w1 with in-plane warping (w2, w3).
     decoupled: bool,
     /// The neighbours m ≥ a of node a (sorted, a itself first) are `nbr[nbr_ptr[a]..nbr_ptr[a + 1]]`.
@@ -123,6 +153,7 @@ impl EnergyAssembly {
         EnergyAssembly {
             free,
             n_free: next,
+            coords: nodes.to_vec(),
             decoupled,
             nbr_ptr,
             nbr,
@@ -180,84 +211,79 @@ impl EnergyAssembly {
         SparseColMat::new(pattern, values)
     }
 
-    /// The fill-reducing order of the free dofs (old index at each new position): the
-    /// approximate minimum degree order of the node graph (a ninth of the dof graph's
-    /// entries), each node's dofs kept together; decoupled, all w1 dofs come first, then
-    /// all (w2, w3), so that the two blocks of E factor apart.
-    fn dof_order(&self) -> Result<Vec<usize>, WarpingError> {
-        let n_nodes = self.nbr_ptr.len() - 1;
-        let graph =
-            SymbolicSparseColMatRef::new_checked(n_nodes, n_nodes, &self.nbr_ptr, None, &self.nbr);
-        let mut perm = vec![0; n_nodes];
-        let mut perm_inv = vec![0; n_nodes];
-        let mut scratch = MemBuffer::new(amd::order_scratch::<usize>(n_nodes, self.nbr.len()));
-        amd::order(
-            &mut perm,
-            &mut perm_inv,
-            graph,
-            amd::Control::default(),
-            MemStack::new(&mut scratch),
-        )
-        .map_err(|e| WarpingError(format!("ordering failed: {e:?}")))?;
+    /// The free dofs in the order of the nodes `perm` (old index at each new position),
+    /// each node's dofs kept together; decoupled, all w1 dofs come first, then all (w2, w3),
+    /// so that the two blocks of E factor apart.
+    fn dof_order(&self, perm: &[usize]) -> Vec<usize> {
         let groups: &[&[usize]] = if self.decoupled {
             &[&[0], &[1, 2]]
         } else {
             &[&[0, 1, 2]]
         };
-        Ok(groups
+        groups
             .iter()
             .flat_map(|comps| {
                 perm.iter()
                     .flat_map(move |&a| comps.iter().map(move |&i| self.free[3 * a + i]))
             })
             .filter(|&f| f != usize::MAX)
-            .collect())
+            .collect()
+    }
+
+    /// The nested-dissection order of the nodes, on the full adjacency (without the node
+    /// itself) built from the upper one.
+    fn dissection_order(&self) -> Vec<usize> {
+        let n_nodes = self.nbr_ptr.len() - 1;
+        let upper = |a: usize| {
+            self.nbr[self.nbr_ptr[a]..self.nbr_ptr[a + 1]]
+                .iter()
+                .copied()
+                .filter(move |&m| m != a)
+        };
+        let mut adj_ptr = vec![0; n_nodes + 1];
+        for a in 0..n_nodes {
+            for m in upper(a) {
+                adj_ptr[a + 1] += 1;
+                adj_ptr[m + 1] += 1;
+            }
+        }
+        for a in 0..n_nodes {
+            adj_ptr[a + 1] += adj_ptr[a];
+        }
+        let mut next = adj_ptr.clone();
+        let mut adj = vec![0; adj_ptr[n_nodes]];
+        for a in 0..n_nodes {
+            for m in upper(a) {
+                adj[next[a]] = m;
+                next[a] += 1;
+                adj[next[m]] = a;
+                next[m] += 1;
+            }
+        }
+        nested_dissection(&NodeGraph {
+            coords: &self.coords,
+            adj_ptr: &adj_ptr,
+            adj: &adj,
+        })
     }
 
     /// Factors the pinned system; `psi` and `h_psi` are the rigid modes and their H-products.
+    /// The envelope factorization in the order along the section's longer side is taken
+    /// when it is cheap ([`SKYLINE_MAX_FLOPS`]), else the supernodal one in
+    /// nested-dissection order.
     pub fn factor(
         self,
         psi: DMatrix<f64>,
         h_psi: DMatrix<f64>,
     ) -> Result<WarpingSolver, WarpingError> {
         let e = self.lower_triangle();
-        let order = self.dof_order()?;
-        let mut inverse = vec![0; self.n_free];
-        for (new, &old) in order.iter().enumerate() {
-            inverse[old] = new;
-        }
-        // The supernodal factorization is 3× faster than the simplicial one that faer's
-        // automatic choice takes for small sections (measured: 192 Q8, 1.3 vs 3.6 ms), and as
-        // fast for large ones.
-        let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-            ..Default::default()
+        let row = inverse(&self.dof_order(&sweep_order(&self.coords)));
+        let last = SkylineCholesky::envelope(last_entries(&e, &row));
+        let factor = if SkylineCholesky::factor_flops(&last) <= SKYLINE_MAX_FLOPS {
+            factor_skyline(&e, last, row)?
+        } else {
+            factor_supernodal(&e, &self.dof_order(&self.dissection_order()))?
         };
-        let ordering =
-            SymmetricOrdering::Custom(PermRef::new_checked(&order, &inverse, self.n_free));
-        let symbolic = factorize_symbolic_cholesky(e.symbolic(), Side::Lower, ordering, params)
-            .map_err(|e| WarpingError(format!("symbolic factorization failed: {e:?}")))?;
-        let mut factor = vec![0.0; symbolic.len_val()];
-        let mut scratch = MemBuffer::new(
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
-        );
-        symbolic
-            .factorize_numeric_llt(
-                &mut factor,
-                e.as_ref(),
-                Side::Lower,
-                Default::default(),
-                Par::Seq,
-                MemStack::new(&mut scratch),
-                Default::default(),
-            )
-            .map_err(|e| {
-                WarpingError(format!(
-                    "the section energy matrix is not positive definite once the rigid modes \
-                     are removed ({e:?}); check for materials with zero shear stiffness or \
-                     elements joined at a single node"
-                ))
-            })?;
         let gram = tr_mul(&psi, &h_psi);
         let gram = Matrix4::from_fn(|i, j| gram[(i, j)]);
         let gram_inv = gram
@@ -266,13 +292,86 @@ impl EnergyAssembly {
         Ok(WarpingSolver {
             free: self.free,
             n_free: self.n_free,
-            symbolic,
             factor,
             psi,
             h_psi,
             gram_inv,
         })
     }
+}
+
+/// The inverse of the permutation `order` (old index at each new position).
+fn inverse(order: &[usize]) -> Vec<usize> {
+    let mut inv = vec![0; order.len()];
+    for (new, &old) in order.iter().enumerate() {
+        inv[old] = new;
+    }
+    inv
+}
+
+/// The last row of each column of the lower triangle `e` with its rows and columns
+/// renumbered by `row`.
+fn last_entries(e: &SparseColMat<usize, f64>, row: &[usize]) -> Vec<usize> {
+    let mut last: Vec<usize> = (0..row.len()).collect();
+    for (j, &rj) in row.iter().enumerate() {
+        for &i in e.symbolic().row_idx_of_col_raw(j) {
+            let (r, c) = (row[i].max(rj), row[i].min(rj));
+            last[c] = last[c].max(r);
+        }
+    }
+    last
+}
+
+/// The envelope factor of `e` renumbered by `row`, whose envelope is `last`.
+fn factor_skyline(
+    e: &SparseColMat<usize, f64>,
+    last: Vec<usize>,
+    row: Vec<usize>,
+) -> Result<Factor, WarpingError> {
+    let mut l = SkylineCholesky::zeros(last);
+    for (j, &rj) in row.iter().enumerate() {
+        let rows = e.symbolic().row_idx_of_col_raw(j);
+        for (&i, &v) in rows.iter().zip(e.val_of_col(j)) {
+            l.add(row[i].max(rj), row[i].min(rj), v);
+        }
+    }
+    l.factor()
+        .map_err(|p| not_positive_definite(&format!("pivot of column {}", p.column)))?;
+    Ok(Factor::Skyline { l, row })
+}
+
+/// faer's supernodal factor of `e` in the order `order` (old index at each new position).
+fn factor_supernodal(
+    e: &SparseColMat<usize, f64>,
+    order: &[usize],
+) -> Result<Factor, WarpingError> {
+    let n = order.len();
+    let inv = inverse(order);
+    // The supernodal factorization is 3× faster than the simplicial one that faer's
+    // automatic choice takes for small sections (measured: 192 Q8, 1.3 vs 3.6 ms), and as
+    // fast for large ones.
+    let params = CholeskySymbolicParams {
+        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+        ..Default::default()
+    };
+    let ordering = SymmetricOrdering::Custom(PermRef::new_checked(order, &inv, n));
+    let symbolic = factorize_symbolic_cholesky(e.symbolic(), Side::Lower, ordering, params)
+        .map_err(|e| WarpingError(format!("symbolic factorization failed: {e:?}")))?;
+    let mut values = vec![0.0; symbolic.len_val()];
+    let mut scratch =
+        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+    symbolic
+        .factorize_numeric_llt(
+            &mut values,
+            e.as_ref(),
+            Side::Lower,
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut scratch),
+            Default::default(),
+        )
+        .map_err(|e| not_positive_definite(&format!("{e:?}")))?;
+    Ok(Factor::Supernodal { symbolic, values })
 }
 
 impl WarpingSolver {
@@ -283,26 +382,55 @@ impl WarpingSolver {
         let mut f = f.clone();
         let content = &gi * tr_mul(&self.psi, &f);
         sub_mul(&mut f, &self.h_psi, &content);
-        let mut rhs = Mat::<f64>::zeros(self.n_free, k);
-        for (g, &fr) in self.free.iter().enumerate() {
-            if fr != usize::MAX {
-                for j in 0..k {
-                    rhs[(fr, j)] = f[(g, j)];
+        let mut v = DMatrix::zeros(f.nrows(), k);
+        match &self.factor {
+            Factor::Skyline { l, row } => {
+                // the right-hand sides row by row in the factor's order, four at a time
+                let mut x = vec![[0.0; 4]; self.n_free];
+                for c0 in (0..k).step_by(4) {
+                    let cols = c0..k.min(c0 + 4);
+                    for (g, &fr) in self.free.iter().enumerate() {
+                        if fr != usize::MAX {
+                            let xr = &mut x[row[fr]];
+                            *xr = [0.0; 4];
+                            for j in cols.clone() {
+                                xr[j - c0] = f[(g, j)];
+                            }
+                        }
+                    }
+                    l.solve_in_place(&mut x);
+                    for (g, &fr) in self.free.iter().enumerate() {
+                        if fr != usize::MAX {
+                            for j in cols.clone() {
+                                v[(g, j)] = x[row[fr]][j - c0];
+                            }
+                        }
+                    }
                 }
             }
-        }
-        let mut scratch = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, Par::Seq));
-        LltRef::<'_, usize, f64>::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
-            Conj::No,
-            rhs.as_mut(),
-            Par::Seq,
-            MemStack::new(&mut scratch),
-        );
-        let mut v = DMatrix::zeros(f.nrows(), k);
-        for (g, &fr) in self.free.iter().enumerate() {
-            if fr != usize::MAX {
-                for j in 0..k {
-                    v[(g, j)] = rhs[(fr, j)];
+            Factor::Supernodal { symbolic, values } => {
+                let mut rhs = Mat::<f64>::zeros(self.n_free, k);
+                for (g, &fr) in self.free.iter().enumerate() {
+                    if fr != usize::MAX {
+                        for j in 0..k {
+                            rhs[(fr, j)] = f[(g, j)];
+                        }
+                    }
+                }
+                let mut scratch =
+                    MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(k, Par::Seq));
+                LltRef::<'_, usize, f64>::new(symbolic, values).solve_in_place_with_conj(
+                    Conj::No,
+                    rhs.as_mut(),
+                    Par::Seq,
+                    MemStack::new(&mut scratch),
+                );
+                for (g, &fr) in self.free.iter().enumerate() {
+                    if fr != usize::MAX {
+                        for j in 0..k {
+                            v[(g, j)] = rhs[(fr, j)];
+                        }
+                    }
                 }
             }
         }

@@ -1,0 +1,232 @@
+//! Envelope (skyline) Cholesky factorization A = L Lᵀ of a symmetric positive definite
+//! matrix, for the warping matrix of small sections (Jennings 1966, "A compact storage
+//! scheme for the solution of symmetric linear simultaneous equations", Comput. J. 9,
+//! 281–285; George & Liu 1981, "Computer solution of large sparse positive definite
+//! systems", ch. 4).
+//!
+//! Column j of L keeps the rows from the diagonal to l_j, the last row of A's columns 0..=j
+//! (non-decreasing in j): fill stays inside that envelope. Column by column, right-looking,
+//!   L_jj = √A_jj,  L_ij = A_ij / L_jj,  A_ik −= L_ij L_kj  (j < k ≤ i ≤ l_j),
+//! the update of column k a contiguous multiply-add of column j's rows k..=l_j, with no
+//! dependence between columns k. A mesh ordered along its longer side has a narrow
+//! envelope; there this costs Σ (l_j − j)²/2 multiply-adds with no symbolic analysis and no
+//! per-block overhead, less than a supernodal factorization of a few thousand unknowns
+//! needs.
+
+/// Right-hand sides are solved four at a time (the warping solves have four columns).
+pub type Rhs = [f64; 4];
+
+/// The factor L of an envelope matrix, column by column.
+pub struct SkylineCholesky {
+    /// Last row of column j.
+    last: Vec<usize>,
+    /// Column j's entries (rows `j..=last[j]`) are `values[start[j]..start[j + 1]]`.
+    start: Vec<usize>,
+    values: Vec<f64>,
+}
+
+/// The matrix is not positive definite: the pivot of this column is not positive.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NotPositiveDefinite {
+    /// The column.
+    pub column: usize,
+}
+
+impl SkylineCholesky {
+    /// The envelope of a matrix whose column j has its last non-zero (below the diagonal)
+    /// in row `last_entry[j]` (`≥ j`): the running maximum, which the fill reaches.
+    pub fn envelope(mut last_entry: Vec<usize>) -> Vec<usize> {
+        for j in 1..last_entry.len() {
+            last_entry[j] = last_entry[j].max(last_entry[j - 1]);
+        }
+        last_entry
+    }
+
+    /// The number of multiply-adds of the factorization of the envelope `last`.
+    pub fn factor_flops(last: &[usize]) -> f64 {
+        last.iter()
+            .enumerate()
+            .map(|(j, &l)| 0.5 * ((l - j) as f64).powi(2))
+            .sum()
+    }
+
+    /// A zero matrix of the envelope `last` (from [`SkylineCholesky::envelope`]).
+    pub fn zeros(last: Vec<usize>) -> Self {
+        let mut start = Vec::with_capacity(last.len() + 1);
+        start.push(0);
+        for (j, &l) in last.iter().enumerate() {
+            start.push(start[j] + l + 1 - j);
+        }
+        let values = vec![0.0; start[last.len()]];
+        SkylineCholesky {
+            last,
+            start,
+            values,
+        }
+    }
+
+    /// Adds `v` to A_ij (i ≥ j, inside the envelope).
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        debug_assert!(j <= i && i <= self.last[j]);
+        self.values[self.start[j] + i - j] += v;
+    }
+
+    /// Overwrites A with its factor L.
+    pub fn factor(&mut self) -> Result<(), NotPositiveDefinite> {
+        let n = self.last.len();
+        for j in 0..n {
+            let (done, rest) = self.values.split_at_mut(self.start[j + 1]);
+            let col_j = &mut done[self.start[j]..];
+            let d = col_j[0];
+            if d.is_nan() || d <= 0.0 {
+                return Err(NotPositiveDefinite { column: j });
+            }
+            let d = d.sqrt();
+            col_j[0] = d;
+            let inv = 1.0 / d;
+            for v in &mut col_j[1..] {
+                *v *= inv;
+            }
+            let col_j = &col_j[..];
+            let base = self.start[j + 1];
+            for k in j + 1..=self.last[j] {
+                // column k, rows k..=last[j], less L_kj times column j's rows k..=last[j]
+                let f = col_j[k - j];
+                let src = &col_j[k - j..];
+                let col_k = &mut rest[self.start[k] - base..][..src.len()];
+                for (a, &l) in col_k.iter_mut().zip(src) {
+                    *a -= f * l;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves L Lᵀ X = B in place, four right-hand sides at a time (`x[i]` is row i).
+    pub fn solve_in_place(&self, x: &mut [Rhs]) {
+        let n = self.last.len();
+        debug_assert_eq!(x.len(), n);
+        // L y = b, by columns: y_j /= L_jj, then y_i −= L_ij y_j below
+        for j in 0..n {
+            let col = self.column(j);
+            let (head, below) = x[j..].split_at_mut(1);
+            let yj = &mut head[0];
+            for v in yj.iter_mut() {
+                *v /= col[0];
+            }
+            for (yi, &l) in below.iter_mut().zip(&col[1..]) {
+                for c in 0..4 {
+                    yi[c] -= l * yj[c];
+                }
+            }
+        }
+        // Lᵀ x = y, by columns: x_j = (y_j − Σ_{i>j} L_ij x_i) / L_jj, the sum in two
+        // interleaved partial sums
+        for j in (0..n).rev() {
+            let col = self.column(j);
+            let (head, below) = x[j..].split_at_mut(1);
+            let mut acc = [[0.0; 4]; 2];
+            let below = &below[..col.len() - 1];
+            let (pairs, tail) = (col[1..].chunks_exact(2), below.chunks_exact(2));
+            let (lrest, xrest) = (pairs.remainder(), tail.remainder());
+            for (l, xi) in pairs.zip(tail) {
+                for c in 0..4 {
+                    acc[0][c] += l[0] * xi[0][c];
+                    acc[1][c] += l[1] * xi[1][c];
+                }
+            }
+            for (&l, xi) in lrest.iter().zip(xrest) {
+                for c in 0..4 {
+                    acc[0][c] += l * xi[c];
+                }
+            }
+            for c in 0..4 {
+                head[0][c] = (head[0][c] - (acc[0][c] + acc[1][c])) / col[0];
+            }
+        }
+    }
+
+    /// Column j of L (rows `j..=last[j]`).
+    fn column(&self, j: usize) -> &[f64] {
+        &self.values[self.start[j]..self.start[j + 1]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A diagonally dominant (so positive definite) symmetric matrix whose columns reach
+    /// one to three rows below the diagonal (fewer at the end).
+    fn ragged(n: usize) -> Vec<Vec<f64>> {
+        let mut a = vec![vec![0.0; n]; n];
+        for j in 0..n {
+            for i in j..(j + 2 + j % 3).min(n) {
+                let v = if i == j {
+                    4.0 + j as f64
+                } else {
+                    1.0 / (1.0 + (i + 2 * j) as f64)
+                };
+                a[i][j] = v;
+                a[j][i] = v;
+            }
+        }
+        a
+    }
+
+    #[test]
+    fn factor_and_solve_reproduce_the_right_hand_sides() {
+        let n = 23;
+        let a = ragged(n);
+        let last_entry = (0..n)
+            .map(|j| (j..n).filter(|&i| a[i][j] != 0.0).max().unwrap_or(j))
+            .collect();
+        let mut l = SkylineCholesky::zeros(SkylineCholesky::envelope(last_entry));
+        for j in 0..n {
+            for i in j..n {
+                if a[i][j] != 0.0 {
+                    l.add(i, j, a[i][j]);
+                }
+            }
+        }
+        l.factor().expect("positive definite");
+        // B = A X for a known X; the solve must return X to round-off
+        let x: Vec<Rhs> = (0..n)
+            .map(|i| std::array::from_fn(|c| i as f64 + 1.0 - 0.5 * c as f64))
+            .collect();
+        let mut b = vec![[0.0; 4]; n];
+        for i in 0..n {
+            for j in 0..n {
+                for c in 0..4 {
+                    b[i][c] += a[i][j] * x[j][c];
+                }
+            }
+        }
+        l.solve_in_place(&mut b);
+        for (got, want) in b.iter().flatten().zip(x.iter().flatten()) {
+            assert!(
+                (got - want).abs() < 1e-13 * want.abs().max(1.0),
+                "{got} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn an_indefinite_matrix_names_its_column() {
+        // [[1, 2], [2, 1]]: the second pivot is 1 − 4 < 0
+        let mut l = SkylineCholesky::zeros(vec![1, 1]);
+        l.add(0, 0, 1.0);
+        l.add(1, 0, 2.0);
+        l.add(1, 1, 1.0);
+        assert_eq!(l.factor(), Err(NotPositiveDefinite { column: 1 }));
+    }
+
+    #[test]
+    fn the_envelope_is_the_running_maximum_and_its_flops() {
+        // a column reaching row 3 makes the next ones reach it too
+        let last = SkylineCholesky::envelope(vec![3, 1, 2, 3, 4]);
+        assert_eq!(last, vec![3, 3, 3, 3, 4]);
+        // (3² + 2² + 1² + 0 + 0) / 2
+        assert_eq!(SkylineCholesky::factor_flops(&last), 7.0);
+    }
+}
