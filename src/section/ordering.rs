@@ -44,8 +44,21 @@ pub struct NodeGraph<'a> {
 pub fn nested_dissection(graph: &NodeGraph) -> Vec<usize> {
     let n = graph.coords.len();
     let mut order: Vec<usize> = (0..n).collect();
+    // how far each node's neighbours lie along x2 and x3
+    let reach = (0..n)
+        .map(|a| {
+            let x = graph.coords[a];
+            graph.adj[graph.adj_ptr[a]..graph.adj_ptr[a + 1]]
+                .iter()
+                .fold([0.0f64; 2], |r, &m| {
+                    let y = graph.coords[m];
+                    [r[0].max((y[0] - x[0]).abs()), r[1].max((y[1] - x[1]).abs())]
+                })
+        })
+        .collect();
     let mut dissection = Dissection {
         graph,
+        reach,
         label: vec![0; n],
         next_label: 1,
     };
@@ -57,6 +70,9 @@ pub fn nested_dissection(graph: &NodeGraph) -> Vec<usize> {
 /// every split draws two fresh labels, so nodes outside the set never match.
 struct Dissection<'g, 'a> {
     graph: &'g NodeGraph<'a>,
+    /// The largest distance along x2 and x3 from each node to a neighbour: a node farther
+    /// than that from the splitting line has no neighbour across it.
+    reach: Vec<[f64; 2]>,
     label: Vec<u32>,
     next_label: u32,
 }
@@ -90,8 +106,9 @@ impl Dissection<'_, '_> {
             self.label[a] = right;
         }
         // each half's boundary: its nodes with a neighbour in the other half
-        let boundary_left = self.partition_boundary(&mut set[..mid], right);
-        let boundary_right = self.partition_boundary(&mut set[mid..], left);
+        let split = (axis, median);
+        let boundary_left = self.partition_boundary(&mut set[..mid], right, split);
+        let boundary_right = self.partition_boundary(&mut set[mid..], left, split);
         let len = set.len();
         let (first, second, separator) = if boundary_left <= boundary_right {
             // undo the right half's partition: it is not the separator
@@ -113,15 +130,18 @@ impl Dissection<'_, '_> {
     }
 
     /// Moves the nodes of `half` with a neighbour labelled `other` to its end; their count.
-    fn partition_boundary(&self, half: &mut [usize], other: u32) -> usize {
-        let g = self.graph;
+    /// Only nodes within their reach of the splitting line `split` (axis, coordinate) can
+    /// have one.
+    fn partition_boundary(&self, half: &mut [usize], other: u32, split: (usize, f64)) -> usize {
+        let (g, (axis, line)) = (self.graph, split);
         let mut end = half.len();
         let mut i = 0;
         while i < end {
             let a = half[i];
-            let on_boundary = g.adj[g.adj_ptr[a]..g.adj_ptr[a + 1]]
-                .iter()
-                .any(|&m| self.label[m] == other);
+            let on_boundary = (g.coords[a][axis] - line).abs() <= self.reach[a][axis]
+                && g.adj[g.adj_ptr[a]..g.adj_ptr[a + 1]]
+                    .iter()
+                    .any(|&m| self.label[m] == other);
             if on_boundary {
                 end -= 1;
                 half.swap(i, end);

@@ -71,33 +71,56 @@ impl SkylineCholesky {
         self.values[self.start[j] + i - j] += v;
     }
 
-    /// Overwrites A with its factor L.
+    /// Overwrites A with its factor L, two columns at a time: columns j and j + 1 are
+    /// finished, then each later column k takes both updates in one pass,
+    /// A_ik −= L_ij L_kj + L_i(j+1) L_k(j+1), loading and storing it once for two
+    /// multiply-adds.
     pub fn factor(&mut self) -> Result<(), NotPositiveDefinite> {
         let n = self.last.len();
-        for j in 0..n {
-            let (done, rest) = self.values.split_at_mut(self.start[j + 1]);
-            let col_j = &mut done[self.start[j]..];
-            let d = col_j[0];
-            if d.is_nan() || d <= 0.0 {
-                return Err(NotPositiveDefinite { column: j });
+        let mut j = 0;
+        while j < n {
+            let pair = j + 1 < n;
+            let end = if pair { j + 2 } else { j + 1 };
+            let (done, rest) = self.values.split_at_mut(self.start[end]);
+            let (col_j, col_j1) =
+                done[self.start[j]..].split_at_mut(self.start[j + 1] - self.start[j]);
+            finish_column(col_j, j)?;
+            if pair {
+                // column j + 1 less L_(j+1)j times column j's rows j+1..=last[j]
+                if let Some(&f) = col_j.get(1) {
+                    for (a, &l) in col_j1.iter_mut().zip(&col_j[1..]) {
+                        *a -= f * l;
+                    }
+                }
+                finish_column(col_j1, j + 1)?;
             }
-            let d = d.sqrt();
-            col_j[0] = d;
-            let inv = 1.0 / d;
-            for v in &mut col_j[1..] {
-                *v *= inv;
-            }
-            let col_j = &col_j[..];
-            let base = self.start[j + 1];
-            for k in j + 1..=self.last[j] {
-                // column k, rows k..=last[j], less L_kj times column j's rows k..=last[j]
-                let f = col_j[k - j];
-                let src = &col_j[k - j..];
-                let col_k = &mut rest[self.start[k] - base..][..src.len()];
-                for (a, &l) in col_k.iter_mut().zip(src) {
-                    *a -= f * l;
+            let base = self.start[end];
+            let last_pair = self.last[end - 1];
+            for k in end..=last_pair {
+                let col_k = &mut rest[self.start[k] - base..][..last_pair + 1 - k];
+                if pair {
+                    // rows k..=last[j] take both updates, rows up to last[j + 1] the second
+                    let near = col_k.len().min((self.last[j] + 1).saturating_sub(k));
+                    let g = col_j1[k - j - 1];
+                    let (both, second) = col_k.split_at_mut(near);
+                    let lj1 = &col_j1[k - j - 1..];
+                    if near > 0 {
+                        let f = col_j[k - j];
+                        for ((a, &x), &y) in both.iter_mut().zip(&col_j[k - j..]).zip(lj1) {
+                            *a -= f * x + g * y;
+                        }
+                    }
+                    for (a, &y) in second.iter_mut().zip(&lj1[near..]) {
+                        *a -= g * y;
+                    }
+                } else {
+                    let f = col_j[k - j];
+                    for (a, &x) in col_k.iter_mut().zip(&col_j[k - j..]) {
+                        *a -= f * x;
+                    }
                 }
             }
+            j = end;
         }
         Ok(())
     }
@@ -150,6 +173,22 @@ impl SkylineCholesky {
     fn column(&self, j: usize) -> &[f64] {
         &self.values[self.start[j]..self.start[j + 1]]
     }
+}
+
+/// Finishes column j of the factor once all updates from earlier columns are in:
+/// L_jj = √A_jj and L_ij = A_ij / L_jj below it.
+fn finish_column(col: &mut [f64], j: usize) -> Result<(), NotPositiveDefinite> {
+    let d = col[0];
+    if d.is_nan() || d <= 0.0 {
+        return Err(NotPositiveDefinite { column: j });
+    }
+    let d = d.sqrt();
+    col[0] = d;
+    let inv = 1.0 / d;
+    for v in &mut col[1..] {
+        *v *= inv;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -59,10 +59,12 @@ enum Factor {
     },
 }
 
-/// The envelope factorization is taken when it costs at most this many multiply-adds (a few
-/// milliseconds): up to there it beats the supernodal one, whose symbolic analysis and
-/// per-supernode dense kernels cost more than the flops of small sections (measured with
-/// instruction counts: the paper's 192 Q8, 2.1e6 multiply-adds, …).
+/// The envelope factorization is taken when it costs at most this many multiply-adds: up to
+/// there it beats the supernodal one, whose symbolic analysis and per-supernode dense
+/// kernels cost more than the flops of small sections. Measured (`cargo bench --bench
+/// section`, layered rectangles of Q8): the paper's 192 Q8, 1.85e6 multiply-adds, 4.0 against
+/// 6.3 ms; even at 2.5e7 (768 Q8, 27.5 against 28.0 ms); at 1.2e8 (1 728 Q8) the supernodal
+/// one is faster, 75 against 96 ms.
 const SKYLINE_MAX_FLOPS: f64 = 2.0e7;
 
 /// The message for a factorization that meets a non-positive pivot.
@@ -74,9 +76,11 @@ fn not_positive_definite(detail: &str) -> WarpingError {
     ))
 }
 
-/// Accumulates E over the free dofs as 3×3 node blocks, one per pair of nodes that share an
-/// element (the node adjacency, computed once from the mesh), and turns them into the
-/// compressed-column lower triangle for the factorization.
+/// Accumulates E over the free dofs: straight into the envelope matrix of the order along the
+/// section's longer side when its factorization is cheap ([`SKYLINE_MAX_FLOPS`]), else as
+/// 3×3 node blocks, one per pair of nodes that share an element (the node adjacency,
+/// computed once from the mesh), turned into the compressed-column lower triangle for the
+/// supernodal factorization.
 pub struct EnergyAssembly {
     free: Vec<usize>,
     n_free: usize,
@@ -87,8 +91,15 @@ pub struct EnergyAssembly {
     /// The neighbours m ≥ a of node a (sorted, a itself first) are `nbr[nbr_ptr[a]..nbr_ptr[a + 1]]`.
     nbr_ptr: Vec<usize>,
     nbr: Vec<usize>,
+    storage: Storage,
+}
+
+/// Where [`EnergyAssembly`] puts E.
+enum Storage {
+    /// The envelope matrix; `row[f]` is the row of free dof f.
+    Skyline { l: SkylineCholesky, row: Vec<usize> },
     /// The block E[3a..3a+3, 3m..3m+3] of each (a, m) of `nbr`.
-    blocks: Vec<[[f64; 3]; 3]>,
+    Blocks(Vec<[[f64; 3]; 3]>),
 }
 
 /// The four dofs pinned to remove the rigid modes: all of node `a`, and at node `b` (the
@@ -149,28 +160,99 @@ impl EnergyAssembly {
             nbr.extend_from_slice(list);
             nbr_ptr.push(nbr.len());
         }
-        let blocks = vec![[[0.0; 3]; 3]; nbr.len()];
-        EnergyAssembly {
+        let mut assembly = EnergyAssembly {
             free,
             n_free: next,
             coords: nodes.to_vec(),
             decoupled,
             nbr_ptr,
             nbr,
-            blocks,
+            storage: Storage::Blocks(Vec::new()),
+        };
+        let sweep = sweep_order(nodes);
+        assembly.storage = assembly
+            .skyline(&sweep)
+            .unwrap_or_else(|| Storage::Blocks(vec![[[0.0; 3]; 3]; assembly.nbr.len()]));
+        assembly
+    }
+
+    /// The envelope matrix of the node order `sweep`, if its factorization costs at most
+    /// [`SKYLINE_MAX_FLOPS`]. A lower bound from the node envelope rules large meshes out
+    /// before the dof envelope is built: a node's columns reach at least two dofs per node
+    /// of its envelope, less the four pinned ones.
+    fn skyline(&self, sweep: &[usize]) -> Option<Storage> {
+        let position = inverse(sweep);
+        let mut node_last: Vec<usize> = (0..sweep.len()).collect();
+        for (a, &pa) in position.iter().enumerate() {
+            for &m in &self.nbr[self.nbr_ptr[a]..self.nbr_ptr[a + 1]] {
+                let pm = position[m];
+                node_last[pa.min(pm)] = node_last[pa.min(pm)].max(pa.max(pm));
+            }
         }
+        let bound: f64 = SkylineCholesky::envelope(node_last)
+            .iter()
+            .enumerate()
+            .map(|(p, &l)| ((2 * (l - p)).saturating_sub(4) as f64).powi(2))
+            .sum();
+        if bound > SKYLINE_MAX_FLOPS {
+            return None;
+        }
+        let row = inverse(&self.dof_order(sweep));
+        let last = SkylineCholesky::envelope(self.last_entries(&row));
+        (SkylineCholesky::factor_flops(&last) <= SKYLINE_MAX_FLOPS).then(|| Storage::Skyline {
+            l: SkylineCholesky::zeros(last),
+            row,
+        })
+    }
+
+    /// The last row of each column of E's lower triangle over the free dofs renumbered by
+    /// `row`.
+    fn last_entries(&self, row: &[usize]) -> Vec<usize> {
+        let mut last: Vec<usize> = (0..row.len()).collect();
+        for a in 0..self.nbr_ptr.len() - 1 {
+            for &m in &self.nbr[self.nbr_ptr[a]..self.nbr_ptr[a + 1]] {
+                for i in 0..3 {
+                    for j in (0..3).filter(|&j| coupled(self.decoupled, i, j)) {
+                        let (fa, fm) = (self.free[3 * a + i], self.free[3 * m + j]);
+                        if fa != usize::MAX && fm != usize::MAX {
+                            let (r, c) = (row[fa], row[fm]);
+                            last[r.min(c)] = last[r.min(c)].max(r.max(c));
+                        }
+                    }
+                }
+            }
+        }
+        last
     }
 
     /// Adds `block` to the 3×3 block E[3a..3a+3, 3b..3b+3] of the nodes `a` and `b` (which
     /// share an element), and so its transpose to E[3b.., 3a..]. For a = b only the upper
     /// triangle of `block` is used.
     pub fn add_block(&mut self, a: usize, b: usize, block: &[[f64; 3]; 3]) {
+        let blocks = match &mut self.storage {
+            Storage::Skyline { l, row } => {
+                for (i, block_row) in block.iter().enumerate() {
+                    for (j, &v) in block_row.iter().enumerate() {
+                        if (a == b && j < i) || !coupled(self.decoupled, i, j) {
+                            continue;
+                        }
+                        let (fa, fb) = (self.free[3 * a + i], self.free[3 * b + j]);
+                        if fa != usize::MAX && fb != usize::MAX {
+                            let (r, c) = (row[fa], row[fb]);
+                            l.add(r.max(c), r.min(c), v);
+                        }
+                    }
+                }
+                return;
+            }
+            Storage::Blocks(blocks) => blocks,
+        };
         let (lo, hi) = (a.min(b), a.max(b));
         let start = self.nbr_ptr[lo];
         let Ok(k) = self.nbr[start..self.nbr_ptr[lo + 1]].binary_search(&hi) else {
             return;
         };
-        let stored = &mut self.blocks[start + k];
+        let stored = &mut blocks[start + k];
         for i in 0..3 {
             for j in 0..3 {
                 if a <= b {
@@ -182,9 +264,10 @@ impl EnergyAssembly {
         }
     }
 
-    /// The lower triangle of E over the free dofs, in compressed columns. The free numbering
-    /// increases with the global dof, so each column's rows come out sorted.
-    fn lower_triangle(&self) -> SparseColMat<usize, f64> {
+    /// The lower triangle of E over the free dofs, in compressed columns, from its node
+    /// `blocks`. The free numbering increases with the global dof, so each column's rows come
+    /// out sorted.
+    fn lower_triangle(&self, blocks: &[[[f64; 3]; 3]]) -> SparseColMat<usize, f64> {
         let mut col_ptr = Vec::with_capacity(self.n_free + 1);
         let mut row_idx = Vec::new();
         let mut values = Vec::new();
@@ -200,7 +283,7 @@ impl EnergyAssembly {
                     let fr = self.free[3 * m + j];
                     if fr != usize::MAX && fr >= fc && coupled(self.decoupled, i, j) {
                         row_idx.push(fr);
-                        values.push(self.blocks[k][i][j]);
+                        values.push(blocks[k][i][j]);
                     }
                 }
             }
@@ -268,21 +351,23 @@ impl EnergyAssembly {
     }
 
     /// Factors the pinned system; `psi` and `h_psi` are the rigid modes and their H-products.
-    /// The envelope factorization in the order along the section's longer side is taken
-    /// when it is cheap ([`SKYLINE_MAX_FLOPS`]), else the supernodal one in
-    /// nested-dissection order.
+    /// The envelope matrix is factored in place; the node blocks by faer's supernodal
+    /// Cholesky in nested-dissection order.
     pub fn factor(
-        self,
+        mut self,
         psi: DMatrix<f64>,
         h_psi: DMatrix<f64>,
     ) -> Result<WarpingSolver, WarpingError> {
-        let e = self.lower_triangle();
-        let row = inverse(&self.dof_order(&sweep_order(&self.coords)));
-        let last = SkylineCholesky::envelope(last_entries(&e, &row));
-        let factor = if SkylineCholesky::factor_flops(&last) <= SKYLINE_MAX_FLOPS {
-            factor_skyline(&e, last, row)?
-        } else {
-            factor_supernodal(&e, &self.dof_order(&self.dissection_order()))?
+        let factor = match std::mem::replace(&mut self.storage, Storage::Blocks(Vec::new())) {
+            Storage::Skyline { mut l, row } => {
+                l.factor()
+                    .map_err(|p| not_positive_definite(&format!("pivot of column {}", p.column)))?;
+                Factor::Skyline { l, row }
+            }
+            Storage::Blocks(blocks) => factor_supernodal(
+                &self.lower_triangle(&blocks),
+                &self.dof_order(&self.dissection_order()),
+            )?,
         };
         let gram = tr_mul(&psi, &h_psi);
         let gram = Matrix4::from_fn(|i, j| gram[(i, j)]);
@@ -307,37 +392,6 @@ fn inverse(order: &[usize]) -> Vec<usize> {
         inv[old] = new;
     }
     inv
-}
-
-/// The last row of each column of the lower triangle `e` with its rows and columns
-/// renumbered by `row`.
-fn last_entries(e: &SparseColMat<usize, f64>, row: &[usize]) -> Vec<usize> {
-    let mut last: Vec<usize> = (0..row.len()).collect();
-    for (j, &rj) in row.iter().enumerate() {
-        for &i in e.symbolic().row_idx_of_col_raw(j) {
-            let (r, c) = (row[i].max(rj), row[i].min(rj));
-            last[c] = last[c].max(r);
-        }
-    }
-    last
-}
-
-/// The envelope factor of `e` renumbered by `row`, whose envelope is `last`.
-fn factor_skyline(
-    e: &SparseColMat<usize, f64>,
-    last: Vec<usize>,
-    row: Vec<usize>,
-) -> Result<Factor, WarpingError> {
-    let mut l = SkylineCholesky::zeros(last);
-    for (j, &rj) in row.iter().enumerate() {
-        let rows = e.symbolic().row_idx_of_col_raw(j);
-        for (&i, &v) in rows.iter().zip(e.val_of_col(j)) {
-            l.add(row[i].max(rj), row[i].min(rj), v);
-        }
-    }
-    l.factor()
-        .map_err(|p| not_positive_definite(&format!("pivot of column {}", p.column)))?;
-    Ok(Factor::Skyline { l, row })
 }
 
 /// faer's supernodal factor of `e` in the order `order` (old index at each new position).
