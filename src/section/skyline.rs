@@ -198,19 +198,19 @@ mod tests {
     /// A diagonally dominant (so positive definite) symmetric matrix whose columns reach
     /// one to three rows below the diagonal (fewer at the end).
     fn ragged(n: usize) -> Vec<Vec<f64>> {
-        let mut a = vec![vec![0.0; n]; n];
-        for j in 0..n {
-            for i in j..(j + 2 + j % 3).min(n) {
-                let v = if i == j {
-                    4.0 + j as f64
-                } else {
-                    1.0 / (1.0 + (i + 2 * j) as f64)
-                };
-                a[i][j] = v;
-                a[j][i] = v;
+        let entry = |i: usize, j: usize| {
+            let (hi, lo) = (i.max(j), i.min(j));
+            if hi == lo {
+                4.0 + lo as f64
+            } else if hi < lo + 2 + lo % 3 {
+                1.0 / (1.0 + (hi + 2 * lo) as f64)
+            } else {
+                0.0
             }
-        }
-        a
+        };
+        (0..n)
+            .map(|i| (0..n).map(|j| entry(i, j)).collect())
+            .collect()
     }
 
     #[test]
@@ -221,10 +221,10 @@ mod tests {
             .map(|j| (j..n).filter(|&i| a[i][j] != 0.0).max().unwrap_or(j))
             .collect();
         let mut l = SkylineCholesky::zeros(SkylineCholesky::envelope(last_entry));
-        for j in 0..n {
-            for i in j..n {
-                if a[i][j] != 0.0 {
-                    l.add(i, j, a[i][j]);
+        for (i, row) in a.iter().enumerate() {
+            for (j, &v) in row.iter().enumerate().take(i + 1) {
+                if v != 0.0 {
+                    l.add(i, j, v);
                 }
             }
         }

@@ -77,7 +77,7 @@ fn not_positive_definite(detail: &str) -> WarpingError {
 }
 
 /// Accumulates E over the free dofs: straight into the envelope matrix of the order along the
-/// section's longer side when its factorization is cheap ([`SKYLINE_MAX_FLOPS`]), else as
+/// section's longer side when its factorization is cheap (at most 2e7 multiply-adds), else as
 /// 3×3 node blocks, one per pair of nodes that share an element (the node adjacency,
 /// computed once from the mesh), turned into the compressed-column lower triangle for the
 /// supernodal factorization.
@@ -277,13 +277,13 @@ impl EnergyAssembly {
                 continue;
             }
             let (a, i) = (g / 3, g % 3);
-            for k in self.nbr_ptr[a]..self.nbr_ptr[a + 1] {
-                let m = self.nbr[k];
-                for j in 0..3 {
+            let range = self.nbr_ptr[a]..self.nbr_ptr[a + 1];
+            for (&m, block) in self.nbr[range.clone()].iter().zip(&blocks[range]) {
+                for (j, &v) in block[i].iter().enumerate() {
                     let fr = self.free[3 * m + j];
                     if fr != usize::MAX && fr >= fc && coupled(self.decoupled, i, j) {
                         row_idx.push(fr);
-                        values.push(blocks[k][i][j]);
+                        values.push(v);
                     }
                 }
             }
