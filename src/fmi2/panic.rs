@@ -39,6 +39,24 @@ fn install_hook() {
     });
 }
 
+/// Gives back the hook [`install_hook`] installed (with the previous hook it holds) and
+/// leaves the default one: run when the library is unloaded, so that the boxed hook, which
+/// lives in this library's own copy of the standard library, is freed rather than lost.
+#[cfg(all(target_os = "linux", not(test)))]
+extern "C" fn release_hook() {
+    if HOOK.is_completed() && !std::thread::panicking() {
+        drop(panic::take_hook());
+    }
+}
+
+/// [`release_hook`] among the library's termination functions (`.fini_array`: run by
+/// `dlclose` and at process exit, after every other use of the library has ended).
+#[cfg(all(target_os = "linux", not(test)))]
+#[used]
+#[link_section = ".fini_array"]
+#[allow(unsafe_code)]
+static RELEASE_HOOK: extern "C" fn() = release_hook;
+
 /// `payload at file:line:column`.
 fn describe(info: &PanicHookInfo<'_>) -> String {
     let what = payload_text(info.payload());

@@ -265,6 +265,11 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
         match live.iter().position(|&p| p == c as usize) {
             Some(k) => {
                 live.swap_remove(k);
+                if live.is_empty() {
+                    // give the list's memory back with the last instance: nothing of the
+                    // FMU stays allocated once its instances are freed
+                    *live = Vec::new();
+                }
             }
             None => return,
         }

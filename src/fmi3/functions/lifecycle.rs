@@ -215,6 +215,10 @@ pub unsafe extern "C" fn fmi3FreeInstance(instance: Fmi3Instance) {
                     return;
                 }
                 live.swap_remove(k);
+                if live.is_empty() {
+                    // the list's memory goes with the last instance
+                    *live = Vec::new();
+                }
             }
             None => return,
         }
