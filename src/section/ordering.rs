@@ -208,19 +208,29 @@ mod tests {
         (coords, adj_ptr, adj)
     }
 
+    /// The nested-dissection order of a graph, checked to be a permutation of its nodes.
+    fn permutation(coords: &[[f64; 2]], adj_ptr: &[usize], adj: &[usize]) -> Vec<usize> {
+        let order = nested_dissection(&NodeGraph {
+            coords,
+            adj_ptr,
+            adj,
+        });
+        let mut sorted = order.clone();
+        sorted.sort_unstable();
+        assert_eq!(
+            sorted,
+            (0..coords.len()).collect::<Vec<_>>(),
+            "a permutation"
+        );
+        order
+    }
+
     #[test]
     fn the_last_nodes_are_a_grid_line_that_separates_the_parts() {
         // 9 × 5 grid: split across x (the longer side) below the median x = 4, so that the
         // column x = 3 (5 nodes, the smaller boundary: ties go to the left side) comes last
         let (coords, adj_ptr, adj) = grid(9, 5);
-        let order = nested_dissection(&NodeGraph {
-            coords: &coords,
-            adj_ptr: &adj_ptr,
-            adj: &adj,
-        });
-        let mut sorted = order.clone();
-        sorted.sort_unstable();
-        assert_eq!(sorted, (0..45).collect::<Vec<_>>(), "a permutation");
+        let order = permutation(&coords, &adj_ptr, &adj);
         let separator = &order[40..];
         assert!(
             separator.iter().all(|&a| coords[a][0] == 3.0),
@@ -248,14 +258,7 @@ mod tests {
             adj.extend((a.saturating_sub(1)..(a + 2).min(n)).filter(|&m| m != a));
             adj_ptr.push(adj.len());
         }
-        let order = nested_dissection(&NodeGraph {
-            coords: &coords,
-            adj_ptr: &adj_ptr,
-            adj: &adj,
-        });
-        let mut sorted = order.clone();
-        sorted.sort_unstable();
-        assert_eq!(sorted, (0..n).collect::<Vec<_>>());
+        let order = permutation(&coords, &adj_ptr, &adj);
         // the median x2 = 20: the left boundary is node 19, ordered last
         assert_eq!(order[n - 1], 19);
     }
