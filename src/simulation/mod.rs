@@ -102,9 +102,11 @@ pub struct Simulation {
     /// Wall time (s) of the cross-section analysis when the model was built.
     section_seconds: f64,
     /// Work buffers of a communication step (kept: a step allocates nothing): the nodal
-    /// rates of the outputs, the rotation vectors to restore after a failed step.
+    /// rates of the outputs, the rotation vectors to restore after a failed step, the
+    /// outputs of each internal step for a watcher (FMI 3.0 intermediate updates).
     rates: Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
     thetas: Vec<Vector3<f64>>,
+    watched: Vec<f64>,
 }
 
 impl Simulation {
@@ -233,6 +235,7 @@ impl Simulation {
             section_seconds,
             rates: Vec::new(),
             thetas: Vec::new(),
+            watched: Vec::new(),
         };
         sim.record();
         Ok(sim)
@@ -391,12 +394,16 @@ impl Simulation {
             let tracker = &mut self.state.tracker;
             let thetas = &mut self.thetas;
             tracker.thetas_into(thetas);
+            let (rates, watched) = (&mut self.rates, &mut self.watched);
             // the rotation vectors are unwrapped at every internal step (sampling-independent)
             let mut follow = |system: &mut BeamDynamics, t: f64, y: &[f64], ydot: &[f64]| {
                 system.sync(t, y);
                 tracker.follow(system.model());
                 match watch.as_mut() {
-                    Some(w) => w(t, &dynamic_outputs(system, tracker, t, y, ydot)),
+                    Some(w) => {
+                        dynamic_outputs_into(system, tracker, (t, y, ydot), rates, watched);
+                        w(t, watched)
+                    }
                     None => ControlFlow::Continue(()),
                 }
             };
