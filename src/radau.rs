@@ -164,7 +164,7 @@ mod tests;
 use faer::c64;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 pub use grid::TimeGrid;
-use linsys::{NewtonMatrices, RealSlot};
+use linsys::{LinearError, MassMatrix, NewtonMatrices, RealSlot};
 use options::{calibrated, gt, validate};
 pub use options::{Counters, Error, Options, StepMode, Timings};
 pub use snapshot::Snapshot;
@@ -239,6 +239,20 @@ pub trait ImplicitSystem {
         dg_dy: &mut SparseColMat<usize, f64>,
         dg_dydot: &mut SparseColMat<usize, f64>,
     ) -> Result<(), SystemError>;
+
+    /// `dg_dydot = ∂g/∂ẏ = M` alone at `(t, y, ẏ)`, as [`jacobians`](Self::jacobians) gives
+    /// it: all that the consistent `ẏ₀` needs. Default: both Jacobians, `∂g/∂y` discarded;
+    /// a system whose `∂g/∂y` is costly gives `M` by itself.
+    fn mass_matrix(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        ydot: &[f64],
+        dg_dydot: &mut SparseColMat<usize, f64>,
+    ) -> Result<(), SystemError> {
+        let mut dg_dy = empty_matrix(self.dim());
+        self.jacobians(t, y, ydot, &mut dg_dy, dg_dydot)
+    }
 
     /// Magnitudes `|y|ᵢ` against which the relative tolerance is applied, in the error
     /// estimate and the Newton stopping test (weights `atol' + rtol' |y|ᵢ`). Default: `|yᵢ|`.

@@ -15,7 +15,7 @@
 //! ([`PrescribedMotion`](super::parts::PrescribedMotion)).
 
 use super::assembly::{BeamModel, HELD};
-use super::element::{Damping, NodalRates, NodalState, MAX_NODES};
+use super::element::{Damping, DynamicTangent, NodalRates, NodalState, MAX_NODES};
 use crate::radau::{ImplicitSystem, SystemError};
 use crate::rotation::{compose, h_derivative, h_matrix, rotation_matrix};
 use faer::sparse::{SparseColMat, Triplet};
@@ -513,6 +513,188 @@ fn push_identity(
     }
 }
 
+impl BeamDynamics {
+    /// Element `e`'s nodal state and rates at the last decoded point.
+    fn motion_of(&self, e: usize) -> ElementMotion {
+        ElementMotion::gather(&self.model, &self.d, &self.model.geometry.elements[e].nodes)
+    }
+
+    /// The triplets of `M = ∂g/∂ẏ` (2n system, free-dof numbering) at the last decoded point,
+    /// with the elements' consistent mass matrices `element_mass` (eq. 37, spatial): the
+    /// kinematics ∂/∂u̇ = I and ∂/∂Δċ = H(Δc), the elements' and the rigid bodies' mass.
+    fn mass_triplets(&self, element_mass: &[&DMatrix<f64>]) -> Vec<Triplet<usize, usize, f64>> {
+        let n = self.n();
+        let d = &self.d;
+        let (free, basis) = (&self.model.free, &self.model.basis);
+        let id = Matrix3::identity();
+        let mut jyd = Vec::new();
+        for (node, b) in basis.iter().enumerate() {
+            let h = h_matrix(&d.dc[node]);
+            push_identity(&mut jyd, free, (node, 0), (0, 0), 1.0);
+            let (row, col) = ((node, 3, 0), (node, 3, 0));
+            push3(&mut jyd, free, row, col, (b, b), &h, Entries::All);
+        }
+        for ((el, mass), g) in self
+            .model
+            .elements
+            .iter()
+            .zip(element_mass)
+            .zip(&self.model.geometry.elements)
+        {
+            let centred = el.mass_centred();
+            for (kr, &nr) in g.nodes.iter().enumerate() {
+                for (kc, &nc) in g.nodes.iter().enumerate() {
+                    let (br, bc) = (basis[nr], basis[nc]);
+                    for (ro, rb) in [(0, id), (3, br)] {
+                        let r = 6 * kr + ro;
+                        let row = (nr, ro, n);
+                        let translation = ro == 0;
+                        // columns v̇ (identity basis) and ω̇ (basis bc); m ∫ N_i N_j I is
+                        // constant, the η couplings vanish with η*
+                        let m_t = Entries::unless(translation || centred);
+                        let m_r = Entries::unless(translation && centred);
+                        let mass_t = block3(mass, r, 6 * kc);
+                        push3(&mut jyd, free, row, (nc, 0, n), (&rb, &id), &mass_t, m_t);
+                        let mass_r = block3(mass, r, 6 * kc + 3);
+                        push3(&mut jyd, free, row, (nc, 3, n), (&rb, &bc), &mass_r, m_r);
+                    }
+                }
+            }
+        }
+        for b in &self.model.bodies {
+            let nd = b.node;
+            let bb = basis[nd];
+            let mass = b.mass_block(&self.model.state().c[nd]);
+            for (ro, rb) in [(0, id), (3, bb)] {
+                let m3 = |c0: usize| Matrix3::from_fn(|i, j| mass[(ro + i, c0 + j)]);
+                let row = (nd, ro, n);
+                let all = Entries::All;
+                push3(&mut jyd, free, row, (nd, 0, n), (&rb, &id), &m3(0), all);
+                push3(&mut jyd, free, row, (nd, 3, n), (&rb, &bb), &m3(3), all);
+            }
+        }
+        jyd
+    }
+
+    /// The triplets of `∂g/∂y` at the last decoded point, with the elements' dynamic
+    /// tangents: the kinematics ∂(H Δċ)/∂Δc and −I; stiffness, inertia and damping
+    /// derivatives ∂/∂u and ∂/∂Δc (via the spatial increments δθ = H(Δc) δΔc), gyroscopic and
+    /// damping ∂/∂[v, ω] of the elements, rigid bodies and springs.
+    fn state_triplets(&self, tangents: &[DynamicTangent]) -> Vec<Triplet<usize, usize, f64>> {
+        let n = self.n();
+        let d = &self.d;
+        let (free, basis) = (&self.model.free, &self.model.basis);
+        let id = Matrix3::identity();
+        let damped = self.damping != Damping::default();
+        let mut jy = Vec::new();
+        for (node, b) in basis.iter().enumerate() {
+            // translations: ∂/∂v = −I; rotations: ∂/∂Δc = ∂(H Δċ)/∂Δc, ∂/∂ω = −I
+            push_identity(&mut jy, free, (node, 0), (0, n), -1.0);
+            let dh = h_derivative(&d.dc[node], &d.dc_dot[node]);
+            let (row, col) = ((node, 3, 0), (node, 3, 0));
+            push3(&mut jy, free, row, col, (b, b), &dh, Entries::All);
+            // bᵀ (−I) b = −I exactly (the integrator's reduced solve relies on it)
+            push_identity(&mut jy, free, (node, 3), (0, n), -1.0);
+        }
+        for ((el, t), g) in self
+            .model
+            .elements
+            .iter()
+            .zip(tangents)
+            .zip(&self.model.geometry.elements)
+        {
+            let centred = el.mass_centred();
+            for (kr, &nr) in g.nodes.iter().enumerate() {
+                for (kc, &nc) in g.nodes.iter().enumerate() {
+                    let (br, bc) = (basis[nr], basis[nc]);
+                    let hc = h_matrix(&d.dc[nc]);
+                    for (ro, rb) in [(0, id), (3, br)] {
+                        let r = 6 * kr + ro;
+                        let (c_t, c_r) = (6 * kc, 6 * kc + 3);
+                        let row = (nr, ro, n);
+                        let translation = ro == 0;
+                        let all = Entries::All;
+                        // positions: ∂/∂u and ∂/∂θ · H(Δc)
+                        let k_u = block3(&t.position, r, c_t);
+                        push3(&mut jy, free, row, (nc, 0, 0), (&rb, &id), &k_u, all);
+                        let k_theta = block3(&t.position, r, c_r) * hc;
+                        push3(&mut jy, free, row, (nc, 3, 0), (&rb, &bc), &k_theta, all);
+                        // rates: ∂/∂v (damping only) and ∂/∂ω (gyroscopic: the translation
+                        // rows through η only)
+                        let d_v = block3(&t.velocity, r, c_t);
+                        let v_entries = Entries::unless(!damped);
+                        push3(&mut jy, free, row, (nc, 0, n), (&rb, &id), &d_v, v_entries);
+                        let d_w = block3(&t.velocity, r, c_r);
+                        let w_entries = Entries::unless(translation && centred && !damped);
+                        push3(&mut jy, free, row, (nc, 3, n), (&rb, &bc), &d_w, w_entries);
+                    }
+                }
+            }
+        }
+        let alpha_m = self.damping.mass;
+        for b in &self.model.bodies {
+            let nd = b.node;
+            let (bb, hc) = (basis[nd], h_matrix(&d.dc[nd]));
+            let c = self.model.state().c[nd];
+            let mass = b.mass_block(&c);
+            let (acc, alpha) = (
+                d.acc[nd] + d.v[nd] * alpha_m,
+                d.alpha[nd] + d.omega[nd] * alpha_m,
+            );
+            let (dt, dw) = b.tangents(&c, &d.omega[nd], &acc, &alpha);
+            for (ro, rb) in [(0, id), (3, bb)] {
+                let row = (nd, ro, n);
+                let all = Entries::All;
+                let t3 = |m: &nalgebra::SMatrix<f64, 6, 3>| Matrix3::from_fn(|i, j| m[(ro + i, j)]);
+                let d_theta = t3(&dt) * hc;
+                push3(&mut jy, free, row, (nd, 3, 0), (&rb, &bb), &d_theta, all);
+                push3(&mut jy, free, row, (nd, 3, n), (&rb, &bb), &t3(&dw), all);
+                if alpha_m != 0.0 {
+                    // mass-proportional damping α M [v; ω]
+                    for (off, cb) in [(0, id), (3, bb)] {
+                        let damp = Matrix3::from_fn(|i, j| mass[(ro + i, off + j)]) * alpha_m;
+                        push3(&mut jy, free, row, (nd, off, n), (&rb, &cb), &damp, all);
+                    }
+                }
+            }
+        }
+        for sp in &self.model.springs {
+            let (a, b) = self.model.spring_ends(sp, Some((&d.v, &d.omega)));
+            let (k_pos, k_vel) = sp.tangents(&a, &b);
+            let nodes = [sp.a, Some(sp.b)];
+            for (kr, nr) in nodes.iter().enumerate() {
+                for (kc, nc) in nodes.iter().enumerate() {
+                    let (Some(nr), Some(nc)) = (*nr, *nc) else {
+                        continue;
+                    };
+                    let blk = |m: &nalgebra::SMatrix<f64, 12, 12>, r: usize, c: usize| {
+                        Matrix3::from_fn(|i, j| m[(6 * kr + r + i, 6 * kc + c + j)])
+                    };
+                    let (bc, hc) = (basis[nc], h_matrix(&d.dc[nc]));
+                    for (ro, rb) in [(0, id), (3, basis[nr])] {
+                        // ∂/∂u, ∂/∂Δc = ∂/∂θ · H(Δc), ∂/∂v, ∂/∂ω
+                        for (m, co, off, cb) in [
+                            (blk(&k_pos, ro, 0), 0, 0, id),
+                            (blk(&k_pos, ro, 3) * hc, 3, 0, bc),
+                            (blk(&k_vel, ro, 0), 0, n, id),
+                            (blk(&k_vel, ro, 3), 3, n, bc),
+                        ] {
+                            let (row, col) = ((nr, ro, n), (nc, co, off));
+                            push3(&mut jy, free, row, col, (&rb, &cb), &m, Entries::All);
+                        }
+                    }
+                }
+            }
+        }
+        jy
+    }
+}
+
+/// The 3 × 3 block of `m` at rows `r..r + 3`, columns `c..c + 3`.
+fn block3(m: &DMatrix<f64>, r: usize, c: usize) -> Matrix3<f64> {
+    Matrix3::from_fn(|i, j| m[(r + i, c + j)])
+}
+
 impl ImplicitSystem for BeamDynamics {
     fn dim(&self) -> usize {
         2 * self.n()
@@ -573,188 +755,36 @@ impl ImplicitSystem for BeamDynamics {
         dg_dy: &mut SparseColMat<usize, f64>,
         dg_dydot: &mut SparseColMat<usize, f64>,
     ) -> Result<(), SystemError> {
-        let n = self.n();
         self.decode(t, y, ydot);
-        let d = &self.d;
-        let free = &self.model.free;
-        let basis = &self.model.basis;
-        let id = Matrix3::identity();
-        let damped = self.damping != Damping::default();
-        let (mut jy, mut jyd) = (Vec::new(), Vec::new());
-        for (node, &b) in basis.iter().enumerate() {
-            let h = h_matrix(&d.dc[node]);
-            // kinematics, translations: ∂/∂u̇ = I, ∂/∂v = −I
-            push_identity(&mut jyd, free, (node, 0), (0, 0), 1.0);
-            push_identity(&mut jy, free, (node, 0), (0, n), -1.0);
-            // rotations: ∂/∂Δċ = H, ∂/∂Δc = ∂(H Δċ)/∂Δc, ∂/∂ω = −I
-            push3(
-                &mut jyd,
-                free,
-                (node, 3, 0),
-                (node, 3, 0),
-                (&b, &b),
-                &h,
-                Entries::All,
-            );
-            let dh = h_derivative(&d.dc[node], &d.dc_dot[node]);
-            push3(
-                &mut jy,
-                free,
-                (node, 3, 0),
-                (node, 3, 0),
-                (&b, &b),
-                &dh,
-                Entries::All,
-            );
-            // bᵀ (−I) b = −I exactly (the integrator's reduced solve relies on it)
-            push_identity(&mut jy, free, (node, 3), (0, n), -1.0);
-        }
-        // dynamics: mass (∂/∂[v̇, ω̇]), stiffness, inertia and damping derivatives (∂/∂u,
-        // ∂/∂Δc via the spatial increments δθ = H(Δc) δΔc), gyroscopic and damping ∂/∂[v, ω]
-        for (e, el) in self.model.elements.iter().enumerate() {
-            let idx = &self.model.geometry.elements[e].nodes;
-            let m = ElementMotion::gather(&self.model, d, idx);
-            let t = el.dynamic_tangent(m.state(), &m.rates(), self.damping);
-            let centred = el.mass_centred();
-            let blk = |m: &DMatrix<f64>, r: usize, c: usize| -> Matrix3<f64> {
-                Matrix3::from_fn(|i, j| m[(r + i, c + j)])
-            };
-            for (kr, &nr) in idx.iter().enumerate() {
-                for (kc, &nc) in idx.iter().enumerate() {
-                    let (br, bc) = (basis[nr], basis[nc]);
-                    let hc = h_matrix(&d.dc[nc]);
-                    for (ro, rb) in [(0, id), (3, br)] {
-                        let r = 6 * kr + ro;
-                        let (c_t, c_r) = (6 * kc, 6 * kc + 3);
-                        let row = (nr, ro, n);
-                        let translation = ro == 0;
-                        // mass: columns v̇ (identity basis) and ω̇ (basis bc); m ∫ N_i N_j I is
-                        // constant, the η couplings vanish with η*
-                        let m_t = Entries::unless(translation || centred);
-                        let m_r = Entries::unless(translation && centred);
-                        let mass_t = blk(&t.mass, r, c_t);
-                        push3(&mut jyd, free, row, (nc, 0, n), (&rb, &id), &mass_t, m_t);
-                        let mass_r = blk(&t.mass, r, c_r);
-                        push3(&mut jyd, free, row, (nc, 3, n), (&rb, &bc), &mass_r, m_r);
-                        // positions: ∂/∂u and ∂/∂θ · H(Δc)
-                        let k_u = blk(&t.position, r, c_t);
-                        push3(
-                            &mut jy,
-                            free,
-                            row,
-                            (nc, 0, 0),
-                            (&rb, &id),
-                            &k_u,
-                            Entries::All,
-                        );
-                        let k_theta = blk(&t.position, r, c_r) * hc;
-                        push3(
-                            &mut jy,
-                            free,
-                            row,
-                            (nc, 3, 0),
-                            (&rb, &bc),
-                            &k_theta,
-                            Entries::All,
-                        );
-                        // rates: ∂/∂v (damping only) and ∂/∂ω (gyroscopic: the translation
-                        // rows through η only)
-                        let d_v = blk(&t.velocity, r, c_t);
-                        let v_entries = Entries::unless(!damped);
-                        push3(&mut jy, free, row, (nc, 0, n), (&rb, &id), &d_v, v_entries);
-                        let d_w = blk(&t.velocity, r, c_r);
-                        let w_entries = Entries::unless(translation && centred && !damped);
-                        push3(&mut jy, free, row, (nc, 3, n), (&rb, &bc), &d_w, w_entries);
-                    }
-                }
-            }
-        }
-        let alpha_m = self.damping.mass;
-        for b in &self.model.bodies {
-            let nd = b.node;
-            let (bb, hc) = (basis[nd], h_matrix(&d.dc[nd]));
-            let c = self.model.state().c[nd];
-            let mass = b.mass_block(&c);
-            let (acc, alpha) = (
-                d.acc[nd] + d.v[nd] * alpha_m,
-                d.alpha[nd] + d.omega[nd] * alpha_m,
-            );
-            let (dt, dw) = b.tangents(&c, &d.omega[nd], &acc, &alpha);
-            for (ro, rb) in [(0, id), (3, bb)] {
-                let m3 = |m: &nalgebra::Matrix6<f64>, c0: usize| {
-                    Matrix3::from_fn(|i, j| m[(ro + i, c0 + j)])
-                };
-                let row = (nd, ro, n);
-                let all = Entries::All;
-                push3(
-                    &mut jyd,
-                    free,
-                    row,
-                    (nd, 0, n),
-                    (&rb, &id),
-                    &m3(&mass, 0),
-                    all,
-                );
-                push3(
-                    &mut jyd,
-                    free,
-                    row,
-                    (nd, 3, n),
-                    (&rb, &bb),
-                    &m3(&mass, 3),
-                    all,
-                );
-                let t3 = |m: &nalgebra::SMatrix<f64, 6, 3>| Matrix3::from_fn(|i, j| m[(ro + i, j)]);
-                push3(
-                    &mut jy,
-                    free,
-                    row,
-                    (nd, 3, 0),
-                    (&rb, &bb),
-                    &(t3(&dt) * hc),
-                    all,
-                );
-                push3(&mut jy, free, row, (nd, 3, n), (&rb, &bb), &t3(&dw), all);
-                if alpha_m != 0.0 {
-                    // mass-proportional damping α M [v; ω]
-                    for (off, cb) in [(0, id), (3, bb)] {
-                        let damp = m3(&mass, off) * alpha_m;
-                        push3(&mut jy, free, row, (nd, off, n), (&rb, &cb), &damp, all);
-                    }
-                }
-            }
-        }
-        for sp in &self.model.springs {
-            let (a, b) = self.model.spring_ends(sp, Some((&d.v, &d.omega)));
-            let (k_pos, k_vel) = sp.tangents(&a, &b);
-            let nodes = [sp.a, Some(sp.b)];
-            for (kr, nr) in nodes.iter().enumerate() {
-                for (kc, nc) in nodes.iter().enumerate() {
-                    let (Some(nr), Some(nc)) = (*nr, *nc) else {
-                        continue;
-                    };
-                    let blk = |m: &nalgebra::SMatrix<f64, 12, 12>, r: usize, c: usize| {
-                        Matrix3::from_fn(|i, j| m[(6 * kr + r + i, 6 * kc + c + j)])
-                    };
-                    let (bc, hc) = (basis[nc], h_matrix(&d.dc[nc]));
-                    for (ro, rb) in [(0, id), (3, basis[nr])] {
-                        // ∂/∂u, ∂/∂Δc = ∂/∂θ · H(Δc), ∂/∂v, ∂/∂ω
-                        for (m, co, off, cb) in [
-                            (blk(&k_pos, ro, 0), 0, 0, id),
-                            (blk(&k_pos, ro, 3) * hc, 3, 0, bc),
-                            (blk(&k_vel, ro, 0), 0, n, id),
-                            (blk(&k_vel, ro, 3), 3, n, bc),
-                        ] {
-                            let (row, col) = ((nr, ro, n), (nc, co, off));
-                            push3(&mut jy, free, row, col, (&rb, &cb), &m, Entries::All);
-                        }
-                    }
-                }
-            }
-        }
-        let dim = 2 * n;
+        let tangents: Vec<DynamicTangent> = (0..self.model.elements.len())
+            .map(|e| {
+                let m = self.motion_of(e);
+                self.model.elements[e].dynamic_tangent(m.state(), &m.rates(), self.damping)
+            })
+            .collect();
+        let masses: Vec<&DMatrix<f64>> = tangents.iter().map(|t| &t.mass).collect();
+        let jyd = self.mass_triplets(&masses);
+        let jy = self.state_triplets(&tangents);
+        let dim = 2 * self.n();
         self.assembly[0].assemble(dim, &jy, dg_dy)?;
         self.assembly[1].assemble(dim, &jyd, dg_dydot)
+    }
+
+    /// `M = ∂g/∂ẏ` alone: the consistent mass matrices of the elements (eq. 37) without the
+    /// dual-number tangents of [`jacobians`](Self::jacobians), with the same values.
+    fn mass_matrix(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        ydot: &[f64],
+        dg_dydot: &mut SparseColMat<usize, f64>,
+    ) -> Result<(), SystemError> {
+        self.decode(t, y, ydot);
+        let masses: Vec<DMatrix<f64>> = (0..self.model.elements.len())
+            .map(|e| self.model.elements[e].mass_matrix(self.motion_of(e).state()))
+            .collect();
+        let jyd = self.mass_triplets(&masses.iter().collect::<Vec<_>>());
+        self.assembly[1].assemble(2 * self.n(), &jyd, dg_dydot)
     }
 
     /// Magnitudes by group: every translation gets the largest nodal displacement `U`, every

@@ -43,8 +43,8 @@
 //! the element matrices over the position dofs: half the dimension and half the bandwidth of
 //! the full system, about a quarter of the factor entries (solves) and an eighth of the
 //! factorisation work. Both forms are exact (the same Newton step up to round-off); the
-//! reduced one is used whenever the structure holds, the full one otherwise (e.g. `μ = 0`, `M`
-//! alone).
+//! reduced one is used whenever the structure holds, the full one otherwise. `M` alone (the
+//! consistent `ẏ₀`) is factored on its own pattern ([`MassMatrix`]).
 
 use super::band::{Band, BandFactors};
 use faer::c64;
@@ -66,7 +66,7 @@ pub(crate) struct LinearError(pub String);
 /// (`s = 2`), both of the form `λ M + J`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum RealSlot {
-    /// `(γ/h) M + J` (`s = 3`), also used for `M` alone when computing a consistent `ẏ₀`.
+    /// `(γ/h) M + J` (`s = 3`).
     Newton = 0,
     /// `(√6/h) M + J` (`s = 2` error estimator).
     Estimator = 1,
@@ -361,14 +361,19 @@ struct Full {
 }
 
 impl Full {
+    /// On the union pattern of `J` (if given) and `M`.
     fn new(
-        j: &SparseColMat<usize, f64>,
+        j: Option<&SparseColMat<usize, f64>>,
         m: &SparseColMat<usize, f64>,
     ) -> Result<Self, LinearError> {
-        let n = j.nrows();
-        let (col_ptr, row_idx) = union_pattern(n, &[j.symbolic(), m.symbolic()], 0..n, 0..n);
+        let n = m.nrows();
+        let mut patterns = vec![m.symbolic()];
+        patterns.extend(j.map(|j| j.symbolic()));
+        let (col_ptr, row_idx) = union_pattern(n, &patterns, 0..n, 0..n);
         let maps = Maps {
-            j: entry_map(j.symbolic(), &col_ptr, &row_idx, 0..n, 0..n),
+            j: j.map_or_else(Vec::new, |j| {
+                entry_map(j.symbolic(), &col_ptr, &row_idx, 0..n, 0..n)
+            }),
             m: entry_map(m.symbolic(), &col_ptr, &row_idx, 0..n, 0..n),
         };
         let nnz = row_idx.len();
@@ -378,6 +383,27 @@ impl Full {
             real_vals: vec![0.0; nnz],
             cplx_vals: vec![c64::new(0.0, 0.0); nnz],
         })
+    }
+}
+
+/// The factorisation of `M` alone (the consistent `ẏ₀`), on the pattern of `M`: for a
+/// mechanical system `M` is block diagonal (kinematics, mass), far narrower than its union
+/// with `J` that the Newton matrices need, and it is factored once, at the start.
+pub(crate) struct MassMatrix(Full);
+
+impl MassMatrix {
+    /// Factorise `m`.
+    pub fn factor(m: &SparseColMat<usize, f64>) -> Result<Self, LinearError> {
+        let mut f = Full::new(None, m)?;
+        assemble(&mut f.real_vals, 1.0, 0.0, &[], m.val(), &f.maps);
+        let vals = std::mem::take(&mut f.real_vals);
+        f.lu.factor_real(0, &vals)?;
+        Ok(Self(f))
+    }
+
+    /// Solve `M x = b` in place.
+    pub fn solve(&mut self, rhs: &mut [f64]) {
+        self.0.lu.solve_real(0, rhs);
     }
 }
 
@@ -745,7 +771,7 @@ impl NewtonMatrices {
         m: &SparseColMat<usize, f64>,
     ) -> Result<&mut Full, LinearError> {
         if self.full.is_none() {
-            self.full = Some(Full::new(j, m)?);
+            self.full = Some(Full::new(Some(j), m)?);
         }
         self.full
             .as_mut()

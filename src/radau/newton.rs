@@ -331,30 +331,27 @@ impl<S: ImplicitSystem> Integrator<S> {
     /// `g` affine in `ẏ`; a second one refines roundoff).
     pub(super) fn consistent_ydot(&mut self) -> Result<(), Error> {
         let n = self.n;
-        let as_error = |f: Failure| match f {
-            Failure::Hard(e) => e,
-            Failure::Soft { reason, .. } => Error::Linear(reason),
-        };
         self.ydot.fill(0.0);
         self.counters.jacobians += 1;
         self.shared_jacobian = OnceCell::new();
         self.linearisation = None;
         self.system
-            .jacobians(self.t, &self.y, &self.ydot, &mut self.jy, &mut self.jyd)?;
-        self.update_pattern().map_err(as_error)?;
-        let lin = self
-            .lin
-            .as_mut()
-            .ok_or_else(|| Error::Linear("no matrices".into()))?;
+            .mass_matrix(self.t, &self.y, &self.ydot, &mut self.jyd)?;
+        let mass_error = |e: LinearError| Error::Linear(format!("mass matrix: {}", e.0));
+        if self.jyd.nrows() != n || self.jyd.ncols() != n {
+            return Err(mass_error(LinearError(format!(
+                "{}×{}, expected {n}×{n}",
+                self.jyd.nrows(),
+                self.jyd.ncols()
+            ))));
+        }
         self.counters.lu_real += 1;
-        lin.factor_real(RealSlot::Newton, 1.0, 0.0, &self.jy, &self.jyd)
-            .map_err(|e| Error::Linear(format!("mass matrix: {}", e.0)))?;
+        let mut mass = MassMatrix::factor(&self.jyd).map_err(mass_error)?;
         let mut g = vec![0.0; n];
         for _ in 0..2 {
             self.counters.residuals += 1;
             self.system.residual(self.t, &self.y, &self.ydot, &mut g)?;
-            lin.solve_real(RealSlot::Newton, &mut g)
-                .map_err(|e| Error::Linear(e.0))?;
+            mass.solve(&mut g);
             for (v, d) in self.ydot.iter_mut().zip(&g) {
                 *v -= d;
             }
