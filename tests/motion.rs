@@ -187,9 +187,11 @@ fn large_tip_deflection_follows_the_load_controlled_path() {
 
 /// A free beam whose root is a motion-driven clamp moves as a rigid body: with u = (0.1,
 /// 0.2, −0.3) and θ = (0.3, −0.5, 0.7) the tip is at u + R X_tip (R = exp(θ̃)) and turned by
-/// θ, and the reaction vanishes (to the Newton tolerance, 1e-9 of EI/L). The derivatives of
-/// the tip position by the rotation inputs, through the tangent operator of the rotation
-/// vector, match central differences (±1e-6 rad) to 1e-6.
+/// θ, and the reaction vanishes: the moments to 1e-9 of EI/L (the Newton tolerance), the
+/// forces to 1e-14 of EA = GA (a few ulps of the strains of the turned beam, e = Λᵀx′ − ī1 with
+/// |x′| = 1, times EA: the round-off floor; a non-objective strain would give EA θ² ≈ 1e8 N).
+/// The derivatives of the tip position by the rotation inputs, through the tangent operator
+/// of the rotation vector, match central differences (±1e-6 rad) to 1e-6.
 #[test]
 fn driven_clamp_moves_a_free_beam_rigidly() {
     let text = cantilever("").replace(
@@ -213,9 +215,9 @@ fn driven_clamp_moves_a_free_beam_rigidly() {
         assert!((x - tip[a]).abs() < 1e-9 * L, "x[{a}] = {x}, {}", tip[a]);
         let th = output(&sim, &format!("end.theta[{}]", a + 1));
         assert!((th - theta[a]).abs() < 1e-9, "theta[{a}] = {th}");
-        for q in ["F", "M"] {
+        for (q, bound) in [("F", 1e-14 * GA), ("M", 1e-9 * EI / L)] {
             let v = output(&sim, &format!("root.{q}[{}]", a + 1));
-            assert!(v.abs() < 1e-9 * EI / L, "root.{q}[{}] = {v}", a + 1);
+            assert!(v.abs() < bound, "root.{q}[{}] = {v}", a + 1);
         }
     }
     let j = sim.output_input_jacobian().unwrap();

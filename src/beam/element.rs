@@ -21,8 +21,14 @@
 //! rotations, eq. 33) in δU = ∫ (δx′ᵀ n − δψᵀ (x′ × n) + δψ′ᵀ m) ds (from eq. 27, 29):
 //!   f_i^x = ∫ N_i′ n ds,   f_i^ψ = ∫ (N_i′ m − N_i x′ × n) ds.
 //! The tangent ∂f/∂(δx_j, δθ_j), with spatial rotation increments R_j ← exp(δθ̃_j) R_j, is the
-//! exact derivative of these forces, computed by forward-mode automatic differentiation
-//! (dual numbers) of the same code, so it is consistent by construction.
+//! exact derivative of these forces. The positions enter only through x′ (linear), so the
+//! δx_j columns are in closed form: with A_n = Λ C*_{ne} Λᵀ, A_m = Λ C*_{me} Λᵀ (the blocks of
+//! C* that multiply e*),
+//!   ∂f_i^x/∂x_j = ∫ N_i′ N_j′ A_n ds,
+//!   ∂f_i^ψ/∂x_j = ∫ (N_i′ N_j′ A_m + N_i N_j′ (ñ − x̃′ A_n)) ds;
+//! the δθ_j columns (through the Jelenić–Crisfield interpolation) by forward-mode automatic
+//! differentiation (dual numbers, the 3 directions of one node per pass) of the same code as
+//! the forces, so they are consistent by construction.
 
 use crate::rotation::{compose, h_matrix, relative, rotation_matrix};
 use nalgebra::{DMatrix, Matrix3, Matrix6, RealField, Vector3, Vector6};
@@ -198,8 +204,8 @@ pub const MAX_NODES: usize = 9;
 /// Per-node (or per-Gauss-point) vectors of an element, on the stack.
 type Nodal<T> = [Vector3<T>; MAX_NODES];
 
-/// Dual numbers with the 6 derivative directions of one node (δx_j, δθ_j) or (v_j, ω_j).
-type D6 = DualSVec64<6>;
+/// Dual numbers with the 3 rotation directions δθ_j of one node.
+type D3 = DualSVec64<3>;
 
 /// The Jelenić–Crisfield construction for a configuration: the reference rotation Λ_r (its
 /// matrix) and the local parameters l_i = WM(Λ_rᵀ Λ_i).
@@ -247,27 +253,21 @@ fn mul6<T: RealField + Copy>(m: &Matrix6<f64>, v: &Vector6<T>) -> Vector6<T> {
     Vector6::from_fn(|i, _| (0..6).fold(T::zero(), |acc, j| acc + v[j] * k(m[(i, j)])))
 }
 
-/// The 6 derivatives of a dual number (zero when it carries none).
-fn eps6(v: &D6) -> [f64; 6] {
-    v.eps.0.map_or([0.0; 6], |e| e.into())
+/// The 3 derivatives of a dual number (zero when it carries none).
+fn eps3(v: &D3) -> [f64; 3] {
+    v.eps.0.map_or([0.0; 3], |e| e.into())
 }
 
-/// Node `j`'s 6 directions seeded: positions `x_j + δx` and rotations `exp(δθ̃) R_j`.
-fn seeded_state(x: &[Vector3<f64>], c: &[Vector3<f64>], j: usize) -> (Nodal<D6>, Nodal<D6>) {
-    let mut xs = [Vector3::zeros(); MAX_NODES];
-    let mut cs = [Vector3::zeros(); MAX_NODES];
-    for i in 0..x.len() {
-        xs[i] = x[i].map(D6::from_re);
-        cs[i] = c[i].map(D6::from_re);
-    }
-    let mut d = Vector3::<D6>::zeros();
-    for a in 0..3 {
-        xs[j][a] = xs[j][a].derivative(a);
-        d[a] = d[a].derivative(3 + a);
+/// Node `j`'s rotation directions seeded: `exp(δθ̃) R_j`, the other rotations constant.
+fn seeded_rotations(c: &[Vector3<f64>], j: usize) -> Nodal<D3> {
+    let mut cs = lifted::<D3>(c);
+    let mut d = Vector3::<D3>::zeros();
+    for (a, da) in d.iter_mut().enumerate() {
+        *da = da.derivative(a);
     }
     // R(δθ) R(c_j): d/dδθ at 0 is the spatial increment (H(0) = I)
     cs[j] = compose(&d, &cs[j]);
-    (xs, cs)
+    cs
 }
 
 /// `v` in another scalar type, on the stack.
@@ -467,34 +467,85 @@ impl BeamElement {
     /// with the node's 6 directions).
     pub fn internal_forces_and_tangent(&self, s: NodalState<'_>) -> (Vec<f64>, DMatrix<f64>) {
         let f = self.internal_forces(s);
-        let kt = self.position_columns(s, |xs, ip, out| {
-            self.add_internal_forces(xs, ip, None, None, out);
+        let xs = lifted::<D3>(s.x);
+        let mut kt = self.rotation_columns(s, |ip, out| {
+            self.add_internal_forces(&xs[..s.x.len()], ip, None, None, out);
         });
+        self.add_position_columns(s, None, &mut kt);
         (f, kt)
     }
 
-    /// The 6n × 6n matrix of derivatives of `eval` (which adds 6n forces for seeded nodal
-    /// positions and rotations) with respect to (δx_j, δθ_j), one dual pass per node.
-    fn position_columns(
+    /// The 6n × 6n matrix whose columns `6j + 3 .. 6j + 6` are the derivatives of `eval`
+    /// (which adds 6n forces for seeded nodal rotations) with respect to δθ_j, one dual pass
+    /// per node; the position columns are zero.
+    fn rotation_columns(
         &self,
         s: NodalState<'_>,
-        mut eval: impl FnMut(&[Vector3<D6>], &Interpolation<D6>, &mut [D6]),
+        mut eval: impl FnMut(&Interpolation<D3>, &mut [D3]),
     ) -> DMatrix<f64> {
         let n = s.x.len();
         let mut out = DMatrix::zeros(6 * n, 6 * n);
-        let mut f = vec![D6::from_re(0.0); 6 * n];
+        let mut f = [D3::from_re(0.0); 6 * MAX_NODES];
         for j in 0..n {
-            let (xs, cs) = seeded_state(s.x, s.c, j);
+            let cs = seeded_rotations(s.c, j);
             let ip = self.interpolation(&cs[..n]);
-            f.fill(D6::from_re(0.0));
-            eval(&xs[..n], &ip, &mut f);
-            for (r, v) in f.iter().enumerate() {
-                for (a, d) in eps6(v).into_iter().enumerate() {
-                    out[(r, 6 * j + a)] = d;
+            f[..6 * n].fill(D3::from_re(0.0));
+            eval(&ip, &mut f[..6 * n]);
+            for (r, v) in f[..6 * n].iter().enumerate() {
+                for (a, d) in eps3(v).into_iter().enumerate() {
+                    out[(r, 6 * j + 3 + a)] = d;
                 }
             }
         }
         out
+    }
+
+    /// Adds the derivatives ∂f/∂x_j of the internal forces (with the loads `extra`, which do
+    /// not depend on the positions) in closed form (module documentation) into the columns
+    /// `6j .. 6j + 3` of `out`; returns the frames Λ at the stiffness Gauss points, for
+    /// ∂ε/∂x_j = [N_j′ Λᵀ; 0].
+    fn add_position_columns(
+        &self,
+        s: NodalState<'_>,
+        extra: Option<&[Vector6<f64>]>,
+        out: &mut DMatrix<f64>,
+    ) -> [Matrix3<f64>; MAX_NODES] {
+        use crate::rotation::skew;
+        let n = s.x.len();
+        let ip = self.interpolation(s.c);
+        let c_ne = self.stiffness.fixed_view::<3, 3>(0, 0).into_owned();
+        let c_me = self.stiffness.fixed_view::<3, 3>(3, 0).into_owned();
+        let mut frames = [Matrix3::zeros(); MAX_NODES];
+        for (g, ((gp, eps0), frame)) in self
+            .gauss
+            .iter()
+            .zip(&self.eps0)
+            .zip(frames.iter_mut())
+            .enumerate()
+        {
+            let mut st = self.state_at(s.x, &ip, &gp.n, &gp.dn, eps0);
+            if let Some(d) = extra {
+                st.loads += d[g];
+            }
+            let lam = st.frame;
+            let nf = lam * st.loads.fixed_rows::<3>(0);
+            let a_n = lam * c_ne * lam.transpose();
+            let a_m = lam * c_me * lam.transpose();
+            // ∂(x′ × n)/∂x′ = −ñ + x̃′ A_n
+            let arm = skew(&st.dx) * a_n - skew(&nf);
+            for j in 0..n {
+                let dj = gp.weight * gp.dn[j];
+                for i in 0..n {
+                    let (ni, di) = (gp.n[i] * dj, gp.dn[i] * dj);
+                    let mut fx = out.view_mut((6 * i, 6 * j), (3, 3));
+                    fx += a_n * di;
+                    let mut fm = out.view_mut((6 * i + 3, 6 * j), (3, 3));
+                    fm += a_m * di - arm * ni;
+                }
+            }
+            *frame = lam;
+        }
+        frames
     }
 
     /// Adds to `out` the inertial forces ∫ N_i [f_I; m_I] ds (6 per node) for nodal
@@ -581,7 +632,7 @@ impl BeamElement {
     ) -> (DMatrix<f64>, DMatrix<f64>) {
         let n = s.x.len();
         let (w, a, al) = (lifted(omega), lifted(acc), lifted(alpha));
-        let pos = self.position_columns(s, |_, ip, out| {
+        let pos = self.rotation_columns(s, |ip, out| {
             self.add_inertial_forces(ip, &w[..n], &a[..n], &al[..n], out);
         });
         let vel = self.gyroscopic_columns(s, omega);
@@ -704,18 +755,19 @@ impl BeamElement {
         let ng = self.gauss.len();
         let extra = self.damping_loads(s, r, d);
         let (acc, alpha) = Self::damped_accelerations(r, d);
-        let (w, a, al) = (
-            lifted::<D6>(r.omega),
-            lifted::<D6>(&acc[..n]),
-            lifted::<D6>(&alpha[..n]),
+        let (xs, w, a, al) = (
+            lifted::<D3>(s.x),
+            lifted::<D3>(r.omega),
+            lifted::<D3>(&acc[..n]),
+            lifted::<D3>(&alpha[..n]),
         );
         // strain derivatives ∂ε_g/∂(δx_j, δθ_j) for the stiffness-proportional damping
         let mut de = vec![[[0.0; 6]; 6]; ng * n];
         let mut node = 0;
-        let position = self.position_columns(s, |xs, ip, out| {
+        let mut position = self.rotation_columns(s, |ip, out| {
             let mut strains = [Vector6::zeros(); MAX_NODES];
             self.add_internal_forces(
-                xs,
+                &xs[..n],
                 ip,
                 extra.as_ref().map(|e| &e[..]),
                 Some(&mut strains),
@@ -724,11 +776,22 @@ impl BeamElement {
             self.add_inertial_forces(ip, &w[..n], &a[..n], &al[..n], out);
             for g in 0..ng {
                 for (row, v) in strains[g].iter().enumerate() {
-                    de[g * n + node][row] = eps6(v);
+                    de[g * n + node][row][3..].copy_from_slice(&eps3(v));
                 }
             }
             node += 1;
         });
+        let frames = self.add_position_columns(s, extra.as_ref().map(|e| &e[..]), &mut position);
+        // ∂e*_g/∂x_j = N_j′ Λ_gᵀ, ∂κ*/∂x_j = 0
+        for (g, (gp, frame)) in self.gauss.iter().zip(&frames).enumerate() {
+            for j in 0..n {
+                for (row, de_row) in de[g * n + j][..3].iter_mut().enumerate() {
+                    for dir in 0..3 {
+                        de_row[dir] = gp.dn[j] * frame[(dir, row)];
+                    }
+                }
+            }
+        }
         let mass = self.mass_matrix(s);
         let mut velocity = self.gyroscopic_columns(s, r.omega);
         if d.mass != 0.0 {
