@@ -441,7 +441,7 @@ fn bad_multibody_inputs_name_their_key() {
 fn the_dynamic_jacobians_match_finite_differences_with_springs_and_drives() {
     // the shipped rotor (elements, rigid bodies, springs between nodes and to the ground with
     // damping added, a driven and a free revolute) at a perturbed moving state: ∂g/∂y and
-    // ∂g/∂ẏ against central differences of the residual
+    // ∂g/∂ẏ against central differences of the residual, and ∂g/∂ẏ alone (mass_matrix)
     use beamfmu::beam::{build::build, dynamics::BeamDynamics};
     use beamfmu::radau::ImplicitSystem;
     use faer::sparse::SparseColMat;
@@ -483,6 +483,16 @@ fn the_dynamic_jacobians_match_finite_differences_with_springs_and_drives() {
         .jacobians(t, &y, &ydot, &mut jy, &mut jyd)
         .expect("jacobians");
     let (jy, jyd) = (dense(&jy), dense(&jyd));
+    // M alone (for the consistent ẏ₀, without the dual-number tangents): the same bits
+    let mut mass = empty();
+    system
+        .mass_matrix(t, &y, &ydot, &mut mass)
+        .expect("mass matrix");
+    assert_eq!(
+        dense(&mass),
+        jyd,
+        "mass_matrix differs from the jacobians' ∂g/∂ẏ"
+    );
     let mut residual = |y: &[f64], ydot: &[f64]| {
         let mut g = vec![0.0; n];
         system.residual(t, y, ydot, &mut g).expect("residual");
