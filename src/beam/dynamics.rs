@@ -112,6 +112,11 @@ struct Assembly {
 }
 
 impl Assembly {
+    /// Number of triplets of the last assembly (the capacity the next one needs).
+    fn len(&self) -> usize {
+        self.keys.len()
+    }
+
     /// `into` ← the `dim × dim` matrix of `triplets` (duplicates summed).
     fn assemble(
         &mut self,
@@ -438,7 +443,13 @@ pub(crate) fn block_entries(
     m: &Matrix3<f64>,
     mut visit: impl FnMut(usize, usize, f64),
 ) {
-    let t = rb.transpose() * m * cb;
+    // most nodes have the identity basis: Iᵀ m I = m (up to the sign of zero entries)
+    let id = Matrix3::identity();
+    let t = if *rb == id && *cb == id {
+        *m
+    } else {
+        rb.transpose() * m * cb
+    };
     for i in 0..3 {
         let fr = free[nr][ar + i];
         if fr == HELD {
@@ -527,7 +538,7 @@ impl BeamDynamics {
         let d = &self.d;
         let (free, basis) = (&self.model.free, &self.model.basis);
         let id = Matrix3::identity();
-        let mut jyd = Vec::new();
+        let mut jyd = Vec::with_capacity(self.assembly[1].len());
         for (node, b) in basis.iter().enumerate() {
             let h = h_matrix(&d.dc[node]);
             push_identity(&mut jyd, free, (node, 0), (0, 0), 1.0);
@@ -586,7 +597,7 @@ impl BeamDynamics {
         let (free, basis) = (&self.model.free, &self.model.basis);
         let id = Matrix3::identity();
         let damped = self.damping != Damping::default();
-        let mut jy = Vec::new();
+        let mut jy = Vec::with_capacity(self.assembly[0].len());
         for (node, b) in basis.iter().enumerate() {
             // translations: ∂/∂v = −I; rotations: ∂/∂Δc = ∂(H Δċ)/∂Δc, ∂/∂ω = −I
             push_identity(&mut jy, free, (node, 0), (0, n), -1.0);

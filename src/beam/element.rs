@@ -404,8 +404,8 @@ impl BeamElement {
             dl += ip.local[i] * di;
         }
         let frame = ip.frame_r * rotation_matrix(&l);
-        let e = frame.transpose() * dpos - Vector3::x();
-        let kappa = h_matrix(&l).transpose() * dl;
+        let e = frame.tr_mul(&dpos) - Vector3::x();
+        let kappa = h_matrix(&l).tr_mul(&dl);
         SectionState {
             frame,
             x: pos,
@@ -583,7 +583,7 @@ impl BeamElement {
             }
             let frame = ip.frame_r * rotation_matrix(&l);
             // ι v = Λ ι* Λᵀ v
-            let iota = |v: &Vector3<T>| frame * mul3(&self.iota_star, &(frame.transpose() * v));
+            let iota = |v: &Vector3<T>| frame * mul3(&self.iota_star, &frame.tr_mul(v));
             let (fi, mi) = if centred {
                 (a * m, iota(&al) + w.cross(&iota(&w)))
             } else {
