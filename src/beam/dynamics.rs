@@ -530,6 +530,39 @@ impl BeamDynamics {
         ElementMotion::gather(&self.model, &self.d, &self.model.geometry.elements[e].nodes)
     }
 
+    /// Visits the 3-row blocks of every element's node pairs, in the order of the Jacobians'
+    /// triplets: element, row node, column node, translation rows then rotation rows.
+    fn for_each_element_block(&self, mut visit: impl FnMut(&ElementBlock)) {
+        let n = self.n();
+        let basis = &self.model.basis;
+        for (element, (el, g)) in self
+            .model
+            .elements
+            .iter()
+            .zip(&self.model.geometry.elements)
+            .enumerate()
+        {
+            let centred = el.mass_centred();
+            for (kr, &nr) in g.nodes.iter().enumerate() {
+                for (kc, &nc) in g.nodes.iter().enumerate() {
+                    for (ro, rb) in [(0, Matrix3::identity()), (3, basis[nr])] {
+                        visit(&ElementBlock {
+                            element,
+                            centred,
+                            r: 6 * kr + ro,
+                            c: 6 * kc,
+                            row: (nr, ro, n),
+                            nc,
+                            rb,
+                            cb: basis[nc],
+                            translation: ro == 0,
+                        });
+                    }
+                }
+            }
+        }
+    }
+
     /// The triplets of `M = ∂g/∂ẏ` (2n system, free-dof numbering) at the last decoded point,
     /// with the elements' consistent mass matrices `element_mass` (eq. 37, spatial): the
     /// kinematics ∂/∂u̇ = I and ∂/∂Δċ = H(Δc), the elements' and the rigid bodies' mass.
@@ -545,33 +578,33 @@ impl BeamDynamics {
             let (row, col) = ((node, 3, 0), (node, 3, 0));
             push3(&mut jyd, free, row, col, (b, b), &h, Entries::All);
         }
-        for ((el, mass), g) in self
-            .model
-            .elements
-            .iter()
-            .zip(element_mass)
-            .zip(&self.model.geometry.elements)
-        {
-            let centred = el.mass_centred();
-            for (kr, &nr) in g.nodes.iter().enumerate() {
-                for (kc, &nc) in g.nodes.iter().enumerate() {
-                    let (br, bc) = (basis[nr], basis[nc]);
-                    for (ro, rb) in [(0, id), (3, br)] {
-                        let r = 6 * kr + ro;
-                        let row = (nr, ro, n);
-                        let translation = ro == 0;
-                        // columns v̇ (identity basis) and ω̇ (basis bc); m ∫ N_i N_j I is
-                        // constant, the η couplings vanish with η*
-                        let m_t = Entries::unless(translation || centred);
-                        let m_r = Entries::unless(translation && centred);
-                        let mass_t = block3(mass, r, 6 * kc);
-                        push3(&mut jyd, free, row, (nc, 0, n), (&rb, &id), &mass_t, m_t);
-                        let mass_r = block3(mass, r, 6 * kc + 3);
-                        push3(&mut jyd, free, row, (nc, 3, n), (&rb, &bc), &mass_r, m_r);
-                    }
-                }
-            }
-        }
+        self.for_each_element_block(|b| {
+            let mass = element_mass[b.element];
+            // columns v̇ (identity basis) and ω̇ (basis bc); m ∫ N_i N_j I is constant, the η
+            // couplings vanish with η*
+            let m_t = Entries::unless(b.translation || b.centred);
+            let m_r = Entries::unless(b.translation && b.centred);
+            let mass_t = block3(mass, b.r, b.c);
+            push3(
+                &mut jyd,
+                free,
+                b.row,
+                (b.nc, 0, n),
+                (&b.rb, &id),
+                &mass_t,
+                m_t,
+            );
+            let mass_r = block3(mass, b.r, b.c + 3);
+            push3(
+                &mut jyd,
+                free,
+                b.row,
+                (b.nc, 3, n),
+                (&b.rb, &b.cb),
+                &mass_r,
+                m_r,
+            );
+        });
         for b in &self.model.bodies {
             let nd = b.node;
             let bb = basis[nd];
@@ -607,41 +640,25 @@ impl BeamDynamics {
             // bᵀ (−I) b = −I exactly (the integrator's reduced solve relies on it)
             push_identity(&mut jy, free, (node, 3), (0, n), -1.0);
         }
-        for ((el, t), g) in self
-            .model
-            .elements
-            .iter()
-            .zip(tangents)
-            .zip(&self.model.geometry.elements)
-        {
-            let centred = el.mass_centred();
-            for (kr, &nr) in g.nodes.iter().enumerate() {
-                for (kc, &nc) in g.nodes.iter().enumerate() {
-                    let (br, bc) = (basis[nr], basis[nc]);
-                    let hc = h_matrix(&d.dc[nc]);
-                    for (ro, rb) in [(0, id), (3, br)] {
-                        let r = 6 * kr + ro;
-                        let (c_t, c_r) = (6 * kc, 6 * kc + 3);
-                        let row = (nr, ro, n);
-                        let translation = ro == 0;
-                        let all = Entries::All;
-                        // positions: ∂/∂u and ∂/∂θ · H(Δc)
-                        let k_u = block3(&t.position, r, c_t);
-                        push3(&mut jy, free, row, (nc, 0, 0), (&rb, &id), &k_u, all);
-                        let k_theta = block3(&t.position, r, c_r) * hc;
-                        push3(&mut jy, free, row, (nc, 3, 0), (&rb, &bc), &k_theta, all);
-                        // rates: ∂/∂v (damping only) and ∂/∂ω (gyroscopic: the translation
-                        // rows through η only)
-                        let d_v = block3(&t.velocity, r, c_t);
-                        let v_entries = Entries::unless(!damped);
-                        push3(&mut jy, free, row, (nc, 0, n), (&rb, &id), &d_v, v_entries);
-                        let d_w = block3(&t.velocity, r, c_r);
-                        let w_entries = Entries::unless(translation && centred && !damped);
-                        push3(&mut jy, free, row, (nc, 3, n), (&rb, &bc), &d_w, w_entries);
-                    }
-                }
-            }
-        }
+        let h: Vec<Matrix3<f64>> = d.dc.iter().map(h_matrix).collect();
+        self.for_each_element_block(|b| {
+            let t = &tangents[b.element];
+            let (row, nc, rb, cb) = (b.row, b.nc, &b.rb, &b.cb);
+            let all = Entries::All;
+            // positions: ∂/∂u and ∂/∂θ · H(Δc)
+            let k_u = block3(&t.position, b.r, b.c);
+            push3(&mut jy, free, row, (nc, 0, 0), (rb, &id), &k_u, all);
+            let k_theta = block3(&t.position, b.r, b.c + 3) * h[nc];
+            push3(&mut jy, free, row, (nc, 3, 0), (rb, cb), &k_theta, all);
+            // rates: ∂/∂v (damping only) and ∂/∂ω (gyroscopic: the translation rows through η
+            // only)
+            let d_v = block3(&t.velocity, b.r, b.c);
+            let v_entries = Entries::unless(!damped);
+            push3(&mut jy, free, row, (nc, 0, n), (rb, &id), &d_v, v_entries);
+            let d_w = block3(&t.velocity, b.r, b.c + 3);
+            let w_entries = Entries::unless(b.translation && b.centred && !damped);
+            push3(&mut jy, free, row, (nc, 3, n), (rb, cb), &d_w, w_entries);
+        });
         let alpha_m = self.damping.mass;
         for b in &self.model.bodies {
             let nd = b.node;
@@ -699,6 +716,27 @@ impl BeamDynamics {
         }
         jy
     }
+}
+
+/// Rows `ro..ro + 3` of node `nr` against node `nc`'s columns in one element's matrices
+/// ([`BeamDynamics::for_each_element_block`]).
+struct ElementBlock {
+    /// The element.
+    element: usize,
+    /// Its section's mass centre lies on the reference line (η* = 0).
+    centred: bool,
+    /// First row (`6 kr + ro`) and first column (`6 kc`) in the element's 6n × 6n matrices.
+    r: usize,
+    c: usize,
+    /// `(nr, ro, n)`: the row block in the 2n system (the dynamics rows, offset n).
+    row: (usize, usize, usize),
+    /// The column node.
+    nc: usize,
+    /// Dof bases of the rows (identity for the translations) and of the column node.
+    rb: Matrix3<f64>,
+    cb: Matrix3<f64>,
+    /// Translation rows (`ro = 0`).
+    translation: bool,
 }
 
 /// The 3 × 3 block of `m` at rows `r..r + 3`, columns `c..c + 3`.
