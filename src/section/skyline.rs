@@ -8,13 +8,18 @@
 //! (non-decreasing in j): fill stays inside that envelope. Column by column, right-looking,
 //!   L_jj = √A_jj,  L_ij = A_ij / L_jj,  A_ik −= L_ij L_kj  (j < k ≤ i ≤ l_j),
 //! the update of column k a contiguous multiply-add of column j's rows k..=l_j, with no
-//! dependence between columns k. A mesh ordered along its longer side has a narrow
+//! dependence between columns k. The columns are taken four at a time (a panel), so that
+//! each later column is loaded and stored once for four updates (see
+//! [`SkylineCholesky::factor`]). A mesh ordered along its longer side has a narrow
 //! envelope; there this costs Σ (l_j − j)²/2 multiply-adds with no symbolic analysis and no
 //! per-block overhead, less than a supernodal factorization of a few thousand unknowns
 //! needs.
 
 /// Right-hand sides are solved four at a time (the warping solves have four columns).
 pub type Rhs = [f64; 4];
+
+/// Columns per panel of the blocked factorization.
+const PANEL: usize = 4;
 
 /// The factor L of an envelope matrix, column by column.
 pub struct SkylineCholesky {
@@ -71,53 +76,80 @@ impl SkylineCholesky {
         self.values[self.start[j] + i - j] += v;
     }
 
-    /// Overwrites A with its factor L, two columns at a time: columns j and j + 1 are
-    /// finished, then each later column k takes both updates in one pass,
-    /// A_ik −= L_ij L_kj + L_i(j+1) L_k(j+1), loading and storing it once for two
-    /// multiply-adds.
+    /// Overwrites A with its factor L, by panels of [`PANEL`] columns (right-looking,
+    /// blocked): the panel's columns are finished among themselves, copied into a dense,
+    /// zero-padded buffer of the rows below the panel, and every later column k that they
+    /// reach takes their four updates in one pass,
+    /// A_ik −= (L_ij L_kj + L_i(j+1) L_k(j+1)) + (L_i(j+2) L_k(j+2) + L_i(j+3) L_k(j+3)),
+    /// loading and storing A_ik once for four multiply-adds (the padding stands for the
+    /// entries outside a column's envelope, which are zero). AVX2 where the processor has
+    /// it (the same operations in the same order: the same factor bit for bit).
     pub fn factor(&mut self) -> Result<(), NotPositiveDefinite> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            #[allow(unsafe_code)]
+            return unsafe { self.factor_avx2() };
+        }
+        self.factor_panels()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn factor_avx2(&mut self) -> Result<(), NotPositiveDefinite> {
+        self.factor_panels()
+    }
+
+    #[inline(always)]
+    fn factor_panels(&mut self) -> Result<(), NotPositiveDefinite> {
         let n = self.last.len();
+        let mut panel: Vec<f64> = Vec::new();
         let mut j = 0;
         while j < n {
-            let pair = j + 1 < n;
-            let end = if pair { j + 2 } else { j + 1 };
-            let (done, rest) = self.values.split_at_mut(self.start[end]);
-            let (col_j, col_j1) =
-                done[self.start[j]..].split_at_mut(self.start[j + 1] - self.start[j]);
-            finish_column(col_j, j)?;
-            if pair {
-                // column j + 1 less L_(j+1)j times column j's rows j+1..=last[j]
-                if let Some(&f) = col_j.get(1) {
-                    for (a, &l) in col_j1.iter_mut().zip(&col_j[1..]) {
+            let end = (j + PANEL).min(n);
+            // the panel's columns among themselves: finish c, then update the later ones
+            for c in j..end {
+                let (done, rest) = self.values.split_at_mut(self.start[c + 1]);
+                let col_c = &mut done[self.start[c]..];
+                finish_column(col_c, c)?;
+                for c2 in c + 1..end.min(self.last[c] + 1) {
+                    let f = col_c[c2 - c];
+                    let col_c2 = &mut rest[self.start[c2] - self.start[c + 1]..];
+                    for (a, &l) in col_c2.iter_mut().zip(&col_c[c2 - c..]) {
                         *a -= f * l;
                     }
                 }
-                finish_column(col_j1, j + 1)?;
             }
-            let base = self.start[end];
-            let last_pair = self.last[end - 1];
-            for k in end..=last_pair {
-                let col_k = &mut rest[self.start[k] - base..][..last_pair + 1 - k];
-                if pair {
-                    // rows k..=last[j] take both updates, rows up to last[j + 1] the second
-                    let near = col_k.len().min((self.last[j] + 1).saturating_sub(k));
-                    let g = col_j1[k - j - 1];
-                    let (both, second) = col_k.split_at_mut(near);
-                    let lj1 = &col_j1[k - j - 1..];
-                    if near > 0 {
-                        let f = col_j[k - j];
-                        for ((a, &x), &y) in both.iter_mut().zip(&col_j[k - j..]).zip(lj1) {
-                            *a -= f * x + g * y;
-                        }
-                    }
-                    for (a, &y) in second.iter_mut().zip(&lj1[near..]) {
-                        *a -= g * y;
-                    }
-                } else {
-                    let f = col_j[k - j];
-                    for (a, &x) in col_k.iter_mut().zip(&col_j[k - j..]) {
-                        *a -= f * x;
-                    }
+            let top = self.last[end - 1];
+            if top < end {
+                j = end;
+                continue;
+            }
+            // rows end..=top of the panel's columns, zero-padded, column by column
+            let height = top + 1 - end;
+            panel.clear();
+            panel.resize(PANEL * height, 0.0);
+            for (c, dense) in (j..end).zip(panel.chunks_exact_mut(height)) {
+                if self.last[c] >= end {
+                    let col = &self.values[self.start[c] + end - c..self.start[c + 1]];
+                    dense[..col.len()].copy_from_slice(col);
+                }
+            }
+            let (p0, rest) = panel.split_at(height);
+            let (p1, rest) = rest.split_at(height);
+            let (p2, p3) = rest.split_at(height);
+            for k in end..=top {
+                let off = k - end;
+                let (f0, f1, f2, f3) = (p0[off], p1[off], p2[off], p3[off]);
+                let len = height - off;
+                let col_k = &mut self.values[self.start[k]..self.start[k] + len];
+                let cols = p0[off..]
+                    .iter()
+                    .zip(&p1[off..])
+                    .zip(&p2[off..])
+                    .zip(&p3[off..]);
+                for (a, (((&x0, &x1), &x2), &x3)) in col_k.iter_mut().zip(cols) {
+                    *a -= (f0 * x0 + f1 * x1) + (f2 * x2 + f3 * x3);
                 }
             }
             j = end;
@@ -125,8 +157,29 @@ impl SkylineCholesky {
         Ok(())
     }
 
-    /// Solves L Lᵀ X = B in place, four right-hand sides at a time (`x[i]` is row i).
+    /// Solves L Lᵀ X = B in place, four right-hand sides at a time (`x[i]` is row i). AVX2
+    /// where the processor has it (the same operations: the same result bit for bit).
     pub fn solve_in_place(&self, x: &mut [Rhs]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            #[allow(unsafe_code)]
+            unsafe {
+                self.solve_avx2(x)
+            };
+            return;
+        }
+        self.solve_sweeps(x);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn solve_avx2(&self, x: &mut [Rhs]) {
+        self.solve_sweeps(x);
+    }
+
+    #[inline(always)]
+    fn solve_sweeps(&self, x: &mut [Rhs]) {
         let n = self.last.len();
         debug_assert_eq!(x.len(), n);
         // L y = b, by columns: y_j /= L_jj, then y_i −= L_ij y_j below

@@ -144,22 +144,46 @@ impl EnergyAssembly {
                 next += 1;
             }
         }
-        // upper node adjacency (including the node itself), sorted
-        let mut adjacency: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+        // upper node adjacency (including the node itself), sorted: every element's pairs
+        // (a, m ≥ a) counted, placed, then each node's list sorted and deduplicated in place
+        let mut count = vec![0; nodes.len() + 1];
         for el in elements {
             for &a in *el {
-                adjacency[a].extend(el.iter().filter(|&&m| m >= a));
+                count[a + 1] += el.iter().filter(|&&m| m >= a).count();
+            }
+        }
+        for a in 0..nodes.len() {
+            count[a + 1] += count[a];
+        }
+        let mut fill = count.clone();
+        let mut pairs = vec![0; count[nodes.len()]];
+        for el in elements {
+            for &a in *el {
+                for &m in el.iter().filter(|&&m| m >= a) {
+                    pairs[fill[a]] = m;
+                    fill[a] += 1;
+                }
             }
         }
         let mut nbr_ptr = Vec::with_capacity(nodes.len() + 1);
-        let mut nbr = Vec::new();
         nbr_ptr.push(0);
-        for list in &mut adjacency {
-            list.sort_unstable();
-            list.dedup();
-            nbr.extend_from_slice(list);
-            nbr_ptr.push(nbr.len());
+        let mut kept = 0;
+        for a in 0..nodes.len() {
+            pairs[count[a]..count[a + 1]].sort_unstable();
+            let mut prev = usize::MAX;
+            for i in count[a]..count[a + 1] {
+                // kept ≤ i: the write lands on entries already read
+                let m = pairs[i];
+                if m != prev {
+                    pairs[kept] = m;
+                    kept += 1;
+                    prev = m;
+                }
+            }
+            nbr_ptr.push(kept);
         }
+        pairs.truncate(kept);
+        let nbr = pairs;
         let mut assembly = EnergyAssembly {
             free,
             n_free: next,
