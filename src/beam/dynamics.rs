@@ -334,17 +334,33 @@ impl BeamDynamics {
             }
             out
         };
+        let id = Matrix3::identity();
         for node in 0..x0.len() {
             let b = model.basis[node];
-            let dc = b * get(y, node, 3, 0);
-            x.push(x0[node] + get(y, node, 0, 0));
-            c.push(compose(&dc, &chart[node]));
-            d.dc[node] = dc;
-            d.dc_dot[node] = b * get(ydot, node, 3, 0);
-            d.v[node] = get(y, node, 0, n);
-            d.omega[node] = b * get(y, node, 3, n);
-            d.acc[node] = get(ydot, node, 0, n) - gravity;
-            d.alpha[node] = b * get(ydot, node, 3, n);
+            // most nodes: six free dofs numbered in a row, in the identity basis (b v = v)
+            let f = free[node];
+            let (u, du, w, dw) = if b == id && (1..6).all(|a| f[a] == f[0] + a) {
+                let six = |v: &[f64], base: usize| -> [Vector3<f64>; 2] {
+                    let s = &v[base + f[0]..base + f[0] + 6];
+                    [
+                        Vector3::new(s[0], s[1], s[2]),
+                        Vector3::new(s[3], s[4], s[5]),
+                    ]
+                };
+                (six(y, 0), six(ydot, 0), six(y, n), six(ydot, n))
+            } else {
+                let six =
+                    |v: &[f64], base: usize| [get(v, node, 0, base), b * get(v, node, 3, base)];
+                (six(y, 0), six(ydot, 0), six(y, n), six(ydot, n))
+            };
+            x.push(x0[node] + u[0]);
+            c.push(compose(&u[1], &chart[node]));
+            d.dc[node] = u[1];
+            d.dc_dot[node] = du[1];
+            d.v[node] = w[0];
+            d.omega[node] = w[1];
+            d.acc[node] = dw[0] - gravity;
+            d.alpha[node] = dw[1];
         }
         model.set_time_and_state(t, super::assembly::BeamState { x, c });
         for dr in &model.drives {

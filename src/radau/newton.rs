@@ -408,8 +408,9 @@ pub(super) fn sp_mul(a: &SparseColMat<usize, f64>, x: &[f64], out: &mut [f64]) {
     let sym = a.symbolic();
     let (rows, vals) = (sym.row_idx(), a.val());
     for (j, &xj) in x.iter().enumerate() {
-        for p in sym.col_range(j) {
-            out[rows[p]] += vals[p] * xj;
+        let range = sym.col_range(j);
+        for (&r, &v) in rows[range.clone()].iter().zip(&vals[range]) {
+            out[r] += v * xj;
         }
     }
 }
