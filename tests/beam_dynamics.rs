@@ -484,3 +484,45 @@ fn the_jacobians_of_every_state_share_one_pattern() {
     assert!(c.jacobians >= 10, "{c:?}");
     assert_eq!(c.symbolic, 1, "{c:?}");
 }
+
+#[test]
+fn a_bar_held_axially_at_one_node_rings_to_twice_its_static_stretch() {
+    // A root node with only u1 held keeps its other five dofs (numbered in a row after the
+    // held one): the residual's decode must read them by component. A suddenly applied
+    // axial tip force F on a bar held axially at the other end stretches it by up to twice
+    // δ = F L/EA (undamped, the quarter-period wave 4L/c; c = √(E/ρ)), the transverse dofs
+    // staying at rest by symmetry. Cubic elements, radau2 at dt = T/77: the first peak of the
+    // mode sum within 4 % of 2δ (measured 2.1 % below).
+    let (l, h, e, rho) = (1.0, 0.01, 2.1e11, 7850.0);
+    let ea = e * h * h;
+    let f = 1e-5 * ea;
+    let text = steel_cantilever(l, h, 4)
+        .replace("fix = \"clamp\"", "fix = [\"u1\"]")
+        .replace(
+            "[solver]\ndt = 1.0e-4",
+            &format!(
+                "[[load]]\nname = \"pull\"\nat = \"tip\"\nforce = [{f}, 0.0, 0.0]\n\
+                 [solver]\nintegrator = \"radau2\"\ndt = 1.0e-5"
+            ),
+        );
+    let m = model::parse(&text, "bar.toml", Path::new(".")).expect("model");
+    let mut sim = Simulation::from_model(&m).expect("simulation");
+    let names = sim.output_names();
+    let col = |n: &str| names.iter().position(|x| x == n).expect("output");
+    let (u1, u2, u3) = (col("tip.u[1]"), col("tip.u[2]"), col("tip.u[3]"));
+    let period = 4.0 * l / (e / rho).sqrt();
+    let (mut peak, mut transverse) = (0.0f64, 0.0f64);
+    while sim.time() < 0.75 * period {
+        sim.advance(1e-5).expect("step");
+        let out = sim.outputs();
+        peak = peak.max(out[u1]);
+        transverse = transverse.max(out[u2].abs()).max(out[u3].abs());
+    }
+    let delta = f * l / ea;
+    assert!(
+        (peak / (2.0 * delta) - 1.0).abs() < 0.04,
+        "peak {peak} vs 2δ = {}",
+        2.0 * delta
+    );
+    assert!(transverse < 1e-12 * delta, "transverse {transverse}");
+}

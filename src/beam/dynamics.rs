@@ -337,9 +337,11 @@ impl BeamDynamics {
         let id = Matrix3::identity();
         for node in 0..x0.len() {
             let b = model.basis[node];
-            // most nodes: six free dofs numbered in a row, in the identity basis (b v = v)
+            // most nodes: six free dofs numbered in a row, in the identity basis (b v = v);
+            // HELD is usize::MAX, so a held first dof is ruled out before the sums
             let f = free[node];
-            let (u, du, w, dw) = if b == id && (1..6).all(|a| f[a] == f[0] + a) {
+            let in_a_row = f[0] != HELD && (1..6).all(|a| f[a] == f[0] + a);
+            let (u, du, w, dw) = if b == id && in_a_row {
                 let six = |v: &[f64], base: usize| -> [Vector3<f64>; 2] {
                     let s = &v[base + f[0]..base + f[0] + 6];
                     [

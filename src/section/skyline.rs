@@ -76,7 +76,7 @@ impl SkylineCholesky {
         self.values[self.start[j] + i - j] += v;
     }
 
-    /// Overwrites A with its factor L, by panels of [`PANEL`] columns (right-looking,
+    /// Overwrites A with its factor L, by panels of four columns (right-looking,
     /// blocked): the panel's columns are finished among themselves, copied into a dense,
     /// zero-padded buffer of the rows below the panel, and every later column k that they
     /// reach takes their four updates in one pass,
@@ -301,6 +301,119 @@ mod tests {
                 "{got} vs {want}"
             );
         }
+    }
+
+    /// A symmetric, diagonally dominant matrix filling the envelope of `last_entry`, as dense
+    /// rows, and its envelope factor storage (unfactored).
+    fn filled(last_entry: Vec<usize>) -> (Vec<Vec<f64>>, SkylineCholesky) {
+        let last = SkylineCholesky::envelope(last_entry);
+        let n = last.len();
+        // a_ij = a_ji = 1/(1 + i + 3j) for j < i ≤ l_j, the diagonal dominating its row
+        let mut a: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let (hi, lo) = (i.max(j), i.min(j));
+                        if hi != lo && hi <= last[lo] {
+                            1.0 / (1.0 + (hi + 3 * lo) as f64)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        for (i, row) in a.iter_mut().enumerate() {
+            row[i] = 1.0 + row.iter().sum::<f64>();
+        }
+        let mut l = SkylineCholesky::zeros(last.clone());
+        for (j, &lj) in last.iter().enumerate() {
+            for (i, row) in a.iter().enumerate().take(lj + 1).skip(j) {
+                l.add(i, j, row[j]);
+            }
+        }
+        (a, l)
+    }
+
+    #[test]
+    fn panels_factor_every_envelope_shape_and_size() {
+        // sizes around the panel width (4), envelopes from diagonal to dense, a block split
+        // in the middle (a panel that reaches no later column) and a wide band (the panel's
+        // rows reach several panels ahead): L Lᵀ = A and the solve to round-off
+        for n in [1, 2, 3, 4, 5, 7, 8, 9, 13, 16, 17] {
+            let shapes: [(&str, Vec<usize>); 5] = [
+                ("diagonal", (0..n).collect()),
+                ("tridiagonal", (0..n).map(|j| (j + 1).min(n - 1)).collect()),
+                ("dense", vec![n - 1; n]),
+                (
+                    "split",
+                    (0..n)
+                        .map(|j| if j < 8 { 7.min(n - 1) } else { n - 1 })
+                        .collect(),
+                ),
+                ("band 6", (0..n).map(|j| (j + 6).min(n - 1)).collect()),
+            ];
+            for (name, shape) in shapes {
+                let (a, mut l) = filled(shape);
+                l.factor().expect("positive definite");
+                let scale = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+                let entry = |i: usize, j: usize| {
+                    let col = l.column(j);
+                    if i >= j && i - j < col.len() {
+                        col[i - j]
+                    } else {
+                        0.0
+                    }
+                };
+                for (i, row) in a.iter().enumerate() {
+                    for (k, &aik) in row.iter().enumerate().take(i + 1) {
+                        let llt: f64 = (0..=k).map(|j| entry(i, j) * entry(k, j)).sum();
+                        assert!(
+                            (llt - aik).abs() < 1e-13 * scale,
+                            "n = {n}, {name}: (L Lᵀ)[{i}][{k}] = {llt} vs {aik}"
+                        );
+                    }
+                }
+                let x: Vec<Rhs> = (0..n)
+                    .map(|i| std::array::from_fn(|c| 1.0 + i as f64 - 0.25 * c as f64))
+                    .collect();
+                let mut b: Vec<Rhs> = (0..n)
+                    .map(|i| std::array::from_fn(|c| (0..n).map(|j| a[i][j] * x[j][c]).sum()))
+                    .collect();
+                l.solve_in_place(&mut b);
+                for (got, want) in b.iter().flatten().zip(x.iter().flatten()) {
+                    assert!(
+                        (got - want).abs() < 1e-12 * want.abs().max(1.0),
+                        "n = {n}, {name}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn the_avx2_paths_give_the_portable_results_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let shape: Vec<usize> = (0..37).map(|j| (j + 9).min(36)).collect();
+        let ((_, mut portable), (_, mut avx2)) = (filled(shape.clone()), filled(shape));
+        portable.factor_panels().expect("positive definite");
+        // SAFETY: the processor supports AVX2 (checked above).
+        unsafe { avx2.factor_avx2() }.expect("positive definite");
+        let bits = |l: &SkylineCholesky| l.values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&portable), bits(&avx2));
+        let rhs: Vec<Rhs> = (0..37)
+            .map(|i| std::array::from_fn(|c| (i * 4 + c) as f64))
+            .collect();
+        let (mut x1, mut x2) = (rhs.clone(), rhs);
+        portable.solve_sweeps(&mut x1);
+        // SAFETY: as above.
+        unsafe { portable.solve_avx2(&mut x2) };
+        let flat = |x: &[Rhs]| x.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(flat(&x1), flat(&x2));
     }
 
     #[test]
