@@ -522,7 +522,7 @@ impl Reduced {
         m: &SparseColMat<usize, f64>,
     ) -> Result<Option<Self>, LinearError> {
         let n = j.nrows();
-        if n % 2 != 0 || n == 0 {
+        if !n.is_multiple_of(2) || n == 0 {
             return Ok(None);
         }
         let h = n / 2;

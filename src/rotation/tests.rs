@@ -42,7 +42,7 @@ impl Rng {
 
     /// Angle in (−π, π], with the end point π itself now and then.
     fn angle(&mut self) -> f64 {
-        if self.next_u64() % 8 == 0 {
+        if self.next_u64().is_multiple_of(8) {
             PI
         } else {
             PI - TAU * self.uniform()

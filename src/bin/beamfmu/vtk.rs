@@ -74,7 +74,7 @@ impl VtkOutput {
         t: f64,
         state: &beamfmu::beam::assembly::BeamState,
     ) -> Result<(), String> {
-        if k % self.every == 0 {
+        if k.is_multiple_of(self.every) {
             self.beam.set_state(state.clone());
             self.series
                 .write(t, &self.beam)

@@ -219,7 +219,7 @@ impl ImplicitSystem for ChangingPattern {
     ) -> Result<(), SystemError> {
         self.inner.jacobians(t, y, yd, jy, jyd)?;
         self.calls += 1;
-        if self.calls % 2 == 0 {
+        if self.calls.is_multiple_of(2) {
             let (k, m) = (self.inner.k, self.inner.m);
             let sym = |rows: Vec<usize>, ptr: Vec<usize>| {
                 SymbolicSparseColMat::new_checked(2, 2, ptr, None, rows)

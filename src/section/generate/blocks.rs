@@ -38,7 +38,7 @@ pub(super) fn mapped_block(
     let mut index = vec![usize::MAX; lx * ly];
     let mut nodes = Vec::new();
     let coord = |b: &[f64], i: usize| {
-        if i % step == 0 {
+        if i.is_multiple_of(step) {
             b[i / step]
         } else {
             0.5 * (b[i / step] + b[i / step + 1])
