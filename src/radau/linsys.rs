@@ -422,84 +422,364 @@ impl<T: Entry> BlockValues<T> {
     }
 }
 
-/// The nonzero entries of one block's values (`A` or `C` of a factorisation) by column: what
-/// the products of the solves visit. The block's pattern is that of every state of the model,
-/// so in a given state some of its entries are zero (a beam at rest has no gyroscopic terms);
-/// skipping them changes no result (`x + 0·y = x`), the others keep their order.
-#[derive(Default)]
-struct Nonzeros<V> {
-    ptr: Vec<usize>,
-    rows: Vec<usize>,
-    vals: Vec<V>,
+/// Empty rows inside a column beyond which a run of [`Runs`] is split in two.
+const RUN_GAP: usize = 8;
+
+/// Runs are padded with zeros to a multiple of this length (the AVX2 width).
+const RUN_WIDTH: usize = 4;
+
+/// A block is laid out in runs if they hold at most this many slots per entry of its
+/// pattern (in eighths); a sparser block keeps the pattern's entries, one slot each.
+const RUN_SLOTS_PER_ENTRY_8: usize = 12;
+
+/// The layout of one block's pattern (`A` or `C` of the reduced form) for the products of
+/// the solves. A column's entries are grouped where no more than [`RUN_GAP`] empty rows lie
+/// between them, and each group is a run: a slot for every row from its first to its last
+/// (the empty ones holding zero), padded to a multiple of [`RUN_WIDTH`] rows. A beam's
+/// column is one or two runs (the nodes of its elements are numbered in a row), so a product
+/// is a contiguous multiply-add per run, which vectorises, instead of an indexed update per
+/// entry. A block whose runs would hold too many zeros ([`RUN_SLOTS_PER_ENTRY_8`]) keeps its
+/// pattern's entries instead: the block diagonal `A`, and `C` of a section with its mass
+/// centre on the reference line, whose translational columns couple every sixth row only
+/// (there the padded runs cost more instructions than the indexed updates, measured on P2
+/// with 5 and 1000 elements).
+///
+/// Multiplying a stored zero changes no result (`x + 0·y = x`), and each row still receives
+/// the columns' terms in increasing column order (a column gives a row one term), as a
+/// product over the pattern would: the results are those of the sparse product bit for bit,
+/// by the vectorised and the portable products alike.
+struct Runs {
+    /// `(column, first row, start in the values, length)` of each run, columns ascending;
+    /// empty if the block keeps its pattern.
+    runs: Vec<(usize, usize, usize, usize)>,
+    /// The pattern `(ptr, rows)` of a block that keeps it (its values in pattern order);
+    /// empty otherwise.
+    pattern: Csc,
+    /// The slot of each entry of the pattern.
+    slots: Vec<usize>,
+    /// Number of slots.
+    len: usize,
 }
 
-impl<V: Copy> Nonzeros<V> {
-    /// The entries of `values` on the pattern `(ptr, rows)`, mapped by `f` to (stored value,
-    /// whether zero); the zero ones are left out.
-    fn set<T: Copy>(&mut self, (ptr, rows): &Csc, values: &[T], f: impl Fn(T) -> (V, bool)) {
-        self.ptr.clear();
-        self.rows.clear();
-        self.vals.clear();
-        self.ptr.push(0);
-        for col in ptr.windows(2) {
-            for (&row, &value) in rows[col[0]..col[1]].iter().zip(&values[col[0]..col[1]]) {
-                let (v, zero) = f(value);
-                if !zero {
-                    self.rows.push(row);
-                    self.vals.push(v);
-                }
+impl Runs {
+    /// The layout of the pattern `(ptr, rows)` (rows ascending in each column) of a block
+    /// with `nrows` rows.
+    fn new((ptr, rows): &Csc, nrows: usize) -> Self {
+        let columns = || ptr.windows(2).map(|r| &rows[r[0]..r[1]]);
+        let groups = |col| run_groups(col, nrows);
+        let run_slots: usize = columns()
+            .flat_map(groups)
+            .map(|(entries, run)| run.map_or(entries.len(), |(_, padded)| padded))
+            .sum();
+        if 8 * run_slots > RUN_SLOTS_PER_ENTRY_8 * rows.len() {
+            return Self {
+                runs: Vec::new(),
+                pattern: (ptr.clone(), rows.clone()),
+                slots: (0..rows.len()).collect(),
+                len: rows.len(),
+            };
+        }
+        let (mut runs, mut slots, mut len) = (Vec::new(), Vec::with_capacity(rows.len()), 0);
+        for (c, col) in columns().enumerate() {
+            for (entries, run) in groups(col) {
+                // a group the block is too short to pad stays unpadded
+                let (lo, n) = run.unwrap_or((
+                    col[entries.start],
+                    col[entries.end - 1] + 1 - col[entries.start],
+                ));
+                runs.push((c, lo, len, n));
+                slots.extend(col[entries].iter().map(|&r| len + r - lo));
+                len += n;
             }
-            self.ptr.push(self.rows.len());
+        }
+        Self {
+            runs,
+            pattern: Default::default(),
+            slots,
+            len,
         }
     }
 
-    /// `(column, rows, values)` of each column.
-    fn columns(&self) -> impl Iterator<Item = (usize, &[usize], &[V])> {
-        self.ptr
-            .windows(2)
-            .enumerate()
-            .map(|(j, p)| (j, &self.rows[p[0]..p[1]], &self.vals[p[0]..p[1]]))
+    /// `y += B x` for a real block `B` of values `b` in this layout.
+    fn mul_add(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            #[allow(unsafe_code)]
+            unsafe {
+                self.mul_add_avx2(b, x, y)
+            };
+            return;
+        }
+        self.mul_add_portable(b, x, y);
+    }
+
+    fn mul_add_portable(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+        for &(col, row, start, len) in &self.runs {
+            axpy(&mut y[row..row + len], &b[start..start + len], x[col]);
+        }
+        self.mul_add_pattern(b, x, y);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn mul_add_avx2(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+        for &(col, row, start, len) in &self.runs {
+            axpy_avx2(&mut y[row..row + len], &b[start..start + len], x[col]);
+        }
+        self.mul_add_pattern(b, x, y);
+    }
+
+    /// The product over the kept pattern.
+    #[inline(always)]
+    fn mul_add_pattern(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+        let (ptr, rows) = &self.pattern;
+        for (col, r) in ptr.windows(2).enumerate() {
+            let xj = x[col];
+            for (&row, &v) in rows[r[0]..r[1]].iter().zip(&b[r[0]..r[1]]) {
+                y[row] += v * xj;
+            }
+        }
+    }
+
+    /// `y += B x` for a complex block `B` of values `b` (real and imaginary parts) in this
+    /// layout, the parts apart: `(yr, yi) += (Br + i Bi)(xr + i xi)` with the arithmetic of
+    /// `c64`.
+    fn mul_add_complex(&self, b: &RunValues, x: (&[f64], &[f64]), y: (&mut [f64], &mut [f64])) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            #[allow(unsafe_code)]
+            unsafe {
+                self.mul_add_complex_avx2(b, x, y)
+            };
+            return;
+        }
+        self.mul_add_complex_portable(b, x, y);
+    }
+
+    fn mul_add_complex_portable(
+        &self,
+        b: &RunValues,
+        x: (&[f64], &[f64]),
+        y: (&mut [f64], &mut [f64]),
+    ) {
+        let ((xr, xi), (yr, yi)) = (x, y);
+        for &(col, row, start, len) in &self.runs {
+            let (rows, vals) = (row..row + len, start..start + len);
+            caxpy(
+                (&mut yr[rows.clone()], &mut yi[rows]),
+                (&b.re[vals.clone()], &b.im[vals]),
+                (xr[col], xi[col]),
+            );
+        }
+        self.mul_add_complex_pattern(b, (xr, xi), (yr, yi));
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn mul_add_complex_avx2(
+        &self,
+        b: &RunValues,
+        x: (&[f64], &[f64]),
+        y: (&mut [f64], &mut [f64]),
+    ) {
+        let ((xr, xi), (yr, yi)) = (x, y);
+        for &(col, row, start, len) in &self.runs {
+            let (rows, vals) = (row..row + len, start..start + len);
+            caxpy_avx2(
+                (&mut yr[rows.clone()], &mut yi[rows]),
+                (&b.re[vals.clone()], &b.im[vals]),
+                (xr[col], xi[col]),
+            );
+        }
+        self.mul_add_complex_pattern(b, (xr, xi), (yr, yi));
+    }
+
+    /// The complex product over the kept pattern.
+    #[inline(always)]
+    fn mul_add_complex_pattern(
+        &self,
+        b: &RunValues,
+        (xr, xi): (&[f64], &[f64]),
+        (yr, yi): (&mut [f64], &mut [f64]),
+    ) {
+        let (ptr, rows) = &self.pattern;
+        for (col, r) in ptr.windows(2).enumerate() {
+            let (ar, ai) = (xr[col], xi[col]);
+            let vals = b.re[r[0]..r[1]].iter().zip(&b.im[r[0]..r[1]]);
+            for (&row, (&vr, &vi)) in rows[r[0]..r[1]].iter().zip(vals) {
+                yr[row] += vr * ar - vi * ai;
+                yi[row] += vr * ai + vi * ar;
+            }
+        }
     }
 }
 
-/// The nonzero entries of `A` and `C` of one factorisation of the reduced form, for its
-/// solves: real values, or the real and imaginary parts of complex ones side by side, so the
-/// products `C r₁`, `A x` run on the parts of the right-hand side as they come, with the
-/// arithmetic of `c64` (`(a + ib)(x + iy) = (ax − by) + i(ay + bx)`) and its results bit for
-/// bit.
+/// The groups of a column's entries (rows ascending) in a block of `nrows` rows: entries
+/// `g..e` with no more than [`RUN_GAP`] empty rows between two, and the first row and length
+/// of the group's run padded to [`RUN_WIDTH`] rows (past its end, or before its start where
+/// the block ends; none if the block is too short).
+fn run_groups(
+    col: &[usize],
+    nrows: usize,
+) -> impl Iterator<Item = (std::ops::Range<usize>, Option<(usize, usize)>)> + '_ {
+    let mut g = 0;
+    std::iter::from_fn(move || {
+        (g < col.len()).then(|| {
+            let mut e = g + 1;
+            while e < col.len() && col[e] <= col[e - 1] + RUN_GAP + 1 {
+                e += 1;
+            }
+            let (first, end) = (col[g], col[e - 1] + 1);
+            let padded = (end - first).next_multiple_of(RUN_WIDTH);
+            let lo = if first + padded <= nrows {
+                Some(first)
+            } else {
+                end.checked_sub(padded)
+            };
+            let group = (g..e, lo.map(|lo| (lo, padded)));
+            g = e;
+            group
+        })
+    })
+}
+
+/// One block's values in its [`Runs`] layout: real, or the real and imaginary parts of
+/// complex ones apart.
 #[derive(Default)]
-struct Products<V> {
-    a: Nonzeros<V>,
-    c: Nonzeros<V>,
+struct RunValues {
+    re: Vec<f64>,
+    /// Imaginary parts (complex blocks; empty for real ones).
+    im: Vec<f64>,
 }
 
-impl Products<f64> {
-    fn set(&mut self, (a_pat, c_pat): (&Csc, &Csc), blocks: &BlockValues<f64>) {
-        let f = |v: f64| (v, v == 0.0);
-        self.a.set(a_pat, &blocks.a, f);
-        self.c.set(c_pat, &blocks.c, f);
+impl RunValues {
+    /// The real `values` of the pattern of `layout`.
+    ///
+    /// The slots of the layout outside the pattern are zeroed when first sized and never
+    /// written (a `RunValues` serves one layout).
+    fn set_real(&mut self, layout: &Runs, values: &[f64]) {
+        if self.re.len() != layout.len {
+            self.re = vec![0.0; layout.len];
+        }
+        for (&slot, &v) in layout.slots.iter().zip(values) {
+            self.re[slot] = v;
+        }
+    }
+
+    /// The complex `values` of the pattern of `layout` (see [`set_real`](Self::set_real)).
+    fn set_complex(&mut self, layout: &Runs, values: &[c64]) {
+        if self.re.len() != layout.len || self.im.len() != layout.len {
+            (self.re, self.im) = (vec![0.0; layout.len], vec![0.0; layout.len]);
+        }
+        for (&slot, v) in layout.slots.iter().zip(values) {
+            (self.re[slot], self.im[slot]) = (v.re, v.im);
+        }
     }
 }
 
-impl Products<(f64, f64)> {
-    fn set(&mut self, (a_pat, c_pat): (&Csc, &Csc), blocks: &BlockValues<c64>) {
-        let f = |v: c64| ((v.re, v.im), v.re == 0.0 && v.im == 0.0);
-        self.a.set(a_pat, &blocks.a, f);
-        self.c.set(c_pat, &blocks.c, f);
+/// `y += b x`.
+#[inline(always)]
+fn axpy(y: &mut [f64], b: &[f64], x: f64) {
+    for (yi, &bi) in y.iter_mut().zip(b) {
+        *yi += bi * x;
     }
+}
+
+/// [`axpy`] by AVX2, four rows at a time (the same operations, the same results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn axpy_avx2(y: &mut [f64], b: &[f64], x: f64) {
+    use std::arch::x86_64::*;
+    let n = y.len().min(b.len());
+    let body = n - n % 4;
+    // SAFETY: every k < body is a multiple of 4 with k + 4 ≤ n, within both slices;
+    // unaligned loads and stores.
+    #[allow(unsafe_code)]
+    unsafe {
+        let vx = _mm256_set1_pd(x);
+        let (pb, py) = (b.as_ptr(), y.as_mut_ptr());
+        let mut k = 0;
+        while k < body {
+            let a = _mm256_add_pd(
+                _mm256_loadu_pd(py.add(k)),
+                _mm256_mul_pd(_mm256_loadu_pd(pb.add(k)), vx),
+            );
+            _mm256_storeu_pd(py.add(k), a);
+            k += 4;
+        }
+    }
+    axpy(&mut y[body..n], &b[body..n], x);
+}
+
+/// `(yr + i yi) += (br + i bi)(xr + i xi)` with the arithmetic of `c64`.
+#[inline(always)]
+fn caxpy((yr, yi): (&mut [f64], &mut [f64]), (br, bi): (&[f64], &[f64]), (xr, xi): (f64, f64)) {
+    for (((a, b), &vr), &vi) in yr.iter_mut().zip(yi.iter_mut()).zip(br).zip(bi) {
+        *a += vr * xr - vi * xi;
+        *b += vr * xi + vi * xr;
+    }
+}
+
+/// [`caxpy`] by AVX2, four rows at a time (the same operations, the same results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn caxpy_avx2(y: (&mut [f64], &mut [f64]), b: (&[f64], &[f64]), x: (f64, f64)) {
+    use std::arch::x86_64::*;
+    let ((yr, yi), (br, bi), (xr, xi)) = (y, b, x);
+    let n = yr.len().min(yi.len()).min(br.len()).min(bi.len());
+    let body = n - n % 4;
+    // SAFETY: every k < body is a multiple of 4 with k + 4 ≤ n, within every slice;
+    // unaligned loads and stores.
+    #[allow(unsafe_code)]
+    unsafe {
+        let (vxr, vxi) = (_mm256_set1_pd(xr), _mm256_set1_pd(xi));
+        let (pr, pi) = (br.as_ptr(), bi.as_ptr());
+        let (qr, qi) = (yr.as_mut_ptr(), yi.as_mut_ptr());
+        let mut k = 0;
+        while k < body {
+            let r = _mm256_loadu_pd(pr.add(k));
+            let i = _mm256_loadu_pd(pi.add(k));
+            let re = _mm256_sub_pd(_mm256_mul_pd(r, vxr), _mm256_mul_pd(i, vxi));
+            let im = _mm256_add_pd(_mm256_mul_pd(r, vxi), _mm256_mul_pd(i, vxr));
+            _mm256_storeu_pd(qr.add(k), _mm256_add_pd(_mm256_loadu_pd(qr.add(k)), re));
+            _mm256_storeu_pd(qi.add(k), _mm256_add_pd(_mm256_loadu_pd(qi.add(k)), im));
+            k += 4;
+        }
+    }
+    caxpy(
+        (&mut yr[body..n], &mut yi[body..n]),
+        (&br[body..n], &bi[body..n]),
+        (xr, xi),
+    );
+}
+
+/// The values of `A` and `C` of one factorisation of the reduced form in their [`Runs`]
+/// layouts, for its solves: real values, or the real and imaginary parts of complex ones
+/// apart, so the products `C r₁`, `A x` run on the parts of the right-hand side as they
+/// come, with the arithmetic of `c64` (`(a + ib)(x + iy) = (ax − by) + i(ay + bx)`) and its
+/// results bit for bit.
+#[derive(Default)]
+struct Products {
+    a: RunValues,
+    c: RunValues,
 }
 
 /// The reduced form `S = B + C A` (module documentation) of a second-order system.
 struct Reduced {
     /// `n/2`.
     h: usize,
-    a_pat: Csc,
-    c_pat: Csc,
     a_maps: Maps,
     b_maps: Maps,
     c_maps: Maps,
     /// Storage positions in `J` of the `−I` block `∂g_q/∂w` (row `i`'s entry at `i`).
     minus_identity: Vec<usize>,
+    /// The run layouts of `A` and `C` for the products of the solves.
+    a_runs: Runs,
+    c_runs: Runs,
     /// `S[s] += C[c] A[a]` for every `(c, a, s)`.
     product: Vec<(usize, usize, usize)>,
     /// `S[s] += B[b]` for every `(b, s)`.
@@ -509,8 +789,8 @@ struct Reduced {
     real: BlockValues<f64>,
     cplx: BlockValues<c64>,
     /// What the solves with the two real factorisations and the complex one need.
-    real_products: [Products<f64>; 2],
-    cplx_products: Products<(f64, f64)>,
+    real_products: [Products; 2],
+    cplx_products: Products,
     b_vals: (Vec<f64>, Vec<c64>),
     s_vals: (Vec<f64>, Vec<c64>),
 }
@@ -593,14 +873,14 @@ impl Reduced {
             product,
             b_to_s,
             lu: Lu::new(h, (s_ptr, s_rows))?,
+            a_runs: Runs::new(&a_pat, h),
+            c_runs: Runs::new(&c_pat, h),
             real: BlockValues::new(na, nc),
             cplx: BlockValues::new(na, nc),
             real_products: Default::default(),
             cplx_products: Products::default(),
             b_vals: (vec![0.0; nb], vec![c64::new(0.0, 0.0); nb]),
             s_vals: (vec![0.0; ns], vec![c64::new(0.0, 0.0); ns]),
-            a_pat,
-            c_pat,
         }))
     }
 
@@ -637,30 +917,20 @@ impl Reduced {
 
     /// With `x` = `v[..h]`, `z` = `v[h..]` on entry `[r₁; r₂]`: `x ← r₂ + C r₁` (the caller
     /// then solves `S x = …` in place).
-    fn reduce_rhs(&self, p: &Products<f64>, v: &mut [f64]) {
+    fn reduce_rhs(&self, p: &Products, v: &mut [f64]) {
         let (r1, r2) = v.split_at_mut(self.h);
-        for (j, rows, vals) in p.c.columns() {
-            let x = r1[j];
-            for (&row, &value) in rows.iter().zip(vals) {
-                r2[row] += value * x;
-            }
-        }
+        self.c_runs.mul_add(&p.c.re, r1, r2);
         // order [S-rhs; r₁] for the solve of the first half
         r1.swap_with_slice(r2);
     }
 
     /// After the solve of `v[..h]` (= x) with `v[h..]` = r₁: `v[h..] ← A x − r₁`.
-    fn expand(&self, p: &Products<f64>, v: &mut [f64]) {
+    fn expand(&self, p: &Products, v: &mut [f64]) {
         let (x, z) = v.split_at_mut(self.h);
         for zi in z.iter_mut() {
             *zi = 0.0 - *zi;
         }
-        for (j, rows, vals) in p.a.columns() {
-            let xj = x[j];
-            for (&row, &value) in rows.iter().zip(vals) {
-                z[row] += value * xj;
-            }
-        }
+        self.a_runs.mul_add(&p.a.re, x, z);
     }
 
     /// The complex solve of the reduced form on `re + i im` in place, the parts apart:
@@ -672,13 +942,7 @@ impl Reduced {
         {
             let (r1, r2) = re.split_at_mut(h);
             let (i1, i2) = im.split_at_mut(h);
-            for (j, rows, vals) in p.c.columns() {
-                let (xr, xi) = (r1[j], i1[j]);
-                for (&row, &(vr, vi)) in rows.iter().zip(vals) {
-                    r2[row] += vr * xr - vi * xi;
-                    i2[row] += vr * xi + vi * xr;
-                }
-            }
+            self.c_runs.mul_add_complex(&p.c, (r1, i1), (r2, i2));
             r1.swap_with_slice(r2);
             i1.swap_with_slice(i2);
         }
@@ -688,13 +952,7 @@ impl Reduced {
         for (r, i) in zr.iter_mut().zip(zi.iter_mut()) {
             (*r, *i) = (0.0 - *r, 0.0 - *i);
         }
-        for (j, rows, vals) in p.a.columns() {
-            let (vr, vi) = (xr[j], xi[j]);
-            for (&row, &(ar, ai)) in rows.iter().zip(vals) {
-                zr[row] += ar * vr - ai * vi;
-                zi[row] += ar * vi + ai * vr;
-            }
-        }
+        self.a_runs.mul_add_complex(&p.a, (xr, xi), (zr, zi));
     }
 }
 
@@ -797,7 +1055,8 @@ impl NewtonMatrices {
             );
             r.assemble_s(lambda, j, m, &mut blocks, &mut b, &mut s);
             let result = r.lu.factor_real(k, &s);
-            r.real_products[k].set((&r.a_pat, &r.c_pat), &blocks);
+            r.real_products[k].a.set_real(&r.a_runs, &blocks.a);
+            r.real_products[k].c.set_real(&r.c_runs, &blocks.c);
             r.real = blocks;
             r.b_vals.0 = b;
             r.s_vals.0 = s;
@@ -831,7 +1090,8 @@ impl NewtonMatrices {
             );
             r.assemble_s(lambda, j, m, &mut blocks, &mut b, &mut s);
             let result = r.lu.factor_complex(&s);
-            r.cplx_products.set((&r.a_pat, &r.c_pat), &blocks);
+            r.cplx_products.a.set_complex(&r.a_runs, &blocks.a);
+            r.cplx_products.c.set_complex(&r.c_runs, &blocks.c);
             r.cplx = blocks;
             r.b_vals.1 = b;
             r.s_vals.1 = s;

@@ -164,3 +164,148 @@ fn reduced_and_full_solves_solve_the_newton_systems() {
         0
     );
 }
+
+/// A pattern of `ncols` columns over `nrows` rows with groups of every kind: contiguous
+/// entries, gaps below and above `RUN_GAP` (mostly contiguous unless `sparse`), entries in
+/// the last rows (padding before the run) and empty columns; with values, some of them zero.
+fn run_pattern(nrows: usize, ncols: usize, sparse: bool) -> (Csc, Vec<f64>) {
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = |m: u64| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed % m
+    };
+    let (mut ptr, mut rows, mut vals) = (vec![0], Vec::new(), Vec::new());
+    for c in 0..ncols {
+        let mut r = if c % 5 == 4 {
+            nrows.saturating_sub(3)
+        } else {
+            next(nrows as u64) as usize
+        };
+        while c % 7 != 6 && r < nrows {
+            rows.push(r);
+            vals.push(if next(6) == 0 {
+                0.0
+            } else {
+                next(2001) as f64 / 1000.0 - 1.0
+            });
+            r += 1 + if sparse {
+                [0, 0, 1, 3, RUN_GAP, RUN_GAP + 1, 2 * RUN_GAP][next(7) as usize]
+            } else {
+                [0, 0, 0, 0, 0, 1, RUN_GAP + 1][next(7) as usize]
+            };
+        }
+        ptr.push(rows.len());
+    }
+    ((ptr, rows), vals)
+}
+
+/// `y += B x` over the pattern, column by column, row by row (the order of a sparse product).
+fn sparse_mul_add((ptr, rows): &Csc, vals: &[f64], x: &[f64], y: &mut [f64]) {
+    for (c, range) in ptr.windows(2).enumerate() {
+        for p in range[0]..range[1] {
+            y[rows[p]] += vals[p] * x[c];
+        }
+    }
+}
+
+#[test]
+fn products_by_runs_equal_the_sparse_products_bit_for_bit() {
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let mut laid_out = (0, 0);
+    let sizes = [(1, 1), (3, 2), (5, 9), (40, 40), (97, 61)];
+    for ((nrows, ncols), sparse) in sizes.into_iter().flat_map(|s| [(s, false), (s, true)]) {
+        let (pattern, vals) = run_pattern(nrows, ncols, sparse);
+        let layout = Runs::new(&pattern, nrows);
+        if layout.runs.is_empty() {
+            laid_out.1 += 1;
+        } else {
+            laid_out.0 += 1;
+        }
+        // every run lies in the block, and every entry has its own slot
+        for &(col, row, start, len) in &layout.runs {
+            assert!(col < ncols && row + len <= nrows && start + len <= layout.len);
+        }
+        let mut slots = layout.slots.clone();
+        slots.sort_unstable();
+        slots.dedup();
+        assert_eq!(slots.len(), pattern.1.len());
+        let x: Vec<f64> = (0..ncols).map(|i| 0.3 + (i as f64 * 0.71).sin()).collect();
+        let xi: Vec<f64> = (0..ncols).map(|i| (i as f64 * 1.3).cos()).collect();
+        let y0: Vec<f64> = (0..nrows).map(|i| (i as f64 * 0.37).cos()).collect();
+        let mut expected = y0.clone();
+        sparse_mul_add(&pattern, &vals, &x, &mut expected);
+        let mut values = RunValues::default();
+        values.set_real(&layout, &vals);
+        let mut y = y0.clone();
+        layout.mul_add_portable(&values.re, &x, &mut y);
+        assert_eq!(bits(&y), bits(&expected), "{nrows} × {ncols}, portable");
+        let mut y = y0.clone();
+        layout.mul_add(&values.re, &x, &mut y);
+        assert_eq!(bits(&y), bits(&expected), "{nrows} × {ncols}, dispatched");
+        // complex: (B (1 + 0.5 i)) (x + i xi) with the arithmetic of c64
+        let cvals: Vec<c64> = vals.iter().map(|&v| c64::new(v, 0.5 * v)).collect();
+        let mut expected = vec![c64::new(0.0, 0.0); nrows];
+        for (e, &y) in expected.iter_mut().zip(&y0) {
+            *e = c64::new(y, -y);
+        }
+        for (c, range) in pattern.0.windows(2).enumerate() {
+            for p in range[0]..range[1] {
+                let (b, v) = (cvals[p], c64::new(x[c], xi[c]));
+                let r = &mut expected[pattern.1[p]];
+                *r = c64::new(
+                    r.re + (b.re * v.re - b.im * v.im),
+                    r.im + (b.re * v.im + b.im * v.re),
+                );
+            }
+        }
+        let mut cv = RunValues::default();
+        cv.set_complex(&layout, &cvals);
+        let run = |f: &dyn Fn(&mut [f64], &mut [f64])| {
+            let mut yr = y0.clone();
+            let mut yi: Vec<f64> = y0.iter().map(|y| -y).collect();
+            f(&mut yr, &mut yi);
+            (bits(&yr), bits(&yi))
+        };
+        let want = (
+            bits(&expected.iter().map(|c| c.re).collect::<Vec<_>>()),
+            bits(&expected.iter().map(|c| c.im).collect::<Vec<_>>()),
+        );
+        let portable = run(&|yr, yi| layout.mul_add_complex_portable(&cv, (&x, &xi), (yr, yi)));
+        let dispatched = run(&|yr, yi| layout.mul_add_complex(&cv, (&x, &xi), (yr, yi)));
+        assert_eq!(portable, want, "{nrows} × {ncols}, complex portable");
+        assert_eq!(dispatched, want, "{nrows} × {ncols}, complex dispatched");
+    }
+    assert!(
+        laid_out.0 >= 3 && laid_out.1 >= 3,
+        "runs and kept patterns: {laid_out:?}"
+    );
+}
+
+#[test]
+fn runs_split_at_long_gaps_pad_to_the_vector_width_and_a_sparse_block_keeps_its_pattern() {
+    // one column: rows 0, 1, 2, then more than RUN_GAP empty rows, then the last three rows
+    let last = RUN_GAP + 6;
+    let pattern = (vec![0, 6], vec![0, 1, 2, last - 2, last - 1, last]);
+    let layout = Runs::new(&pattern, last + 1);
+    assert_eq!(layout.runs.len(), 2, "{:?}", layout.runs);
+    assert!(layout.pattern.1.is_empty());
+    let (first, second) = (layout.runs[0], layout.runs[1]);
+    assert_eq!((first.1, first.3), (0, RUN_WIDTH), "padded past its end");
+    // the last rows have no rows after them: padded before the start
+    assert_eq!((second.1, second.3), (last + 1 - RUN_WIDTH, RUN_WIDTH));
+    let s2 = second.2;
+    assert_eq!(layout.slots, vec![0, 1, 2, s2 + 1, s2 + 2, s2 + 3]);
+    // RUN_GAP empty rows between two entries keep them in one group, more split it
+    let groups = |rows: &[usize]| run_groups(rows, 40).count();
+    assert_eq!(groups(&[0, 1, RUN_GAP + 2]), 1);
+    assert_eq!(groups(&[0, 1, RUN_GAP + 3]), 2);
+    // every sixth row (the translational columns of a mass-centred beam): too sparse for
+    // runs, the block keeps its pattern
+    let rows: Vec<usize> = (0..7).map(|k| 6 * k).collect();
+    let layout = Runs::new(&(vec![0, rows.len()], rows.clone()), 48);
+    assert!(layout.runs.is_empty());
+    assert_eq!(layout.pattern.1, rows);
+    assert_eq!(layout.slots, (0..7).collect::<Vec<_>>());
+}
