@@ -1,7 +1,7 @@
 //! Error estimate and step-size control of the adaptive mode (module documentation of
 //! [`crate::radau`], "Error estimate and step-size control").
 
-use super::newton::{combine, solve_in_basis, sp_mul, wrms};
+use super::newton::{combine, solve_in_basis, sp_mul2, wrms};
 use super::*;
 
 impl<S: ImplicitSystem> Integrator<S> {
@@ -157,8 +157,7 @@ impl<S: ImplicitSystem> Integrator<S> {
         // e1 = Σⱼ dⱼ Zⱼ / h, e2 = M e1 (kept), e3 = M ẏ₀ + e2.
         let d = [self.tab.est_d, [0.0; 3], [0.0; 3]];
         combine(&mut w.e1, &d, &w.z, n, 1.0 / h);
-        sp_mul(&self.jyd, &w.e1, &mut w.e2);
-        sp_mul(&self.jyd, &self.ydot, &mut w.e3);
+        sp_mul2(&self.jyd, (&w.e1, &self.ydot), (&mut w.e2, &mut w.e3));
         for (a, b) in w.e3.iter_mut().zip(&w.e2) {
             *a += b;
         }

@@ -402,15 +402,22 @@ pub(super) fn lu_failure(e: linsys::LinearError) -> Failure {
     soft(0.5, e.0)
 }
 
-/// `out = A x`.
-pub(super) fn sp_mul(a: &SparseColMat<usize, f64>, x: &[f64], out: &mut [f64]) {
-    out.fill(0.0);
+/// `(out₁, out₂) = (A x₁, A x₂)` in one pass over `A`, each sum formed as `A x` alone
+/// would form it.
+pub(super) fn sp_mul2(
+    a: &SparseColMat<usize, f64>,
+    (x1, x2): (&[f64], &[f64]),
+    (out1, out2): (&mut [f64], &mut [f64]),
+) {
+    out1.fill(0.0);
+    out2.fill(0.0);
     let sym = a.symbolic();
     let (rows, vals) = (sym.row_idx(), a.val());
-    for (j, &xj) in x.iter().enumerate() {
+    for (j, (&a1, &a2)) in x1.iter().zip(x2).enumerate() {
         let range = sym.col_range(j);
         for (&r, &v) in rows[range.clone()].iter().zip(&vals[range]) {
-            out[r] += v * xj;
+            out1[r] += v * a1;
+            out2[r] += v * a2;
         }
     }
 }
