@@ -183,26 +183,37 @@ struct ElementMotion {
 
 impl ElementMotion {
     fn gather(model: &BeamModel, d: &Decoded, nodes: &[usize]) -> Self {
+        let mut m = Self::empty();
+        m.fill(model, d, nodes);
+        m
+    }
+
+    /// No nodes (a buffer for [`fill`](Self::fill)).
+    fn empty() -> Self {
         let z = [Vector3::zeros(); MAX_NODES];
-        let mut m = ElementMotion {
+        ElementMotion {
             x: z,
             c: z,
             v: z,
             omega: z,
             acc: z,
             alpha: z,
-            n: nodes.len(),
-        };
-        let st = model.state();
-        for (k, &i) in nodes.iter().enumerate() {
-            m.x[k] = st.x[i];
-            m.c[k] = st.c[i];
-            m.v[k] = d.v[i];
-            m.omega[k] = d.omega[i];
-            m.acc[k] = d.acc[i];
-            m.alpha[k] = d.alpha[i];
+            n: 0,
         }
-        m
+    }
+
+    /// The motion of `nodes` in place (the entries beyond them are not read).
+    fn fill(&mut self, model: &BeamModel, d: &Decoded, nodes: &[usize]) {
+        let st = model.state();
+        self.n = nodes.len();
+        for (k, &i) in nodes.iter().enumerate() {
+            self.x[k] = st.x[i];
+            self.c[k] = st.c[i];
+            self.v[k] = d.v[i];
+            self.omega[k] = d.omega[i];
+            self.acc[k] = d.acc[i];
+            self.alpha[k] = d.alpha[i];
+        }
     }
 
     fn state(&self) -> NodalState<'_> {
@@ -404,12 +415,13 @@ impl BeamDynamics {
             *f = [0.0; 6];
         }
         let mut fe = [0.0; 6 * MAX_NODES];
+        let mut m = ElementMotion::empty();
         for (e, el) in model.elements.iter().enumerate() {
             if only.is_some_and(|o| !o.contains(&e)) {
                 continue;
             }
             let idx = &model.geometry.elements[e].nodes;
-            let m = ElementMotion::gather(model, d, idx);
+            m.fill(model, d, idx);
             el.dynamic_forces(m.state(), &m.rates(), *damping, &mut fe);
             for (k, &node) in idx.iter().enumerate() {
                 for a in 0..6 {
