@@ -515,17 +515,26 @@ impl Runs {
     }
 
     fn mul_add_portable(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
-        for &(col, row, start, len) in &self.runs {
-            axpy(&mut y[row..row + len], &b[start..start + len], x[col]);
-        }
-        self.mul_add_pattern(b, x, y);
+        self.mul_add_with(b, x, y, axpy);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn mul_add_avx2(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+        self.mul_add_with(b, x, y, |y, b, x| axpy_avx2(y, b, x));
+    }
+
+    /// The real product with `kernel` (`y += b x` on a run) on the runs.
+    #[inline(always)]
+    fn mul_add_with(
+        &self,
+        b: &[f64],
+        x: &[f64],
+        y: &mut [f64],
+        kernel: impl Fn(&mut [f64], &[f64], f64),
+    ) {
         for &(col, row, start, len) in &self.runs {
-            axpy_avx2(&mut y[row..row + len], &b[start..start + len], x[col]);
+            kernel(&mut y[row..row + len], &b[start..start + len], x[col]);
         }
         self.mul_add_pattern(b, x, y);
     }
@@ -564,16 +573,7 @@ impl Runs {
         x: (&[f64], &[f64]),
         y: (&mut [f64], &mut [f64]),
     ) {
-        let ((xr, xi), (yr, yi)) = (x, y);
-        for &(col, row, start, len) in &self.runs {
-            let (rows, vals) = (row..row + len, start..start + len);
-            caxpy(
-                (&mut yr[rows.clone()], &mut yi[rows]),
-                (&b.re[vals.clone()], &b.im[vals]),
-                (xr[col], xi[col]),
-            );
-        }
-        self.mul_add_complex_pattern(b, (xr, xi), (yr, yi));
+        self.mul_add_complex_with(b, x, y, caxpy);
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -584,10 +584,21 @@ impl Runs {
         x: (&[f64], &[f64]),
         y: (&mut [f64], &mut [f64]),
     ) {
-        let ((xr, xi), (yr, yi)) = (x, y);
+        self.mul_add_complex_with(b, x, y, |y, b, x| caxpy_avx2(y, b, x));
+    }
+
+    /// The complex product with `kernel` (`y += b x` on a run, the parts apart) on the runs.
+    #[inline(always)]
+    fn mul_add_complex_with(
+        &self,
+        b: &RunValues,
+        (xr, xi): (&[f64], &[f64]),
+        (yr, yi): (&mut [f64], &mut [f64]),
+        kernel: impl Fn((&mut [f64], &mut [f64]), (&[f64], &[f64]), (f64, f64)),
+    ) {
         for &(col, row, start, len) in &self.runs {
             let (rows, vals) = (row..row + len, start..start + len);
-            caxpy_avx2(
+            kernel(
                 (&mut yr[rows.clone()], &mut yi[rows]),
                 (&b.re[vals.clone()], &b.im[vals]),
                 (xr[col], xi[col]),
