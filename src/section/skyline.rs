@@ -62,7 +62,10 @@ impl SkylineCholesky {
         for (j, &l) in last.iter().enumerate() {
             start.push(start[j] + l + 1 - j);
         }
-        let values = vec![0.0; start[last.len()]];
+        // zeros written, not calloc'ed: the assembly's first `+=` on a calloc'ed page reads
+        // the shared zero page and then copies it (two faults a page instead of one)
+        let mut values = Vec::with_capacity(start[last.len()]);
+        values.resize(start[last.len()], 0.0);
         SkylineCholesky {
             last,
             start,

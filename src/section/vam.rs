@@ -187,7 +187,9 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
         .map_err(|e| SectionError::Solve(e.0))?;
 
     // --- classical: E V0 = −Dhε, A = Dεε + V0ᵀDhε
-    let v0 = solver.solve(&(-&d_he));
+    // solved for Dhε and negated: the solve is linear and exact under a change of sign
+    let mut v0 = solver.solve(d_he.clone());
+    v0.neg_mut();
     let a = sym4(&(d_ee + to4(&tr_mul(&v0, &d_he))));
     let a_inv = a
         .try_inverse()
@@ -365,7 +367,7 @@ fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> Firs
 
 /// E V1 = Dhlᵀ V0 + Dlε − Dhl V0.
 fn solve_first_order(solver: &WarpingSolver, t: &FirstOrder, d_le: &DMatrix<f64>) -> DMatrix<f64> {
-    solver.solve(&(&t.dhlt_v0 + d_le - &t.dhl_v0))
+    solver.solve(&t.dhlt_v0 + d_le - &t.dhl_v0)
 }
 
 /// Places X (classical block), Y (coupling) and G (shear block) into the 6×6 order.

@@ -453,14 +453,13 @@ fn factor_supernodal(
 }
 
 impl WarpingSolver {
-    /// Solves E V = F under the constraints Ψᵀ H V = 0 (F: dofs × k).
-    pub fn solve(&self, f: &DMatrix<f64>) -> DMatrix<f64> {
+    /// Solves E V = F under the constraints Ψᵀ H V = 0 (F: dofs × k), in F's storage.
+    pub fn solve(&self, mut f: DMatrix<f64>) -> DMatrix<f64> {
         let k = f.ncols();
         let gi = DMatrix::from_fn(4, 4, |i, j| self.gram_inv[(i, j)]);
-        let mut f = f.clone();
         let content = &gi * tr_mul(&self.psi, &f);
         sub_mul(&mut f, &self.h_psi, &content);
-        let mut v = DMatrix::zeros(f.nrows(), k);
+        // F̃ is replaced by V column by column; the pinned dofs' rows of V are zero
         match &self.factor {
             Factor::Skyline { l, row } => {
                 // the right-hand sides row by row in the factor's order, four at a time
@@ -478,10 +477,12 @@ impl WarpingSolver {
                     }
                     l.solve_in_place(&mut x);
                     for (g, &fr) in self.free.iter().enumerate() {
-                        if fr != usize::MAX {
-                            for j in cols.clone() {
-                                v[(g, j)] = x[row[fr]][j - c0];
-                            }
+                        for j in cols.clone() {
+                            f[(g, j)] = if fr == usize::MAX {
+                                0.0
+                            } else {
+                                x[row[fr]][j - c0]
+                            };
                         }
                     }
                 }
@@ -504,17 +505,15 @@ impl WarpingSolver {
                     MemStack::new(&mut scratch),
                 );
                 for (g, &fr) in self.free.iter().enumerate() {
-                    if fr != usize::MAX {
-                        for j in 0..k {
-                            v[(g, j)] = rhs[(fr, j)];
-                        }
+                    for j in 0..k {
+                        f[(g, j)] = if fr == usize::MAX { 0.0 } else { rhs[(fr, j)] };
                     }
                 }
             }
         }
-        let correction = &gi * tr_mul(&self.h_psi, &v);
-        sub_mul(&mut v, &self.psi, &correction);
-        v
+        let correction = &gi * tr_mul(&self.h_psi, &f);
+        sub_mul(&mut f, &self.psi, &correction);
+        f
     }
 }
 
