@@ -100,11 +100,19 @@ impl SkylineCholesky {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn factor_avx2(&mut self) -> Result<(), NotPositiveDefinite> {
-        self.factor_panels()
+        self.factor_panels_with(|a, p, h, o, f| panel_update_avx2(a, p, h, o, f))
     }
 
-    #[inline(always)]
     fn factor_panels(&mut self) -> Result<(), NotPositiveDefinite> {
+        self.factor_panels_with(panel_update)
+    }
+
+    /// The blocked factorization with the update kernel `update` ([`panel_update`]).
+    #[inline(always)]
+    fn factor_panels_with(
+        &mut self,
+        update: impl Fn(&mut [f64], &[f64], usize, usize, [f64; PANEL]),
+    ) -> Result<(), NotPositiveDefinite> {
         let n = self.last.len();
         let mut panel: Vec<f64> = Vec::new();
         let mut j = 0;
@@ -138,22 +146,11 @@ impl SkylineCholesky {
                     dense[..col.len()].copy_from_slice(col);
                 }
             }
-            let (p0, rest) = panel.split_at(height);
-            let (p1, rest) = rest.split_at(height);
-            let (p2, p3) = rest.split_at(height);
             for k in end..=top {
                 let off = k - end;
-                let (f0, f1, f2, f3) = (p0[off], p1[off], p2[off], p3[off]);
-                let len = height - off;
-                let col_k = &mut self.values[self.start[k]..self.start[k] + len];
-                let cols = p0[off..]
-                    .iter()
-                    .zip(&p1[off..])
-                    .zip(&p2[off..])
-                    .zip(&p3[off..]);
-                for (a, (((&x0, &x1), &x2), &x3)) in col_k.iter_mut().zip(cols) {
-                    *a -= (f0 * x0 + f1 * x1) + (f2 * x2 + f3 * x3);
-                }
+                let f = std::array::from_fn(|c| panel[c * height + off]);
+                let col_k = &mut self.values[self.start[k]..self.start[k] + height - off];
+                update(col_k, &panel, height, off, f);
             }
             j = end;
         }
@@ -178,11 +175,25 @@ impl SkylineCholesky {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn solve_avx2(&self, x: &mut [Rhs]) {
-        self.solve_sweeps(x);
+        self.solve_sweeps_with(
+            x,
+            |y, l, yj| sub_scaled_avx2(y, l, yj),
+            |l, x| dot2_avx2(l, x),
+        );
     }
 
-    #[inline(always)]
     fn solve_sweeps(&self, x: &mut [Rhs]) {
+        self.solve_sweeps_with(x, sub_scaled, dot2);
+    }
+
+    /// The two sweeps with the column kernels `sub` ([`sub_scaled`]) and `dot` ([`dot2`]).
+    #[inline(always)]
+    fn solve_sweeps_with(
+        &self,
+        x: &mut [Rhs],
+        sub: impl Fn(&mut [Rhs], &[f64], &Rhs),
+        dot: impl Fn(&[f64], &[Rhs]) -> Rhs,
+    ) {
         let n = self.last.len();
         debug_assert_eq!(x.len(), n);
         // L y = b, by columns: y_j /= L_jj, then y_i −= L_ij y_j below
@@ -193,34 +204,15 @@ impl SkylineCholesky {
             for v in yj.iter_mut() {
                 *v /= col[0];
             }
-            for (yi, &l) in below.iter_mut().zip(&col[1..]) {
-                for c in 0..4 {
-                    yi[c] -= l * yj[c];
-                }
-            }
+            sub(&mut below[..col.len() - 1], &col[1..], yj);
         }
-        // Lᵀ x = y, by columns: x_j = (y_j − Σ_{i>j} L_ij x_i) / L_jj, the sum in two
-        // interleaved partial sums
+        // Lᵀ x = y, by columns: x_j = (y_j − Σ_{i>j} L_ij x_i) / L_jj
         for j in (0..n).rev() {
             let col = self.column(j);
             let (head, below) = x[j..].split_at_mut(1);
-            let mut acc = [[0.0; 4]; 2];
-            let below = &below[..col.len() - 1];
-            let (pairs, tail) = (col[1..].chunks_exact(2), below.chunks_exact(2));
-            let (lrest, xrest) = (pairs.remainder(), tail.remainder());
-            for (l, xi) in pairs.zip(tail) {
-                for c in 0..4 {
-                    acc[0][c] += l[0] * xi[0][c];
-                    acc[1][c] += l[1] * xi[1][c];
-                }
-            }
-            for (&l, xi) in lrest.iter().zip(xrest) {
-                for c in 0..4 {
-                    acc[0][c] += l * xi[c];
-                }
-            }
+            let sum = dot(&col[1..], &below[..col.len() - 1]);
             for c in 0..4 {
-                head[0][c] = (head[0][c] - (acc[0][c] + acc[1][c])) / col[0];
+                head[0][c] = (head[0][c] - sum[c]) / col[0];
             }
         }
     }
@@ -245,6 +237,144 @@ fn finish_column(col: &mut [f64], j: usize) -> Result<(), NotPositiveDefinite> {
         *v *= inv;
     }
     Ok(())
+}
+
+/// A later column's update by a panel of four: `a_r −= (f0 p0 + f1 p1) + (f2 p2 + f3 p3)` at
+/// the panel rows `off + r` (`panel` holds the four columns, `height` rows each; `f` are
+/// their entries in the column's diagonal row).
+#[inline(always)]
+fn panel_update(a: &mut [f64], panel: &[f64], height: usize, off: usize, f: [f64; PANEL]) {
+    let p = |c: usize| &panel[c * height + off..(c + 1) * height];
+    let cols = p(0).iter().zip(p(1)).zip(p(2)).zip(p(3));
+    for (a, (((&x0, &x1), &x2), &x3)) in a.iter_mut().zip(cols) {
+        *a -= (f[0] * x0 + f[1] * x1) + (f[2] * x2 + f[3] * x3);
+    }
+}
+
+/// [`panel_update`] by AVX2, four rows a vector (the same operations, the same results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn panel_update_avx2(a: &mut [f64], panel: &[f64], height: usize, off: usize, f: [f64; PANEL]) {
+    use std::arch::x86_64::*;
+    let n = a.len();
+    assert!(off + n <= height && PANEL * height <= panel.len());
+    // SAFETY: rows r < n of the panel's columns, c height + off + r < PANEL height, lie
+    // within `panel` (asserted above), rows r < n within `a`; unaligned loads and stores.
+    #[allow(unsafe_code)]
+    unsafe {
+        let q = panel.as_ptr().add(off);
+        let q = [q, q.add(height), q.add(2 * height), q.add(3 * height)];
+        let pa = a.as_mut_ptr();
+        let body = n - n % 4;
+        let v = f.map(|x| _mm256_set1_pd(x));
+        let mut k = 0;
+        while k < body {
+            let t01 = _mm256_add_pd(
+                _mm256_mul_pd(v[0], _mm256_loadu_pd(q[0].add(k))),
+                _mm256_mul_pd(v[1], _mm256_loadu_pd(q[1].add(k))),
+            );
+            let t23 = _mm256_add_pd(
+                _mm256_mul_pd(v[2], _mm256_loadu_pd(q[2].add(k))),
+                _mm256_mul_pd(v[3], _mm256_loadu_pd(q[3].add(k))),
+            );
+            let r = _mm256_sub_pd(_mm256_loadu_pd(pa.add(k)), _mm256_add_pd(t01, t23));
+            _mm256_storeu_pd(pa.add(k), r);
+            k += 4;
+        }
+        // the last one to three rows (a masked store is slow on some processors)
+        while k < n {
+            let t01 = f[0] * *q[0].add(k) + f[1] * *q[1].add(k);
+            let t23 = f[2] * *q[2].add(k) + f[3] * *q[3].add(k);
+            *pa.add(k) -= t01 + t23;
+            k += 1;
+        }
+    }
+}
+
+/// `y_i −= l_i y_j` for the rows `below` of a column `l` (the forward sweep's update).
+#[inline(always)]
+fn sub_scaled(below: &mut [Rhs], l: &[f64], yj: &Rhs) {
+    for (yi, &li) in below.iter_mut().zip(l) {
+        for c in 0..4 {
+            yi[c] -= li * yj[c];
+        }
+    }
+}
+
+/// [`sub_scaled`] by AVX2, the four right-hand sides of a row a vector (the same operations,
+/// the same results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn sub_scaled_avx2(below: &mut [Rhs], l: &[f64], yj: &Rhs) {
+    use std::arch::x86_64::*;
+    let n = below.len().min(l.len());
+    // SAFETY: every k < n is within both slices; a row is four contiguous f64 (one
+    // unaligned vector).
+    #[allow(unsafe_code)]
+    unsafe {
+        let vy = _mm256_loadu_pd(yj.as_ptr());
+        let (pl, py) = (l.as_ptr(), below.as_mut_ptr());
+        for k in 0..n {
+            let row = (*py.add(k)).as_mut_ptr();
+            let t = _mm256_mul_pd(_mm256_set1_pd(*pl.add(k)), vy);
+            _mm256_storeu_pd(row, _mm256_sub_pd(_mm256_loadu_pd(row), t));
+        }
+    }
+}
+
+/// `Σ_i l_i x_i` over the rows `below` of a column `l` (the backward sweep's sum), in two
+/// interleaved partial sums (even and odd rows), added at the end.
+#[inline(always)]
+fn dot2(l: &[f64], below: &[Rhs]) -> Rhs {
+    let mut acc = [[0.0; 4]; 2];
+    let (pairs, rows) = (l.chunks_exact(2), below.chunks_exact(2));
+    let (lrest, xrest) = (pairs.remainder(), rows.remainder());
+    for (l, xi) in pairs.zip(rows) {
+        for c in 0..4 {
+            acc[0][c] += l[0] * xi[0][c];
+            acc[1][c] += l[1] * xi[1][c];
+        }
+    }
+    for (&l, xi) in lrest.iter().zip(xrest) {
+        for c in 0..4 {
+            acc[0][c] += l * xi[c];
+        }
+    }
+    std::array::from_fn(|c| acc[0][c] + acc[1][c])
+}
+
+/// [`dot2`] by AVX2, the four right-hand sides of a row a vector (the same operations, the
+/// same results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn dot2_avx2(l: &[f64], below: &[Rhs]) -> Rhs {
+    use std::arch::x86_64::*;
+    let n = below.len().min(l.len());
+    let pairs = n / 2;
+    let mut out = [0.0; 4];
+    // SAFETY: every row index < n is within both slices; a row is four contiguous f64.
+    #[allow(unsafe_code)]
+    unsafe {
+        let (pl, px) = (l.as_ptr(), below.as_ptr());
+        let (mut a0, mut a1) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+        for k in 0..pairs {
+            let (r0, r1) = (2 * k, 2 * k + 1);
+            let x0 = _mm256_loadu_pd((*px.add(r0)).as_ptr());
+            let x1 = _mm256_loadu_pd((*px.add(r1)).as_ptr());
+            a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_set1_pd(*pl.add(r0)), x0));
+            a1 = _mm256_add_pd(a1, _mm256_mul_pd(_mm256_set1_pd(*pl.add(r1)), x1));
+        }
+        if n % 2 == 1 {
+            let r = n - 1;
+            let x0 = _mm256_loadu_pd((*px.add(r)).as_ptr());
+            a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_set1_pd(*pl.add(r)), x0));
+        }
+        _mm256_storeu_pd(out.as_mut_ptr(), _mm256_add_pd(a0, a1));
+    }
+    out
 }
 
 #[cfg(test)]

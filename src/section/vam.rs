@@ -289,7 +289,26 @@ struct FirstOrder {
 /// (ΓhS_k)ᵀ(D ΓlS V0) = ∂2N_k (D ΓlSV0)[r2] + ∂3N_k (D ΓlSV0)[r3] and
 /// (ΓlS_k)ᵀ(D ΓhS V0) = N_k (D ΓhSV0)[0..3], with r2 = (1, 3, 4), r3 = (2, 4, 5) the rows
 /// of [`super::operators::gamma_h`].
+/// AVX2 where the processor has it: the same operations in the same order (no fused
+/// multiply-adds), so the same sums bit for bit, four columns of V0 a vector.
 fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> FirstOrder {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor supports AVX2 (checked on the line above).
+        #[allow(unsafe_code)]
+        return unsafe { first_order_terms_avx2(mesh, d, v0) };
+    }
+    first_order_terms_with(mesh, d, v0)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn first_order_terms_avx2(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> FirstOrder {
+    first_order_terms_with(mesh, d, v0)
+}
+
+#[inline(always)]
+fn first_order_terms_with(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> FirstOrder {
     let n = v0.nrows();
     let mut out = FirstOrder {
         dhl_v0: DMatrix::zeros(n, 4),
