@@ -85,6 +85,7 @@ impl ShapeIntegrals {
     /// Adds the quadrature point `p` with weight `w` (rule weight × Jacobian determinant).
     /// The shape functions past the element's nodes are zero in `p`, so the inner loops run
     /// over all `MAX_NODES` (and vectorize).
+    #[inline(always)]
     pub fn add(&mut self, p: &MappedPoint, w: f64) {
         let d2: [f64; MAX_NODES] = std::array::from_fn(|k| p.dn[k][0]);
         let d3: [f64; MAX_NODES] = std::array::from_fn(|k| p.dn[k][1]);
@@ -111,6 +112,7 @@ impl ShapeIntegrals {
     }
 
     /// The block E_kl (rows: the dofs of element node k, columns: those of node l).
+    #[inline(always)]
     pub fn energy_block(&self, m: &MaterialBlocks, k: usize, l: usize) -> [[f64; 3]; 3] {
         let g = [
             self.g[0][k][l],
@@ -131,6 +133,7 @@ impl ShapeIntegrals {
     }
 
     /// The rows (Dhε)_k of element node k (3×4).
+    #[inline(always)]
     pub fn d_h_eps(&self, m: &MaterialBlocks, k: usize) -> [[f64; 4]; 3] {
         let mut out = [[0.0; 4]; 3];
         for (c, moments) in m.c.iter().zip(&self.dn_moments[k]) {
@@ -140,6 +143,7 @@ impl ShapeIntegrals {
     }
 
     /// The rows (Dlε)_k of element node k (3×4).
+    #[inline(always)]
     pub fn d_l_eps(&self, m: &MaterialBlocks, k: usize) -> [[f64; 4]; 3] {
         let mut out = [[0.0; 4]; 3];
         add_product(&mut out, &m.d00, &gamma_eps_affine(self.n_moments[k]));

@@ -92,6 +92,7 @@ impl ElementKind {
 
     /// Shape functions `n[i]` and their reference derivatives `d[i] = [∂N/∂ξ, ∂N/∂η]` at (ξ, η).
     /// Entries past `node_count()` are zero.
+    #[inline(always)]
     pub fn eval(self, xi: f64, eta: f64) -> ([f64; MAX_NODES], [[f64; 2]; MAX_NODES]) {
         let mut n = [0.0; MAX_NODES];
         let mut d = [[0.0; 2]; MAX_NODES];
@@ -180,6 +181,7 @@ impl ElementKind {
     /// Maps the reference point (ξ, η) of an element with node coordinates `xy`.
     /// With a non-positive determinant the derivatives are not meaningful (the mesh check
     /// rejects such elements before any analysis).
+    #[inline(always)]
     pub fn map(self, xy: &[[f64; 2]], xi: f64, eta: f64) -> MappedPoint {
         let (n, d) = self.eval(xi, eta);
         let (mut j11, mut j12, mut j21, mut j22) = (0.0, 0.0, 0.0, 0.0);

@@ -139,41 +139,13 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
     // --- pass 1: E, Dhε, Dlε, Dεε, mass integrals, HΨ
     let elements: Vec<&[usize]> = mesh.elements.iter().map(|e| e.nodes.as_slice()).collect();
     let mut assembly = EnergyAssembly::new(&mesh.nodes, &elements, warping_decoupled(&d));
-    let mut d_he = DMatrix::<f64>::zeros(n, 4);
-    let mut d_le = DMatrix::<f64>::zeros(n, 4);
-    let mut d_ee = Matrix4::<f64>::zeros();
-    let mut h_psi = DMatrix::<f64>::zeros(n, 4);
-    let mut mass = MassIntegrals::default();
-    for (el, de) in mesh.elements.iter().zip(&d) {
-        let xy = element_coords(mesh, el);
-        let blocks = MaterialBlocks::new(de);
-        let mut integrals = ShapeIntegrals::new(el.nodes.len());
-        let rho = materials[el.material].density;
-        let d00 = de.fixed_view::<3, 3>(0, 0);
-        for &(xi, eta, w) in el.kind.quadrature() {
-            let p = el.kind.map(&xy[..el.nodes.len()], xi, eta);
-            let wd = w * p.det;
-            integrals.add(&p, wd);
-            // Γε is zero below row 3: Γεᵀ D Γε needs D's 3×3 corner
-            let ge = gamma_eps(p.x).fixed_rows::<3>(0).into_owned();
-            d_ee += ge.transpose() * (d00 * ge) * wd;
-            mass.add(p.x, rho * wd, wd);
-        }
-        for (k, &a) in el.nodes.iter().enumerate() {
-            for (l, &b) in el.nodes.iter().enumerate().skip(k) {
-                assembly.add_block(a, b, &integrals.energy_block(&blocks, k, l));
-            }
-            add_node_rows(&mut d_he, a, &integrals.d_h_eps(&blocks, k));
-            add_node_rows(&mut d_le, a, &integrals.d_l_eps(&blocks, k));
-            // HΨ: H = ∫SᵀS times the rigid modes Ψ (columns below)
-            let [m0, m2, m3] = integrals.n_moments(k);
-            h_psi[(3 * a, 0)] += m0;
-            h_psi[(3 * a + 1, 1)] += m0;
-            h_psi[(3 * a + 2, 2)] += m0;
-            h_psi[(3 * a + 1, 3)] -= m3;
-            h_psi[(3 * a + 2, 3)] += m2;
-        }
-    }
+    let ElementTerms {
+        d_he,
+        d_le,
+        d_ee,
+        h_psi,
+        mass,
+    } = element_terms(mesh, materials, &d, &mut assembly);
     let mut psi = DMatrix::<f64>::zeros(n, 4);
     for (k, x) in mesh.nodes.iter().enumerate() {
         psi[(3 * k, 0)] = 1.0;
@@ -233,6 +205,95 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
         q,
         properties,
     })
+}
+
+/// Pass 1's sums other than E (which goes into the assembly).
+struct ElementTerms {
+    d_he: DMatrix<f64>,
+    d_le: DMatrix<f64>,
+    d_ee: Matrix4<f64>,
+    h_psi: DMatrix<f64>,
+    mass: MassIntegrals,
+}
+
+/// Pass 1 element by element: E into `assembly`, Dhε, Dlε, Dεε, the mass integrals and HΨ.
+/// AVX2 where the processor has it (no fused multiply-adds: the same sums bit for bit).
+fn element_terms(
+    mesh: &Mesh,
+    materials: &[Material],
+    d: &[Matrix6<f64>],
+    assembly: &mut EnergyAssembly,
+) -> ElementTerms {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor supports AVX2 (checked on the line above).
+        #[allow(unsafe_code)]
+        return unsafe { element_terms_avx2(mesh, materials, d, assembly) };
+    }
+    element_terms_with(mesh, materials, d, assembly)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn element_terms_avx2(
+    mesh: &Mesh,
+    materials: &[Material],
+    d: &[Matrix6<f64>],
+    assembly: &mut EnergyAssembly,
+) -> ElementTerms {
+    element_terms_with(mesh, materials, d, assembly)
+}
+
+#[inline(always)]
+fn element_terms_with(
+    mesh: &Mesh,
+    materials: &[Material],
+    d: &[Matrix6<f64>],
+    assembly: &mut EnergyAssembly,
+) -> ElementTerms {
+    let n = 3 * mesh.nodes.len();
+    let mut d_he = DMatrix::<f64>::zeros(n, 4);
+    let mut d_le = DMatrix::<f64>::zeros(n, 4);
+    let mut d_ee = Matrix4::<f64>::zeros();
+    let mut h_psi = DMatrix::<f64>::zeros(n, 4);
+    let mut mass = MassIntegrals::default();
+    for (el, de) in mesh.elements.iter().zip(d) {
+        let xy = element_coords(mesh, el);
+        let blocks = MaterialBlocks::new(de);
+        let mut integrals = ShapeIntegrals::new(el.nodes.len());
+        let rho = materials[el.material].density;
+        let d00 = de.fixed_view::<3, 3>(0, 0);
+        for &(xi, eta, w) in el.kind.quadrature() {
+            let p = el.kind.map(&xy[..el.nodes.len()], xi, eta);
+            let wd = w * p.det;
+            integrals.add(&p, wd);
+            // Γε is zero below row 3: Γεᵀ D Γε needs D's 3×3 corner
+            let ge = gamma_eps(p.x).fixed_rows::<3>(0).into_owned();
+            d_ee += ge.transpose() * (d00 * ge) * wd;
+            mass.add(p.x, rho * wd, wd);
+        }
+        for (k, &a) in el.nodes.iter().enumerate() {
+            for (l, &b) in el.nodes.iter().enumerate().skip(k) {
+                assembly.add_block(a, b, &integrals.energy_block(&blocks, k, l));
+            }
+            add_node_rows(&mut d_he, a, &integrals.d_h_eps(&blocks, k));
+            add_node_rows(&mut d_le, a, &integrals.d_l_eps(&blocks, k));
+            // HΨ: H = ∫SᵀS times the rigid modes Ψ (columns below)
+            let [m0, m2, m3] = integrals.n_moments(k);
+            h_psi[(3 * a, 0)] += m0;
+            h_psi[(3 * a + 1, 1)] += m0;
+            h_psi[(3 * a + 2, 2)] += m0;
+            h_psi[(3 * a + 1, 3)] -= m3;
+            h_psi[(3 * a + 2, 3)] += m2;
+        }
+    }
+    ElementTerms {
+        d_he,
+        d_le,
+        d_ee,
+        h_psi,
+        mass,
+    }
 }
 
 /// The global dofs (3 a node) of an element's nodes.

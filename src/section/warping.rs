@@ -252,6 +252,7 @@ impl EnergyAssembly {
     /// Adds `block` to the 3×3 block E[3a..3a+3, 3b..3b+3] of the nodes `a` and `b` (which
     /// share an element), and so its transpose to E[3b.., 3a..]. For a = b only the upper
     /// triangle of `block` is used.
+    #[inline(always)]
     pub fn add_block(&mut self, a: usize, b: usize, block: &[[f64; 3]; 3]) {
         let blocks = match &mut self.storage {
             Storage::Skyline { l, row } => {
