@@ -1,6 +1,7 @@
 //! Section-analysis timings: the paper's 192-Q8 four-layer section and sections of
 //! about 20 000 elements. Goals: under 3 ms for the 192-Q8 section and under 0.5 s for
-//! 20 000 Q8, on one core.
+//! 20 000 Q8, on one core (best of the runs; the first run, on fresh memory, is printed
+//! beside it: an FMU analyses its sections once, at instantiation).
 //! Run: `cargo bench --bench section`; `cargo bench --bench section -- Q8 --runs 1` times only
 //! the cases whose name contains `Q8`, once each (for `valgrind --tool=callgrind` counts).
 
@@ -22,16 +23,21 @@ fn four_layer(nx: usize, per_layer: usize, kind: ElementKind) -> (Mesh, Vec<Mate
     (mesh, vec![stiff, soft])
 }
 
-/// Best wall time of `runs` analyses, in seconds.
-fn time(mesh: &Mesh, materials: &[Material], runs: usize) -> f64 {
-    (0..runs)
+/// Wall times of the first of `runs` analyses (fresh memory: page faults, cold caches) and of
+/// the best, in seconds.
+fn time(mesh: &Mesh, materials: &[Material], runs: usize) -> (f64, f64) {
+    let times: Vec<f64> = (0..runs.max(1))
         .map(|_| {
             let t = Instant::now();
             let an = analyze(mesh, materials).expect("analysis");
             std::hint::black_box(an.properties().stiffness[(0, 0)]);
             t.elapsed().as_secs_f64()
         })
-        .fold(f64::INFINITY, f64::min)
+        .collect();
+    (
+        times[0],
+        times.iter().copied().fold(f64::INFINITY, f64::min),
+    )
 }
 
 fn main() {
@@ -54,8 +60,8 @@ fn main() {
         ("20 000 Q8 (100 x 200)", 100, 50, ElementKind::Q8, 3),
     ];
     println!(
-        "{:<28} {:>9} {:>9} {:>12}",
-        "section", "elements", "dofs", "best time"
+        "{:<28} {:>9} {:>9} {:>12} {:>12}",
+        "section", "elements", "dofs", "best time", "first run"
     );
     for (name, nx, per_layer, kind, runs) in cases {
         if !filter.iter().all(|f| name.contains(f.as_str())) {
@@ -63,13 +69,14 @@ fn main() {
         }
         let runs = runs_arg.unwrap_or(runs);
         let (mesh, materials) = four_layer(nx, per_layer, kind);
-        let t = time(&mesh, &materials, runs);
+        let (first, best) = time(&mesh, &materials, runs);
         println!(
-            "{:<28} {:>9} {:>9} {:>9.3} ms",
+            "{:<28} {:>9} {:>9} {:>9.3} ms {:>9.3} ms",
             name,
             mesh.elements.len(),
             3 * mesh.nodes.len(),
-            1e3 * t
+            1e3 * best,
+            1e3 * first
         );
     }
 }
