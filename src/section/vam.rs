@@ -545,3 +545,89 @@ impl MassIntegrals {
 fn skew(v: &nalgebra::Vector3<f64>) -> nalgebra::Matrix3<f64> {
     nalgebra::Matrix3::new(0.0, -v[2], v[1], v[2], 0.0, -v[0], -v[1], v[0], 0.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::section::generate::{self, Layer};
+    use crate::section::ElementKind;
+
+    /// A two-ply section whose 30° ply couples every strain (E not block diagonal).
+    fn plies(kind: ElementKind) -> (Mesh, Vec<Material>) {
+        let ply = Material::orthotropic(
+            "ply",
+            [1.4e11, 1.0e10, 1.0e10],
+            [3.0e9, 5.0e9, 5.0e9],
+            [0.5, 0.3, 0.3],
+            1600.0,
+        )
+        .expect("material");
+        let steel = Material::isotropic("steel", 2.1e11, 0.3, 7850.0).expect("material");
+        let layer = |material, angle| Layer {
+            material,
+            thickness: 0.004,
+            elements: 3,
+            angle,
+        };
+        let layers = [layer(0, std::f64::consts::FRAC_PI_6), layer(1, 0.0)];
+        (
+            generate::layered_rectangle(0.03, 7, &layers, kind),
+            vec![ply, steel],
+        )
+    }
+
+    fn bits(m: &DMatrix<f64>) -> Vec<u64> {
+        m.iter().map(|v| v.to_bits()).collect()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn the_avx2_passes_give_the_portable_sums_bit_for_bit() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        for kind in [ElementKind::Q4, ElementKind::Q8, ElementKind::T6] {
+            let (mesh, materials) = plies(kind);
+            let d: Vec<Matrix6<f64>> = mesh
+                .elements
+                .iter()
+                .map(|el| materials[el.material].rotated(&el.axes))
+                .collect();
+            assert!(
+                !warping_decoupled(&d),
+                "the ply must couple w1 with (w2, w3)"
+            );
+            let elements: Vec<&[usize]> =
+                mesh.elements.iter().map(|e| e.nodes.as_slice()).collect();
+            let assembly = || EnergyAssembly::new(&mesh.nodes, &elements, false);
+            let (mut a_portable, mut a_avx2) = (assembly(), assembly());
+            let portable = element_terms_with(&mesh, &materials, &d, &mut a_portable);
+            // SAFETY: the processor supports AVX2 (checked above).
+            let avx2 = unsafe { element_terms_avx2(&mesh, &materials, &d, &mut a_avx2) };
+            assert_eq!(bits(&portable.d_he), bits(&avx2.d_he), "{kind:?}");
+            assert_eq!(bits(&portable.d_le), bits(&avx2.d_le), "{kind:?}");
+            assert_eq!(bits(&portable.h_psi), bits(&avx2.h_psi), "{kind:?}");
+            let d_ee = |t: &ElementTerms| t.d_ee.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(d_ee(&portable), d_ee(&avx2), "{kind:?}");
+            assert_eq!(portable.mass.m.to_bits(), avx2.mass.m.to_bits(), "{kind:?}");
+            // E through its factor: the same solve of the same load
+            let n = 3 * mesh.nodes.len();
+            let psi = DMatrix::from_fn(n, 4, |r, c| ((r * 7 + c * 3) % 5) as f64);
+            let solve = |a: EnergyAssembly, t: &ElementTerms| {
+                a.factor(psi.clone(), t.h_psi.clone())
+                    .expect("factor")
+                    .solve(t.d_he.clone())
+            };
+            let v0 = solve(a_portable, &portable);
+            assert_eq!(bits(&v0), bits(&solve(a_avx2, &avx2)), "{kind:?}");
+            let f = first_order_terms_with(&mesh, &d, &v0);
+            // SAFETY: as above.
+            let g = unsafe { first_order_terms_avx2(&mesh, &d, &v0) };
+            assert_eq!(bits(&f.dhl_v0), bits(&g.dhl_v0), "{kind:?}");
+            assert_eq!(bits(&f.dhlt_v0), bits(&g.dhlt_v0), "{kind:?}");
+            let m4 = |m: &Matrix4<f64>| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(m4(&f.v0_dll_v0), m4(&g.v0_dll_v0), "{kind:?}");
+        }
+    }
+}
