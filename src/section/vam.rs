@@ -129,11 +129,7 @@ fn equilibrium_qe() -> SMatrix<f64, 4, 2> {
 /// Cross-section analysis of a mesh made of `materials` (Element.material indexes them).
 pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, SectionError> {
     mesh.validate(materials.len())?;
-    let d: Vec<Matrix6<f64>> = mesh
-        .elements
-        .iter()
-        .map(|el| materials[el.material].rotated(&el.axes))
-        .collect();
+    let d = element_stiffnesses(mesh, materials);
     let n = 3 * mesh.nodes.len();
 
     // --- pass 1: E, Dhε, Dlε, Dεε, mass integrals, HΨ
@@ -205,6 +201,14 @@ pub fn analyze(mesh: &Mesh, materials: &[Material]) -> Result<SectionAnalysis, S
         q,
         properties,
     })
+}
+
+/// Each element's stiffness D in the section frame (its material turned to its axes).
+fn element_stiffnesses(mesh: &Mesh, materials: &[Material]) -> Vec<Matrix6<f64>> {
+    mesh.elements
+        .iter()
+        .map(|el| materials[el.material].rotated(&el.axes))
+        .collect()
 }
 
 /// Pass 1's sums other than E (which goes into the assembly).
@@ -350,6 +354,7 @@ struct FirstOrder {
 /// (ΓhS_k)ᵀ(D ΓlS V0) = ∂2N_k (D ΓlSV0)[r2] + ∂3N_k (D ΓlSV0)[r3] and
 /// (ΓlS_k)ᵀ(D ΓhS V0) = N_k (D ΓhSV0)[0..3], with r2 = (1, 3, 4), r3 = (2, 4, 5) the rows
 /// of [`super::operators::gamma_h`].
+///
 /// AVX2 where the processor has it: the same operations in the same order (no fused
 /// multiply-adds), so the same sums bit for bit, four columns of V0 a vector.
 fn first_order_terms(mesh: &Mesh, d: &[Matrix6<f64>], v0: &DMatrix<f64>) -> FirstOrder {
@@ -589,11 +594,7 @@ mod tests {
         }
         for kind in [ElementKind::Q4, ElementKind::Q8, ElementKind::T6] {
             let (mesh, materials) = plies(kind);
-            let d: Vec<Matrix6<f64>> = mesh
-                .elements
-                .iter()
-                .map(|el| materials[el.material].rotated(&el.axes))
-                .collect();
+            let d = element_stiffnesses(&mesh, &materials);
             assert!(
                 !warping_decoupled(&d),
                 "the ply must couple w1 with (w2, w3)"
