@@ -5,6 +5,9 @@
 # short form of scripts/leaks.sh (RSS over 200 FMU life cycles, valgrind memcheck).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# the apt packages the build needs (libclang-dev for the fmi crate's bindgen, valgrind): a
+# clean clone on a fresh machine runs this script alone
+bash scripts/system-deps.sh
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy"
