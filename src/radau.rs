@@ -265,6 +265,24 @@ pub trait ImplicitSystem {
         }
     }
 
+    /// Rewrite `v`, an increment of the state from the start of a step, in coordinates in
+    /// which smooth motions are smooth curves (e.g. a rotation at a constant rate is linear in
+    /// its rotation vector, not in its rotation parameters): the integrator extrapolates the
+    /// stage increments of the last step in them for the Newton starting values of the next.
+    /// Default: nothing (the state is a vector).
+    fn flatten(&self, _v: &mut [f64]) {}
+
+    /// Rewrite `v`, an increment of the state from the start of the last accepted step in the
+    /// coordinates of [`flatten`](Self::flatten), as the increment from the step's end `end`
+    /// (the step's own increment, in the same coordinates) in the state's coordinates and the
+    /// current chart: `v ← v ⊖ end`. Default: `v − end`. A system with incremental rotations
+    /// composes them instead, since rotations do not add.
+    fn rechart(&self, end: &[f64], v: &mut [f64]) {
+        for (x, e) in v.iter_mut().zip(end) {
+            *x -= e;
+        }
+    }
+
     /// Called after every accepted step at time `t`. The system may re-parametrise its state
     /// (e.g. fold incremental rotations into its reference, `Δc → 0`) and rewrite `y` and `ẏ`
     /// in the new chart; the integrator continues from them. Default: nothing.
@@ -378,7 +396,7 @@ pub struct Integrator<S: ImplicitSystem> {
     grid: TimeGrid,
     y: Vec<f64>,
     ydot: Vec<f64>,
-    /// Stage increments of the last accepted step (extrapolation).
+    /// Stage increments of the last accepted step, flattened (extrapolation).
     z_prev: Vec<f64>,
     hist: History,
     /// Cached `∂g/∂y` and `∂g/∂ẏ`.
@@ -886,6 +904,9 @@ impl<S: ImplicitSystem> Integrator<S> {
         }
         self.ydot.copy_from_slice(&self.work.k[last..last + n]);
         self.z_prev.copy_from_slice(&self.work.z);
+        for zi in self.z_prev.chunks_exact_mut(n) {
+            self.system.flatten(zi);
+        }
         self.t = t_to;
         self.hist.h_prev = h;
         self.hist.eta = conv.eta;

@@ -37,7 +37,12 @@ fn frame(sim: &Simulation, sensor: &str) -> Matrix3<f64> {
 /// A free rigid body (inertia diag(1, 1, 0.5) about its mass centre, at a joint node, no beam)
 /// spinning at ω0 = (0.5, 0.5, 1), integrated with Radau IIA 3 stages at `dt`.
 fn top(dt: f64) -> Simulation {
-    let w0 = Vector3::new(0.5f64, 0.5, 1.0);
+    spinning_body(Vector3::new(0.5, 0.5, 1.0), dt, 1e-12)
+}
+
+/// The body of [`top`] spinning at `w0`, Radau IIA 3 stages at `dt` and `tolerance`.
+fn spinning_body(w0: Vector3<f64>, dt: f64, tolerance: f64) -> Simulation {
+    let axis = w0.normalize();
     let text = format!(
         r#"
 [model]
@@ -54,12 +59,15 @@ inertia = [1.0, 1.0, 0.5]
 name = "body"
 at = {{ node = "body" }}
 [initial]
-spin = {{ axis = [0.5, 0.5, 1.0], rate = {rate:.17e} }}
+spin = {{ axis = [{a1:.17e}, {a2:.17e}, {a3:.17e}], rate = {rate:.17e} }}
 [solver]
 integrator = "radau3"
 dt = {dt:e}
-tolerance = 1e-12
+tolerance = {tolerance:e}
 "#,
+        a1 = axis[0],
+        a2 = axis[1],
+        a3 = axis[2],
         rate = w0.norm()
     );
     Simulation::from_model(&parse(&text)).expect("simulation")
@@ -118,6 +126,30 @@ fn torque_free_rigid_body_keeps_energy_and_momentum_and_follows_the_exact_motion
     );
     assert!(e_err < 1e-10 && l_err < 1e-10, "{e_err} {l_err}");
     assert!(r_err < 1e-9 && b3_err < 1e-9 && wb_err < 1e-9);
+}
+
+#[test]
+fn a_steady_spin_needs_about_one_newton_iteration_a_step() {
+    // The body spinning about its symmetry axis at 10 rad/s, 0.1 rad a step: a rotation at a
+    // constant rate, linear in time in its rotation vector. The Newton starting values are the
+    // last step's stage increments extrapolated in rotation vectors and composed into the new
+    // chart, so that most steps converge in one iteration (measured: 240 iterations for 200
+    // steps; subtracting the rotation parameters instead, 2 iterations every step).
+    let mut sim = spinning_body(Vector3::new(0.0, 0.0, 10.0), 0.01, 1e-8);
+    sim.advance(2.0).expect("steps");
+    let c = sim.counters().expect("dynamic");
+    let per_step = c.newton_iterations as f64 / c.steps as f64;
+    eprintln!(
+        "steady spin: {} steps, {} Newton iterations",
+        c.steps, c.newton_iterations
+    );
+    assert_eq!(c.steps, 200);
+    assert!(per_step < 1.3, "{per_step} Newton iterations a step");
+    // and it spins at 10 rad/s: 20 rad about e3 (the rotation vector wraps at π)
+    let angle = 20.0 - 6.0 * std::f64::consts::PI;
+    let exact = rotation_matrix(&from_rotation_vector(&(Vector3::z() * angle)));
+    let err = (frame(&sim, "body") - exact).norm();
+    assert!(err < 1e-7, "frame off by {err:e}");
 }
 
 /// Histories of the shipped rotor (fmu/Rotor) sampled every millisecond up to `t_end`, with
@@ -396,7 +428,7 @@ fn adaptive_rotor(tol: f64, error_norm: &str) -> (Vec<f64>, usize) {
 }
 
 #[test]
-fn displacement_error_norm_skips_the_shaft_ringing_at_the_same_accuracy() {
+fn both_error_norms_take_about_one_step_per_communication_interval_at_the_same_accuracy() {
     // Reference: fixed steps of 25 µs (the shipped run's dt / 4; its deviation from this
     // over 1 s is 8.8e-7 of the peak, docs/benchmarks.md).
     let reference: Vec<f64> = rotor(2.5e-5, 6, 0.1, &["disk.u[3]"])
@@ -405,11 +437,12 @@ fn displacement_error_norm_skips_the_shaft_ringing_at_the_same_accuracy() {
         .collect();
     let peak = max_abs(&reference);
     let deviation = |u: &[f64]| max_abs_difference(u, &reference) / peak;
-    // the state norm resolves the undamped fast vibrations the kick leaves in the
-    // velocities; measured: 323 steps, deviation 1.5e-5 (over 1 s: 6 590 steps, 7.4e-5)
+    // Measured: 136 steps, deviation 5.7e-6 (over 1 s: 1 091 steps, 1.3e-5). While the Newton
+    // test admitted velocity errors of up to κ s_q/h (velocity_weights, src/radau/newton.rs)
+    // the estimate measured them: 323 steps, 1.5e-5 (over 1 s: 6 590 steps, 7.4e-5).
     let (state, state_steps) = adaptive_rotor(1e-3, "state");
-    // judging velocity errors per step: one step per millisecond (the communication step),
-    // deviation 5.4e-6 (over 1 s: 1 000 steps, 1.0e-5)
+    // judging velocity errors per step: one step per millisecond, deviation 5.5e-6 (over 1 s:
+    // 1 000 steps, 2.0e-5)
     let (disp, disp_steps) = adaptive_rotor(1e-6, "displacements");
     eprintln!(
         "state norm: {state_steps} steps, deviation {:.2e}; displacement norm: {disp_steps} steps, {:.2e}",
@@ -418,7 +451,7 @@ fn displacement_error_norm_skips_the_shaft_ringing_at_the_same_accuracy() {
     );
     assert!(deviation(&disp) < 1e-4 && deviation(&state) < 1e-4);
     assert!(
-        disp_steps * 2 < state_steps,
-        "{disp_steps} vs {state_steps} steps"
+        state_steps <= 150 && disp_steps <= 110,
+        "{state_steps} and {disp_steps} steps for 100 communication intervals"
     );
 }

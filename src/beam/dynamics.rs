@@ -17,7 +17,10 @@
 use super::assembly::{BeamModel, HELD};
 use super::element::{Damping, DynamicTangent, NodalRates, NodalState, MAX_NODES};
 use crate::radau::{ImplicitSystem, SystemError};
-use crate::rotation::{compose, h_derivative, h_matrix, rotation_matrix};
+use crate::rotation::{
+    compose, compose_inverse, from_rotation_vector, h_derivative, h_matrix, rotation_matrix,
+    to_rotation_vector,
+};
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -918,6 +921,43 @@ impl ImplicitSystem for BeamDynamics {
         }
     }
 
+    /// The rotation increments of the nodes as rotation vectors (`Δc → θ`): a rotation at a
+    /// constant rate about a fixed axis is linear in time in `θ`, not in `Δc = 4 tan(φ/4) n̄`.
+    fn flatten(&self, v: &mut [f64]) {
+        for (f, b) in self.model.free.iter().zip(&self.model.basis) {
+            let rot = &f[3..];
+            if rot.iter().any(|&r| r != HELD) {
+                let theta = to_rotation_vector(&node_rotation(rot, b, v));
+                set_node_rotation(rot, b, &theta, v);
+            }
+        }
+    }
+
+    /// Positions, velocities and angular velocities subtract; the rotation increments of a
+    /// node compose: `accept` takes the rotation `R(Δc_end) R_chart` as the new chart, so an
+    /// increment `Δc` of the old chart is `Δc' = WM(R(Δc) R(Δc_end)ᵀ)` in the new one, with
+    /// `Δc = WM(θ)`, `Δc_end = WM(θ_end)` from the rotation vectors. (The difference
+    /// `Δc − Δc_end` would be off by `O(|Δc| |Δc_end|)`, on a beam spinning at Ω by about
+    /// `(Ωh)³/16` a step: an error the Newton iteration would otherwise remove every step.)
+    fn rechart(&self, end: &[f64], v: &mut [f64]) {
+        let n = self.n();
+        let (positions, velocities) = v.split_at_mut(n);
+        for (x, e) in velocities.iter_mut().zip(&end[n..]) {
+            *x -= e;
+        }
+        for (f, b) in self.model.free.iter().zip(&self.model.basis) {
+            for &t in f[..3].iter().filter(|&&t| t != HELD) {
+                positions[t] -= end[t];
+            }
+            let rot = &f[3..];
+            if rot.iter().any(|&r| r != HELD) {
+                let c = from_rotation_vector(&node_rotation(rot, b, positions));
+                let c_end = from_rotation_vector(&node_rotation(rot, b, end));
+                set_node_rotation(rot, b, &compose_inverse(&c, &c_end), positions);
+            }
+        }
+    }
+
     fn keep_linearisation(&mut self) {
         self.corotation.keep(&self.model.state().c);
     }
@@ -966,6 +1006,22 @@ impl ImplicitSystem for BeamDynamics {
             .collect();
         self.corotation.keep(&lin);
         Ok(())
+    }
+}
+
+/// A node's rotation vector or parameters from its rotation dofs `rot` in `x`, in global
+/// components (`b` maps the node's dof basis to them; held dofs are zero).
+fn node_rotation(rot: &[usize], b: &Matrix3<f64>, x: &[f64]) -> Vector3<f64> {
+    b * Vector3::from_fn(|a, _| if rot[a] == HELD { 0.0 } else { x[rot[a]] })
+}
+
+/// Writes the free dofs of the node's rotation `r` (global components; `b` orthonormal) to `x`.
+fn set_node_rotation(rot: &[usize], b: &Matrix3<f64>, r: &Vector3<f64>, x: &mut [f64]) {
+    let local = b.tr_mul(r);
+    for (&k, l) in rot.iter().zip(local.iter()) {
+        if k != HELD {
+            x[k] = *l;
+        }
     }
 }
 
@@ -1050,3 +1106,6 @@ impl BeamDynamics {
         self.zero_rates = zeros;
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -31,7 +31,11 @@ impl<S: ImplicitSystem> Integrator<S> {
         for (w, m) in self.work.scale.iter_mut().zip(&self.work.e1) {
             *w = self.atol + self.rtol * m;
         }
-        if self.lin.as_ref().is_some_and(|l| l.second_order()) {
+        // With error control over the whole state the estimate weighs the velocities by
+        // their own tolerance: Newton must resolve them to it (velocity_weights).
+        let whole_state_error =
+            self.opts.mode == StepMode::Adaptive && self.opts.rates_from.is_none();
+        if !whole_state_error && self.lin.as_ref().is_some_and(|l| l.second_order()) {
             velocity_weights(&mut self.work.scale, h);
         }
         let kmax = self.opts.max_newton_iter;
@@ -134,6 +138,10 @@ impl<S: ImplicitSystem> Integrator<S> {
         if self.opts.extrapolate && self.hist.h_prev > 0.0 {
             let w = self.tab.extrapolation_weights(h / self.hist.h_prev);
             combine(&mut self.work.z, &w, &self.z_prev, n, 1.0);
+            let end = &self.z_prev[(self.tab.s - 1) * n..];
+            for zi in self.work.z.chunks_exact_mut(n) {
+                self.system.rechart(end, zi);
+            }
         } else {
             for (zi, ci) in self.work.z.chunks_exact_mut(n).zip(self.tab.c) {
                 for (z, yd) in zi.iter_mut().zip(&self.ydot) {
@@ -429,7 +437,13 @@ pub(super) fn sp_mul2(
 /// L-stable method, `w ≈ λ q` with `λ ~ 1/h`) would demand position increments `1/(ωh)` below
 /// the tolerance, and simplified Newton would stall on round-off-level nonlinearities of those
 /// modes. RADAU5 scales its index-2 components by `1/h` for the same reason (Hairer & Wanner,
-/// *Solving ODEs II*, §VII.3–4). Only the Newton stopping test uses these weights.
+/// *Solving ODEs II*, §VII.3–4). Only the Newton stopping test uses these weights, and only
+/// where no error estimate weighs the velocities by their own tolerance: in fixed steps, and
+/// with error control of the displacements (whose estimate weighs velocities by `s_w/h`).
+/// With error control of the whole state, the Newton errors these weights admit in the
+/// velocities, up to `κ s_q/h`, would be what the estimate measures: on a stiff, nearly
+/// massless arch snapping through (fmu/ArchSnapThrough) it then stays near 0.65 whatever
+/// `h`, and the steps shrink to 1e-8 s and stall there.
 pub(super) fn velocity_weights(scale: &mut [f64], h: f64) {
     let half = scale.len() / 2;
     let (q, w) = scale.split_at_mut(half);

@@ -211,9 +211,11 @@ impl Tableau {
     }
 
     /// Extrapolation weights for the Newton starting values: with the collocation polynomial
-    /// `u` of the last accepted step (`u(0) = 0`, `u(cⱼ) = Zⱼ` in units of the old step), the
-    /// new stage increments are `Zᵢ ≈ u(1 + r cᵢ) − u(1) = Σⱼ wᵢⱼ Zⱼ`, `r = h_new/h_old`,
-    /// `wᵢⱼ = ℓⱼ(1 + r cᵢ) − δⱼₛ` (`ℓⱼ` Lagrange basis on `{0, c₁, …, c_s}`).
+    /// `u` of the last accepted step (`u(0) = 0`, `u(cⱼ) = Zⱼ` in units of the old step), its
+    /// values at the new stages are `u(1 + r cᵢ) = Σⱼ wᵢⱼ Zⱼ`, `r = h_new/h_old`,
+    /// `wᵢⱼ = ℓⱼ(1 + r cᵢ)` (`ℓⱼ` Lagrange basis on `{0, c₁, …, c_s}`). They are increments from
+    /// the start of the last step; [`ImplicitSystem::rechart`](super::ImplicitSystem::rechart)
+    /// makes them increments from its end, `u(1) = Z_s`.
     pub fn extrapolation_weights(&self, r: f64) -> Small {
         let s = self.s;
         let mut w = [[0.0; 3]; 3];
@@ -227,7 +229,7 @@ impl Tableau {
                         l *= (tau - self.c[m]) / (self.c[j] - self.c[m]);
                     }
                 }
-                w[i][j] = l - if j == s - 1 { 1.0 } else { 0.0 };
+                w[i][j] = l;
             }
         }
         w

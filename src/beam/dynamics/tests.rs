@@ -1,0 +1,65 @@
+//! Tests of the beam's dynamic system: the chart change of the Newton starting values.
+use super::*;
+use crate::rotation::{from_rotation_vector, to_rotation_vector};
+use std::path::Path;
+
+/// The shipped rotor: shaft nodes with three free rotations, the driven revolute's node with
+/// none, the free revolute's node with one, about its axis in its own dof basis.
+fn rotor() -> BeamDynamics {
+    let text = std::fs::read_to_string("fmu/Rotor/model.toml").expect("model file");
+    let m = crate::model::parse(&text, "rotor.toml", Path::new("fmu/Rotor")).expect("model");
+    BeamDynamics::new(crate::beam::build::build(&m).expect("beam").model)
+}
+
+/// A deterministic, irregular vector: rotation increments up to about `scale` rad.
+fn wave(n: usize, phase: f64, scale: f64) -> Vec<f64> {
+    (0..n)
+        .map(|k| scale * ((k as f64 * 0.7713 + phase).sin() + 0.3 * (k as f64 * 2.31).cos()))
+        .collect()
+}
+
+#[test]
+fn rechart_composes_the_rotation_increments_and_subtracts_the_rest() {
+    // v and end: increments from the start of a step (v of a later time than end); in the
+    // chart of the step's end, v must be the rotation R(v) R(end)ᵀ, and the positions and
+    // velocities v − end. flatten, then rechart, must give exactly that composition.
+    let sys = rotor();
+    let n = sys.n();
+    let (v, end) = (wave(2 * n, 0.0, 0.2), wave(2 * n, 1.3, 0.1));
+    let (mut vf, mut ef) = (v.clone(), end.clone());
+    sys.flatten(&mut vf);
+    sys.flatten(&mut ef);
+    let mut out = vf.clone();
+    sys.rechart(&ef, &mut out);
+    let (mut composed, mut one_axis) = (0, 0);
+    let mut rotation_dofs = Vec::new();
+    for (f, b) in sys.model.free.iter().zip(&sys.model.basis) {
+        let rot = &f[3..];
+        let free = rot.iter().filter(|&&r| r != HELD).count();
+        if free == 0 {
+            continue;
+        }
+        rotation_dofs.extend(rot.iter().filter(|&&r| r != HELD));
+        let (c, c_end, c_out) = (
+            node_rotation(rot, b, &v),
+            node_rotation(rot, b, &end),
+            node_rotation(rot, b, &out),
+        );
+        // R(c_out) R(c_end) = R(c)
+        let err = (compose(&c_out, &c_end) - c).norm();
+        assert!(err < 1e-15, "node {f:?}: composition off by {err:e}");
+        // flatten gave the rotation vectors
+        let theta = node_rotation(rot, b, &vf);
+        assert!((from_rotation_vector(&theta) - c).norm() < 1e-15);
+        assert!((to_rotation_vector(&c) - theta).norm() < 1e-15);
+        if free == 3 {
+            composed += 1;
+        } else {
+            one_axis += 1;
+        }
+    }
+    assert!(composed > 10 && one_axis == 1, "{composed} {one_axis}");
+    for k in (0..2 * n).filter(|k| !rotation_dofs.contains(k)) {
+        assert_eq!(out[k], v[k] - end[k], "dof {k}");
+    }
+}
