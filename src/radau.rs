@@ -272,14 +272,17 @@ pub trait ImplicitSystem {
     /// Default: nothing (the state is a vector).
     fn flatten(&self, _v: &mut [f64]) {}
 
-    /// Rewrite `v`, an increment of the state from the start of the last accepted step in the
-    /// coordinates of [`flatten`](Self::flatten), as the increment from the step's end `end`
-    /// (the step's own increment, in the same coordinates) in the state's coordinates and the
-    /// current chart: `v ← v ⊖ end`. Default: `v − end`. A system with incremental rotations
-    /// composes them instead, since rotations do not add.
-    fn rechart(&self, end: &[f64], v: &mut [f64]) {
-        for (x, e) in v.iter_mut().zip(end) {
-            *x -= e;
+    /// Rewrite each of the increments `stages` (one after another, `end.len()` each) of the
+    /// state from the start of the last accepted step, in the coordinates of
+    /// [`flatten`](Self::flatten), as the increment from the step's end `end` (the step's own
+    /// increment, in the same coordinates) in the state's coordinates and the current chart:
+    /// `v ← v ⊖ end`. Default: `v − end`. A system with incremental rotations composes them
+    /// instead, since rotations do not add.
+    fn rechart(&self, end: &[f64], stages: &mut [f64]) {
+        for v in stages.chunks_exact_mut(end.len()) {
+            for (x, e) in v.iter_mut().zip(end) {
+                *x -= e;
+            }
         }
     }
 

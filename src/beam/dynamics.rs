@@ -939,21 +939,26 @@ impl ImplicitSystem for BeamDynamics {
     /// `Δc = WM(θ)`, `Δc_end = WM(θ_end)` from the rotation vectors. (The difference
     /// `Δc − Δc_end` would be off by `O(|Δc| |Δc_end|)`, on a beam spinning at Ω by about
     /// `(Ωh)³/16` a step: an error the Newton iteration would otherwise remove every step.)
-    fn rechart(&self, end: &[f64], v: &mut [f64]) {
+    fn rechart(&self, end: &[f64], stages: &mut [f64]) {
         let n = self.n();
-        let (positions, velocities) = v.split_at_mut(n);
-        for (x, e) in velocities.iter_mut().zip(&end[n..]) {
-            *x -= e;
+        for v in stages.chunks_exact_mut(2 * n) {
+            for (x, e) in v[n..].iter_mut().zip(&end[n..]) {
+                *x -= e;
+            }
         }
         for (f, b) in self.model.free.iter().zip(&self.model.basis) {
-            for &t in f[..3].iter().filter(|&&t| t != HELD) {
-                positions[t] -= end[t];
+            for v in stages.chunks_exact_mut(2 * n) {
+                for &t in f[..3].iter().filter(|&&t| t != HELD) {
+                    v[t] -= end[t];
+                }
             }
             let rot = &f[3..];
             if rot.iter().any(|&r| r != HELD) {
-                let c = from_rotation_vector(&node_rotation(rot, b, positions));
                 let c_end = from_rotation_vector(&node_rotation(rot, b, end));
-                set_node_rotation(rot, b, &compose_inverse(&c, &c_end), positions);
+                for v in stages.chunks_exact_mut(2 * n) {
+                    let c = from_rotation_vector(&node_rotation(rot, b, v));
+                    set_node_rotation(rot, b, &compose_inverse(&c, &c_end), v);
+                }
             }
         }
     }

@@ -139,9 +139,7 @@ impl<S: ImplicitSystem> Integrator<S> {
             let w = self.tab.extrapolation_weights(h / self.hist.h_prev);
             combine(&mut self.work.z, &w, &self.z_prev, n, 1.0);
             let end = &self.z_prev[(self.tab.s - 1) * n..];
-            for zi in self.work.z.chunks_exact_mut(n) {
-                self.system.rechart(end, zi);
-            }
+            self.system.rechart(end, &mut self.work.z);
         } else {
             for (zi, ci) in self.work.z.chunks_exact_mut(n).zip(self.tab.c) {
                 for (z, yd) in zi.iter_mut().zip(&self.ydot) {

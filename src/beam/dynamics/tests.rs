@@ -20,46 +20,69 @@ fn wave(n: usize, phase: f64, scale: f64) -> Vec<f64> {
 
 #[test]
 fn rechart_composes_the_rotation_increments_and_subtracts_the_rest() {
-    // v and end: increments from the start of a step (v of a later time than end); in the
-    // chart of the step's end, v must be the rotation R(v) R(end)ᵀ, and the positions and
-    // velocities v − end. flatten, then rechart, must give exactly that composition.
+    // stages v and end: increments from the start of a step (of later times than end); in the
+    // chart of the step's end, each v must be the rotation R(v) R(end)ᵀ, and the positions
+    // and velocities v − end. flatten, then rechart, must give exactly that composition.
     let sys = rotor();
     let n = sys.n();
-    let (v, end) = (wave(2 * n, 0.0, 0.2), wave(2 * n, 1.3, 0.1));
-    let (mut vf, mut ef) = (v.clone(), end.clone());
-    sys.flatten(&mut vf);
+    let stages = [wave(2 * n, 0.0, 0.2), wave(2 * n, 2.1, 0.15)];
+    let end = wave(2 * n, 1.3, 0.1);
+    let mut ef = end.clone();
     sys.flatten(&mut ef);
-    let mut out = vf.clone();
+    let mut out = Vec::new();
+    for v in &stages {
+        let mut vf = v.clone();
+        sys.flatten(&mut vf);
+        out.extend(vf);
+    }
     sys.rechart(&ef, &mut out);
-    let (mut composed, mut one_axis) = (0, 0);
-    let mut rotation_dofs = Vec::new();
+    for (v, out) in stages.iter().zip(out.chunks_exact(2 * n)) {
+        let (mut composed, mut one_axis) = (0, 0);
+        let mut rotation_dofs = Vec::new();
+        for (f, b) in sys.model.free.iter().zip(&sys.model.basis) {
+            let rot = &f[3..];
+            let free = rot.iter().filter(|&&r| r != HELD).count();
+            if free == 0 {
+                continue;
+            }
+            rotation_dofs.extend(rot.iter().filter(|&&r| r != HELD));
+            let (c, c_end, c_out) = (
+                node_rotation(rot, b, v),
+                node_rotation(rot, b, &end),
+                node_rotation(rot, b, out),
+            );
+            // R(c_out) R(c_end) = R(c)
+            let err = (compose(&c_out, &c_end) - c).norm();
+            assert!(err < 1e-15, "node {f:?}: composition off by {err:e}");
+            if free == 3 {
+                composed += 1;
+            } else {
+                one_axis += 1;
+            }
+        }
+        assert!(composed > 10 && one_axis == 1, "{composed} {one_axis}");
+        for k in (0..2 * n).filter(|k| !rotation_dofs.contains(k)) {
+            assert_eq!(out[k], v[k] - end[k], "dof {k}");
+        }
+    }
+}
+
+#[test]
+fn flatten_gives_the_rotation_vectors_of_the_rotation_increments() {
+    let sys = rotor();
+    let v = wave(2 * sys.n(), 0.4, 0.2);
+    let mut vf = v.clone();
+    sys.flatten(&mut vf);
+    let mut rotations = 0;
     for (f, b) in sys.model.free.iter().zip(&sys.model.basis) {
         let rot = &f[3..];
-        let free = rot.iter().filter(|&&r| r != HELD).count();
-        if free == 0 {
+        if rot.iter().all(|&r| r == HELD) {
             continue;
         }
-        rotation_dofs.extend(rot.iter().filter(|&&r| r != HELD));
-        let (c, c_end, c_out) = (
-            node_rotation(rot, b, &v),
-            node_rotation(rot, b, &end),
-            node_rotation(rot, b, &out),
-        );
-        // R(c_out) R(c_end) = R(c)
-        let err = (compose(&c_out, &c_end) - c).norm();
-        assert!(err < 1e-15, "node {f:?}: composition off by {err:e}");
-        // flatten gave the rotation vectors
-        let theta = node_rotation(rot, b, &vf);
+        let (c, theta) = (node_rotation(rot, b, &v), node_rotation(rot, b, &vf));
         assert!((from_rotation_vector(&theta) - c).norm() < 1e-15);
         assert!((to_rotation_vector(&c) - theta).norm() < 1e-15);
-        if free == 3 {
-            composed += 1;
-        } else {
-            one_axis += 1;
-        }
+        rotations += 1;
     }
-    assert!(composed > 10 && one_axis == 1, "{composed} {one_axis}");
-    for k in (0..2 * n).filter(|k| !rotation_dofs.contains(k)) {
-        assert_eq!(out[k], v[k] - end[k], "dof {k}");
-    }
+    assert!(rotations > 10, "{rotations}");
 }
