@@ -204,17 +204,20 @@ def write_variant(ctx, base, name, changes):
 
 
 def p2_variant(ctx, name, integrator, dt=None, elements=5, order=3, adaptive=None):
-    """A P2 model: fixed dt, or adaptive = (tolerance, atol or None) error-controlled steps."""
+    """A P2 model: fixed dt, or adaptive = (tolerance, atol or None, error_norm or None)
+    error-controlled steps."""
     changes = {("solver", "integrator"): integrator, ("beam", "elements"): elements,
                ("beam", "order"): order}
     if dt is not None:
         changes[("solver", "dt")] = dt
     if adaptive:
-        tolerance, atol = adaptive
+        tolerance, atol, norm = adaptive
         changes[("solver", "adaptive")] = True
         changes[("solver", "tolerance")] = tolerance
         if atol is not None:
             changes[("solver", "atol")] = atol
+        if norm is not None:
+            changes[("solver", "error_norm")] = norm
     return write_variant(ctx, P2_MODEL, name, changes)
 
 
@@ -392,10 +395,15 @@ def p2_settings(quick):
                      for dt in dts]
     for integrator in ["radau2", "radau3"]:
         settings += [(f"beamfmu {integrator} adaptive, 5 el", f"tol {tol:g}", integrator, None,
-                      5, (tol, None)) for tol in tolerances]
+                      5, (tol, None, None)) for tol in tolerances]
     if not quick:
         settings += [("beamfmu radau3 adaptive, 3 el", f"tol {tol:g}", "radau3", None, 3,
-                      (tol, None)) for tol in tolerances[:2]]
+                      (tol, None, None)) for tol in tolerances[:2]]
+        # velocity errors judged per step (error_norm = "displacements"): the undamped beam's
+        # fast modes are not resolved for their velocities alone
+        settings += [("beamfmu radau3 adaptive (displacements), 5 el",
+                      f"tol {tol:g}, atol {tol / 100:g}, displacements", "radau3", None, 5,
+                      (tol, tol / 100, "displacements")) for tol in [1e-3, 1e-4, 1e-5]]
     return settings
 
 
@@ -408,7 +416,8 @@ def bench_beamfmu_p2(ctx, ref, quick):
     """Time and score every beamfmu P2 setting; return one row (dict) per setting."""
     rows = []
     for series, label, integrator, dt, elements, adaptive in p2_settings(quick):
-        name = f"p2_{integrator}_e{elements}_" + (f"dt{dt:g}" if dt else f"tol{adaptive[0]:g}")
+        name = f"p2_{integrator}_e{elements}_" + (
+            f"dt{dt:g}" if dt else f"tol{adaptive[0]:g}" + (f"_{adaptive[2]}" if adaptive[2] else ""))
         model = p2_variant(ctx, name, integrator, dt, elements, adaptive=adaptive)
         interval = output_interval(dt) if dt else GRID
 
