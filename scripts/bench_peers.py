@@ -401,9 +401,9 @@ def p2_settings(quick):
                       (tol, None, None)) for tol in tolerances[:2]]
         # velocity errors judged per step (error_norm = "displacements"): the undamped beam's
         # fast modes are not resolved for their velocities alone
-        settings += [("beamfmu radau3 adaptive (displacements), 5 el",
-                      f"tol {tol:g}, atol {tol / 100:g}, displacements", "radau3", None, 5,
-                      (tol, tol / 100, "displacements")) for tol in [1e-3, 1e-4, 1e-5]]
+        settings += [("beamfmu radau3 adaptive (displacements, atol = tol/100), 5 el",
+                      f"tol {tol:g}", "radau3", None, 5, (tol, tol / 100, "displacements"))
+                     for tol in [1e-3, 1e-4, 1e-5]]
     return settings
 
 
