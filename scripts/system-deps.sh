@@ -5,6 +5,10 @@
 # Idempotent and quiet; uses sudo when not root. Debian/Ubuntu (apt-get).
 set -euo pipefail
 PACKAGES=(libclang-dev valgrind)
+if ! command -v dpkg >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
+  echo "== no apt-get here: install libclang (for bindgen) and valgrind with the system's package manager"
+  exit 0
+fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

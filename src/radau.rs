@@ -59,7 +59,8 @@
 //! the predicted error after the remaining iterations, `θ^{k_max−1−k}/(1−θ) ‖ΔZ‖`, exceeds `κ`.
 //! Norms are RMS norms weighted by `atol' + rtol' |y|`; for a second-order system
 //! `y = [q; w]` the Newton test weighs each velocity at least by its position's weight over
-//! `h` (`velocity_weights`). When the contraction is too slow or diverges, the iteration
+//! `h` (`velocity_weights`), except under error control of the whole state, whose estimate
+//! would measure the velocity errors that admits. When the contraction is too slow or diverges, the iteration
 //! re-linearises once at its current iterate (the end of the step, `refresh_in_step`) and
 //! goes on before it gives up; a system may carry the Newton matrices to each stage by a
 //! local change of basis ([`ImplicitSystem::stage_basis`]: a beam rotates each node's
@@ -71,9 +72,10 @@
 //! within [`Options::keep_step_band`], and the interval to `t_end` is covered by equal steps, so
 //! that landing on a communication point costs at most one refactorisation. Newton starting
 //! values extrapolate the collocation polynomial of the last accepted step (first step:
-//! `Zᵢ = cᵢ h ẏ₀`); after a chart change by `accept` the increments are reused as they are
-//! (exact for translations of the state, first-order for `Δc → 0` re-basing; only the number of
-//! iterations depends on it).
+//! `Zᵢ = cᵢ h ẏ₀`), in the coordinates of [`ImplicitSystem::flatten`] (a beam's rotation
+//! increments as rotation vectors), then made increments from the last step's end in the
+//! current chart by [`ImplicitSystem::rechart`] (a beam composes the rotations; only the
+//! number of iterations depends on it).
 //!
 //! No heap allocation happens in the step loop (work vectors, LU factors and the faer
 //! workspace are kept), except at a Jacobian evaluation (the system's own, and the copy of its
@@ -277,7 +279,8 @@ pub trait ImplicitSystem {
     /// [`flatten`](Self::flatten), as the increment from the step's end `end` (the step's own
     /// increment, in the same coordinates) in the state's coordinates and the current chart:
     /// `v ← v ⊖ end`. Default: `v − end`. A system with incremental rotations composes them
-    /// instead, since rotations do not add.
+    /// instead, since rotations do not add; a system that overrides `flatten` must override
+    /// this too (the default does not undo `flatten`).
     fn rechart(&self, end: &[f64], stages: &mut [f64]) {
         for v in stages.chunks_exact_mut(end.len()) {
             for (x, e) in v.iter_mut().zip(end) {

@@ -51,9 +51,14 @@ pub struct BeamDynamics {
 /// Newton stage: for node a, P_a = R_a(stage) R_a(lin)ᵀ applied to its translation, rotation,
 /// velocity and angular-velocity components. Under a rigid rotation Q of the beam the
 /// tangent of the internal, inertial and spring forces transforms as Q̂ K Q̂ᵀ; with one rotation
-/// per node this holds up to the deformation's own change over the step. Only nodes with all
-/// six dofs free in the identity basis are rotated (a held or constrained component would
-/// leave its subspace).
+/// per node this holds up to the deformation's own change over the step. A node with all six
+/// dofs free in the identity basis is rotated whole; a node with only its translations free
+/// (a joint, a driven node) has its translation and velocity components rotated: its free
+/// rotation components are about its joint axis, which its rotation leaves in place, and its
+/// translations must turn with the beam ends they are coupled to (a stiff coupling spring
+/// from a rotated to an unrotated node would be turned on one side only: measured on the
+/// Rotor with error control, the contraction rate grew from 2e-3 after a Jacobian to 0.1–0.2
+/// within 5 ms of spin). A node with a held translation is not rotated.
 struct Corotation {
     /// Node rotations (WM parameters) at the linearisation point (kept in the chart state).
     lin: Vec<Vector3<f64>>,
@@ -63,18 +68,17 @@ struct Corotation {
     stage: [Vec<Matrix3<f64>>; 3],
     /// The nodes that are rotated.
     nodes: Vec<usize>,
-    /// Per rotated node, the positions in y of its translation, rotation, velocity and
-    /// angular-velocity components (three each, in that order).
-    index: Vec<[usize; 12]>,
+    /// Per rotated node, the positions in y of its translation and velocity components, then
+    /// (a node with all six dofs free) of its rotation and angular-velocity components, three
+    /// each; with how many of the twelve are used.
+    index: Vec<([usize; 12], usize)>,
 }
 
 impl Corotation {
     fn new(model: &BeamModel) -> Self {
         let c = model.state().c.clone();
         let nodes: Vec<usize> = (0..c.len())
-            .filter(|&i| {
-                model.free[i].iter().all(|&f| f != HELD) && model.basis[i] == Matrix3::identity()
-            })
+            .filter(|&i| model.free[i][..3].iter().all(|&f| f != HELD))
             .collect();
         let id = vec![Matrix3::identity(); c.len()];
         let n = model.n_free;
@@ -82,7 +86,16 @@ impl Corotation {
             .iter()
             .map(|&node| {
                 let f = &model.free[node];
-                std::array::from_fn(|k| if k < 6 { f[k] } else { n + f[k - 6] })
+                let whole =
+                    f.iter().all(|&f| f != HELD) && model.basis[node] == Matrix3::identity();
+                let mut index = [0; 12];
+                for a in 0..3 {
+                    (index[a], index[3 + a]) = (f[a], n + f[a]);
+                    if whole {
+                        (index[6 + a], index[9 + a]) = (f[3 + a], n + f[3 + a]);
+                    }
+                }
+                (index, if whole { 12 } else { 6 })
             })
             .collect();
         Corotation {
@@ -978,9 +991,9 @@ impl ImplicitSystem for BeamDynamics {
 
     fn apply_stage_basis(&self, stage: usize, v: &mut [f64], transpose: bool) {
         let co = &self.corotation;
-        for (&node, index) in co.nodes.iter().zip(&co.index) {
+        for (&node, (index, used)) in co.nodes.iter().zip(&co.index) {
             let p = &co.stage[stage][node];
-            for ijk in index.chunks_exact(3) {
+            for ijk in index[..*used].chunks_exact(3) {
                 let (i, j, k) = (ijk[0], ijk[1], ijk[2]);
                 let x = Vector3::new(v[i], v[j], v[k]);
                 let y = if transpose { p.tr_mul(&x) } else { p * x };

@@ -35,7 +35,9 @@ pub const MAGIC: &[u8; 8] = b"BEAMFMU\0";
 /// 3: the fixed-step time grid; the point where that Jacobian was evaluated instead of the
 /// matrices (`O(dofs)` bytes; a restore evaluates it again, bit for bit).
 /// 4: one codec for every part (integers as `u64`, no version marks inside).
-pub const FORMAT_VERSION: u64 = 4;
+/// 5: the integrator's last stage increments in the system's flattened coordinates (a
+/// beam's rotation increments as rotation vectors), the Newton starting values' source.
+pub const FORMAT_VERSION: u64 = 5;
 const CHECKSUM_SEED: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// Everything an instance needs to continue from a point.

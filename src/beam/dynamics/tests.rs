@@ -1,6 +1,5 @@
 //! Tests of the beam's dynamic system: the chart change of the Newton starting values.
 use super::*;
-use crate::rotation::{from_rotation_vector, to_rotation_vector};
 use std::path::Path;
 
 /// The shipped rotor: shaft nodes with three free rotations, the driven revolute's node with

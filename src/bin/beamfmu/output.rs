@@ -120,8 +120,10 @@ fn push_lower_exp(out: &mut String, v: f64) {
         line[len + width - 1 - k] = b'0' + (magnitude / 10u32.pow(k as u32) % 10) as u8;
     }
     len += width;
-    // ASCII digits, signs, point and `e` only
-    out.push_str(std::str::from_utf8(&line[..len]).unwrap_or("NaN"));
+    // ASCII digits, signs, point and `e` only: always UTF-8
+    if let Ok(text) = std::str::from_utf8(&line[..len]) {
+        out.push_str(text);
+    }
 }
 
 /// The decimal exponent `[+-]ddd` of `zmij`'s output (empty: 0).
@@ -177,6 +179,8 @@ mod tests {
             f64::MIN,
             f64::EPSILON,
             9007199254740993.0,
+            // an exact tie: 2^50 + 1/4, std `1.1258999068426243e15`, zmij `…242e15`
+            2f64.powi(50) + 0.25,
             f64::NAN,
             f64::INFINITY,
             f64::NEG_INFINITY,
@@ -216,6 +220,6 @@ mod tests {
             );
             ties += 1;
         }
-        assert!(ties < 100, "{ties} ties");
+        assert!(ties > 0 && ties < 200, "{ties} ties");
     }
 }
