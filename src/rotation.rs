@@ -28,8 +28,43 @@ mod exponential;
 
 pub use exponential::{angular_rates, tangent};
 
-/// Below this norm, `atan(x)/x` and `tan(x)/x` use their Taylor series (truncation ≈ 1e-34).
-const SERIES_LIMIT: f64 = 1e-8;
+/// Up to this `x² = (|c|/4)²` or `(φ/4)²` (x ≤ 1/8: a node's rotation over a step, a rotation
+/// increment), `atan(x)/x` and `tan(x)/x` are their Taylor series to `x¹⁶` (Horner in `x²`;
+/// the first term left out is below 3e-18 there, under half an ulp), without the square
+/// root, the library call and the division.
+const SERIES_LIMIT_SQ: f64 = 1.0 / 64.0;
+
+/// `atan(x)/x = Σ (−1)ᵏ x²ᵏ/(2k + 1)` for `x² ≤` [`SERIES_LIMIT_SQ`].
+fn atan_over_x(x2: f64) -> f64 {
+    const C: [f64; 9] = [
+        1.0,
+        -1.0 / 3.0,
+        1.0 / 5.0,
+        -1.0 / 7.0,
+        1.0 / 9.0,
+        -1.0 / 11.0,
+        1.0 / 13.0,
+        -1.0 / 15.0,
+        1.0 / 17.0,
+    ];
+    C.iter().rev().fold(0.0, |acc, &c| acc * x2 + c)
+}
+
+/// `tan(x)/x = 1 + x²/3 + 2x⁴/15 + 17x⁶/315 + …` (the Bernoulli-number series) for
+/// `x² ≤` [`SERIES_LIMIT_SQ`].
+fn tan_over_x(x2: f64) -> f64 {
+    const C: [f64; 8] = [
+        1.0,
+        1.0 / 3.0,
+        2.0 / 15.0,
+        17.0 / 315.0,
+        62.0 / 2835.0,
+        1382.0 / 155_925.0,
+        21_844.0 / 6_081_075.0,
+        929_569.0 / 638_512_875.0,
+    ];
+    C.iter().rev().fold(0.0, |acc, &c| acc * x2 + c)
+}
 
 /// Below this rotation angle a rotation is treated as the identity by the unwrapper, so that the
 /// (noise-dominated) axis of a near-identity rotation is replaced by the previous axis; √ε.
@@ -202,12 +237,13 @@ pub fn from_quaternion(q: &[f64; 4]) -> Vector3<f64> {
 ///
 /// `|θ| ≤ π` when `|c| ≤ 4`; a shadow parameter (`|c| > 4`) gives the equivalent rotation
 /// vector with `π < |θ| < 2π` (use [`rescale`] first, or [`wrap_rotation_vector`] after, to get
-/// `|θ| ≤ π`). Near `c = 0`, `atan(x)/x = 1 − x²/3 + …` with `x = |c|/4`.
+/// `|θ| ≤ π`). Up to `|c| = 1/2`, `atan(x)/x` (`x = |c|/4`) is its series.
 pub fn to_rotation_vector(c: &Vector3<f64>) -> Vector3<f64> {
-    let x = c.norm() / 4.0;
-    let factor = if x < SERIES_LIMIT {
-        1.0 - x * x / 3.0
+    let x2 = c.norm_squared() / 16.0;
+    let factor = if x2 <= SERIES_LIMIT_SQ {
+        atan_over_x(x2)
     } else {
+        let x = x2.sqrt();
         x.atan() / x
     };
     c * factor
@@ -216,13 +252,15 @@ pub fn to_rotation_vector(c: &Vector3<f64>) -> Vector3<f64> {
 /// Wiener–Milenković parameters of the rotation vector `θ = φ n̄`, with `|c| ≤ 4`.
 ///
 /// The angle is first wrapped to `φ' = φ − 2πk ∈ (−π, π]` (same rotation), then
-/// `c = 4 tan(φ'/4) n̄ = θ · 4 tan(φ'/4)/φ`; near `θ = 0`, `4 tan(φ/4)/φ = 1 + φ²/48 + …`.
+/// `c = 4 tan(φ'/4) n̄ = θ · 4 tan(φ'/4)/φ`; up to `φ = 1/2`, `tan(x)/x` (`x = φ/4`) is its
+/// series.
 /// Any finite `θ` is accepted, e.g. `θ = 2π n̄` gives `c = 0`.
 pub fn from_rotation_vector(theta: &Vector3<f64>) -> Vector3<f64> {
-    let phi = theta.norm();
-    if phi < SERIES_LIMIT {
-        return theta * (1.0 + phi * phi / 48.0);
+    let x2 = theta.norm_squared() / 16.0;
+    if x2 <= SERIES_LIMIT_SQ {
+        return theta * tan_over_x(x2);
     }
+    let phi = theta.norm();
     theta * (4.0 * (wrap_angle(phi) / 4.0).tan() / phi)
 }
 

@@ -435,3 +435,30 @@ fn unwrap_of_identity() {
     let u = RotationVectorUnwrapper::new(prev);
     assert_eq!(u.theta(), prev);
 }
+
+#[test]
+fn the_series_of_the_conversions_agree_with_the_library_functions_to_an_ulp() {
+    // atan(x)/x and tan(x)/x by their series up to x = 1/8, against the library's atan and
+    // tan, relative to 1.5 ulp; and the conversions through them stay each other's inverse
+    let mut worst: f64 = 0.0;
+    for k in 1..=4000 {
+        let x = 0.125 * k as f64 / 4000.0;
+        let x2 = x * x;
+        for (series, exact) in [
+            (super::atan_over_x(x2), x.atan() / x),
+            (super::tan_over_x(x2), x.tan() / x),
+        ] {
+            worst = worst.max(((series - exact) / exact).abs());
+        }
+    }
+    assert!(worst < 1.5 * f64::EPSILON, "relative error {worst:e}");
+    let theta = Vector3::new(0.3, -0.2, 0.25);
+    for s in [1e-12, 1e-6, 1e-3, 0.5, 1.0, 1.2] {
+        let t = theta * s;
+        let back = to_rotation_vector(&from_rotation_vector(&t));
+        assert!(
+            (back - t).norm() <= 4.0 * f64::EPSILON * t.norm(),
+            "{s}: {back:?}"
+        );
+    }
+}
