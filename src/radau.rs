@@ -60,11 +60,11 @@
 //! Norms are RMS norms weighted by `atol' + rtol' |y|`; for a second-order system
 //! `y = [q; w]` the Newton test weighs each velocity at least by its position's weight over
 //! `h` (`velocity_weights`), except under error control of the whole state, whose estimate
-//! would measure the velocity errors that admits. When the contraction is too slow or diverges, the iteration
-//! re-linearises once at its current iterate (the end of the step, `refresh_in_step`) and
-//! goes on before it gives up; a system may carry the Newton matrices to each stage by a
-//! local change of basis ([`ImplicitSystem::stage_basis`]: a beam rotates each node's
-//! blocks with the node). `J` and `M` are reused across
+//! would measure the velocity errors that admits. When the contraction is too slow or
+//! diverges, the iteration re-linearises once at its current iterate (the end of the step,
+//! `refresh_in_step`) and goes on before it gives up; a system may carry the Newton matrices
+//! to each stage by a local change of basis ([`ImplicitSystem::stage_basis`]: a beam rotates
+//! each node's blocks with the node). `J` and `M` are reused across
 //! iterations and across steps: after an accepted step a new Jacobian is evaluated only if the
 //! last contraction rate `θ` exceeded [`Options::jacobian_reuse_theta`]; the factorisations are
 //! redone only when `h` (beyond a relative `10⁻⁸`, so that `span/count` roundoff does not
