@@ -10,6 +10,9 @@
 //!   steps against a dt/4 reference (accuracy: max |Δu3| / max |u3| of the disk at the 1 ms
 //!   points).
 //! - `scaling`: µs per step of a cantilever as the number of cubic elements grows.
+//! - `element`: ns per call of one element's residual forces (`BeamElement::dynamic_forces`,
+//!   linear to quintic, a deformed and moving state), the least of 300 batches of 2 000 calls:
+//!   the kernel's own cost, with the shared host's noise filtered out by the minimum.
 //! - `fmu`: the FMU's overhead: `fmi2DoStep` of one internal step (h = dt) with every output
 //!   read after it (the `Instance` the C functions call), against the bare internal step
 //!   (communication steps of 100 dt, so outputs and snapshots cost 1/100 per step), for
@@ -18,6 +21,7 @@
 #[path = "../tests/common/models.rs"]
 mod models;
 
+use beamfmu::beam::element::{BeamElement, Damping, NodalRates, NodalState, Quadrature};
 use beamfmu::fmi2::{Instance, Logger, ModelSource};
 use beamfmu::model;
 use beamfmu::simulation::Simulation;
@@ -199,6 +203,58 @@ fn scaling() {
     }
 }
 
+fn element() {
+    use nalgebra::{Matrix3, Matrix6, Vector3};
+    println!("{:>6} {:>14}", "nodes", "ns/call");
+    for nodes in 2..=6 {
+        let length = 0.2;
+        let x0: Vec<Vector3<f64>> = (0..nodes)
+            .map(|i| Vector3::new(length * i as f64 / (nodes - 1) as f64, 0.0, 0.0))
+            .collect();
+        let frames = vec![Matrix3::identity(); nodes];
+        let stiffness = Matrix6::from_diagonal(&[1e8, 4e7, 4e7, 3e3, 4e4, 7e3].into());
+        let mut mass = Matrix6::from_diagonal(&[10.0, 10.0, 10.0, 3e-3, 2e-3, 1e-3].into());
+        // a mass centre off the reference line: the η terms are computed too
+        mass[(3, 2)] = 0.01;
+        mass[(2, 3)] = 0.01;
+        let el = BeamElement::new(&x0, &frames, length, (stiffness, mass), Quadrature::Reduced);
+        let node = |i: usize, s: f64| Vector3::new(s * (i as f64 + 1.0), 0.3 * s, -0.2 * s);
+        let x: Vec<_> = (0..nodes).map(|i| x0[i] + node(i, 1e-3)).collect();
+        let c: Vec<_> = (0..nodes).map(|i| node(i, 0.05)).collect();
+        let v: Vec<_> = (0..nodes).map(|i| node(i, 0.5)).collect();
+        let w: Vec<_> = (0..nodes).map(|i| node(i, 2.0)).collect();
+        let a: Vec<_> = (0..nodes).map(|i| node(i, 30.0)).collect();
+        let al: Vec<_> = (0..nodes).map(|i| node(i, 100.0)).collect();
+        let rates = NodalRates {
+            v: &v,
+            omega: &w,
+            acc: &a,
+            alpha: &al,
+        };
+        let mut out = vec![0.0; 6 * nodes];
+        let (batches, calls) = (300, 2000);
+        let best = (0..batches)
+            .map(|_| {
+                let t = Instant::now();
+                for _ in 0..calls {
+                    el.dynamic_forces(
+                        NodalState {
+                            x: std::hint::black_box(&x),
+                            c: &c,
+                        },
+                        &rates,
+                        Damping::default(),
+                        &mut out,
+                    );
+                    std::hint::black_box(&out);
+                }
+                t.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min);
+        println!("{:>6} {:>14.1}", nodes, 1e9 * best / calls as f64);
+    }
+}
+
 fn fmu_overhead() {
     println!(
         "FMU overhead (DoStep of h = dt, all outputs read) against the bare internal step, \
@@ -289,5 +345,8 @@ fn main() {
     }
     if want("fmu") {
         fmu_overhead();
+    }
+    if want("element") {
+        element();
     }
 }

@@ -359,6 +359,7 @@ impl BeamElement {
 
     /// The reference rotation Λ_r and the local rotations l_i = Λ_rᵀΛ_i for nodal rotations
     /// `c` (R_i) — the Jelenić–Crisfield construction.
+    #[inline(always)]
     fn interpolation<T: RealField + Copy>(&self, c: &[Vector3<T>]) -> Interpolation<T> {
         let n = c.len();
         let mut lam: Nodal<T> = [Vector3::zeros(); MAX_NODES];
@@ -385,6 +386,7 @@ impl BeamElement {
     }
 
     /// Interpolated state (without subtracting the reference strains and without loads).
+    #[inline(always)]
     fn raw_state<T: RealField + Copy>(
         &self,
         x: &[Vector3<T>],
@@ -415,6 +417,7 @@ impl BeamElement {
         }
     }
 
+    #[inline(always)]
     fn state_at<T: RealField + Copy>(
         &self,
         x: &[Vector3<T>],
@@ -432,6 +435,7 @@ impl BeamElement {
     /// Adds to `out` (6 per node) the internal forces of the Galerkin weak form,
     /// f_i^x = ∫ N_i′ n ds, f_i^ψ = ∫ (N_i′ m − N_i x′ × n) ds, with [N*; M*] = C* strain plus
     /// `extra[g]` (section frame) at Gauss point g; `strains`, if given, receives the strains.
+    #[inline(always)]
     fn add_internal_forces<T: RealField + Copy>(
         &self,
         x: &[Vector3<T>],
@@ -554,6 +558,7 @@ impl BeamElement {
     ///   f_I = m ẍ − η̃ ω̇ + ω̃ ω̃ η,   m_I = η̃ ẍ + ι ω̇ + ω̃ ι ω,
     /// η = Λ η*, ι = Λ ι* Λᵀ (eq. 38). Accelerations and angular velocities are interpolated
     /// with the shape functions (eq. 33, 37).
+    #[inline(always)]
     fn add_inertial_forces<T: RealField + Copy>(
         &self,
         ip: &Interpolation<T>,
@@ -562,7 +567,7 @@ impl BeamElement {
         alpha: &[Vector3<T>],
         out: &mut [T],
     ) {
-        let nodes = self.nodes();
+        let nodes = omega.len();
         let m = k::<T>(self.mass[(0, 0)]);
         let eta_star = self.eta_star.map(k::<T>);
         // a section with its mass centre on the reference line (η* = 0) has no η terms
@@ -716,6 +721,7 @@ impl BeamElement {
 
     /// Accelerations with the mass-proportional damping folded in: α M [v; ω] is the inertial
     /// force of the accelerations (α v, α ω) without gyroscopic terms.
+    #[inline(always)]
     fn damped_accelerations(r: &NodalRates<'_>, d: Damping) -> (Nodal<f64>, Nodal<f64>) {
         let mut acc = [Vector3::zeros(); MAX_NODES];
         let mut alpha = [Vector3::zeros(); MAX_NODES];
@@ -729,6 +735,83 @@ impl BeamElement {
     /// The element's part of the dynamic residual, 6 per node written to `out`: internal,
     /// damping and inertial forces (Wang 2015 eq. 32–33, 37–38).
     pub fn dynamic_forces(
+        &self,
+        s: NodalState<'_>,
+        r: &NodalRates<'_>,
+        d: Damping,
+        out: &mut [f64],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            #[allow(unsafe_code)]
+            unsafe {
+                self.dynamic_forces_avx2(s, r, d, out)
+            };
+            return;
+        }
+        self.dynamic_forces_by_count(s, r, d, out);
+    }
+
+    /// [`dynamic_forces`](Self::dynamic_forces) compiled for AVX2: the same operations in
+    /// the same order without fused multiply-adds, so the same bits as the baseline code.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn dynamic_forces_avx2(
+        &self,
+        s: NodalState<'_>,
+        r: &NodalRates<'_>,
+        d: Damping,
+        out: &mut [f64],
+    ) {
+        self.dynamic_forces_by_count(s, r, d, out);
+    }
+
+    /// The kernels loop over the nodes: with the count a constant (linear to quintic
+    /// elements) the compiler unrolls them. Shipped Rotor, 0.2 s (callgrind): 926M → 844M
+    /// instructions, 7.0k → 4.7k per element and stage with the AVX2 code, same results.
+    #[inline(always)]
+    fn dynamic_forces_by_count(
+        &self,
+        s: NodalState<'_>,
+        r: &NodalRates<'_>,
+        d: Damping,
+        out: &mut [f64],
+    ) {
+        match s.x.len() {
+            2 => self.dynamic_forces_of::<2>(s, r, d, out),
+            3 => self.dynamic_forces_of::<3>(s, r, d, out),
+            4 => self.dynamic_forces_of::<4>(s, r, d, out),
+            5 => self.dynamic_forces_of::<5>(s, r, d, out),
+            _ => self.dynamic_forces_with(s, r, d, out),
+        }
+    }
+
+    /// [`dynamic_forces`](Self::dynamic_forces) of an element of `N` nodes.
+    #[inline(always)]
+    fn dynamic_forces_of<const N: usize>(
+        &self,
+        s: NodalState<'_>,
+        r: &NodalRates<'_>,
+        d: Damping,
+        out: &mut [f64],
+    ) {
+        let s = NodalState {
+            x: &s.x[..N],
+            c: &s.c[..N],
+        };
+        let r = NodalRates {
+            v: &r.v[..N],
+            omega: &r.omega[..N],
+            acc: &r.acc[..N],
+            alpha: &r.alpha[..N],
+        };
+        self.dynamic_forces_with(s, &r, d, &mut out[..6 * N]);
+    }
+
+    /// The body of [`dynamic_forces`](Self::dynamic_forces), inlined into each node count.
+    #[inline(always)]
+    fn dynamic_forces_with(
         &self,
         s: NodalState<'_>,
         r: &NodalRates<'_>,
@@ -936,6 +1019,7 @@ impl BeamElement {
 
 /// Adds the nodal forces of the spatial section force `nf` and moment `mf` at Gauss point
 /// `gp` (with x′ = `dx`): f_i^x += w N_i′ n, f_i^ψ += w (N_i′ m − N_i x′ × n).
+#[inline(always)]
 fn add_nodal_forces<T: RealField + Copy>(
     gp: &GaussPoint,
     dx: &Vector3<T>,

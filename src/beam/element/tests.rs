@@ -423,3 +423,53 @@ fn uniform_stretch_and_constant_curvature_are_reproduced() {
         }
     }
 }
+
+#[test]
+fn node_count_and_avx2_kernels_give_the_generic_bits() {
+    // dynamic_forces dispatches linear to quintic elements to kernels unrolled for their node
+    // count (and to AVX2 code where the processor has it); they must give exactly the bits
+    // of the generic loop over a run-time count, for curved, twisted, off-centre sections
+    let mut rng = Rng(5);
+    for nodes in 2..=7 {
+        let (length, sweep) = (1.3, 0.7);
+        let mut x0 = Vec::new();
+        let mut frames = Vec::new();
+        for i in 0..nodes {
+            let a = sweep * i as f64 / (nodes - 1) as f64;
+            x0.push(Vector3::new(a.sin(), 1.0 - a.cos(), 0.1 * a));
+            let t = Vector3::new(a.cos(), a.sin(), 0.1).normalize();
+            let b2 = Vector3::z().cross(&t).normalize();
+            frames.push(Matrix3::from_columns(&[t, b2, t.cross(&b2)]));
+        }
+        let el = BeamElement::new(
+            &x0,
+            &frames,
+            length,
+            (anisotropic_stiffness(), test_mass()),
+            Quadrature::Reduced,
+        );
+        let x: Vec<_> = x0.iter().map(|p| p + rng.vec(0.05)).collect();
+        let c: Vec<_> = (0..nodes).map(|_| from_rotation_vector(&rng.vec(0.8))).collect();
+        let mut v = || (0..nodes).map(|_| rng.vec(1.5)).collect::<Vec<_>>();
+        let (v, w, acc, al) = (v(), v(), v(), v());
+        let rates = NodalRates {
+            v: &v,
+            omega: &w,
+            acc: &acc,
+            alpha: &al,
+        };
+        let damping = Damping {
+            stiffness: 0.01,
+            mass: 0.2,
+        };
+        let (mut fast, mut generic) = (vec![0.0; 6 * nodes], vec![0.0; 6 * nodes]);
+        el.dynamic_forces(NodalState { x: &x, c: &c }, &rates, damping, &mut fast);
+        el.dynamic_forces_with(NodalState { x: &x, c: &c }, &rates, damping, &mut generic);
+        assert!(generic.iter().all(|f| f.is_finite() && *f != 0.0));
+        assert_eq!(
+            fast.iter().map(|f| f.to_bits()).collect::<Vec<_>>(),
+            generic.iter().map(|f| f.to_bits()).collect::<Vec<_>>(),
+            "{nodes} nodes"
+        );
+    }
+}
