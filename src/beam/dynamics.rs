@@ -336,6 +336,7 @@ impl BeamDynamics {
 
     /// Sets the model time and state from (t, y) (positions and rotations) and all nodal
     /// kinematic quantities in `self.d` from (y, ẏ) (driven nodes: ω, α of the drive at t).
+    #[inline(always)]
     fn decode(&mut self, t: f64, y: &[f64], ydot: &[f64]) {
         let n = self.n();
         let gravity = self.model.gravity;
@@ -412,12 +413,14 @@ impl BeamDynamics {
 
     /// Node-wise dynamic forces M a + gyroscopic + damping + f_int − f_ext (global
     /// components) of the decoded state, into `self.forces`.
+    #[inline(always)]
     fn dynamic_forces(&mut self) {
         self.dynamic_forces_of(None);
     }
 
     /// [`dynamic_forces`](Self::dynamic_forces) of the given elements only (all with `None`),
     /// the rigid bodies, springs and loads.
+    #[inline(always)]
     fn dynamic_forces_of(&mut self, only: Option<&[usize]>) {
         let Self {
             model,
@@ -790,12 +793,24 @@ fn block3(m: &DMatrix<f64>, r: usize, c: usize) -> Matrix3<f64> {
     Matrix3::from_fn(|i, j| m[(r + i, c + j)])
 }
 
-impl ImplicitSystem for BeamDynamics {
-    fn dim(&self) -> usize {
-        2 * self.n()
+impl BeamDynamics {
+    /// [`ImplicitSystem::residual`] compiled for AVX2 (the same operations in the same order,
+    /// no fused multiply-adds: the same bits as the baseline code).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn residual_avx2(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        ydot: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SystemError> {
+        self.residual_body(t, y, ydot, out)
     }
 
-    fn residual(
+    /// The residual g(y, ẏ) (module documentation).
+    #[inline(always)]
+    fn residual_body(
         &mut self,
         t: f64,
         y: &[f64],
@@ -840,6 +855,28 @@ impl ImplicitSystem for BeamDynamics {
             return Err(SystemError::new("non-finite residual"));
         }
         Ok(())
+    }
+}
+
+impl ImplicitSystem for BeamDynamics {
+    fn dim(&self) -> usize {
+        2 * self.n()
+    }
+
+    fn residual(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        ydot: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SystemError> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            #[allow(unsafe_code)]
+            return unsafe { self.residual_avx2(t, y, ydot, out) };
+        }
+        self.residual_body(t, y, ydot, out)
     }
 
     fn jacobians(

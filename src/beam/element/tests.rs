@@ -449,7 +449,9 @@ fn node_count_and_avx2_kernels_give_the_generic_bits() {
             Quadrature::Reduced,
         );
         let x: Vec<_> = x0.iter().map(|p| p + rng.vec(0.05)).collect();
-        let c: Vec<_> = (0..nodes).map(|_| from_rotation_vector(&rng.vec(0.8))).collect();
+        let c: Vec<_> = (0..nodes)
+            .map(|_| from_rotation_vector(&rng.vec(0.8)))
+            .collect();
         let mut v = || (0..nodes).map(|_| rng.vec(1.5)).collect::<Vec<_>>();
         let (v, w, acc, al) = (v(), v(), v(), v());
         let rates = NodalRates {
