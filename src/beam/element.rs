@@ -229,6 +229,8 @@ pub struct BeamElement {
     /// ∫ N_i N_j of a straight element); reduced integration is for the stiffness only, the
     /// under-integrated mass matrix of a cubic element is nearly singular at its end nodes.
     mass_gauss: Vec<GaussPoint>,
+    /// The mass Gauss points' shape functions by node, for the residual's vector kernel.
+    mass_lanes: lanes::MassLanes,
     /// Reference strains at the Gauss points.
     eps0: Vec<Vector6<f64>>,
     stiffness: Matrix6<f64>,
@@ -316,13 +318,16 @@ impl BeamElement {
                 })
                 .collect()
         };
+        let mass_gauss = rule(Quadrature::Full.points(order));
+        let mass_lanes = lanes::MassLanes::new(mass_gauss.iter().map(|gp| (&gp.n, gp.weight)));
         let mut el = BeamElement {
             order,
             x0: x0.to_vec(),
             ref_params,
             jacobian,
             gauss: rule(quadrature.points(order)),
-            mass_gauss: rule(Quadrature::Full.points(order)),
+            mass_gauss,
+            mass_lanes,
             eps0: Vec::new(),
             stiffness,
             mass,
@@ -783,7 +788,7 @@ impl BeamElement {
             3 => self.dynamic_forces_of::<3>(s, r, d, out),
             4 => self.dynamic_forces_of::<4>(s, r, d, out),
             5 => self.dynamic_forces_of::<5>(s, r, d, out),
-            _ => self.dynamic_forces_with(s, r, d, out),
+            _ => self.dynamic_forces_with::<0>(s, r, d, out),
         }
     }
 
@@ -806,12 +811,13 @@ impl BeamElement {
             acc: &r.acc[..N],
             alpha: &r.alpha[..N],
         };
-        self.dynamic_forces_with(s, &r, d, &mut out[..6 * N]);
+        self.dynamic_forces_with::<N>(s, &r, d, &mut out[..6 * N]);
     }
 
-    /// The body of [`dynamic_forces`](Self::dynamic_forces), inlined into each node count.
+    /// The body of [`dynamic_forces`](Self::dynamic_forces), inlined into each node count `N`
+    /// (`0`: a count known at run time only; the inertial forces then by the generic loop).
     #[inline(always)]
-    fn dynamic_forces_with(
+    fn dynamic_forces_with<const N: usize>(
         &self,
         s: NodalState<'_>,
         r: &NodalRates<'_>,
@@ -824,7 +830,11 @@ impl BeamElement {
         let extra = self.damping_loads(s, r, d);
         self.add_internal_forces(s.x, &ip, extra.as_ref().map(|e| &e[..]), None, out);
         let (acc, alpha) = Self::damped_accelerations(r, d);
-        self.add_inertial_forces(&ip, r.omega, &acc[..n], &alpha[..n], out);
+        if N > 0 {
+            self.add_inertial_forces_lanes::<N>(&ip, r.omega, &acc[..n], &alpha[..n], out);
+        } else {
+            self.add_inertial_forces(&ip, r.omega, &acc[..n], &alpha[..n], out);
+        }
     }
 
     /// Derivatives of [`dynamic_forces`](Self::dynamic_forces) (see [`DynamicTangent`]).
@@ -1039,5 +1049,6 @@ fn add_nodal_forces<T: RealField + Copy>(
     }
 }
 
+mod lanes;
 #[cfg(test)]
 mod tests;

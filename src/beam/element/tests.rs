@@ -425,10 +425,12 @@ fn uniform_stretch_and_constant_curvature_are_reproduced() {
 }
 
 #[test]
-fn node_count_and_avx2_kernels_give_the_generic_bits() {
+fn node_count_kernels_match_the_generic_loop() {
     // dynamic_forces dispatches linear to quintic elements to kernels unrolled for their node
-    // count (and to AVX2 code where the processor has it); they must give exactly the bits
-    // of the generic loop over a run-time count, for curved, twisted, off-centre sections
+    // count, the inertial forces with the Gauss points in vector lanes (and to AVX2 code
+    // where the processor has it); they must give the forces of the generic loop over a
+    // run-time count to round-off (1e-13 of the largest), for curved, twisted, off-centre
+    // sections; sextic and higher take the generic loop itself
     let mut rng = Rng(5);
     for nodes in 2..=7 {
         let (length, sweep) = (1.3, 0.7);
@@ -466,12 +468,16 @@ fn node_count_and_avx2_kernels_give_the_generic_bits() {
         };
         let (mut fast, mut generic) = (vec![0.0; 6 * nodes], vec![0.0; 6 * nodes]);
         el.dynamic_forces(NodalState { x: &x, c: &c }, &rates, damping, &mut fast);
-        el.dynamic_forces_with(NodalState { x: &x, c: &c }, &rates, damping, &mut generic);
+        el.dynamic_forces_with::<0>(NodalState { x: &x, c: &c }, &rates, damping, &mut generic);
         assert!(generic.iter().all(|f| f.is_finite() && *f != 0.0));
-        assert_eq!(
-            fast.iter().map(|f| f.to_bits()).collect::<Vec<_>>(),
-            generic.iter().map(|f| f.to_bits()).collect::<Vec<_>>(),
-            "{nodes} nodes"
-        );
+        let scale = generic.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+        let dev = fast
+            .iter()
+            .zip(&generic)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(dev <= 1e-13 * scale, "{nodes} nodes: {dev:e} of {scale:e}");
+        if nodes > 5 {
+            assert_eq!(fast, generic, "{nodes} nodes: the generic loop");
+        }
     }
 }
