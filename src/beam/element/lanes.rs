@@ -30,9 +30,9 @@ impl MassLanes {
             nw: [[0.0; MAX_NODES]; MAX_NODES],
         };
         for (g, (n, w)) in points.enumerate() {
-            for i in 0..MAX_NODES {
-                lanes.n[i][g] = n[i];
-                lanes.nw[i][g] = n[i] * w;
+            for (i, &ni) in n.iter().enumerate() {
+                lanes.n[i][g] = ni;
+                lanes.nw[i][g] = ni * w;
             }
         }
         lanes
