@@ -229,8 +229,10 @@ pub struct BeamElement {
     /// ∫ N_i N_j of a straight element); reduced integration is for the stiffness only, the
     /// under-integrated mass matrix of a cubic element is nearly singular at its end nodes.
     mass_gauss: Vec<GaussPoint>,
-    /// The mass Gauss points' shape functions by node, for the residual's vector kernel.
-    mass_lanes: lanes::MassLanes,
+    /// The Gauss points' shape functions by node, for the residual's vector kernels (the
+    /// stiffness points with the reference strains).
+    stiffness_lanes: lanes::PointLanes,
+    mass_lanes: lanes::PointLanes,
     /// Reference strains at the Gauss points.
     eps0: Vec<Vector6<f64>>,
     stiffness: Matrix6<f64>,
@@ -319,7 +321,7 @@ impl BeamElement {
                 .collect()
         };
         let mass_gauss = rule(Quadrature::Full.points(order));
-        let mass_lanes = lanes::MassLanes::new(mass_gauss.iter().map(|gp| (&gp.n, gp.weight)));
+        let mass_lanes = lanes::PointLanes::new(&mass_gauss, x0.len(), None);
         let mut el = BeamElement {
             order,
             x0: x0.to_vec(),
@@ -327,6 +329,7 @@ impl BeamElement {
             jacobian,
             gauss: rule(quadrature.points(order)),
             mass_gauss,
+            stiffness_lanes: Default::default(),
             mass_lanes,
             eps0: Vec::new(),
             stiffness,
@@ -336,11 +339,12 @@ impl BeamElement {
         };
         let zero = vec![Vector3::zeros(); x0.len()];
         let ip = el.interpolation(&zero);
-        let eps0 = el
+        let eps0: Vec<Vector6<f64>> = el
             .gauss
             .iter()
             .map(|gp| el.raw_state(x0, &ip, &gp.n, &gp.dn).strain)
             .collect();
+        el.stiffness_lanes = lanes::PointLanes::new(&el.gauss, x0.len(), Some(&eps0));
         el.eps0 = eps0;
         el
     }
@@ -783,18 +787,23 @@ impl BeamElement {
         d: Damping,
         out: &mut [f64],
     ) {
-        match s.x.len() {
-            2 => self.dynamic_forces_of::<2>(s, r, d, out),
-            3 => self.dynamic_forces_of::<3>(s, r, d, out),
-            4 => self.dynamic_forces_of::<4>(s, r, d, out),
-            5 => self.dynamic_forces_of::<5>(s, r, d, out),
-            _ => self.dynamic_forces_with::<0>(s, r, d, out),
+        match (s.x.len(), self.gauss.len()) {
+            (2, 1) => self.dynamic_forces_of::<2, 1>(s, r, d, out),
+            (2, 2) => self.dynamic_forces_of::<2, 2>(s, r, d, out),
+            (3, 2) => self.dynamic_forces_of::<3, 2>(s, r, d, out),
+            (3, 3) => self.dynamic_forces_of::<3, 3>(s, r, d, out),
+            (4, 3) => self.dynamic_forces_of::<4, 3>(s, r, d, out),
+            (4, 4) => self.dynamic_forces_of::<4, 4>(s, r, d, out),
+            (5, 4) => self.dynamic_forces_of::<5, 4>(s, r, d, out),
+            (5, 5) => self.dynamic_forces_of::<5, 5>(s, r, d, out),
+            _ => self.dynamic_forces_with::<0, 0>(s, r, d, out),
         }
     }
 
-    /// [`dynamic_forces`](Self::dynamic_forces) of an element of `N` nodes.
+    /// [`dynamic_forces`](Self::dynamic_forces) of an element of `N` nodes and `G` stiffness
+    /// Gauss points.
     #[inline(always)]
-    fn dynamic_forces_of<const N: usize>(
+    fn dynamic_forces_of<const N: usize, const G: usize>(
         &self,
         s: NodalState<'_>,
         r: &NodalRates<'_>,
@@ -811,13 +820,14 @@ impl BeamElement {
             acc: &r.acc[..N],
             alpha: &r.alpha[..N],
         };
-        self.dynamic_forces_with::<N>(s, &r, d, &mut out[..6 * N]);
+        self.dynamic_forces_with::<N, G>(s, &r, d, &mut out[..6 * N]);
     }
 
-    /// The body of [`dynamic_forces`](Self::dynamic_forces), inlined into each node count `N`
-    /// (`0`: a count known at run time only; the inertial forces then by the generic loop).
+    /// The body of [`dynamic_forces`](Self::dynamic_forces), inlined into each count of
+    /// nodes `N` and stiffness Gauss points `G`, the forces by the kernels of [`lanes`] (`N = 0`:
+    /// counts known at run time only, the forces by the generic loops).
     #[inline(always)]
-    fn dynamic_forces_with<const N: usize>(
+    fn dynamic_forces_with<const N: usize, const G: usize>(
         &self,
         s: NodalState<'_>,
         r: &NodalRates<'_>,
@@ -828,11 +838,13 @@ impl BeamElement {
         out[..6 * n].fill(0.0);
         let ip = self.interpolation(s.c);
         let extra = self.damping_loads(s, r, d);
-        self.add_internal_forces(s.x, &ip, extra.as_ref().map(|e| &e[..]), None, out);
+        let extra = extra.as_ref().map(|e| &e[..]);
         let (acc, alpha) = Self::damped_accelerations(r, d);
         if N > 0 {
+            self.add_internal_forces_lanes::<N, G>(s.x, &ip, extra, out);
             self.add_inertial_forces_lanes::<N>(&ip, r.omega, &acc[..n], &alpha[..n], out);
         } else {
+            self.add_internal_forces(s.x, &ip, extra, None, out);
             self.add_inertial_forces(&ip, r.omega, &acc[..n], &alpha[..n], out);
         }
     }

@@ -1,12 +1,13 @@
-//! The inertial forces of the residual (`f64`) with the element's mass Gauss points in vector
-//! lanes: the arithmetic of [`BeamElement::add_inertial_forces`] per point (interpolation,
-//! frame Λ = Λ_r R(l), f_I and m_I of eq. 37–38), written as one array over the points per
-//! quantity, so that each operation compiles to vector instructions over the points (a cubic
-//! element: four points, one 256-bit AVX2 register). The generic code stays the reference and
-//! the dual-number path of the tangents; a test compares the two.
+//! The element forces of the residual (`f64`) with the element's Gauss points in vector
+//! lanes: the arithmetic of [`BeamElement::add_internal_forces`] (strains of eq. 14, loads
+//! C* ε, nodal forces of eq. 32–33) and [`BeamElement::add_inertial_forces`] (f_I and m_I of
+//! eq. 37–38) per point, written as one array over the points per quantity, so that each
+//! operation compiles to vector instructions over the points (a cubic element: three
+//! stiffness and four mass points, one 256-bit AVX2 register each). The generic code stays the
+//! reference and the dual-number path of the tangents; a test compares the two.
 
-use super::{BeamElement, Interpolation, MAX_NODES};
-use nalgebra::{Matrix3, Vector3};
+use super::{BeamElement, GaussPoint, Interpolation};
+use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// A vector per point of `G`: components, then points.
 type Lanes3<const G: usize> = [[f64; G]; 3];
@@ -14,42 +15,89 @@ type Lanes3<const G: usize> = [[f64; G]; 3];
 /// A matrix per point of `G`: `m[r][c][g]`.
 type Lanes33<const G: usize> = [[[f64; G]; 3]; 3];
 
-/// The shape functions of the mass Gauss points by node: `n[i][g]` = N_i(ξ_g) and
-/// `nw[i][g]` = N_i(ξ_g) w_g (ds-weighted).
-#[derive(Clone, Debug)]
-pub(super) struct MassLanes {
-    n: [[f64; MAX_NODES]; MAX_NODES],
-    nw: [[f64; MAX_NODES]; MAX_NODES],
+/// The shape functions of a set of Gauss points by node, in one compact buffer (it is read
+/// at every residual, element after element: a model of many elements must not spill the
+/// cache): the tables `N_i(ξ_g)`, `N_i(ξ_g) w_g` and, for the stiffness points, `N_i′(ξ_g)`,
+/// `N_i′(ξ_g) w_g` (node-major, `points` values per node), then the reference strains by
+/// component (`6 × points`).
+#[derive(Clone, Debug, Default)]
+pub(super) struct PointLanes {
+    data: Vec<f64>,
+    nodes: usize,
+    points: usize,
 }
 
-impl MassLanes {
-    /// The lanes of the points with shape functions `n` (per point, by node) and weights `w`.
-    pub(super) fn new<'a>(points: impl Iterator<Item = (&'a [f64; MAX_NODES], f64)>) -> Self {
-        let mut lanes = MassLanes {
-            n: [[0.0; MAX_NODES]; MAX_NODES],
-            nw: [[0.0; MAX_NODES]; MAX_NODES],
-        };
-        for (g, (n, w)) in points.enumerate() {
-            for (i, &ni) in n.iter().enumerate() {
-                lanes.n[i][g] = ni;
-                lanes.nw[i][g] = ni * w;
+/// The tables of a [`PointLanes`].
+#[derive(Clone, Copy)]
+enum Table {
+    N = 0,
+    Nw = 1,
+    Dn = 2,
+    Dnw = 3,
+}
+
+impl PointLanes {
+    /// The lanes of the Gauss points `points` of an element of `nodes` nodes; with
+    /// `Some(eps0)` (the stiffness points) also the derivative tables and the reference
+    /// strains.
+    pub(super) fn new(points: &[GaussPoint], nodes: usize, eps0: Option<&[Vector6<f64>]>) -> Self {
+        let g_count = points.len();
+        let tables = if eps0.is_some() { 4 } else { 2 };
+        let mut data =
+            vec![0.0; tables * nodes * g_count + if eps0.is_some() { 6 * g_count } else { 0 }];
+        for (g, gp) in points.iter().enumerate() {
+            for i in 0..nodes {
+                let at = |t: Table| (t as usize * nodes + i) * g_count + g;
+                data[at(Table::N)] = gp.n[i];
+                data[at(Table::Nw)] = gp.n[i] * gp.weight;
+                if eps0.is_some() {
+                    data[at(Table::Dn)] = gp.dn[i];
+                    data[at(Table::Dnw)] = gp.dn[i] * gp.weight;
+                }
             }
         }
-        lanes
+        if let Some(eps0) = eps0 {
+            let base = 4 * nodes * g_count;
+            for (g, e) in eps0.iter().enumerate() {
+                for (k, &v) in e.iter().enumerate() {
+                    data[base + k * g_count + g] = v;
+                }
+            }
+        }
+        PointLanes {
+            data,
+            nodes,
+            points: g_count,
+        }
+    }
+
+    /// Table `t`: `nodes` rows of `G` values.
+    #[inline(always)]
+    fn table<const G: usize>(&self, t: Table) -> &[f64] {
+        debug_assert_eq!(self.points, G);
+        let len = self.nodes * G;
+        &self.data[t as usize * len..(t as usize + 1) * len]
+    }
+
+    /// The reference strains, component `k` at the points.
+    #[inline(always)]
+    fn eps0<const G: usize>(&self, k: usize) -> [f64; G] {
+        let base = 4 * self.nodes * G + k * G;
+        first(&self.data[base..base + G])
     }
 }
 
-/// The first `G` lanes of a row.
+/// The first `G` values of a row.
 #[inline(always)]
-fn first<const G: usize>(row: &[f64; MAX_NODES]) -> [f64; G] {
+fn first<const G: usize>(row: &[f64]) -> [f64; G] {
     std::array::from_fn(|g| row[g])
 }
 
-/// `Σᵢ Nᵢ(ξ_g) vᵢ` at each point, over the nodes of `v`.
+/// `Σᵢ Nᵢ(ξ_g) vᵢ` at each point, over the nodes of `v`, for a table `n` of rows of `G`.
 #[inline(always)]
-fn interpolate<const G: usize>(v: &[Vector3<f64>], n: &[[f64; MAX_NODES]]) -> Lanes3<G> {
+fn interpolate<const G: usize>(v: &[Vector3<f64>], n: &[f64]) -> Lanes3<G> {
     let mut out = [[0.0; G]; 3];
-    for (vi, ni) in v.iter().zip(n) {
+    for (vi, ni) in v.iter().zip(n.chunks_exact(G)) {
         let ni = first::<G>(ni);
         for (d, o) in out.iter_mut().enumerate() {
             for g in 0..G {
@@ -133,7 +181,94 @@ fn frames<const G: usize>(frame_r: &Matrix3<f64>, l: &Lanes3<G>) -> Lanes33<G> {
     })
 }
 
+/// `Σᵢ Nᵢ(ξ_g) nodal[i][g]` per point: the nodal sums of the forces at the points.
+#[inline(always)]
+fn add_nodal<const G: usize>(out: &mut [f64], at: usize, node: usize, v: &Lanes3<G>, w: &[f64; G]) {
+    for d in 0..3 {
+        let mut f = 0.0;
+        for g in 0..G {
+            f += v[d][g] * w[g];
+        }
+        out[6 * node + at + d] += f;
+    }
+}
+
 impl BeamElement {
+    /// [`add_internal_forces`](Self::add_internal_forces) (no strain output) of an element of
+    /// `N` nodes and `G` stiffness points for `f64` states, the points in lanes (module
+    /// documentation), with the sectional loads `extra` added: the same forces up to
+    /// round-off.
+    #[inline(always)]
+    pub(super) fn add_internal_forces_lanes<const N: usize, const G: usize>(
+        &self,
+        x: &[Vector3<f64>],
+        ip: &Interpolation<f64>,
+        extra: Option<&[Vector6<f64>]>,
+        out: &mut [f64],
+    ) {
+        debug_assert_eq!((self.gauss.len(), x.len()), (G, N));
+        let p = &self.stiffness_lanes;
+        let (n, dn) = (p.table::<G>(Table::N), p.table::<G>(Table::Dn));
+        let dx: Lanes3<G> = interpolate(&x[..N], dn);
+        let l: Lanes3<G> = interpolate(&ip.local[..N], n);
+        let dl: Lanes3<G> = interpolate(&ip.local[..N], dn);
+        let frame = frames(&ip.frame_r, &l);
+        // e* = Λᵀ x′ − ī1; κ* = H(l)ᵀ l′ = 2/Δ² (c₀ l′ − l × l′ + l (lᵀl′)/4)
+        let e = tr_mul(&frame, &dx);
+        let l_dl = cross(&l, &dl);
+        let eps0: [[f64; G]; 6] = std::array::from_fn(|k| p.eps0::<G>(k));
+        let mut strain = [[0.0; G]; 6];
+        for g in 0..G {
+            let (x0, x1, x2) = (l[0][g], l[1][g], l[2][g]);
+            let cc = x0 * x0 + x1 * x1 + x2 * x2;
+            let c0 = 2.0 - cc / 8.0;
+            let delta = 4.0 - c0;
+            let f = 2.0 / (delta * delta);
+            let dot = (x0 * dl[0][g] + x1 * dl[1][g] + x2 * dl[2][g]) / 4.0;
+            strain[0][g] = e[0][g] - 1.0 - eps0[0][g];
+            strain[1][g] = e[1][g] - eps0[1][g];
+            strain[2][g] = e[2][g] - eps0[2][g];
+            for d in 0..3 {
+                let kappa = f * (c0 * dl[d][g] - l_dl[d][g] + l[d][g] * dot);
+                strain[3 + d][g] = kappa - eps0[3 + d][g];
+            }
+        }
+        let mut loads = [[0.0; G]; 6];
+        for (r, lr) in loads.iter_mut().enumerate() {
+            for (c, sc) in strain.iter().enumerate() {
+                let k = self.stiffness[(r, c)];
+                for g in 0..G {
+                    lr[g] += k * sc[g];
+                }
+            }
+        }
+        if let Some(extra) = extra {
+            for (g, ex) in extra[..G].iter().enumerate() {
+                for (lr, v) in loads.iter_mut().zip(ex.iter()) {
+                    lr[g] += v;
+                }
+            }
+        }
+        let nf = mul(&frame, &[loads[0], loads[1], loads[2]]);
+        let mf = mul(&frame, &[loads[3], loads[4], loads[5]]);
+        let arm = cross(&dx, &nf);
+        let (nw_table, dnw_table) = (p.table::<G>(Table::Nw), p.table::<G>(Table::Dnw));
+        for i in 0..N {
+            let (nw, dnw) = (
+                first::<G>(&nw_table[i * G..]),
+                first::<G>(&dnw_table[i * G..]),
+            );
+            add_nodal(out, 0, i, &nf, &dnw);
+            let mut moment = [[0.0; G]; 3];
+            for d in 0..3 {
+                for g in 0..G {
+                    moment[d][g] = mf[d][g] * dnw[g] - arm[d][g] * nw[g];
+                }
+            }
+            add_nodal(out, 3, i, &moment, &[1.0; G]);
+        }
+    }
+
     /// [`add_inertial_forces`](Self::add_inertial_forces) of an element of `G` nodes (and so
     /// `G` mass points, full integration) for `f64` states, the points in lanes (module
     /// documentation): the same forces up to round-off.
@@ -147,7 +282,7 @@ impl BeamElement {
         out: &mut [f64],
     ) {
         debug_assert_eq!((self.mass_gauss.len(), omega.len()), (G, G));
-        let sh = &self.mass_lanes.n[..G];
+        let sh = self.mass_lanes.table::<G>(Table::N);
         let l: Lanes3<G> = interpolate(&ip.local[..G], sh);
         let w: Lanes3<G> = interpolate(omega, sh);
         let a: Lanes3<G> = interpolate(acc, sh);
@@ -170,17 +305,15 @@ impl BeamElement {
             fi = add(&add(&fi, &cross(&al, &eta)), &cross(&w, &cross(&w, &eta)));
             mi = add(&cross(&eta, &a), &mi);
         }
-        for (i, nw) in self.mass_lanes.nw[..G].iter().enumerate() {
+        for (i, nw) in self
+            .mass_lanes
+            .table::<G>(Table::Nw)
+            .chunks_exact(G)
+            .enumerate()
+        {
             let nw = first::<G>(nw);
-            for d in 0..3 {
-                let (mut f, mut t) = (0.0, 0.0);
-                for g in 0..G {
-                    f += fi[d][g] * nw[g];
-                    t += mi[d][g] * nw[g];
-                }
-                out[6 * i + d] += f;
-                out[6 * i + 3 + d] += t;
-            }
+            add_nodal(out, 0, i, &fi, &nw);
+            add_nodal(out, 3, i, &mi, &nw);
         }
     }
 }

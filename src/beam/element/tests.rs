@@ -432,7 +432,9 @@ fn node_count_kernels_match_the_generic_loop() {
     // run-time count to round-off (1e-13 of the largest), for curved, twisted, off-centre
     // sections; sextic and higher take the generic loop itself
     let mut rng = Rng(5);
-    for nodes in 2..=7 {
+    for (nodes, quadrature) in
+        (2..=7).flat_map(|n| [(n, Quadrature::Reduced), (n, Quadrature::Full)])
+    {
         let (length, sweep) = (1.3, 0.7);
         let mut x0 = Vec::new();
         let mut frames = Vec::new();
@@ -448,7 +450,7 @@ fn node_count_kernels_match_the_generic_loop() {
             &frames,
             length,
             (anisotropic_stiffness(), test_mass()),
-            Quadrature::Reduced,
+            quadrature,
         );
         let x: Vec<_> = x0.iter().map(|p| p + rng.vec(0.05)).collect();
         let c: Vec<_> = (0..nodes)
@@ -468,14 +470,17 @@ fn node_count_kernels_match_the_generic_loop() {
         };
         let (mut fast, mut generic) = (vec![0.0; 6 * nodes], vec![0.0; 6 * nodes]);
         el.dynamic_forces(NodalState { x: &x, c: &c }, &rates, damping, &mut fast);
-        el.dynamic_forces_with::<0>(NodalState { x: &x, c: &c }, &rates, damping, &mut generic);
+        el.dynamic_forces_with::<0, 0>(NodalState { x: &x, c: &c }, &rates, damping, &mut generic);
         assert!(generic.iter().all(|f| f.is_finite() && *f != 0.0));
         let scale = generic.iter().fold(0.0f64, |m, f| m.max(f.abs()));
         let dev = fast
             .iter()
             .zip(&generic)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        assert!(dev <= 1e-13 * scale, "{nodes} nodes: {dev:e} of {scale:e}");
+        assert!(
+            dev <= 1e-13 * scale,
+            "{nodes} nodes, {quadrature:?}: {dev:e} of {scale:e}"
+        );
         if nodes > 5 {
             assert_eq!(fast, generic, "{nodes} nodes: the generic loop");
         }
