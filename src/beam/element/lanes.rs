@@ -71,18 +71,18 @@ impl PointLanes {
         }
     }
 
-    /// Table `t`: `nodes` rows of `G` values.
+    /// Table `t` of an element of `N` nodes: `N` rows of `G` values.
     #[inline(always)]
-    fn table<const G: usize>(&self, t: Table) -> &[f64] {
-        debug_assert_eq!(self.points, G);
-        let len = self.nodes * G;
+    fn table<const N: usize, const G: usize>(&self, t: Table) -> &[f64] {
+        debug_assert_eq!((self.nodes, self.points), (N, G));
+        let len = N * G;
         &self.data[t as usize * len..(t as usize + 1) * len]
     }
 
-    /// The reference strains, component `k` at the points.
+    /// The reference strains of an element of `N` nodes, component `k` at the points.
     #[inline(always)]
-    fn eps0<const G: usize>(&self, k: usize) -> [f64; G] {
-        let base = 4 * self.nodes * G + k * G;
+    fn eps0<const N: usize, const G: usize>(&self, k: usize) -> [f64; G] {
+        let base = 4 * N * G + k * G;
         first(&self.data[base..base + G])
     }
 }
@@ -90,7 +90,9 @@ impl PointLanes {
 /// The first `G` values of a row.
 #[inline(always)]
 fn first<const G: usize>(row: &[f64]) -> [f64; G] {
-    std::array::from_fn(|g| row[g])
+    let mut out = [0.0; G];
+    out.copy_from_slice(&row[..G]);
+    out
 }
 
 /// `Σᵢ Nᵢ(ξ_g) vᵢ` at each point, over the nodes of `v`, for a table `n` of rows of `G`.
@@ -111,42 +113,84 @@ fn interpolate<const G: usize>(v: &[Vector3<f64>], n: &[f64]) -> Lanes3<G> {
 /// `m v` per point.
 #[inline(always)]
 fn mul<const G: usize>(m: &Lanes33<G>, v: &Lanes3<G>) -> Lanes3<G> {
-    std::array::from_fn(|r| {
-        std::array::from_fn(|g| m[r][0][g] * v[0][g] + m[r][1][g] * v[1][g] + m[r][2][g] * v[2][g])
-    })
+    let mut out = [[0.0; G]; 3];
+    for (o, row) in out.iter_mut().zip(m) {
+        for g in 0..G {
+            o[g] = row[0][g] * v[0][g] + row[1][g] * v[1][g] + row[2][g] * v[2][g];
+        }
+    }
+    out
 }
 
 /// `mᵀ v` per point.
 #[inline(always)]
 fn tr_mul<const G: usize>(m: &Lanes33<G>, v: &Lanes3<G>) -> Lanes3<G> {
-    std::array::from_fn(|c| {
-        std::array::from_fn(|g| m[0][c][g] * v[0][g] + m[1][c][g] * v[1][g] + m[2][c][g] * v[2][g])
-    })
+    let mut out = [[0.0; G]; 3];
+    for (c, o) in out.iter_mut().enumerate() {
+        for g in 0..G {
+            o[g] = m[0][c][g] * v[0][g] + m[1][c][g] * v[1][g] + m[2][c][g] * v[2][g];
+        }
+    }
+    out
 }
 
 /// `k v` per point for a constant matrix `k`.
 #[inline(always)]
 fn mul_const<const G: usize>(k: &Matrix3<f64>, v: &Lanes3<G>) -> Lanes3<G> {
-    std::array::from_fn(|r| {
+    let mut out = [[0.0; G]; 3];
+    for (r, o) in out.iter_mut().enumerate() {
         let (k0, k1, k2) = (k[(r, 0)], k[(r, 1)], k[(r, 2)]);
-        std::array::from_fn(|g| k0 * v[0][g] + k1 * v[1][g] + k2 * v[2][g])
-    })
+        for g in 0..G {
+            o[g] = k0 * v[0][g] + k1 * v[1][g] + k2 * v[2][g];
+        }
+    }
+    out
+}
+
+/// `m v` per point for a constant vector `v`.
+#[inline(always)]
+fn times_vector<const G: usize>(m: &Lanes33<G>, v: &Vector3<f64>) -> Lanes3<G> {
+    let mut out = [[0.0; G]; 3];
+    for (o, row) in out.iter_mut().zip(m) {
+        for g in 0..G {
+            o[g] = row[0][g] * v[0] + row[1][g] * v[1] + row[2][g] * v[2];
+        }
+    }
+    out
+}
+
+/// `ι v = Λ ι* Λᵀ v` per point (eq. 38).
+#[inline(always)]
+fn inertia<const G: usize>(
+    frame: &Lanes33<G>,
+    iota_star: &Matrix3<f64>,
+    v: &Lanes3<G>,
+) -> Lanes3<G> {
+    mul(frame, &mul_const(iota_star, &tr_mul(frame, v)))
 }
 
 /// `a × b` per point.
 #[inline(always)]
 fn cross<const G: usize>(a: &Lanes3<G>, b: &Lanes3<G>) -> Lanes3<G> {
-    [
-        std::array::from_fn(|g| a[1][g] * b[2][g] - a[2][g] * b[1][g]),
-        std::array::from_fn(|g| a[2][g] * b[0][g] - a[0][g] * b[2][g]),
-        std::array::from_fn(|g| a[0][g] * b[1][g] - a[1][g] * b[0][g]),
-    ]
+    let mut out = [[0.0; G]; 3];
+    for g in 0..G {
+        out[0][g] = a[1][g] * b[2][g] - a[2][g] * b[1][g];
+        out[1][g] = a[2][g] * b[0][g] - a[0][g] * b[2][g];
+        out[2][g] = a[0][g] * b[1][g] - a[1][g] * b[0][g];
+    }
+    out
 }
 
 /// `a + b` per point.
 #[inline(always)]
 fn add<const G: usize>(a: &Lanes3<G>, b: &Lanes3<G>) -> Lanes3<G> {
-    std::array::from_fn(|d| std::array::from_fn(|g| a[d][g] + b[d][g]))
+    let mut out = *a;
+    for (o, bd) in out.iter_mut().zip(b) {
+        for g in 0..G {
+            o[g] += bd[g];
+        }
+    }
+    out
 }
 
 /// The section frames Λ = Λ_r R(l) at the points, with R(l) of the interpolated WM
@@ -173,12 +217,16 @@ fn frames<const G: usize>(frame_r: &Matrix3<f64>, l: &Lanes3<G>) -> Lanes33<G> {
         r[2][1][g] = fy * z + sx;
         r[2][2][g] = diag + fz * z;
     }
-    std::array::from_fn(|i| {
+    let mut out = [[[0.0; G]; 3]; 3];
+    for (i, row) in out.iter_mut().enumerate() {
         let (a0, a1, a2) = (frame_r[(i, 0)], frame_r[(i, 1)], frame_r[(i, 2)]);
-        std::array::from_fn(|j| {
-            std::array::from_fn(|g| a0 * r[0][j][g] + a1 * r[1][j][g] + a2 * r[2][j][g])
-        })
-    })
+        for (j, o) in row.iter_mut().enumerate() {
+            for g in 0..G {
+                o[g] = a0 * r[0][j][g] + a1 * r[1][j][g] + a2 * r[2][j][g];
+            }
+        }
+    }
+    out
 }
 
 /// `Σᵢ Nᵢ(ξ_g) nodal[i][g]` per point: the nodal sums of the forces at the points.
@@ -208,7 +256,7 @@ impl BeamElement {
     ) {
         debug_assert_eq!((self.gauss.len(), x.len()), (G, N));
         let p = &self.stiffness_lanes;
-        let (n, dn) = (p.table::<G>(Table::N), p.table::<G>(Table::Dn));
+        let (n, dn) = (p.table::<N, G>(Table::N), p.table::<N, G>(Table::Dn));
         let dx: Lanes3<G> = interpolate(&x[..N], dn);
         let l: Lanes3<G> = interpolate(&ip.local[..N], n);
         let dl: Lanes3<G> = interpolate(&ip.local[..N], dn);
@@ -216,7 +264,10 @@ impl BeamElement {
         // e* = Λᵀ x′ − ī1; κ* = H(l)ᵀ l′ = 2/Δ² (c₀ l′ − l × l′ + l (lᵀl′)/4)
         let e = tr_mul(&frame, &dx);
         let l_dl = cross(&l, &dl);
-        let eps0: [[f64; G]; 6] = std::array::from_fn(|k| p.eps0::<G>(k));
+        let mut eps0 = [[0.0; G]; 6];
+        for (k, e) in eps0.iter_mut().enumerate() {
+            *e = p.eps0::<N, G>(k);
+        }
         let mut strain = [[0.0; G]; 6];
         for g in 0..G {
             let (x0, x1, x2) = (l[0][g], l[1][g], l[2][g]);
@@ -252,7 +303,7 @@ impl BeamElement {
         let nf = mul(&frame, &[loads[0], loads[1], loads[2]]);
         let mf = mul(&frame, &[loads[3], loads[4], loads[5]]);
         let arm = cross(&dx, &nf);
-        let (nw_table, dnw_table) = (p.table::<G>(Table::Nw), p.table::<G>(Table::Dnw));
+        let (nw_table, dnw_table) = (p.table::<N, G>(Table::Nw), p.table::<N, G>(Table::Dnw));
         for i in 0..N {
             let (nw, dnw) = (
                 first::<G>(&nw_table[i * G..]),
@@ -282,32 +333,32 @@ impl BeamElement {
         out: &mut [f64],
     ) {
         debug_assert_eq!((self.mass_gauss.len(), omega.len()), (G, G));
-        let sh = self.mass_lanes.table::<G>(Table::N);
+        let sh = self.mass_lanes.table::<G, G>(Table::N);
         let l: Lanes3<G> = interpolate(&ip.local[..G], sh);
         let w: Lanes3<G> = interpolate(omega, sh);
         let a: Lanes3<G> = interpolate(acc, sh);
         let al: Lanes3<G> = interpolate(alpha, sh);
         let frame = frames(&ip.frame_r, &l);
-        // ι v = Λ ι* Λᵀ v
-        let iota = |v: &Lanes3<G>| mul(&frame, &mul_const(&self.iota_star, &tr_mul(&frame, v)));
         let m = self.mass[(0, 0)];
-        let mut fi: Lanes3<G> = std::array::from_fn(|d| std::array::from_fn(|g| a[d][g] * m));
-        let mut mi = add(&iota(&al), &cross(&w, &iota(&w)));
+        let mut fi = a;
+        for f in fi.iter_mut() {
+            for v in f.iter_mut() {
+                *v *= m;
+            }
+        }
+        let mut mi = add(
+            &inertia(&frame, &self.iota_star, &al),
+            &cross(&w, &inertia(&frame, &self.iota_star, &w)),
+        );
         if !self.mass_centred() {
-            let eta: Lanes3<G> = std::array::from_fn(|r| {
-                std::array::from_fn(|g| {
-                    frame[r][0][g] * self.eta_star[0]
-                        + frame[r][1][g] * self.eta_star[1]
-                        + frame[r][2][g] * self.eta_star[2]
-                })
-            });
+            let eta = times_vector(&frame, &self.eta_star);
             // −η̃ ω̇ = ω̇ × η; η̃ ẍ = η × ẍ
             fi = add(&add(&fi, &cross(&al, &eta)), &cross(&w, &cross(&w, &eta)));
             mi = add(&cross(&eta, &a), &mi);
         }
         for (i, nw) in self
             .mass_lanes
-            .table::<G>(Table::Nw)
+            .table::<G, G>(Table::Nw)
             .chunks_exact(G)
             .enumerate()
         {
