@@ -11,7 +11,8 @@
 //!   points).
 //! - `scaling`: µs per step of a cantilever as the number of cubic elements grows.
 //! - `element`: ns per call of one element's residual forces (`BeamElement::dynamic_forces`,
-//!   linear to quintic, a deformed and moving state), the least of 300 batches of 2 000 calls:
+//!   2 to 6 nodes: the vector kernels up to quintic, the generic loops for 6 nodes; a deformed
+//!   and moving state), the least of 300 batches of 2 000 calls:
 //!   the kernel's own cost, with the shared host's noise filtered out by the minimum.
 //! - `fmu`: the FMU's overhead: `fmi2DoStep` of one internal step (h = dt) with every output
 //!   read after it (the `Instance` the C functions call), against the bare internal step
@@ -214,9 +215,12 @@ fn element() {
         let frames = vec![Matrix3::identity(); nodes];
         let stiffness = Matrix6::from_diagonal(&[1e8, 4e7, 4e7, 3e3, 4e4, 7e3].into());
         let mut mass = Matrix6::from_diagonal(&[10.0, 10.0, 10.0, 3e-3, 2e-3, 1e-3].into());
-        // a mass centre off the reference line: the η terms are computed too
-        mass[(3, 2)] = 0.01;
-        mass[(2, 3)] = 0.01;
+        // a mass centre off the reference line (η* = (0, 0.001, 0), the block η̃* of M*):
+        // the η terms are computed too
+        let eta = beamfmu::rotation::skew(&Vector3::new(0.0, 1e-3, 0.0));
+        mass.fixed_view_mut::<3, 3>(3, 0).copy_from(&eta);
+        mass.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&eta.transpose());
         let el = BeamElement::new(&x0, &frames, length, (stiffness, mass), Quadrature::Reduced);
         let node = |i: usize, s: f64| Vector3::new(s * (i as f64 + 1.0), 0.3 * s, -0.2 * s);
         let x: Vec<_> = (0..nodes).map(|i| x0[i] + node(i, 1e-3)).collect();

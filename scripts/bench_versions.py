@@ -62,11 +62,18 @@ def cases(work):
     ]
 
 
+class RunError(Exception):
+    pass
+
+
 def wall(binary, model, t_end, out):
     start = time.perf_counter()
-    subprocess.run([str(binary), "simulate", str(model), "--t-end", repr(t_end),
-                    "--interval", "1e-3", "--out", str(out)], check=True,
-                   stdout=subprocess.DEVNULL)
+    run = subprocess.run([str(binary), "simulate", str(model), "--t-end", repr(t_end),
+                          "--interval", "1e-3", "--out", str(out)],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if run.returncode != 0:
+        raise RunError(f"{binary} on {model} exited with {run.returncode}: "
+                       f"{run.stderr.strip()[-500:]}")
     return time.perf_counter() - start
 
 
@@ -75,8 +82,15 @@ def main():
     p.add_argument("old", type=Path)
     p.add_argument("new", type=Path)
     p.add_argument("--pairs", type=int, help="pairs per model (default: per model)")
-    p.add_argument("--only", help="run only the model of this name")
+    p.add_argument("--only", choices=["example1", "rotor", "cantilever1000"],
+                   help="run only this model")
     args = p.parse_args()
+    if args.pairs is not None and args.pairs < 1:
+        p.error("--pairs must be at least 1")
+    for b in (args.old, args.new):
+        if not b.is_file():
+            p.error(f"no binary at {b}")
+    args.old, args.new = args.old.resolve(), args.new.resolve()
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
         print(f"{'model':<16} {'pairs':>5} {'new/old median':>15} {'quartiles':>15} "
@@ -92,7 +106,7 @@ def main():
                     times.append(wall(binary, model, t_end, work / "out.csv"))
                 ratios.append(new_t[-1] / old_t[-1])
             ratios.sort()
-            q1, q3 = ratios[len(ratios) // 4], ratios[(3 * len(ratios)) // 4]
+            q1, _, q3 = statistics.quantiles(ratios, n=4) if len(ratios) > 1 else ratios * 3
             print(f"{name:<16} {pairs:>5} {statistics.median(ratios):>15.3f} "
                   f"{q1:>7.3f}-{q3:<7.3f} {min(old_t):>12.3f} {min(new_t):>12.3f}",
                   flush=True)
@@ -100,4 +114,7 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except RunError as e:
+        sys.exit(f"bench_versions: {e}")

@@ -321,7 +321,15 @@ impl BeamElement {
                 .collect()
         };
         let mass_gauss = rule(Quadrature::Full.points(order));
-        let mass_lanes = lanes::PointLanes::new(&mass_gauss, x0.len(), None);
+        // the kernels of `lanes` serve linear to quintic elements (dynamic_forces_by_count)
+        let lanes_for = |points: &[GaussPoint], eps0| {
+            if x0.len() <= lanes::MAX_LANE_NODES {
+                lanes::PointLanes::new(points, x0.len(), eps0)
+            } else {
+                Default::default()
+            }
+        };
+        let mass_lanes = lanes_for(&mass_gauss, None);
         let mut el = BeamElement {
             order,
             x0: x0.to_vec(),
@@ -344,7 +352,7 @@ impl BeamElement {
             .iter()
             .map(|gp| el.raw_state(x0, &ip, &gp.n, &gp.dn).strain)
             .collect();
-        el.stiffness_lanes = lanes::PointLanes::new(&el.gauss, x0.len(), Some(&eps0));
+        el.stiffness_lanes = lanes_for(&el.gauss, Some(&eps0));
         el.eps0 = eps0;
         el
     }
@@ -750,6 +758,14 @@ impl BeamElement {
         d: Damping,
         out: &mut [f64],
     ) {
+        let n = self.nodes();
+        assert!(
+            s.x.len() == n
+                && s.c.len() == n
+                && [r.v, r.omega, r.acc, r.alpha].iter().all(|v| v.len() == n)
+                && out.len() >= 6 * n,
+            "the nodal state and rates of a {n}-node element"
+        );
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2 (checked on the line above).

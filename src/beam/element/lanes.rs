@@ -9,6 +9,9 @@
 use super::{BeamElement, GaussPoint, Interpolation};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
+/// The most nodes of an element whose forces the kernels here compute (quintic).
+pub(super) const MAX_LANE_NODES: usize = 5;
+
 /// A vector per point of `G`: components, then points.
 type Lanes3<const G: usize> = [[f64; G]; 3];
 
@@ -229,7 +232,8 @@ fn frames<const G: usize>(frame_r: &Matrix3<f64>, l: &Lanes3<G>) -> Lanes33<G> {
     out
 }
 
-/// `Σᵢ Nᵢ(ξ_g) nodal[i][g]` per point: the nodal sums of the forces at the points.
+/// Adds `Σ_g v[d][g] w[g]` (a force per point, weighted by node `node`'s shape function
+/// times the point's weight) to component `at + d` of node `node` in `out`.
 #[inline(always)]
 fn add_nodal<const G: usize>(out: &mut [f64], at: usize, node: usize, v: &Lanes3<G>, w: &[f64; G]) {
     for d in 0..3 {

@@ -427,14 +427,26 @@ fn uniform_stretch_and_constant_curvature_are_reproduced() {
 #[test]
 fn node_count_kernels_match_the_generic_loop() {
     // dynamic_forces dispatches linear to quintic elements to kernels unrolled for their node
-    // count, the inertial forces with the Gauss points in vector lanes (and to AVX2 code
-    // where the processor has it); they must give the forces of the generic loop over a
-    // run-time count to round-off (1e-13 of the largest), for curved, twisted, off-centre
-    // sections; sextic and higher take the generic loop itself
+    // count, the internal and inertial forces with the Gauss points in vector lanes (and to
+    // AVX2 code where the processor has it); both the dispatch and the baseline build of the
+    // kernels must give the forces of the generic loop over a run-time count to round-off
+    // (1e-13 of the largest), for curved, twisted sections with and without an off-centre
+    // mass, with and without damping; sextic and higher take the generic loop itself
     let mut rng = Rng(5);
-    for (nodes, quadrature) in
-        (2..=7).flat_map(|n| [(n, Quadrature::Reduced), (n, Quadrature::Full)])
-    {
+    let centred = {
+        let mut m = test_mass();
+        m.fixed_view_mut::<3, 3>(3, 0).fill(0.0);
+        m.fixed_view_mut::<3, 3>(0, 3).fill(0.0);
+        m
+    };
+    let cases = (2..=7).flat_map(|n| {
+        [Quadrature::Reduced, Quadrature::Full]
+            .into_iter()
+            .flat_map(move |q| {
+                [(test_mass(), 0.01), (centred, 0.0)].map(move |(m, b)| (n, q, m, b))
+            })
+    });
+    for (nodes, quadrature, mass, beta) in cases {
         let (length, sweep) = (1.3, 0.7);
         let mut x0 = Vec::new();
         let mut frames = Vec::new();
@@ -449,9 +461,10 @@ fn node_count_kernels_match_the_generic_loop() {
             &x0,
             &frames,
             length,
-            (anisotropic_stiffness(), test_mass()),
+            (anisotropic_stiffness(), mass),
             quadrature,
         );
+        assert_eq!(el.mass_centred(), beta == 0.0);
         let x: Vec<_> = x0.iter().map(|p| p + rng.vec(0.05)).collect();
         let c: Vec<_> = (0..nodes)
             .map(|_| from_rotation_vector(&rng.vec(0.8)))
@@ -465,11 +478,14 @@ fn node_count_kernels_match_the_generic_loop() {
             alpha: &al,
         };
         let damping = Damping {
-            stiffness: 0.01,
+            stiffness: beta,
             mass: 0.2,
         };
         let (mut fast, mut generic) = (vec![0.0; 6 * nodes], vec![0.0; 6 * nodes]);
+        let mut baseline = vec![0.0; 6 * nodes];
         el.dynamic_forces(NodalState { x: &x, c: &c }, &rates, damping, &mut fast);
+        el.dynamic_forces_by_count(NodalState { x: &x, c: &c }, &rates, damping, &mut baseline);
+        assert_eq!(fast, baseline, "{nodes} nodes: AVX2 and baseline code");
         el.dynamic_forces_with::<0, 0>(NodalState { x: &x, c: &c }, &rates, damping, &mut generic);
         assert!(generic.iter().all(|f| f.is_finite() && *f != 0.0));
         let scale = generic.iter().fold(0.0f64, |m, f| m.max(f.abs()));
@@ -479,7 +495,7 @@ fn node_count_kernels_match_the_generic_loop() {
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         assert!(
             dev <= 1e-13 * scale,
-            "{nodes} nodes, {quadrature:?}: {dev:e} of {scale:e}"
+            "{nodes} nodes, {quadrature:?}, β {beta}: {dev:e} of {scale:e}"
         );
         if nodes > 5 {
             assert_eq!(fast, generic, "{nodes} nodes: the generic loop");
