@@ -403,7 +403,6 @@ impl BeamElement {
     }
 
     /// Interpolated state (without subtracting the reference strains and without loads).
-    #[inline(always)]
     fn raw_state<T: RealField + Copy>(
         &self,
         x: &[Vector3<T>],
@@ -434,7 +433,6 @@ impl BeamElement {
         }
     }
 
-    #[inline(always)]
     fn state_at<T: RealField + Copy>(
         &self,
         x: &[Vector3<T>],
@@ -452,7 +450,6 @@ impl BeamElement {
     /// Adds to `out` (6 per node) the internal forces of the Galerkin weak form,
     /// f_i^x = ∫ N_i′ n ds, f_i^ψ = ∫ (N_i′ m − N_i x′ × n) ds, with [N*; M*] = C* strain plus
     /// `extra[g]` (section frame) at Gauss point g; `strains`, if given, receives the strains.
-    #[inline(always)]
     fn add_internal_forces<T: RealField + Copy>(
         &self,
         x: &[Vector3<T>],
@@ -575,7 +572,6 @@ impl BeamElement {
     ///   f_I = m ẍ − η̃ ω̇ + ω̃ ω̃ η,   m_I = η̃ ẍ + ι ω̇ + ω̃ ι ω,
     /// η = Λ η*, ι = Λ ι* Λᵀ (eq. 38). Accelerations and angular velocities are interpolated
     /// with the shape functions (eq. 33, 37).
-    #[inline(always)]
     fn add_inertial_forces<T: RealField + Copy>(
         &self,
         ip: &Interpolation<T>,
@@ -1057,7 +1053,6 @@ impl BeamElement {
 
 /// Adds the nodal forces of the spatial section force `nf` and moment `mf` at Gauss point
 /// `gp` (with x′ = `dx`): f_i^x += w N_i′ n, f_i^ψ += w (N_i′ m − N_i x′ × n).
-#[inline(always)]
 fn add_nodal_forces<T: RealField + Copy>(
     gp: &GaussPoint,
     dx: &Vector3<T>,
