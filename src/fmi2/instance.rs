@@ -143,7 +143,7 @@ impl Instance {
             "logEvents",
             &format!(
                 "instantiated {} ({} inputs, {} outputs, {} parameters); model file checked \
-                 and built in {build_ms:.1} ms{build_note}",
+                 and built in {build_ms:.3} ms{build_note}",
                 instance.table.model_name,
                 instance.table.inputs,
                 instance.table.outputs,

@@ -124,7 +124,7 @@ impl CoSimModel for Simulation {
 
     fn build_note(&self) -> Option<String> {
         Some(format!(
-            "section analysis {:.1} ms",
+            "section analysis {:.3} ms",
             1e3 * Simulation::section_seconds(self)
         ))
     }
