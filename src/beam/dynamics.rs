@@ -68,10 +68,19 @@ struct Corotation {
     stage: [Vec<Matrix3<f64>>; 3],
     /// The nodes that are rotated.
     nodes: Vec<usize>,
-    /// Per rotated node, the positions in y of its translation and velocity components, then
-    /// (a node with all six dofs free) of its rotation and angular-velocity components, three
-    /// each; with how many of the twelve are used.
-    index: Vec<([usize; 12], usize)>,
+    /// Per rotated node, where its rotated components lie in y.
+    index: Vec<NodeDofs>,
+}
+
+/// The positions in y of a rotated node's components that its stage basis turns.
+enum NodeDofs {
+    /// All six dofs free, numbered in a row from `f`, in the identity basis: the position
+    /// and rotation components at `y[f..f + 6]`, the velocities at `y[n + f..n + f + 6]`.
+    Row(usize),
+    /// Otherwise: of the translation and velocity components, then (a node with all six
+    /// dofs free, in the identity basis) of the rotation and angular-velocity components,
+    /// three each; with how many of the twelve are used.
+    Scattered([usize; 12], usize),
 }
 
 impl Corotation {
@@ -86,8 +95,12 @@ impl Corotation {
             .iter()
             .map(|&node| {
                 let f = &model.free[node];
-                let whole =
-                    f.iter().all(|&f| f != HELD) && model.basis[node] == Matrix3::identity();
+                let identity = model.basis[node] == Matrix3::identity();
+                let in_a_row = f[0] != HELD && (1..6).all(|a| f[a] == f[0] + a);
+                let whole = identity && f.iter().all(|&f| f != HELD);
+                if identity && in_a_row {
+                    return NodeDofs::Row(f[0]);
+                }
                 let mut index = [0; 12];
                 for a in 0..3 {
                     (index[a], index[3 + a]) = (f[a], n + f[a]);
@@ -95,7 +108,7 @@ impl Corotation {
                         (index[6 + a], index[9 + a]) = (f[3 + a], n + f[3 + a]);
                     }
                 }
-                (index, if whole { 12 } else { 6 })
+                NodeDofs::Scattered(index, if whole { 12 } else { 6 })
             })
             .collect();
         Corotation {
@@ -1028,13 +1041,26 @@ impl ImplicitSystem for BeamDynamics {
 
     fn apply_stage_basis(&self, stage: usize, v: &mut [f64], transpose: bool) {
         let co = &self.corotation;
-        for (&node, (index, used)) in co.nodes.iter().zip(&co.index) {
+        let n = self.n();
+        let turn = |p: &Matrix3<f64>, x: Vector3<f64>| if transpose { p.tr_mul(&x) } else { p * x };
+        for (&node, dofs) in co.nodes.iter().zip(&co.index) {
             let p = &co.stage[stage][node];
-            for ijk in index[..*used].chunks_exact(3) {
-                let (i, j, k) = (ijk[0], ijk[1], ijk[2]);
-                let x = Vector3::new(v[i], v[j], v[k]);
-                let y = if transpose { p.tr_mul(&x) } else { p * x };
-                (v[i], v[j], v[k]) = (y[0], y[1], y[2]);
+            match *dofs {
+                NodeDofs::Row(f) => {
+                    for base in [f, n + f] {
+                        for t in v[base..base + 6].chunks_exact_mut(3) {
+                            let y = turn(p, Vector3::new(t[0], t[1], t[2]));
+                            t.copy_from_slice(y.as_slice());
+                        }
+                    }
+                }
+                NodeDofs::Scattered(index, used) => {
+                    for ijk in index[..used].chunks_exact(3) {
+                        let (i, j, k) = (ijk[0], ijk[1], ijk[2]);
+                        let y = turn(p, Vector3::new(v[i], v[j], v[k]));
+                        (v[i], v[j], v[k]) = (y[0], y[1], y[2]);
+                    }
+                }
             }
         }
     }
