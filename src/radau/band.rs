@@ -68,11 +68,17 @@ pub(crate) struct Band {
     /// `perm[new] = old`.
     perm: Vec<usize>,
     /// Envelope: the number of rows below the diagonal that column `j` of `L` may fill
-    /// (`l_len[j] ≤ p`) and above the diagonal in column `j` of `U` (`u_len[j] ≤ q`), and the
-    /// number of columns right of the diagonal in row `k` of `U` (`u_row[k] ≤ q`).
+    /// (`l_len[j] ≤ p`), and the number of columns right of the diagonal in row `k` of `U`
+    /// (`u_row[k] ≤ q`).
     l_len: Vec<usize>,
-    u_len: Vec<usize>,
     u_row: Vec<usize>,
+    /// The lengths of the solves' column updates: `l_len` and the number of rows above the
+    /// diagonal in column `j` of `U` (`u_len[j] ≤ q`), rounded up to a multiple
+    /// of four (the AVX2 width) where the zero-padded columns of [`Columns`] and the matrix
+    /// allow it. A padded slot holds zero, and `x − (0·a − 0·b) = x` for finite `a`, `b`:
+    /// the same solution (up to the sign of a zero), without the scalar remainder loops.
+    l_run: Vec<usize>,
+    u_run: Vec<usize>,
     /// Band storage position (row-major, `p + q + 1` per row) of each stored entry of the
     /// compressed-column pattern.
     pos: Vec<usize>,
@@ -204,13 +210,17 @@ impl Band {
                 pos.push(i * w + j + p - i);
             }
         }
+        let pad = |len: usize, limit: usize| len.next_multiple_of(4).min(limit).max(len);
+        let l_run = (0..n).map(|j| pad(l_len[j], p.min(n - 1 - j))).collect();
+        let u_run = (0..n).map(|j| pad(u_len[j], q.min(j))).collect();
         Some(Self {
             n,
             p,
             q,
             perm,
             l_len,
-            u_len,
+            l_run,
+            u_run,
             u_row,
             pos,
         })
@@ -307,41 +317,41 @@ impl Band {
             };
             return;
         }
-        self.solve_real_sweeps(f, rhs, work);
+        self.solve_real_sweeps(f, rhs, work, sub_mul);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn solve_real_avx2(&self, f: &BandFactors<f64>, rhs: &mut [f64], work: &mut [f64]) {
-        self.solve_real_sweeps(f, rhs, work);
+        self.solve_real_sweeps(f, rhs, work, |y, b, x| sub_mul_avx2(y, b, x));
     }
 
+    /// The permutation and the two triangular sweeps of a real solve, `kernel` the column
+    /// update `y −= b x` (over the padded lengths: [`Band::l_run`], [`Band::u_run`]).
     #[inline(always)]
-    fn solve_real_sweeps(&self, f: &BandFactors<f64>, rhs: &mut [f64], work: &mut [f64]) {
+    fn solve_real_sweeps(
+        &self,
+        f: &BandFactors<f64>,
+        rhs: &mut [f64],
+        work: &mut [f64],
+        kernel: impl Fn(&mut [f64], &[f64], f64),
+    ) {
         let (n, p, q) = (self.n, self.p, self.q);
         for (x, &old) in work.iter_mut().zip(&self.perm) {
             *x = rhs[old];
         }
         let c = &f.re;
         for j in 0..n {
-            let m = self.l_len[j];
+            let m = self.l_run[j];
             let (head, tail) = work.split_at_mut(j + 1);
-            let xj = head[j];
-            for (x, &l) in tail[..m].iter_mut().zip(&c.l[j * p..j * p + m]) {
-                *x -= l * xj;
-            }
+            kernel(&mut tail[..m], &c.l[j * p..j * p + m], head[j]);
         }
         for j in (0..n).rev() {
-            let m = self.u_len[j];
+            let m = self.u_run[j];
             let (head, tail) = work.split_at_mut(j);
             let xj = tail[0] * c.inv[j];
             tail[0] = xj;
-            for (x, &u) in head[j - m..]
-                .iter_mut()
-                .zip(&c.u[j * q + q - m..(j + 1) * q])
-            {
-                *x -= u * xj;
-            }
+            kernel(&mut head[j - m..], &c.u[j * q + q - m..(j + 1) * q], xj);
         }
         for (&x, &old) in work.iter().zip(&self.perm) {
             rhs[old] = x;
@@ -396,37 +406,40 @@ impl Band {
             };
             return;
         }
-        self.complex_sweeps_inline(f, wr, wi);
+        self.complex_sweeps_with(f, wr, wi, csub_mul);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn complex_sweeps_avx2(&self, f: &BandFactors<c64>, wr: &mut [f64], wi: &mut [f64]) {
-        self.complex_sweeps_inline(f, wr, wi);
+        self.complex_sweeps_with(f, wr, wi, |y, b, x| csub_mul_avx2(y, b, x));
     }
 
+    /// The two triangular sweeps of a complex solve, `kernel` the column update
+    /// `y −= b x` on the parts (over the padded lengths: [`Band::l_run`], [`Band::u_run`]).
     #[inline(always)]
-    fn complex_sweeps_inline(&self, f: &BandFactors<c64>, wr: &mut [f64], wi: &mut [f64]) {
+    fn complex_sweeps_with(
+        &self,
+        f: &BandFactors<c64>,
+        wr: &mut [f64],
+        wi: &mut [f64],
+        kernel: impl Fn((&mut [f64], &mut [f64]), (&[f64], &[f64]), (f64, f64)),
+    ) {
         let (n, p, q) = (self.n, self.p, self.q);
         let (cr, ci) = (&f.re, &f.im);
         for j in 0..n {
-            let m = self.l_len[j];
+            let m = self.l_run[j];
             let (hr, tr) = wr.split_at_mut(j + 1);
             let (hi, ti) = wi.split_at_mut(j + 1);
-            let (xr, xi) = (hr[j], hi[j]);
             let cols = j * p..j * p + m;
-            for (((a, b), &lr), &li) in tr[..m]
-                .iter_mut()
-                .zip(ti[..m].iter_mut())
-                .zip(&cr.l[cols.clone()])
-                .zip(&ci.l[cols])
-            {
-                *a -= lr * xr - li * xi;
-                *b -= lr * xi + li * xr;
-            }
+            kernel(
+                (&mut tr[..m], &mut ti[..m]),
+                (&cr.l[cols.clone()], &ci.l[cols]),
+                (hr[j], hi[j]),
+            );
         }
         for j in (0..n).rev() {
-            let m = self.u_len[j];
+            let m = self.u_run[j];
             let (hr, tr) = wr.split_at_mut(j);
             let (hi, ti) = wi.split_at_mut(j);
             let (vr, vi) = (tr[0], ti[0]);
@@ -436,17 +449,91 @@ impl Band {
             );
             (tr[0], ti[0]) = (xr, xi);
             let cols = j * q + q - m..(j + 1) * q;
-            for (((a, b), &ur), &ui) in hr[j - m..]
-                .iter_mut()
-                .zip(hi[j - m..].iter_mut())
-                .zip(&cr.u[cols.clone()])
-                .zip(&ci.u[cols])
-            {
-                *a -= ur * xr - ui * xi;
-                *b -= ur * xi + ui * xr;
-            }
+            kernel(
+                (&mut hr[j - m..], &mut hi[j - m..]),
+                (&cr.u[cols.clone()], &ci.u[cols]),
+                (xr, xi),
+            );
         }
     }
+}
+
+/// `y −= b x`.
+#[inline(always)]
+fn sub_mul(y: &mut [f64], b: &[f64], x: f64) {
+    for (yi, &bi) in y.iter_mut().zip(b) {
+        *yi -= bi * x;
+    }
+}
+
+/// [`sub_mul`] by AVX2, four rows at a time (the same operations, the same results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn sub_mul_avx2(y: &mut [f64], b: &[f64], x: f64) {
+    use std::arch::x86_64::*;
+    let n = y.len().min(b.len());
+    let body = n - n % 4;
+    // SAFETY: every k < body is a multiple of 4 with k + 4 ≤ n, within both slices;
+    // unaligned loads and stores.
+    #[allow(unsafe_code)]
+    unsafe {
+        let vx = _mm256_set1_pd(x);
+        let (pb, py) = (b.as_ptr(), y.as_mut_ptr());
+        let mut k = 0;
+        while k < body {
+            let v = _mm256_sub_pd(
+                _mm256_loadu_pd(py.add(k)),
+                _mm256_mul_pd(_mm256_loadu_pd(pb.add(k)), vx),
+            );
+            _mm256_storeu_pd(py.add(k), v);
+            k += 4;
+        }
+    }
+    sub_mul(&mut y[body..n], &b[body..n], x);
+}
+
+/// `(yr + i yi) −= (br + i bi)(xr + i xi)` with the arithmetic of `c64`.
+#[inline(always)]
+fn csub_mul((yr, yi): (&mut [f64], &mut [f64]), (br, bi): (&[f64], &[f64]), (xr, xi): (f64, f64)) {
+    for (((a, b), &vr), &vi) in yr.iter_mut().zip(yi.iter_mut()).zip(br).zip(bi) {
+        *a -= vr * xr - vi * xi;
+        *b -= vr * xi + vi * xr;
+    }
+}
+
+/// [`csub_mul`] by AVX2, four rows at a time (the same operations, the same results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn csub_mul_avx2(y: (&mut [f64], &mut [f64]), b: (&[f64], &[f64]), x: (f64, f64)) {
+    use std::arch::x86_64::*;
+    let ((yr, yi), (br, bi), (xr, xi)) = (y, b, x);
+    let n = yr.len().min(yi.len()).min(br.len()).min(bi.len());
+    let body = n - n % 4;
+    // SAFETY: every k < body is a multiple of 4 with k + 4 ≤ n, within every slice;
+    // unaligned loads and stores.
+    #[allow(unsafe_code)]
+    unsafe {
+        let (vxr, vxi) = (_mm256_set1_pd(xr), _mm256_set1_pd(xi));
+        let (pr, pi) = (br.as_ptr(), bi.as_ptr());
+        let (qr, qi) = (yr.as_mut_ptr(), yi.as_mut_ptr());
+        let mut k = 0;
+        while k < body {
+            let r = _mm256_loadu_pd(pr.add(k));
+            let i = _mm256_loadu_pd(pi.add(k));
+            let re = _mm256_sub_pd(_mm256_mul_pd(r, vxr), _mm256_mul_pd(i, vxi));
+            let im = _mm256_add_pd(_mm256_mul_pd(r, vxi), _mm256_mul_pd(i, vxr));
+            _mm256_storeu_pd(qr.add(k), _mm256_sub_pd(_mm256_loadu_pd(qr.add(k)), re));
+            _mm256_storeu_pd(qi.add(k), _mm256_sub_pd(_mm256_loadu_pd(qi.add(k)), im));
+            k += 4;
+        }
+    }
+    csub_mul(
+        (&mut yr[body..n], &mut yi[body..n]),
+        (&br[body..n], &bi[body..n]),
+        (xr, xi),
+    );
 }
 
 /// Reverse Cuthill–McKee ordering (`perm[new] = old`) of the symmetrised pattern: per
