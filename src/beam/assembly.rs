@@ -56,6 +56,17 @@ impl Clone for BeamState {
     }
 }
 
+/// [`BeamModel::row`] of the nodes' free-dof indices `free` and bases `basis`.
+fn rows(free: &[[usize; 6]], basis: &[Matrix3<f64>]) -> Vec<Option<usize>> {
+    free.iter()
+        .zip(basis)
+        .map(|(f, b)| {
+            let in_a_row = f[0] != HELD && (1..6).all(|a| f[a] == f[0] + a);
+            (in_a_row && *b == Matrix3::identity()).then_some(f[0])
+        })
+        .collect()
+}
+
 /// The assembled beam.
 #[derive(Clone, Debug)]
 pub struct BeamModel {
@@ -65,6 +76,9 @@ pub struct BeamModel {
     pub(crate) free: Vec<[usize; 6]>,
     /// Per node: the rotation-dof basis.
     pub(crate) basis: Vec<Matrix3<f64>>,
+    /// Per node: the index of its first dof if all six are free, numbered in a row, in the
+    /// identity basis (most nodes: their values are then a contiguous slice).
+    pub(crate) row: Vec<Option<usize>>,
     pub(crate) n_free: usize,
     loads: Vec<PointLoad>,
     pub(crate) bodies: Vec<RigidBodyPart>,
@@ -141,6 +155,7 @@ impl BeamModel {
         BeamModel {
             geometry,
             elements,
+            row: rows(&free, &basis),
             free,
             basis,
             n_free: next,
@@ -452,6 +467,12 @@ impl BeamModel {
 
     /// Maps a node's 6-vector (inertial force, spatial moment) to its free dofs.
     pub(crate) fn scatter(&self, node: usize, v6: &[f64; 6], out: &mut [f64]) {
+        if let Some(f) = self.row[node] {
+            for (o, v) in out[f..f + 6].iter_mut().zip(v6) {
+                *o += v;
+            }
+            return;
+        }
         let b = &self.basis[node];
         let m = b.transpose() * Vector3::new(v6[3], v6[4], v6[5]);
         let local = [v6[0], v6[1], v6[2], m[0], m[1], m[2]];
@@ -663,6 +684,7 @@ impl BeamModel {
                 .map(|i| std::array::from_fn(|a| 6 * i + a))
                 .collect(),
             basis: vec![Matrix3::identity(); nodes],
+            row: (0..nodes).map(|i| Some(6 * i)).collect(),
             n_free: 6 * nodes,
             ..self.clone()
         }

@@ -94,13 +94,12 @@ impl Corotation {
         let index = nodes
             .iter()
             .map(|&node| {
-                let f = &model.free[node];
-                let identity = model.basis[node] == Matrix3::identity();
-                let in_a_row = f[0] != HELD && (1..6).all(|a| f[a] == f[0] + a);
-                let whole = identity && f.iter().all(|&f| f != HELD);
-                if identity && in_a_row {
-                    return NodeDofs::Row(f[0]);
+                if let Some(f) = model.row[node] {
+                    return NodeDofs::Row(f);
                 }
+                let f = &model.free[node];
+                let whole =
+                    model.basis[node] == Matrix3::identity() && f.iter().all(|&f| f != HELD);
                 let mut index = [0; 12];
                 for a in 0..3 {
                     (index[a], index[3 + a]) = (f[a], n + f[a]);
@@ -375,16 +374,11 @@ impl BeamDynamics {
             }
             out
         };
-        let id = Matrix3::identity();
         for node in 0..x0.len() {
-            let b = model.basis[node];
-            // most nodes: six free dofs numbered in a row, in the identity basis (b v = v);
-            // HELD is usize::MAX, so a held first dof is ruled out before the sums
-            let f = free[node];
-            let in_a_row = f[0] != HELD && (1..6).all(|a| f[a] == f[0] + a);
-            let (u, du, w, dw) = if b == id && in_a_row {
+            // most nodes: six free dofs numbered in a row, in the identity basis (b v = v)
+            let (u, du, w, dw) = if let Some(f) = model.row[node] {
                 let six = |v: &[f64], base: usize| -> [Vector3<f64>; 2] {
-                    let s = &v[base + f[0]..base + f[0] + 6];
+                    let s = &v[base + f..base + f + 6];
                     [
                         Vector3::new(s[0], s[1], s[2]),
                         Vector3::new(s[3], s[4], s[5]),
@@ -392,6 +386,7 @@ impl BeamDynamics {
                 };
                 (six(y, 0), six(ydot, 0), six(y, n), six(ydot, n))
             } else {
+                let b = model.basis[node];
                 let six =
                     |v: &[f64], base: usize| [get(v, node, 0, base), b * get(v, node, 3, base)];
                 (six(y, 0), six(ydot, 0), six(y, n), six(ydot, n))
@@ -835,6 +830,16 @@ impl BeamDynamics {
         out.fill(0.0);
         let d = &self.d;
         for node in 0..self.x0.len() {
+            if let Some(f) = self.model.row[node] {
+                // u̇ − v and H(Δc) Δċ − ω in a row, the basis the identity
+                let kin_r = h_matrix(&d.dc[node]) * d.dc_dot[node] - d.omega[node];
+                let (vel, kin) = (&d.v[node], &mut out[f..f + 6]);
+                for a in 0..3 {
+                    kin[a] = ydot[f + a] - vel[a];
+                    kin[3 + a] = kin_r[a];
+                }
+                continue;
+            }
             let b = self.model.basis[node];
             // kinematics: u̇ − v and H(Δc) Δċ − ω, in the node's dof basis
             let udot = {
