@@ -469,7 +469,30 @@ pub(super) fn wrms(v: &[f64], w: &[f64]) -> f64 {
 /// of blocks is `out.len()/n`, at most 3). Each sum is formed as `(f cᵢ₁) src₁ + (f cᵢ₂) src₂
 /// + …` from the left; two or three blocks in one pass over the components ([`combine2`],
 /// [`combine3`]).
+///
+/// Uses AVX2 where the processor has it: element-wise products and sums without fused
+/// multiply-adds, the results of the baseline code bit for bit.
 pub(super) fn combine(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor supports AVX2 (checked on the line above).
+        #[allow(unsafe_code)]
+        unsafe {
+            combine_avx2(out, c, src, n, f)
+        };
+        return;
+    }
+    combine_body(out, c, src, n, f);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn combine_avx2(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
+    combine_body(out, c, src, n, f);
+}
+
+#[inline(always)]
+fn combine_body(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
     if out.len() == 3 * n && src.len() == 3 * n {
         combine3(out, c, src, n, f);
         return;
@@ -496,6 +519,7 @@ pub(super) fn combine(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64)
 }
 
 /// [`combine`] of two blocks in one pass (see [`combine3`]).
+#[inline(always)]
 fn combine2(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
     let w = c.map(|ci| ci.map(|cij| f * cij));
     let (o0, o1) = out.split_at_mut(n);
@@ -512,6 +536,7 @@ fn combine2(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
 
 /// [`combine`] of three blocks in one pass: component `k` of the three outputs from
 /// component `k` of the three sources, the same products summed in the same order.
+#[inline(always)]
 fn combine3(out: &mut [f64], c: &Small, src: &[f64], n: usize, f: f64) {
     let w = c.map(|ci| ci.map(|cij| f * cij));
     let (o0, rest) = out.split_at_mut(n);
