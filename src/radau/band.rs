@@ -73,12 +73,16 @@ pub(crate) struct Band {
     l_len: Vec<usize>,
     u_row: Vec<usize>,
     /// The lengths of the solves' column updates: `l_len` and the number of rows above the
-    /// diagonal in column `j` of `U` (`u_len[j] ≤ q`), rounded up to a multiple
-    /// of four (the AVX2 width) where the zero-padded columns of [`Columns`] and the matrix
-    /// allow it. A padded slot holds zero, and `x − (0·a − 0·b) = x` for finite `a`, `b`:
-    /// the same solution (up to the sign of a zero), without the scalar remainder loops.
+    /// diagonal in column `j` of `U` (`u_len[j] ≤ q`), rounded up to a multiple of four (the
+    /// AVX2 width) where the band allows it. A padded slot holds zero (outside the envelope),
+    /// and `x − (0·a − 0·b) = x` for finite `a`, `b`: the same solution (up to the sign of a
+    /// zero), without the scalar remainder loops.
     l_run: Vec<usize>,
     u_run: Vec<usize>,
+    /// Where column `j` of `L` (`l_run[j]` entries) and of `U` (`u_run[j]`) start in
+    /// [`Columns`]: the running sums of the lengths.
+    l_start: Vec<usize>,
+    u_start: Vec<usize>,
     /// Band storage position (row-major, `p + q + 1` per row) of each stored entry of the
     /// compressed-column pattern.
     pos: Vec<usize>,
@@ -96,9 +100,12 @@ pub(crate) struct BandFactors<T> {
     im: Columns,
 }
 
-/// One real part of the factors by columns: column `j` of `L` below the diagonal (rows
-/// `j+1 ..= j+p`, zero-padded) at `l[j p ..]`, column `j` of `U` above it (rows
-/// `j−q .. j`, zero-padded) at `u[j q ..]`, and `1/u_jj`.
+/// One real part of the factors by columns, each as long as the solves read it (the
+/// envelope, padded: [`Band::l_run`]): column `j` of `L` below the diagonal (rows
+/// `j+1 ..= j+l_run[j]`) at `l[l_start[j]..]`, column `j` of `U` above it (rows
+/// `j−u_run[j] .. j`) at `u[u_start[j]..]`, and `1/u_jj`. On a chain of cubic elements the
+/// envelope holds two thirds of the band: a solve that streams the factors from memory (1000
+/// elements: 13 MB in the band) reads that much less.
 #[derive(Debug, Default)]
 struct Columns {
     l: Vec<f64>,
@@ -107,9 +114,9 @@ struct Columns {
 }
 
 impl Columns {
-    fn resize(&mut self, n: usize, p: usize, q: usize) {
-        self.l.resize(n * p, 0.0);
-        self.u.resize(n * q, 0.0);
+    fn resize(&mut self, n: usize, l: usize, u: usize) {
+        self.l.resize(l, 0.0);
+        self.u.resize(u, 0.0);
         self.inv.resize(n, 0.0);
     }
 }
@@ -211,8 +218,17 @@ impl Band {
             }
         }
         let pad = |len: usize, limit: usize| len.next_multiple_of(4).min(limit).max(len);
-        let l_run = (0..n).map(|j| pad(l_len[j], p.min(n - 1 - j))).collect();
-        let u_run = (0..n).map(|j| pad(u_len[j], q.min(j))).collect();
+        let l_run: Vec<usize> = (0..n).map(|j| pad(l_len[j], p.min(n - 1 - j))).collect();
+        let u_run: Vec<usize> = (0..n).map(|j| pad(u_len[j], q.min(j))).collect();
+        let starts = |run: &[usize]| {
+            let mut start = Vec::with_capacity(n + 1);
+            start.push(0);
+            for (j, &m) in run.iter().enumerate() {
+                start.push(start[j] + m);
+            }
+            start
+        };
+        let (l_start, u_start) = (starts(&l_run), starts(&u_run));
         Some(Self {
             n,
             p,
@@ -221,6 +237,8 @@ impl Band {
             l_len,
             l_run,
             u_run,
+            l_start,
+            u_start,
             u_row,
             pos,
         })
@@ -278,26 +296,23 @@ impl Band {
 
     /// Copy the factors from the band rows into the column form of the solves.
     fn transcribe<T: Entry>(&self, f: &mut BandFactors<T>) {
-        let (n, p, q, w) = (self.n, self.p, self.q, self.width());
-        f.re.resize(n, p, q);
-        f.im.resize(n, p, q);
+        let (n, p, w) = (self.n, self.p, self.width());
+        let (l_total, u_total) = (self.l_start[n], self.u_start[n]);
+        f.re.resize(n, l_total, u_total);
+        f.im.resize(n, l_total, u_total);
         let a = &f.vals;
         let entry = |i: usize, j: usize| a[i * w + j + p - i].parts();
         for j in 0..n {
-            for k in 0..p {
-                let i = j + 1 + k;
-                let (re, im) = if i < n { entry(i, j) } else { (0.0, 0.0) };
-                f.re.l[j * p + k] = re;
-                f.im.l[j * p + k] = im;
+            for k in 0..self.l_run[j] {
+                let (re, im) = entry(j + 1 + k, j);
+                f.re.l[self.l_start[j] + k] = re;
+                f.im.l[self.l_start[j] + k] = im;
             }
-            for k in 0..q {
-                let (re, im) = if j + k >= q {
-                    entry(j + k - q, j)
-                } else {
-                    (0.0, 0.0)
-                };
-                f.re.u[j * q + k] = re;
-                f.im.u[j * q + k] = im;
+            let m = self.u_run[j];
+            for k in 0..m {
+                let (re, im) = entry(j - m + k, j);
+                f.re.u[self.u_start[j] + k] = re;
+                f.im.u[self.u_start[j] + k] = im;
             }
             let (re, im) = (T::real(1.0) / a[j * w + p]).parts();
             f.re.inv[j] = re;
@@ -336,22 +351,22 @@ impl Band {
         work: &mut [f64],
         kernel: impl Fn(&mut [f64], &[f64], f64),
     ) {
-        let (n, p, q) = (self.n, self.p, self.q);
+        let n = self.n;
         for (x, &old) in work.iter_mut().zip(&self.perm) {
             *x = rhs[old];
         }
         let c = &f.re;
         for j in 0..n {
-            let m = self.l_run[j];
+            let (m, at) = (self.l_run[j], self.l_start[j]);
             let (head, tail) = work.split_at_mut(j + 1);
-            kernel(&mut tail[..m], &c.l[j * p..j * p + m], head[j]);
+            kernel(&mut tail[..m], &c.l[at..at + m], head[j]);
         }
         for j in (0..n).rev() {
-            let m = self.u_run[j];
+            let (m, at) = (self.u_run[j], self.u_start[j]);
             let (head, tail) = work.split_at_mut(j);
             let xj = tail[0] * c.inv[j];
             tail[0] = xj;
-            kernel(&mut head[j - m..], &c.u[j * q + q - m..(j + 1) * q], xj);
+            kernel(&mut head[j - m..], &c.u[at..at + m], xj);
         }
         for (&x, &old) in work.iter().zip(&self.perm) {
             rhs[old] = x;
@@ -425,13 +440,13 @@ impl Band {
         wi: &mut [f64],
         kernel: impl Fn((&mut [f64], &mut [f64]), (&[f64], &[f64]), (f64, f64)),
     ) {
-        let (n, p, q) = (self.n, self.p, self.q);
+        let n = self.n;
         let (cr, ci) = (&f.re, &f.im);
         for j in 0..n {
             let m = self.l_run[j];
             let (hr, tr) = wr.split_at_mut(j + 1);
             let (hi, ti) = wi.split_at_mut(j + 1);
-            let cols = j * p..j * p + m;
+            let cols = self.l_start[j]..self.l_start[j] + m;
             kernel(
                 (&mut tr[..m], &mut ti[..m]),
                 (&cr.l[cols.clone()], &ci.l[cols]),
@@ -448,7 +463,7 @@ impl Band {
                 vr * ci.inv[j] + vi * cr.inv[j],
             );
             (tr[0], ti[0]) = (xr, xi);
-            let cols = j * q + q - m..(j + 1) * q;
+            let cols = self.u_start[j]..self.u_start[j] + m;
             kernel(
                 (&mut hr[j - m..], &mut hi[j - m..]),
                 (&cr.u[cols.clone()], &ci.u[cols]),
