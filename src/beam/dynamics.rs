@@ -992,7 +992,18 @@ impl ImplicitSystem for BeamDynamics {
     /// The rotation increments of the nodes as rotation vectors (`Δc → θ`): a rotation at a
     /// constant rate about a fixed axis is linear in time in `θ`, not in `Δc = 4 tan(φ/4) n̄`.
     fn flatten(&self, v: &mut [f64]) {
-        for (f, b) in self.model.free.iter().zip(&self.model.basis) {
+        for ((f, b), row) in self
+            .model
+            .free
+            .iter()
+            .zip(&self.model.basis)
+            .zip(&self.model.row)
+        {
+            if let Some(r) = *row {
+                let theta = to_rotation_vector(&vector3(&v[r + 3..r + 6]));
+                v[r + 3..r + 6].copy_from_slice(theta.as_slice());
+                continue;
+            }
             let rot = &f[3..];
             if rot.iter().any(|&r| r != HELD) {
                 let theta = to_rotation_vector(&node_rotation(rot, b, v));
@@ -1014,7 +1025,24 @@ impl ImplicitSystem for BeamDynamics {
                 *x -= e;
             }
         }
-        for (f, b) in self.model.free.iter().zip(&self.model.basis) {
+        for ((f, b), row) in self
+            .model
+            .free
+            .iter()
+            .zip(&self.model.basis)
+            .zip(&self.model.row)
+        {
+            if let Some(r) = *row {
+                let c_end = from_rotation_vector(&vector3(&end[r + 3..r + 6]));
+                for v in stages.chunks_exact_mut(2 * n) {
+                    for (x, e) in v[r..r + 3].iter_mut().zip(&end[r..r + 3]) {
+                        *x -= e;
+                    }
+                    let c = from_rotation_vector(&vector3(&v[r + 3..r + 6]));
+                    v[r + 3..r + 6].copy_from_slice(compose_inverse(&c, &c_end).as_slice());
+                }
+                continue;
+            }
             for v in stages.chunks_exact_mut(2 * n) {
                 for &t in f[..3].iter().filter(|&&t| t != HELD) {
                     v[t] -= end[t];
@@ -1093,6 +1121,11 @@ impl ImplicitSystem for BeamDynamics {
         self.corotation.keep(&lin);
         Ok(())
     }
+}
+
+/// The vector of a slice of three.
+fn vector3(v: &[f64]) -> Vector3<f64> {
+    Vector3::new(v[0], v[1], v[2])
 }
 
 /// A node's rotation vector or parameters from its rotation dofs `rot` in `x`, in global
