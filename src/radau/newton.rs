@@ -12,7 +12,26 @@ impl<S: ImplicitSystem> Integrator<S> {
 
     /// Solve the stage equations for a step of size `h` from the current state into
     /// `work.z` (increments) and `work.k` (derivatives). Does not modify the accepted state.
+    /// Its vector loops are compiled for AVX2 where the processor has it (element-wise
+    /// operations and sums in the same order: the results of the baseline code bit for bit).
     pub(super) fn newton(&mut self, h: f64) -> Result<Converged, Failure> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            #[allow(unsafe_code)]
+            return unsafe { self.newton_avx2(h) };
+        }
+        self.newton_body(h)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn newton_avx2(&mut self, h: f64) -> Result<Converged, Failure> {
+        self.newton_body(h)
+    }
+
+    #[inline(always)]
+    fn newton_body(&mut self, h: f64) -> Result<Converged, Failure> {
         if self.hist.need_jac {
             self.evaluate_jacobian()?;
         }
@@ -133,6 +152,7 @@ impl<S: ImplicitSystem> Integrator<S> {
     }
 
     /// Newton starting values in `work.z`.
+    #[inline]
     pub(super) fn starting_values(&mut self, h: f64) {
         let n = self.n;
         if self.opts.extrapolate && self.hist.h_prev > 0.0 {
@@ -150,6 +170,7 @@ impl<S: ImplicitSystem> Integrator<S> {
     }
 
     /// `K = (A⁻¹ ⊗ I) Z / h` into `work.k`.
+    #[inline]
     pub(super) fn stage_derivatives(&mut self, h: f64) {
         combine(
             &mut self.work.k,
@@ -161,6 +182,7 @@ impl<S: ImplicitSystem> Integrator<S> {
     }
 
     /// `Gᵢ = g(t₀ + cᵢ h, y₀ + Zᵢ, Kᵢ)` into `work.g`.
+    #[inline]
     pub(super) fn stage_residuals(&mut self, h: f64) -> Result<(), Failure> {
         let n = self.n;
         for i in 0..self.tab.s {
@@ -187,6 +209,7 @@ impl<S: ImplicitSystem> Integrator<S> {
     }
 
     /// `ΔZ = −(T ⊗ I)(I ⊗ J + Λ/h ⊗ M)⁻¹ (T⁻¹ ⊗ I) G` into `work.dz`.
+    #[inline]
     pub(super) fn newton_increment(&mut self) -> Result<(), Failure> {
         let n = self.n;
         let w = &mut self.work;
@@ -451,6 +474,7 @@ pub(super) fn velocity_weights(scale: &mut [f64], h: f64) {
 }
 
 /// Weighted RMS norm `√(Σ (vᵢ/wᵢ)² / len)` over a vector made of blocks of `w.len()`.
+#[inline]
 pub(super) fn wrms(v: &[f64], w: &[f64]) -> f64 {
     let n = w.len();
     let sum: f64 = v
