@@ -501,7 +501,7 @@ impl Runs {
     }
 
     /// `y += B x` for a real block `B` of values `b` in this layout.
-    fn mul_add(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+    fn mul_add(&self, b: &RunValues, x: &[f64], y: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2 (checked on the line above).
@@ -514,13 +514,13 @@ impl Runs {
         self.mul_add_portable(b, x, y);
     }
 
-    fn mul_add_portable(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+    fn mul_add_portable(&self, b: &RunValues, x: &[f64], y: &mut [f64]) {
         self.mul_add_with(b, x, y, axpy);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn mul_add_avx2(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+    fn mul_add_avx2(&self, b: &RunValues, x: &[f64], y: &mut [f64]) {
         self.mul_add_with(b, x, y, |y, b, x| axpy_avx2(y, b, x));
     }
 
@@ -528,24 +528,24 @@ impl Runs {
     #[inline(always)]
     fn mul_add_with(
         &self,
-        b: &[f64],
+        b: &RunValues,
         x: &[f64],
         y: &mut [f64],
         kernel: impl Fn(&mut [f64], &[f64], f64),
     ) {
         for &(col, row, start, len) in &self.runs {
-            kernel(&mut y[row..row + len], &b[start..start + len], x[col]);
+            kernel(&mut y[row..row + len], &b.re[start..start + len], x[col]);
         }
-        self.mul_add_pattern(b, x, y);
+        Self::mul_add_pattern(b, x, y);
     }
 
-    /// The product over the kept pattern.
+    /// The product over the non-zero entries of a block that keeps its pattern.
     #[inline(always)]
-    fn mul_add_pattern(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
-        let (ptr, rows) = &self.pattern;
+    fn mul_add_pattern(b: &RunValues, x: &[f64], y: &mut [f64]) {
+        let (ptr, rows) = &b.nonzero;
         for (col, r) in ptr.windows(2).enumerate() {
             let xj = x[col];
-            for (&row, &v) in rows[r[0]..r[1]].iter().zip(&b[r[0]..r[1]]) {
+            for (&row, &v) in rows[r[0]..r[1]].iter().zip(&b.re[r[0]..r[1]]) {
                 y[row] += v * xj;
             }
         }
@@ -604,18 +604,17 @@ impl Runs {
                 (xr[col], xi[col]),
             );
         }
-        self.mul_add_complex_pattern(b, (xr, xi), (yr, yi));
+        Self::mul_add_complex_pattern(b, (xr, xi), (yr, yi));
     }
 
-    /// The complex product over the kept pattern.
+    /// The complex product over the non-zero entries of a block that keeps its pattern.
     #[inline(always)]
     fn mul_add_complex_pattern(
-        &self,
         b: &RunValues,
         (xr, xi): (&[f64], &[f64]),
         (yr, yi): (&mut [f64], &mut [f64]),
     ) {
-        let (ptr, rows) = &self.pattern;
+        let (ptr, rows) = &b.nonzero;
         for (col, r) in ptr.windows(2).enumerate() {
             let (ar, ai) = (xr[col], xi[col]);
             let vals = b.re[r[0]..r[1]].iter().zip(&b.im[r[0]..r[1]]);
@@ -657,20 +656,61 @@ fn run_groups(
 }
 
 /// One block's values in its [`Runs`] layout: real, or the real and imaginary parts of
-/// complex ones apart.
+/// complex ones apart. A block that keeps its pattern keeps only its non-zero entries, with
+/// their pattern: skipping `y + 0·x` changes no result (up to the sign of a zero), and a
+/// section with its mass centre on the reference line has half of its `C` entries zero
+/// (translations uncoupled from rotations and between components).
 #[derive(Default)]
 struct RunValues {
     re: Vec<f64>,
     /// Imaginary parts (complex blocks; empty for real ones).
     im: Vec<f64>,
+    /// The non-zero entries' pattern `(ptr, rows)` of a block that keeps its pattern (empty
+    /// for a block in runs).
+    nonzero: Csc,
 }
 
 impl RunValues {
+    /// The non-zero entries (`is_zero` false) of the values of a layout that keeps its
+    /// pattern, with `push` storing one of them; `false` for a layout in runs.
+    fn keep_nonzero<T: Copy>(
+        &mut self,
+        layout: &Runs,
+        values: &[T],
+        is_zero: impl Fn(T) -> bool,
+        mut push: impl FnMut(&mut Self, T),
+    ) -> bool {
+        let (ptr, rows) = &layout.pattern;
+        if ptr.is_empty() {
+            return false;
+        }
+        let mut nonzero = std::mem::take(&mut self.nonzero);
+        nonzero.0.clear();
+        nonzero.1.clear();
+        self.re.clear();
+        self.im.clear();
+        nonzero.0.push(0);
+        for r in ptr.windows(2) {
+            for (&row, &v) in rows[r[0]..r[1]].iter().zip(&values[r[0]..r[1]]) {
+                if !is_zero(v) {
+                    nonzero.1.push(row);
+                    push(self, v);
+                }
+            }
+            nonzero.0.push(nonzero.1.len());
+        }
+        self.nonzero = nonzero;
+        true
+    }
+
     /// The real `values` of the pattern of `layout`.
     ///
-    /// The slots of the layout outside the pattern are zeroed when first sized and never
-    /// written (a `RunValues` serves one layout).
+    /// The slots of a layout in runs outside the pattern are zeroed when first sized and
+    /// never written (a `RunValues` serves one layout).
     fn set_real(&mut self, layout: &Runs, values: &[f64]) {
+        if self.keep_nonzero(layout, values, |v| v == 0.0, |b, v| b.re.push(v)) {
+            return;
+        }
         if self.re.len() != layout.len {
             self.re = vec![0.0; layout.len];
         }
@@ -681,6 +721,14 @@ impl RunValues {
 
     /// The complex `values` of the pattern of `layout` (see [`set_real`](Self::set_real)).
     fn set_complex(&mut self, layout: &Runs, values: &[c64]) {
+        let is_zero = |v: c64| v.re == 0.0 && v.im == 0.0;
+        let push = |b: &mut Self, v: c64| {
+            b.re.push(v.re);
+            b.im.push(v.im);
+        };
+        if self.keep_nonzero(layout, values, is_zero, push) {
+            return;
+        }
         if self.re.len() != layout.len || self.im.len() != layout.len {
             (self.re, self.im) = (vec![0.0; layout.len], vec![0.0; layout.len]);
         }
@@ -930,7 +978,7 @@ impl Reduced {
     /// then solves `S x = …` in place).
     fn reduce_rhs(&self, p: &Products, v: &mut [f64]) {
         let (r1, r2) = v.split_at_mut(self.h);
-        self.c_runs.mul_add(&p.c.re, r1, r2);
+        self.c_runs.mul_add(&p.c, r1, r2);
         // order [S-rhs; r₁] for the solve of the first half
         r1.swap_with_slice(r2);
     }
@@ -941,7 +989,7 @@ impl Reduced {
         for zi in z.iter_mut() {
             *zi = 0.0 - *zi;
         }
-        self.a_runs.mul_add(&p.a.re, x, z);
+        self.a_runs.mul_add(&p.a, x, z);
     }
 
     /// The complex solve of the reduced form on `re + i im` in place, the parts apart:

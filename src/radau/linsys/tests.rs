@@ -217,6 +217,10 @@ fn products_by_runs_equal_the_sparse_products_bit_for_bit() {
     let sizes = [(1, 1), (3, 2), (5, 9), (40, 40), (97, 61)];
     for ((nrows, ncols), sparse) in sizes.into_iter().flat_map(|s| [(s, false), (s, true)]) {
         let (pattern, vals) = run_pattern(nrows, ncols, sparse);
+        // stored zeros, which a block that keeps its pattern skips
+        let vals: Vec<f64> = (vals.iter().enumerate())
+            .map(|(k, &v)| if k % 3 == 1 { 0.0 } else { v })
+            .collect();
         let layout = Runs::new(&pattern, nrows);
         if layout.runs.is_empty() {
             laid_out.1 += 1;
@@ -238,11 +242,19 @@ fn products_by_runs_equal_the_sparse_products_bit_for_bit() {
         sparse_mul_add(&pattern, &vals, &x, &mut expected);
         let mut values = RunValues::default();
         values.set_real(&layout, &vals);
+        if layout.runs.is_empty() {
+            let nonzero = vals.iter().filter(|v| **v != 0.0).count();
+            assert_eq!(
+                values.nonzero.1.len(),
+                nonzero,
+                "{nrows} × {ncols}: zeros kept"
+            );
+        }
         let mut y = y0.clone();
-        layout.mul_add_portable(&values.re, &x, &mut y);
+        layout.mul_add_portable(&values, &x, &mut y);
         assert_eq!(bits(&y), bits(&expected), "{nrows} × {ncols}, portable");
         let mut y = y0.clone();
-        layout.mul_add(&values.re, &x, &mut y);
+        layout.mul_add(&values, &x, &mut y);
         assert_eq!(bits(&y), bits(&expected), "{nrows} × {ncols}, dispatched");
         // complex: (B (1 + 0.5 i)) (x + i xi) with the arithmetic of c64
         let cvals: Vec<c64> = vals.iter().map(|&v| c64::new(v, 0.5 * v)).collect();
