@@ -155,6 +155,7 @@
 mod band;
 mod control;
 mod grid;
+mod kernels;
 mod linsys;
 mod newton;
 mod options;

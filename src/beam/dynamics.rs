@@ -992,14 +992,8 @@ impl ImplicitSystem for BeamDynamics {
     /// The rotation increments of the nodes as rotation vectors (`Δc → θ`): a rotation at a
     /// constant rate about a fixed axis is linear in time in `θ`, not in `Δc = 4 tan(φ/4) n̄`.
     fn flatten(&self, v: &mut [f64]) {
-        for ((f, b), row) in self
-            .model
-            .free
-            .iter()
-            .zip(&self.model.basis)
-            .zip(&self.model.row)
-        {
-            if let Some(r) = *row {
+        for (f, b, row) in self.node_dofs() {
+            if let Some(r) = row {
                 let theta = to_rotation_vector(&vector3(&v[r + 3..r + 6]));
                 v[r + 3..r + 6].copy_from_slice(theta.as_slice());
                 continue;
@@ -1025,14 +1019,8 @@ impl ImplicitSystem for BeamDynamics {
                 *x -= e;
             }
         }
-        for ((f, b), row) in self
-            .model
-            .free
-            .iter()
-            .zip(&self.model.basis)
-            .zip(&self.model.row)
-        {
-            if let Some(r) = *row {
+        for (f, b, row) in self.node_dofs() {
+            if let Some(r) = row {
                 let c_end = from_rotation_vector(&vector3(&end[r + 3..r + 6]));
                 for v in stages.chunks_exact_mut(2 * n) {
                     for (x, e) in v[r..r + 3].iter_mut().zip(&end[r..r + 3]) {
@@ -1145,6 +1133,17 @@ fn set_node_rotation(rot: &[usize], b: &Matrix3<f64>, r: &Vector3<f64>, x: &mut 
 }
 
 impl BeamDynamics {
+    /// Per node: its free-dof indices, its rotation-dof basis and its first dof if its six
+    /// are in a row ([`BeamModel::row`]).
+    fn node_dofs(&self) -> impl Iterator<Item = (&[usize; 6], &Matrix3<f64>, Option<usize>)> {
+        let m = &self.model;
+        m.free
+            .iter()
+            .zip(&m.basis)
+            .zip(&m.row)
+            .map(|((f, b), &r)| (f, b, r))
+    }
+
     /// Velocities (ẋ, ω) of every node from y (global components; driven nodes and the held
     /// components of motion-driven supports: prescribed, at the model's time).
     pub fn velocities(&self, y: &[f64]) -> Vec<(Vector3<f64>, Vector3<f64>)> {

@@ -38,6 +38,9 @@
 //! results bit-identical to the baseline SSE2 code, and an FMU replays the same numbers on
 //! any x86-64 machine.
 
+use super::kernels::{axpy, caxpy};
+#[cfg(target_arch = "x86_64")]
+use super::kernels::{axpy_avx2, caxpy_avx2};
 use super::linsys::Entry;
 use faer::c64;
 
@@ -332,17 +335,18 @@ impl Band {
             };
             return;
         }
-        self.solve_real_sweeps(f, rhs, work, sub_mul);
+        self.solve_real_sweeps(f, rhs, work, axpy);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn solve_real_avx2(&self, f: &BandFactors<f64>, rhs: &mut [f64], work: &mut [f64]) {
-        self.solve_real_sweeps(f, rhs, work, |y, b, x| sub_mul_avx2(y, b, x));
+        self.solve_real_sweeps(f, rhs, work, |y, b, x| axpy_avx2(y, b, x));
     }
 
     /// The permutation and the two triangular sweeps of a real solve, `kernel` the column
-    /// update `y −= b x` (over the padded lengths: [`Band::l_run`], [`Band::u_run`]).
+    /// update `y += b x` (`x` negated, exactly: the update `y −= b x`), over the padded
+    /// lengths [`Band::l_run`], [`Band::u_run`].
     #[inline(always)]
     fn solve_real_sweeps(
         &self,
@@ -359,14 +363,14 @@ impl Band {
         for j in 0..n {
             let (m, at) = (self.l_run[j], self.l_start[j]);
             let (head, tail) = work.split_at_mut(j + 1);
-            kernel(&mut tail[..m], &c.l[at..at + m], head[j]);
+            kernel(&mut tail[..m], &c.l[at..at + m], -head[j]);
         }
         for j in (0..n).rev() {
             let (m, at) = (self.u_run[j], self.u_start[j]);
             let (head, tail) = work.split_at_mut(j);
             let xj = tail[0] * c.inv[j];
             tail[0] = xj;
-            kernel(&mut head[j - m..], &c.u[at..at + m], xj);
+            kernel(&mut head[j - m..], &c.u[at..at + m], -xj);
         }
         for (&x, &old) in work.iter().zip(&self.perm) {
             rhs[old] = x;
@@ -421,17 +425,18 @@ impl Band {
             };
             return;
         }
-        self.complex_sweeps_with(f, wr, wi, csub_mul);
+        self.complex_sweeps_with(f, wr, wi, caxpy);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn complex_sweeps_avx2(&self, f: &BandFactors<c64>, wr: &mut [f64], wi: &mut [f64]) {
-        self.complex_sweeps_with(f, wr, wi, |y, b, x| csub_mul_avx2(y, b, x));
+        self.complex_sweeps_with(f, wr, wi, |y, b, x| caxpy_avx2(y, b, x));
     }
 
     /// The two triangular sweeps of a complex solve, `kernel` the column update
-    /// `y −= b x` on the parts (over the padded lengths: [`Band::l_run`], [`Band::u_run`]).
+    /// `y += b x` on the parts (`x` negated, exactly: the update `y −= b x`), over the padded
+    /// lengths [`Band::l_run`], [`Band::u_run`].
     #[inline(always)]
     fn complex_sweeps_with(
         &self,
@@ -450,7 +455,7 @@ impl Band {
             kernel(
                 (&mut tr[..m], &mut ti[..m]),
                 (&cr.l[cols.clone()], &ci.l[cols]),
-                (hr[j], hi[j]),
+                (-hr[j], -hi[j]),
             );
         }
         for j in (0..n).rev() {
@@ -467,88 +472,10 @@ impl Band {
             kernel(
                 (&mut hr[j - m..], &mut hi[j - m..]),
                 (&cr.u[cols.clone()], &ci.u[cols]),
-                (xr, xi),
+                (-xr, -xi),
             );
         }
     }
-}
-
-/// `y −= b x`.
-#[inline(always)]
-fn sub_mul(y: &mut [f64], b: &[f64], x: f64) {
-    for (yi, &bi) in y.iter_mut().zip(b) {
-        *yi -= bi * x;
-    }
-}
-
-/// [`sub_mul`] by AVX2, four rows at a time (the same operations, the same results).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-fn sub_mul_avx2(y: &mut [f64], b: &[f64], x: f64) {
-    use std::arch::x86_64::*;
-    let n = y.len().min(b.len());
-    let body = n - n % 4;
-    // SAFETY: every k < body is a multiple of 4 with k + 4 ≤ n, within both slices;
-    // unaligned loads and stores.
-    #[allow(unsafe_code)]
-    unsafe {
-        let vx = _mm256_set1_pd(x);
-        let (pb, py) = (b.as_ptr(), y.as_mut_ptr());
-        let mut k = 0;
-        while k < body {
-            let v = _mm256_sub_pd(
-                _mm256_loadu_pd(py.add(k)),
-                _mm256_mul_pd(_mm256_loadu_pd(pb.add(k)), vx),
-            );
-            _mm256_storeu_pd(py.add(k), v);
-            k += 4;
-        }
-    }
-    sub_mul(&mut y[body..n], &b[body..n], x);
-}
-
-/// `(yr + i yi) −= (br + i bi)(xr + i xi)` with the arithmetic of `c64`.
-#[inline(always)]
-fn csub_mul((yr, yi): (&mut [f64], &mut [f64]), (br, bi): (&[f64], &[f64]), (xr, xi): (f64, f64)) {
-    for (((a, b), &vr), &vi) in yr.iter_mut().zip(yi.iter_mut()).zip(br).zip(bi) {
-        *a -= vr * xr - vi * xi;
-        *b -= vr * xi + vi * xr;
-    }
-}
-
-/// [`csub_mul`] by AVX2, four rows at a time (the same operations, the same results).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-fn csub_mul_avx2(y: (&mut [f64], &mut [f64]), b: (&[f64], &[f64]), x: (f64, f64)) {
-    use std::arch::x86_64::*;
-    let ((yr, yi), (br, bi), (xr, xi)) = (y, b, x);
-    let n = yr.len().min(yi.len()).min(br.len()).min(bi.len());
-    let body = n - n % 4;
-    // SAFETY: every k < body is a multiple of 4 with k + 4 ≤ n, within every slice;
-    // unaligned loads and stores.
-    #[allow(unsafe_code)]
-    unsafe {
-        let (vxr, vxi) = (_mm256_set1_pd(xr), _mm256_set1_pd(xi));
-        let (pr, pi) = (br.as_ptr(), bi.as_ptr());
-        let (qr, qi) = (yr.as_mut_ptr(), yi.as_mut_ptr());
-        let mut k = 0;
-        while k < body {
-            let r = _mm256_loadu_pd(pr.add(k));
-            let i = _mm256_loadu_pd(pi.add(k));
-            let re = _mm256_sub_pd(_mm256_mul_pd(r, vxr), _mm256_mul_pd(i, vxi));
-            let im = _mm256_add_pd(_mm256_mul_pd(r, vxi), _mm256_mul_pd(i, vxr));
-            _mm256_storeu_pd(qr.add(k), _mm256_sub_pd(_mm256_loadu_pd(qr.add(k)), re));
-            _mm256_storeu_pd(qi.add(k), _mm256_sub_pd(_mm256_loadu_pd(qi.add(k)), im));
-            k += 4;
-        }
-    }
-    csub_mul(
-        (&mut yr[body..n], &mut yi[body..n]),
-        (&br[body..n], &bi[body..n]),
-        (xr, xi),
-    );
 }
 
 /// Reverse Cuthill–McKee ordering (`perm[new] = old`) of the symmetrised pattern: per
