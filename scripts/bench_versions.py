@@ -23,7 +23,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-# a P2-like cantilever (the scaling benchmark's model) of many cubic elements
+# the cantilever of `cargo bench --bench beam -- scaling` (benches/beam.rs), of many cubic elements
 CANTILEVER = """
 [model]
 name = "Scaling"

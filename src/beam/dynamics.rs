@@ -379,10 +379,7 @@ impl BeamDynamics {
             let (u, du, w, dw) = if let Some(f) = model.row[node] {
                 let six = |v: &[f64], base: usize| -> [Vector3<f64>; 2] {
                     let s = &v[base + f..base + f + 6];
-                    [
-                        Vector3::new(s[0], s[1], s[2]),
-                        Vector3::new(s[3], s[4], s[5]),
-                    ]
+                    [vector3(&s[..3]), vector3(&s[3..])]
                 };
                 (six(y, 0), six(ydot, 0), six(y, n), six(ydot, n))
             } else {
@@ -1070,7 +1067,7 @@ impl ImplicitSystem for BeamDynamics {
                 NodeDofs::Row(f) => {
                     for base in [f, n + f] {
                         for t in v[base..base + 6].chunks_exact_mut(3) {
-                            let y = turn(p, Vector3::new(t[0], t[1], t[2]));
+                            let y = turn(p, vector3(t));
                             t.copy_from_slice(y.as_slice());
                         }
                     }

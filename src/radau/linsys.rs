@@ -692,6 +692,11 @@ impl RunValues {
         nonzero.1.clear();
         self.re.clear();
         self.im.clear();
+        // room for the whole pattern: entries that turn non-zero at a later factorisation
+        // (after a Jacobian) need no allocation
+        nonzero.0.reserve(ptr.len());
+        nonzero.1.reserve(rows.len());
+        self.re.reserve(rows.len());
         nonzero.0.push(0);
         for r in ptr.windows(2) {
             for (&row, &v) in rows[r[0]..r[1]].iter().zip(&values[r[0]..r[1]]) {
@@ -729,6 +734,8 @@ impl RunValues {
             b.re.push(v.re);
             b.im.push(v.im);
         };
+        // (cleared by keep_nonzero: the capacity stays)
+        self.im.reserve(layout.pattern.1.len());
         if self.keep_nonzero(layout, values, is_zero, push) {
             return;
         }
