@@ -16,6 +16,8 @@ pub mod operators;
 pub mod ordering;
 pub mod recovery;
 pub mod skyline;
+pub mod supernodal;
+mod sweep;
 pub mod vam;
 pub mod warping;
 

@@ -15,8 +15,10 @@
 //! per-block overhead, less than a supernodal factorization of a few thousand unknowns
 //! needs.
 
-/// Right-hand sides are solved four at a time (the warping solves have four columns).
-pub type Rhs = [f64; 4];
+pub use super::sweep::Rhs;
+use super::sweep::{dot2, sub_scaled};
+#[cfg(target_arch = "x86_64")]
+use super::sweep::{dot2_avx2, sub_scaled_avx2};
 
 /// Columns per panel of the blocked factorization.
 const PANEL: usize = 4;
@@ -290,91 +292,6 @@ fn panel_update_avx2(a: &mut [f64], panel: &[f64], height: usize, off: usize, f:
             k += 1;
         }
     }
-}
-
-/// `y_i −= l_i y_j` for the rows `below` of a column `l` (the forward sweep's update).
-#[inline(always)]
-fn sub_scaled(below: &mut [Rhs], l: &[f64], yj: &Rhs) {
-    for (yi, &li) in below.iter_mut().zip(l) {
-        for c in 0..4 {
-            yi[c] -= li * yj[c];
-        }
-    }
-}
-
-/// [`sub_scaled`] by AVX2, the four right-hand sides of a row a vector (the same operations,
-/// the same results).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-fn sub_scaled_avx2(below: &mut [Rhs], l: &[f64], yj: &Rhs) {
-    use std::arch::x86_64::*;
-    let n = below.len().min(l.len());
-    // SAFETY: every k < n is within both slices; a row is four contiguous f64 (one
-    // unaligned vector).
-    #[allow(unsafe_code)]
-    unsafe {
-        let vy = _mm256_loadu_pd(yj.as_ptr());
-        let (pl, py) = (l.as_ptr(), below.as_mut_ptr());
-        for k in 0..n {
-            let row = (*py.add(k)).as_mut_ptr();
-            let t = _mm256_mul_pd(_mm256_set1_pd(*pl.add(k)), vy);
-            _mm256_storeu_pd(row, _mm256_sub_pd(_mm256_loadu_pd(row), t));
-        }
-    }
-}
-
-/// `Σ_i l_i x_i` over the rows `below` of a column `l` (the backward sweep's sum), in two
-/// interleaved partial sums (even and odd rows), added at the end.
-#[inline(always)]
-fn dot2(l: &[f64], below: &[Rhs]) -> Rhs {
-    let mut acc = [[0.0; 4]; 2];
-    let (pairs, rows) = (l.chunks_exact(2), below.chunks_exact(2));
-    let (lrest, xrest) = (pairs.remainder(), rows.remainder());
-    for (l, xi) in pairs.zip(rows) {
-        for c in 0..4 {
-            acc[0][c] += l[0] * xi[0][c];
-            acc[1][c] += l[1] * xi[1][c];
-        }
-    }
-    for (&l, xi) in lrest.iter().zip(xrest) {
-        for c in 0..4 {
-            acc[0][c] += l * xi[c];
-        }
-    }
-    std::array::from_fn(|c| acc[0][c] + acc[1][c])
-}
-
-/// [`dot2`] by AVX2, the four right-hand sides of a row a vector (the same operations, the
-/// same results).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-fn dot2_avx2(l: &[f64], below: &[Rhs]) -> Rhs {
-    use std::arch::x86_64::*;
-    let n = below.len().min(l.len());
-    let pairs = n / 2;
-    let mut out = [0.0; 4];
-    // SAFETY: every row index < n is within both slices; a row is four contiguous f64.
-    #[allow(unsafe_code)]
-    unsafe {
-        let (pl, px) = (l.as_ptr(), below.as_ptr());
-        let (mut a0, mut a1) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-        for k in 0..pairs {
-            let (r0, r1) = (2 * k, 2 * k + 1);
-            let x0 = _mm256_loadu_pd((*px.add(r0)).as_ptr());
-            let x1 = _mm256_loadu_pd((*px.add(r1)).as_ptr());
-            a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_set1_pd(*pl.add(r0)), x0));
-            a1 = _mm256_add_pd(a1, _mm256_mul_pd(_mm256_set1_pd(*pl.add(r1)), x1));
-        }
-        if n % 2 == 1 {
-            let r = n - 1;
-            let x0 = _mm256_loadu_pd((*px.add(r)).as_ptr());
-            a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_set1_pd(*pl.add(r)), x0));
-        }
-        _mm256_storeu_pd(out.as_mut_ptr(), _mm256_add_pd(a0, a1));
-    }
-    out
 }
 
 #[cfg(test)]

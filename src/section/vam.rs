@@ -631,4 +631,38 @@ mod tests {
             assert_eq!(m4(&f.v0_dll_v0), m4(&g.v0_dll_v0), "{kind:?}");
         }
     }
+
+    #[test]
+    fn the_envelope_and_the_supernodal_factors_give_the_same_warping() {
+        // a coupled ply section and a decoupled (isotropic) rectangle, each factored both
+        // ways: V0 = E⁻¹(−Dhε) to round-off (the supernodal factor in nested-dissection order,
+        // the envelope one along the longer side)
+        let (plies, ply_materials) = plies(ElementKind::Q8);
+        let steel = Material::isotropic("steel", 2.0e11, 0.3, 7800.0).expect("material");
+        let rectangle = generate::rectangle(0.04, 0.02, 12, 6, ElementKind::Q8, 0);
+        for (mesh, materials) in [(plies, ply_materials), (rectangle, vec![steel])] {
+            let d = element_stiffnesses(&mesh, &materials);
+            let elements: Vec<&[usize]> =
+                mesh.elements.iter().map(|e| e.nodes.as_slice()).collect();
+            let v0 = |max_flops: f64| {
+                let mut a = EnergyAssembly::with_envelope_limit(
+                    &mesh.nodes,
+                    &elements,
+                    warping_decoupled(&d),
+                    max_flops,
+                );
+                let t = element_terms(&mesh, &materials, &d, &mut a);
+                let n = 3 * mesh.nodes.len();
+                let psi = DMatrix::from_fn(n, 4, |r, c| ((r * 7 + c * 3) % 5) as f64);
+                a.factor(psi, t.h_psi.clone())
+                    .expect("factor")
+                    .solve(t.d_he.clone())
+            };
+            let (envelope, supernodal) = (v0(f64::INFINITY), v0(0.0));
+            let scale = envelope.amax();
+            assert!(scale > 0.0);
+            let diff = (&envelope - &supernodal).amax();
+            assert!(diff < 1e-11 * scale, "{diff:e} against {scale:e}");
+        }
+    }
 }

@@ -11,22 +11,14 @@
 //!
 //! The pinned E is symmetric positive definite and factored once: for small sections by the
 //! envelope Cholesky of [`super::skyline`] in the order along the section's longer side, for
-//! the others by faer's supernodal sparse Cholesky in the nested-dissection order of the node
-//! graph ([`super::ordering`]). Where no material couples the
+//! the others by the supernodal Cholesky of [`super::supernodal`] in the nested-dissection
+//! order of the node graph ([`super::ordering`]), E assembled straight in that order. Where no material couples the
 //! antiplane warping w1 with the in-plane (w2, w3) (isotropic materials, orthotropic ones with
 //! an axis along x1), E is block diagonal and its two blocks are factored apart.
 
 use super::ordering::{nested_dissection, sweep_order, NodeGraph};
-use super::skyline::SkylineCholesky;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::perm::PermRef;
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
-    SymmetricOrdering,
-};
-use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{Conj, Mat, Par, Side};
+use super::skyline::{Rhs, SkylineCholesky};
+use super::supernodal::{FactorError, LowerTriangle, SupernodalCholesky};
 use nalgebra::{DMatrix, Matrix4};
 
 /// Why the warping system could not be solved.
@@ -37,7 +29,8 @@ pub struct WarpingError(pub String);
 pub struct WarpingSolver {
     /// Free-dof number of each dof, or `usize::MAX` for the four pinned ones.
     free: Vec<usize>,
-    n_free: usize,
+    /// The row of the factor of each free dof.
+    row: Vec<usize>,
     factor: Factor,
     /// Nodal values of the rigid modes Ψ (dofs × 4).
     psi: DMatrix<f64>,
@@ -49,14 +42,19 @@ pub struct WarpingSolver {
 
 /// The Cholesky factor of the pinned E.
 enum Factor {
-    /// The envelope factor in the order along the section's longer side; `row[f]` is the
-    /// row of free dof f.
-    Skyline { l: SkylineCholesky, row: Vec<usize> },
-    /// faer's supernodal factor in nested-dissection order.
-    Supernodal {
-        symbolic: SymbolicCholesky<usize>,
-        values: Vec<f64>,
-    },
+    /// The envelope factor in the order along the section's longer side.
+    Skyline(SkylineCholesky),
+    /// The supernodal factor in nested-dissection order.
+    Supernodal(SupernodalCholesky),
+}
+
+impl Factor {
+    fn solve_in_place(&self, x: &mut [Rhs]) {
+        match self {
+            Factor::Skyline(l) => l.solve_in_place(x),
+            Factor::Supernodal(l) => l.solve_in_place(x),
+        }
+    }
 }
 
 /// The envelope factorization is taken when it costs at most this many multiply-adds: up to
@@ -132,6 +130,17 @@ impl EnergyAssembly {
     /// With `decoupled`, the w1–(w2, w3) entries of E are known to vanish and are left out, so
     /// that E factors as two independent blocks (a third of the flops of the coupled matrix).
     pub fn new(nodes: &[[f64; 2]], elements: &[&[usize]], decoupled: bool) -> Self {
+        Self::with_envelope_limit(nodes, elements, decoupled, SKYLINE_MAX_FLOPS)
+    }
+
+    /// [`EnergyAssembly::new`] with the envelope factorization taken up to `max_flops`
+    /// multiply-adds (0: always the supernodal one; infinity: always the envelope).
+    pub fn with_envelope_limit(
+        nodes: &[[f64; 2]],
+        elements: &[&[usize]],
+        decoupled: bool,
+        max_flops: f64,
+    ) -> Self {
         let n = 3 * nodes.len();
         let pinned = pinned_dofs(nodes);
         let mut free = vec![0; n];
@@ -195,16 +204,16 @@ impl EnergyAssembly {
         };
         let sweep = sweep_order(nodes);
         assembly.storage = assembly
-            .skyline(&sweep)
+            .skyline(&sweep, max_flops)
             .unwrap_or_else(|| Storage::Blocks(vec![[[0.0; 3]; 3]; assembly.nbr.len()]));
         assembly
     }
 
     /// The envelope matrix of the node order `sweep`, if its factorization costs at most
-    /// [`SKYLINE_MAX_FLOPS`]. A lower bound from the node envelope rules large meshes out
+    /// `max_flops` multiply-adds. A lower bound from the node envelope rules large meshes out
     /// before the dof envelope is built: a node's columns reach at least two dofs per node
     /// of its envelope, less the four pinned ones.
-    fn skyline(&self, sweep: &[usize]) -> Option<Storage> {
+    fn skyline(&self, sweep: &[usize], max_flops: f64) -> Option<Storage> {
         let position = inverse(sweep);
         let mut node_last: Vec<usize> = (0..sweep.len()).collect();
         for (a, &pa) in position.iter().enumerate() {
@@ -218,12 +227,12 @@ impl EnergyAssembly {
             .enumerate()
             .map(|(p, &l)| ((2 * (l - p)).saturating_sub(4) as f64).powi(2))
             .sum();
-        if bound > SKYLINE_MAX_FLOPS {
+        if bound > max_flops {
             return None;
         }
         let row = inverse(&self.dof_order(sweep));
         let last = SkylineCholesky::envelope(self.last_entries(&row));
-        (SkylineCholesky::factor_flops(&last) <= SKYLINE_MAX_FLOPS).then(|| Storage::Skyline {
+        (SkylineCholesky::factor_flops(&last) <= max_flops).then(|| Storage::Skyline {
             l: SkylineCholesky::zeros(last),
             row,
         })
@@ -289,34 +298,59 @@ impl EnergyAssembly {
         }
     }
 
-    /// The lower triangle of E over the free dofs, in compressed columns, from its node
-    /// `blocks`. The free numbering increases with the global dof, so each column's rows come
-    /// out sorted.
-    fn lower_triangle(&self, blocks: &[[[f64; 3]; 3]]) -> SparseColMat<usize, f64> {
-        let mut col_ptr = Vec::with_capacity(self.n_free + 1);
-        let mut row_idx = Vec::new();
-        let mut values = Vec::new();
-        col_ptr.push(0);
-        for (g, &fc) in self.free.iter().enumerate() {
-            if fc == usize::MAX {
-                continue;
-            }
-            let (a, i) = (g / 3, g % 3);
+    /// The lower triangle of E over the free dofs, renumbered by `row`, in compressed
+    /// columns, from its node `blocks`.
+    fn lower_triangle(&self, blocks: &[[[f64; 3]; 3]], row: &[usize]) -> LowerTriangle {
+        let n = self.n_free;
+        let mut col_ptr = vec![0; n + 1];
+        self.for_each_entry(blocks, row, |_, c, _| col_ptr[c + 1] += 1);
+        for c in 0..n {
+            col_ptr[c + 1] += col_ptr[c];
+        }
+        let mut next = col_ptr.clone();
+        let mut row_idx = vec![0; col_ptr[n]];
+        let mut values = vec![0.0; col_ptr[n]];
+        self.for_each_entry(blocks, row, |r, c, v| {
+            row_idx[next[c]] = r;
+            values[next[c]] = v;
+            next[c] += 1;
+        });
+        LowerTriangle {
+            n,
+            col_ptr,
+            row_idx,
+            values,
+        }
+    }
+
+    /// Visits every entry (r ≥ c, value) of the lower triangle of E in the numbering `row` of
+    /// the free dofs, from the node `blocks`: each entry of a block pair (a, m ≥ a) once (of
+    /// the diagonal blocks, their upper triangles).
+    #[inline(always)]
+    fn for_each_entry(
+        &self,
+        blocks: &[[[f64; 3]; 3]],
+        row: &[usize],
+        mut visit: impl FnMut(usize, usize, f64),
+    ) {
+        for a in 0..self.nbr_ptr.len() - 1 {
             let range = self.nbr_ptr[a]..self.nbr_ptr[a + 1];
             for (&m, block) in self.nbr[range.clone()].iter().zip(&blocks[range]) {
-                for (j, &v) in block[i].iter().enumerate() {
-                    let fr = self.free[3 * m + j];
-                    if fr != usize::MAX && fr >= fc && coupled(self.decoupled, i, j) {
-                        row_idx.push(fr);
-                        values.push(v);
+                for (i, block_row) in block.iter().enumerate() {
+                    let fa = self.free[3 * a + i];
+                    if fa == usize::MAX {
+                        continue;
+                    }
+                    for (j, &v) in block_row.iter().enumerate() {
+                        let fm = self.free[3 * m + j];
+                        if fm != usize::MAX && (m != a || j >= i) && coupled(self.decoupled, i, j) {
+                            let (r, c) = (row[fa], row[fm]);
+                            visit(r.max(c), r.min(c), v);
+                        }
                     }
                 }
             }
-            col_ptr.push(row_idx.len());
         }
-        let pattern =
-            SymbolicSparseColMat::new_checked(self.n_free, self.n_free, col_ptr, None, row_idx);
-        SparseColMat::new(pattern, values)
     }
 
     /// The free dofs in the order of the nodes `perm` (old index at each new position),
@@ -376,23 +410,32 @@ impl EnergyAssembly {
     }
 
     /// Factors the pinned system; `psi` and `h_psi` are the rigid modes and their H-products.
-    /// The envelope matrix is factored in place; the node blocks by faer's supernodal
-    /// Cholesky in nested-dissection order.
+    /// The envelope matrix is factored in place; the node blocks are turned into the lower
+    /// triangle in nested-dissection order and factored by the supernodal Cholesky.
     pub fn factor(
         mut self,
         psi: DMatrix<f64>,
         h_psi: DMatrix<f64>,
     ) -> Result<WarpingSolver, WarpingError> {
-        let factor = match std::mem::replace(&mut self.storage, Storage::Blocks(Vec::new())) {
+        let (factor, row) = match std::mem::replace(&mut self.storage, Storage::Blocks(Vec::new()))
+        {
             Storage::Skyline { mut l, row } => {
                 l.factor()
                     .map_err(|p| not_positive_definite(&format!("pivot of column {}", p.column)))?;
-                Factor::Skyline { l, row }
+                (Factor::Skyline(l), row)
             }
-            Storage::Blocks(blocks) => factor_supernodal(
-                &self.lower_triangle(&blocks),
-                &self.dof_order(&self.dissection_order()),
-            )?,
+            Storage::Blocks(blocks) => {
+                let row = inverse(&self.dof_order(&self.dissection_order()));
+                let lower = self.lower_triangle(&blocks, &row);
+                drop(blocks);
+                let l = SupernodalCholesky::factor(lower).map_err(|e| match e {
+                    FactorError::Symbolic(e) => {
+                        WarpingError(format!("symbolic factorization failed: {e}"))
+                    }
+                    FactorError::NotPositiveDefinite(e) => not_positive_definite(&e),
+                })?;
+                (Factor::Supernodal(l), row)
+            }
         };
         let gram = tr_mul(&psi, &h_psi);
         let gram = Matrix4::from_fn(|i, j| gram[(i, j)]);
@@ -401,7 +444,7 @@ impl EnergyAssembly {
             .ok_or_else(|| WarpingError("the rigid-mode Gram matrix is singular".into()))?;
         Ok(WarpingSolver {
             free: self.free,
-            n_free: self.n_free,
+            row,
             factor,
             psi,
             h_psi,
@@ -419,40 +462,6 @@ fn inverse(order: &[usize]) -> Vec<usize> {
     inv
 }
 
-/// faer's supernodal factor of `e` in the order `order` (old index at each new position).
-fn factor_supernodal(
-    e: &SparseColMat<usize, f64>,
-    order: &[usize],
-) -> Result<Factor, WarpingError> {
-    let n = order.len();
-    let inv = inverse(order);
-    // The supernodal factorization is 3× faster than the simplicial one that faer's
-    // automatic choice takes for small sections (measured: 192 Q8, 1.3 vs 3.6 ms), and as
-    // fast for large ones.
-    let params = CholeskySymbolicParams {
-        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-        ..Default::default()
-    };
-    let ordering = SymmetricOrdering::Custom(PermRef::new_checked(order, &inv, n));
-    let symbolic = factorize_symbolic_cholesky(e.symbolic(), Side::Lower, ordering, params)
-        .map_err(|e| WarpingError(format!("symbolic factorization failed: {e:?}")))?;
-    let mut values = vec![0.0; symbolic.len_val()];
-    let mut scratch =
-        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
-    symbolic
-        .factorize_numeric_llt(
-            &mut values,
-            e.as_ref(),
-            Side::Lower,
-            Default::default(),
-            Par::Seq,
-            MemStack::new(&mut scratch),
-            Default::default(),
-        )
-        .map_err(|e| not_positive_definite(&format!("{e:?}")))?;
-    Ok(Factor::Supernodal { symbolic, values })
-}
-
 impl WarpingSolver {
     /// Solves E V = F under the constraints Ψᵀ H V = 0 (F: dofs × k), in F's storage.
     pub fn solve(&self, mut f: DMatrix<f64>) -> DMatrix<f64> {
@@ -460,55 +469,28 @@ impl WarpingSolver {
         let gi = DMatrix::from_fn(4, 4, |i, j| self.gram_inv[(i, j)]);
         let content = &gi * tr_mul(&self.psi, &f);
         sub_mul(&mut f, &self.h_psi, &content);
-        // F̃ is replaced by V column by column; the pinned dofs' rows of V are zero
-        match &self.factor {
-            Factor::Skyline { l, row } => {
-                // the right-hand sides row by row in the factor's order, four at a time
-                let mut x = vec![[0.0; 4]; self.n_free];
-                for c0 in (0..k).step_by(4) {
-                    let cols = c0..k.min(c0 + 4);
-                    for (g, &fr) in self.free.iter().enumerate() {
-                        if fr != usize::MAX {
-                            let xr = &mut x[row[fr]];
-                            *xr = [0.0; 4];
-                            for j in cols.clone() {
-                                xr[j - c0] = f[(g, j)];
-                            }
-                        }
-                    }
-                    l.solve_in_place(&mut x);
-                    for (g, &fr) in self.free.iter().enumerate() {
-                        for j in cols.clone() {
-                            f[(g, j)] = if fr == usize::MAX {
-                                0.0
-                            } else {
-                                x[row[fr]][j - c0]
-                            };
-                        }
+        // F̃ is replaced by V, four columns at a time, its rows in the factor's order; the
+        // pinned dofs' rows of V are zero
+        let mut x = vec![[0.0; 4]; self.row.len()];
+        for c0 in (0..k).step_by(4) {
+            let cols = c0..k.min(c0 + 4);
+            for (g, &fr) in self.free.iter().enumerate() {
+                if fr != usize::MAX {
+                    let xr = &mut x[self.row[fr]];
+                    *xr = [0.0; 4];
+                    for j in cols.clone() {
+                        xr[j - c0] = f[(g, j)];
                     }
                 }
             }
-            Factor::Supernodal { symbolic, values } => {
-                let mut rhs = Mat::<f64>::zeros(self.n_free, k);
-                for (g, &fr) in self.free.iter().enumerate() {
-                    if fr != usize::MAX {
-                        for j in 0..k {
-                            rhs[(fr, j)] = f[(g, j)];
-                        }
-                    }
-                }
-                let mut scratch =
-                    MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(k, Par::Seq));
-                LltRef::<'_, usize, f64>::new(symbolic, values).solve_in_place_with_conj(
-                    Conj::No,
-                    rhs.as_mut(),
-                    Par::Seq,
-                    MemStack::new(&mut scratch),
-                );
-                for (g, &fr) in self.free.iter().enumerate() {
-                    for j in 0..k {
-                        f[(g, j)] = if fr == usize::MAX { 0.0 } else { rhs[(fr, j)] };
-                    }
+            self.factor.solve_in_place(&mut x);
+            for (g, &fr) in self.free.iter().enumerate() {
+                for j in cols.clone() {
+                    f[(g, j)] = if fr == usize::MAX {
+                        0.0
+                    } else {
+                        x[self.row[fr]][j - c0]
+                    };
                 }
             }
         }
