@@ -21,7 +21,9 @@
 //!
 //! The matrix comes already permuted to its elimination order (the nested dissection of
 //! [`super::ordering`]): the symbolic analysis reads the upper triangle's pattern, the
-//! numeric factorization the lower triangle, and neither copies A to permute it.
+//! numeric factorization the lower triangle, and neither copies A to permute it. The two are
+//! separate steps ([`SymbolicFactor::analyze`], [`SymbolicFactor::factor`]): the analysis
+//! needs only the pattern, so it can run while the matrix is being assembled.
 
 use super::sweep::{dot2, sub_scaled, Rhs};
 #[cfg(target_arch = "x86_64")]
@@ -38,19 +40,17 @@ use faer::sparse::linalg::cholesky::supernodal::{
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::Par;
 
-/// The lower triangle of a symmetric matrix in compressed columns (the rows of a column in
-/// any order, each at most once): column j's rows are `row_idx[col_ptr[j]..col_ptr[j + 1]]`
-/// (all ≥ j) with the entries `values[..]` at the same places.
+/// The pattern of the lower triangle of a symmetric matrix in compressed columns (the rows
+/// of a column in any order, each at most once): column j's rows are
+/// `row_idx[col_ptr[j]..col_ptr[j + 1]]`, all ≥ j. Its values come in the same order.
 #[derive(Clone)]
-pub struct LowerTriangle {
+pub struct LowerPattern {
     /// The dimension.
     pub n: usize,
     /// Column offsets (n + 1).
     pub col_ptr: Vec<usize>,
     /// Row of each entry.
     pub row_idx: Vec<usize>,
-    /// Each entry's value.
-    pub values: Vec<f64>,
 }
 
 /// Why the factorization failed.
@@ -62,24 +62,22 @@ pub enum FactorError {
     NotPositiveDefinite(String),
 }
 
-/// The supernodal factor L.
-pub struct SupernodalCholesky {
+/// The symbolic factor of a pattern: its supernodes, and the storage of L with its pages
+/// already touched (a fresh page costs a fault on first write; taken here, the faults can
+/// fall on another thread than the numeric factorization).
+pub struct SymbolicFactor {
     symbolic: SymbolicSupernodalCholesky<usize>,
+    lower: SymbolicSparseColMat<usize>,
     values: Vec<f64>,
-    /// The longest supernode, rows of its diagonal block and pattern (the sweeps' buffer).
-    longest: usize,
 }
 
-impl SupernodalCholesky {
-    /// Factors the matrix whose lower triangle is `a`, in its own order.
-    pub fn factor(a: LowerTriangle) -> Result<Self, FactorError> {
-        let n = a.n;
-        let upper = upper_pattern(&a);
-        let lower = SymbolicSparseColMat::new_unsorted_checked(n, n, a.col_ptr, None, a.row_idx);
-        let lower = SparseColMatRef::new(lower.as_ref(), &a.values);
+impl SymbolicFactor {
+    /// The elimination tree and column counts of the pattern (read through its upper
+    /// triangle), then its supernodes.
+    pub fn analyze(pattern: LowerPattern) -> Result<Self, FactorError> {
+        let n = pattern.n;
+        let upper = upper_pattern(&pattern);
         let upper = upper.as_ref();
-
-        // elimination tree and column counts, then the supernodes (from the upper triangle)
         let mut etree = vec![0isize; n];
         let mut col_counts = vec![0usize; n];
         let mut scratch = MemBuffer::try_new(
@@ -97,9 +95,40 @@ impl SupernodalCholesky {
             Default::default(),
         )
         .map_err(symbolic_error)?;
+        // zeros written, not calloc'ed, so that the pages are touched now
+        let mut values = Vec::new();
+        values
+            .try_reserve_exact(symbolic.len_val())
+            .map_err(symbolic_error)?;
+        values.resize(symbolic.len_val(), 0.0);
+        let lower = SymbolicSparseColMat::new_unsorted_checked(
+            n,
+            n,
+            pattern.col_ptr,
+            None,
+            pattern.row_idx,
+        );
+        Ok(SymbolicFactor {
+            symbolic,
+            lower,
+            values,
+        })
+    }
 
-        // the numeric factorization (from the lower triangle)
-        let mut values = vec![0.0; symbolic.len_val()];
+    /// The column offsets of the analysed pattern.
+    pub fn col_ptr(&self) -> &[usize] {
+        self.lower.col_ptr()
+    }
+
+    /// The numeric factorization of the matrix whose lower triangle has the entries
+    /// `values` at the places of the analysed pattern.
+    pub fn factor(self, values: &[f64]) -> Result<SupernodalCholesky, FactorError> {
+        let SymbolicFactor {
+            symbolic,
+            lower,
+            values: mut l_values,
+        } = self;
+        let lower = SparseColMatRef::new(lower.as_ref(), values);
         let mut scratch =
             MemBuffer::try_new(factorize_supernodal_numeric_llt_scratch::<usize, f64>(
                 &symbolic,
@@ -108,7 +137,7 @@ impl SupernodalCholesky {
             ))
             .map_err(symbolic_error)?;
         factorize_supernodal_numeric_llt(
-            &mut values,
+            &mut l_values,
             lower,
             Default::default(),
             &symbolic,
@@ -126,11 +155,21 @@ impl SupernodalCholesky {
             .unwrap_or(0);
         Ok(SupernodalCholesky {
             symbolic,
-            values,
+            values: l_values,
             longest,
         })
     }
+}
 
+/// The supernodal factor L.
+pub struct SupernodalCholesky {
+    symbolic: SymbolicSupernodalCholesky<usize>,
+    values: Vec<f64>,
+    /// The longest supernode, rows of its diagonal block and pattern (the sweeps' buffer).
+    longest: usize,
+}
+
+impl SupernodalCholesky {
     /// Solves L Lᵀ X = B in place, four right-hand sides at a time (`x[i]` is row i). AVX2
     /// where the processor has it (the same operations: the same result bit for bit).
     pub fn solve_in_place(&self, x: &mut [Rhs]) {
@@ -229,7 +268,7 @@ fn symbolic_error(e: impl std::fmt::Debug) -> FactorError {
 
 /// The pattern of the upper triangle of the symmetric matrix whose lower triangle is `a`
 /// (column j of the upper triangle holds row j of the lower one).
-fn upper_pattern(a: &LowerTriangle) -> SymbolicSparseColMat<usize> {
+fn upper_pattern(a: &LowerPattern) -> SymbolicSparseColMat<usize> {
     let n = a.n;
     let mut col_ptr = vec![0; n + 1];
     for &i in &a.row_idx {
@@ -255,7 +294,7 @@ mod tests {
 
     /// The five-point Laplacian of an nx × ny grid plus the identity (positive definite), its
     /// lower triangle in the grid's order with the rows of each column reversed (unsorted).
-    fn grid(nx: usize, ny: usize) -> LowerTriangle {
+    fn grid(nx: usize, ny: usize) -> (LowerPattern, Vec<f64>) {
         let n = nx * ny;
         let mut col_ptr = vec![0];
         let (mut row_idx, mut values) = (Vec::new(), Vec::new());
@@ -273,20 +312,24 @@ mod tests {
             }
             col_ptr.push(row_idx.len());
         }
-        LowerTriangle {
+        let pattern = LowerPattern {
             n,
             col_ptr,
             row_idx,
-            values,
-        }
+        };
+        (pattern, values)
+    }
+
+    fn factor(a: &(LowerPattern, Vec<f64>)) -> Result<SupernodalCholesky, FactorError> {
+        SymbolicFactor::analyze(a.0.clone())?.factor(&a.1)
     }
 
     /// y = A x for the symmetric A of lower triangle `a`.
-    fn multiply(a: &LowerTriangle, x: &[Rhs]) -> Vec<Rhs> {
+    fn multiply((a, values): &(LowerPattern, Vec<f64>), x: &[Rhs]) -> Vec<Rhs> {
         let mut y = vec![[0.0; 4]; a.n];
         for j in 0..a.n {
-            for p in a.col_ptr[j]..a.col_ptr[j + 1] {
-                let (i, v) = (a.row_idx[p], a.values[p]);
+            let entries = a.col_ptr[j]..a.col_ptr[j + 1];
+            for (&i, &v) in a.row_idx[entries.clone()].iter().zip(&values[entries]) {
                 for k in 0..4 {
                     y[i][k] += v * x[j][k];
                     if i != j {
@@ -304,8 +347,8 @@ mod tests {
         // B = A X for a known X, the solve must return X to round-off
         for (nx, ny) in [(1, 1), (1, 9), (7, 1), (5, 6), (12, 17), (31, 8)] {
             let a = grid(nx, ny);
-            let l = SupernodalCholesky::factor(a.clone()).expect("positive definite");
-            let x: Vec<Rhs> = (0..a.n)
+            let l = factor(&a).expect("positive definite");
+            let x: Vec<Rhs> = (0..a.0.n)
                 .map(|i| std::array::from_fn(|k| (i as f64 * 0.37 + k as f64).sin() + 0.5))
                 .collect();
             let mut b = multiply(&a, &x);
@@ -319,8 +362,8 @@ mod tests {
     #[test]
     fn the_portable_and_the_avx2_sweeps_agree_bit_for_bit() {
         let a = grid(9, 11);
-        let n = a.n;
-        let l = SupernodalCholesky::factor(a).expect("positive definite");
+        let n = a.0.n;
+        let l = factor(&a).expect("positive definite");
         let b: Vec<Rhs> = (0..n)
             .map(|i| std::array::from_fn(|k| 1.0 / (1.0 + i as f64 + k as f64)))
             .collect();
@@ -336,9 +379,9 @@ mod tests {
     fn a_matrix_that_is_not_positive_definite_is_refused() {
         let mut a = grid(4, 4);
         // the diagonal entry of column 5 (the last of its reversed rows) made negative
-        a.values[a.col_ptr[6] - 1] = -3.0;
+        a.1[a.0.col_ptr[6] - 1] = -3.0;
         assert!(matches!(
-            SupernodalCholesky::factor(a),
+            factor(&a),
             Err(FactorError::NotPositiveDefinite(_))
         ));
     }

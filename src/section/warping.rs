@@ -18,8 +18,10 @@
 
 use super::ordering::{nested_dissection, sweep_order, NodeGraph};
 use super::skyline::{Rhs, SkylineCholesky};
-use super::supernodal::{FactorError, LowerTriangle, SupernodalCholesky};
+use super::supernodal::{FactorError, LowerPattern, SupernodalCholesky, SymbolicFactor};
 use nalgebra::{DMatrix, Matrix4};
+use std::sync::Arc;
+use std::thread::JoinHandle;
 
 /// Why the warping system could not be solved.
 #[derive(Clone, Debug, PartialEq)]
@@ -74,12 +76,9 @@ fn not_positive_definite(detail: &str) -> WarpingError {
     ))
 }
 
-/// Accumulates E over the free dofs: straight into the envelope matrix of the order along the
-/// section's longer side when its factorization is cheap (at most 2e7 multiply-adds), else as
-/// 3×3 node blocks, one per pair of nodes that share an element (the node adjacency,
-/// computed once from the mesh), turned into the compressed-column lower triangle for the
-/// supernodal factorization.
-pub struct EnergyAssembly {
+/// What E's pattern depends on: the free-dof numbering and the pairs of nodes that share an
+/// element (the node adjacency, computed once from the mesh).
+struct Topology {
     free: Vec<usize>,
     n_free: usize,
     /// Node coordinates (x2, x3), for the ordering.
@@ -89,6 +88,17 @@ pub struct EnergyAssembly {
     /// The neighbours m ≥ a of node a (sorted, a itself first) are `nbr[nbr_ptr[a]..nbr_ptr[a + 1]]`.
     nbr_ptr: Vec<usize>,
     nbr: Vec<usize>,
+}
+
+/// Accumulates E over the free dofs: straight into the envelope matrix of the order along the
+/// section's longer side when its factorization is cheap (at most 2e7 multiply-adds), else as
+/// 3×3 node blocks, one per pair of nodes that share an element, turned into the
+/// compressed-column lower triangle for the supernodal factorization. Its symbolic
+/// analysis (the nested-dissection order and the supernodes) needs only the pattern, so it
+/// runs on a thread of its own while the elements are integrated: the same work either way,
+/// in the same order, so the same factor bit for bit.
+pub struct EnergyAssembly {
+    topology: Arc<Topology>,
     storage: Storage,
 }
 
@@ -96,8 +106,25 @@ pub struct EnergyAssembly {
 enum Storage {
     /// The envelope matrix; `row[f]` is the row of free dof f.
     Skyline { l: SkylineCholesky, row: Vec<usize> },
-    /// The block E[3a..3a+3, 3m..3m+3] of each (a, m) of `nbr`.
-    Blocks(Vec<[[f64; 3]; 3]>),
+    /// The block E[3a..3a+3, 3m..3m+3] of each (a, m) of `nbr`, and the symbolic analysis.
+    Blocks {
+        blocks: Vec<[[f64; 3]; 3]>,
+        analysis: Analysis,
+    },
+}
+
+/// The supernodal factor's symbolic analysis: running on its own thread, or, where no thread
+/// could be started, left for [`EnergyAssembly::factor`].
+enum Analysis {
+    Running(JoinHandle<Result<Plan, WarpingError>>),
+    Deferred,
+}
+
+/// The nested-dissection order of the free dofs (`row[f]`: the row of free dof f), the
+/// pattern of E's lower triangle in it and its symbolic factor.
+struct Plan {
+    row: Vec<usize>,
+    symbolic: SymbolicFactor,
 }
 
 /// The four dofs pinned to remove the rigid modes: all of node `a`, and at node `b` (the
@@ -192,23 +219,127 @@ impl EnergyAssembly {
             nbr_ptr.push(kept);
         }
         pairs.truncate(kept);
-        let nbr = pairs;
-        let mut assembly = EnergyAssembly {
+        let topology = Arc::new(Topology {
             free,
             n_free: next,
             coords: nodes.to_vec(),
             decoupled,
             nbr_ptr,
-            nbr,
-            storage: Storage::Blocks(Vec::new()),
+            nbr: pairs,
+        });
+        let storage = match topology.skyline(&sweep_order(nodes), max_flops) {
+            Some(skyline) => skyline,
+            None => {
+                let shared = Arc::clone(&topology);
+                let analysis = std::thread::Builder::new()
+                    .name("beamfmu section ordering".into())
+                    .spawn(move || shared.plan())
+                    .map_or(Analysis::Deferred, Analysis::Running);
+                // zeros written, not calloc'ed (one fault a page instead of two, see
+                // `SkylineCholesky::zeros`)
+                let mut blocks = Vec::with_capacity(topology.nbr.len());
+                blocks.resize(topology.nbr.len(), [[0.0; 3]; 3]);
+                Storage::Blocks { blocks, analysis }
+            }
         };
-        let sweep = sweep_order(nodes);
-        assembly.storage = assembly
-            .skyline(&sweep, max_flops)
-            .unwrap_or_else(|| Storage::Blocks(vec![[[0.0; 3]; 3]; assembly.nbr.len()]));
-        assembly
+        EnergyAssembly { topology, storage }
     }
 
+    /// Adds `block` to the 3×3 block E[3a..3a+3, 3b..3b+3] of the nodes `a` and `b` (which
+    /// share an element), and so its transpose to E[3b.., 3a..]. For a = b only the upper
+    /// triangle of `block` is used.
+    #[inline(always)]
+    pub fn add_block(&mut self, a: usize, b: usize, block: &[[f64; 3]; 3]) {
+        let t = &*self.topology;
+        let blocks = match &mut self.storage {
+            Storage::Skyline { l, row } => {
+                for (i, block_row) in block.iter().enumerate() {
+                    for (j, &v) in block_row.iter().enumerate() {
+                        if (a == b && j < i) || !coupled(t.decoupled, i, j) {
+                            continue;
+                        }
+                        let (fa, fb) = (t.free[3 * a + i], t.free[3 * b + j]);
+                        if fa != usize::MAX && fb != usize::MAX {
+                            let (r, c) = (row[fa], row[fb]);
+                            l.add(r.max(c), r.min(c), v);
+                        }
+                    }
+                }
+                return;
+            }
+            Storage::Blocks { blocks, .. } => blocks,
+        };
+        let (lo, hi) = (a.min(b), a.max(b));
+        let start = t.nbr_ptr[lo];
+        let Ok(k) = t.nbr[start..t.nbr_ptr[lo + 1]].binary_search(&hi) else {
+            return;
+        };
+        let stored = &mut blocks[start + k];
+        for i in 0..3 {
+            for j in 0..3 {
+                if a <= b {
+                    stored[i][j] += block[i][j];
+                } else {
+                    stored[j][i] += block[i][j];
+                }
+            }
+        }
+    }
+
+    /// Factors the pinned system; `psi` and `h_psi` are the rigid modes and their H-products.
+    /// The envelope matrix is factored in place; the node blocks are turned into the lower
+    /// triangle in nested-dissection order and factored by the supernodal Cholesky.
+    pub fn factor(
+        self,
+        psi: DMatrix<f64>,
+        h_psi: DMatrix<f64>,
+    ) -> Result<WarpingSolver, WarpingError> {
+        let EnergyAssembly { topology, storage } = self;
+        let (factor, row) = match storage {
+            Storage::Skyline { mut l, row } => {
+                l.factor()
+                    .map_err(|p| not_positive_definite(&format!("pivot of column {}", p.column)))?;
+                (Factor::Skyline(l), row)
+            }
+            Storage::Blocks { blocks, analysis } => {
+                let plan = match analysis {
+                    // a panic of the analysis goes on here (the FMI layer catches it)
+                    Analysis::Running(thread) => thread
+                        .join()
+                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?,
+                    Analysis::Deferred => topology.plan()?,
+                };
+                let values = topology.lower_values(&blocks, &plan.row, plan.symbolic.col_ptr());
+                drop(blocks);
+                let l = plan.symbolic.factor(&values).map_err(factor_error)?;
+                (Factor::Supernodal(l), plan.row)
+            }
+        };
+        let gram = tr_mul(&psi, &h_psi);
+        let gram = Matrix4::from_fn(|i, j| gram[(i, j)]);
+        let gram_inv = gram
+            .try_inverse()
+            .ok_or_else(|| WarpingError("the rigid-mode Gram matrix is singular".into()))?;
+        Ok(WarpingSolver {
+            free: topology.free.clone(),
+            row,
+            factor,
+            psi,
+            h_psi,
+            gram_inv,
+        })
+    }
+}
+
+/// The message of a failed supernodal factorization.
+fn factor_error(e: FactorError) -> WarpingError {
+    match e {
+        FactorError::Symbolic(e) => WarpingError(format!("symbolic factorization failed: {e}")),
+        FactorError::NotPositiveDefinite(e) => not_positive_definite(&e),
+    }
+}
+
+impl Topology {
     /// The envelope matrix of the node order `sweep`, if its factorization costs at most
     /// `max_flops` multiply-adds. A lower bound from the node envelope rules large meshes out
     /// before the dof envelope is built: a node's columns reach at least two dofs per node
@@ -258,94 +389,72 @@ impl EnergyAssembly {
         last
     }
 
-    /// Adds `block` to the 3×3 block E[3a..3a+3, 3b..3b+3] of the nodes `a` and `b` (which
-    /// share an element), and so its transpose to E[3b.., 3a..]. For a = b only the upper
-    /// triangle of `block` is used.
-    #[inline(always)]
-    pub fn add_block(&mut self, a: usize, b: usize, block: &[[f64; 3]; 3]) {
-        let blocks = match &mut self.storage {
-            Storage::Skyline { l, row } => {
-                for (i, block_row) in block.iter().enumerate() {
-                    for (j, &v) in block_row.iter().enumerate() {
-                        if (a == b && j < i) || !coupled(self.decoupled, i, j) {
-                            continue;
-                        }
-                        let (fa, fb) = (self.free[3 * a + i], self.free[3 * b + j]);
-                        if fa != usize::MAX && fb != usize::MAX {
-                            let (r, c) = (row[fa], row[fb]);
-                            l.add(r.max(c), r.min(c), v);
-                        }
-                    }
-                }
-                return;
-            }
-            Storage::Blocks(blocks) => blocks,
-        };
-        let (lo, hi) = (a.min(b), a.max(b));
-        let start = self.nbr_ptr[lo];
-        let Ok(k) = self.nbr[start..self.nbr_ptr[lo + 1]].binary_search(&hi) else {
-            return;
-        };
-        let stored = &mut blocks[start + k];
-        for i in 0..3 {
-            for j in 0..3 {
-                if a <= b {
-                    stored[i][j] += block[i][j];
-                } else {
-                    stored[j][i] += block[i][j];
-                }
-            }
-        }
+    /// The nested-dissection order of the free dofs, the pattern of E's lower triangle in
+    /// it and its symbolic factor.
+    fn plan(&self) -> Result<Plan, WarpingError> {
+        let row = inverse(&self.dof_order(&self.dissection_order()));
+        let symbolic = SymbolicFactor::analyze(self.lower_pattern(&row)).map_err(factor_error)?;
+        Ok(Plan { row, symbolic })
     }
 
-    /// The lower triangle of E over the free dofs, renumbered by `row`, in compressed
-    /// columns, from its node `blocks`.
-    fn lower_triangle(&self, blocks: &[[[f64; 3]; 3]], row: &[usize]) -> LowerTriangle {
+    /// The pattern of the lower triangle of E over the free dofs renumbered by `row`, in
+    /// compressed columns, each column's entries in the order of [`Topology::for_each_entry`].
+    fn lower_pattern(&self, row: &[usize]) -> LowerPattern {
         let n = self.n_free;
         let mut col_ptr = vec![0; n + 1];
-        self.for_each_entry(blocks, row, |_, c, _| col_ptr[c + 1] += 1);
+        self.for_each_entry(row, |_, c, _| col_ptr[c + 1] += 1);
         for c in 0..n {
             col_ptr[c + 1] += col_ptr[c];
         }
         let mut next = col_ptr.clone();
         let mut row_idx = vec![0; col_ptr[n]];
-        let mut values = vec![0.0; col_ptr[n]];
-        self.for_each_entry(blocks, row, |r, c, v| {
+        self.for_each_entry(row, |r, c, _| {
             row_idx[next[c]] = r;
-            values[next[c]] = v;
             next[c] += 1;
         });
-        LowerTriangle {
+        LowerPattern {
             n,
             col_ptr,
             row_idx,
-            values,
         }
     }
 
-    /// Visits every entry (r ≥ c, value) of the lower triangle of E in the numbering `row` of
-    /// the free dofs, from the node `blocks`: each entry of a block pair (a, m ≥ a) once (of
-    /// the diagonal blocks, their upper triangles).
+    /// The values of E's lower triangle from its node `blocks`, at the places of
+    /// [`Topology::lower_pattern`] of the same `row` (the same visit, the same places), whose
+    /// column offsets are `col_ptr`.
+    fn lower_values(&self, blocks: &[[[f64; 3]; 3]], row: &[usize], col_ptr: &[usize]) -> Vec<f64> {
+        let mut next = col_ptr.to_vec();
+        let mut values = vec![0.0; col_ptr[self.n_free]];
+        self.for_each_entry(row, |_, c, (k, i, j)| {
+            values[next[c]] = blocks[k][i][j];
+            next[c] += 1;
+        });
+        values
+    }
+
+    /// Visits every entry (r ≥ c) of the lower triangle of E in the numbering `row` of the
+    /// free dofs, with its place (k, i, j) in the node blocks (block k = the pair (a, nbr[k])
+    /// of nodes a ≤ nbr[k], entry i, j): each entry once (of the diagonal blocks, their
+    /// upper triangles).
     #[inline(always)]
     fn for_each_entry(
         &self,
-        blocks: &[[[f64; 3]; 3]],
         row: &[usize],
-        mut visit: impl FnMut(usize, usize, f64),
+        mut visit: impl FnMut(usize, usize, (usize, usize, usize)),
     ) {
         for a in 0..self.nbr_ptr.len() - 1 {
-            let range = self.nbr_ptr[a]..self.nbr_ptr[a + 1];
-            for (&m, block) in self.nbr[range.clone()].iter().zip(&blocks[range]) {
-                for (i, block_row) in block.iter().enumerate() {
+            for k in self.nbr_ptr[a]..self.nbr_ptr[a + 1] {
+                let m = self.nbr[k];
+                for i in 0..3 {
                     let fa = self.free[3 * a + i];
                     if fa == usize::MAX {
                         continue;
                     }
-                    for (j, &v) in block_row.iter().enumerate() {
+                    for j in 0..3 {
                         let fm = self.free[3 * m + j];
                         if fm != usize::MAX && (m != a || j >= i) && coupled(self.decoupled, i, j) {
                             let (r, c) = (row[fa], row[fm]);
-                            visit(r.max(c), r.min(c), v);
+                            visit(r.max(c), r.min(c), (k, i, j));
                         }
                     }
                 }
@@ -406,49 +515,6 @@ impl EnergyAssembly {
             coords: &self.coords,
             adj_ptr: &adj_ptr,
             adj: &adj,
-        })
-    }
-
-    /// Factors the pinned system; `psi` and `h_psi` are the rigid modes and their H-products.
-    /// The envelope matrix is factored in place; the node blocks are turned into the lower
-    /// triangle in nested-dissection order and factored by the supernodal Cholesky.
-    pub fn factor(
-        mut self,
-        psi: DMatrix<f64>,
-        h_psi: DMatrix<f64>,
-    ) -> Result<WarpingSolver, WarpingError> {
-        let (factor, row) = match std::mem::replace(&mut self.storage, Storage::Blocks(Vec::new()))
-        {
-            Storage::Skyline { mut l, row } => {
-                l.factor()
-                    .map_err(|p| not_positive_definite(&format!("pivot of column {}", p.column)))?;
-                (Factor::Skyline(l), row)
-            }
-            Storage::Blocks(blocks) => {
-                let row = inverse(&self.dof_order(&self.dissection_order()));
-                let lower = self.lower_triangle(&blocks, &row);
-                drop(blocks);
-                let l = SupernodalCholesky::factor(lower).map_err(|e| match e {
-                    FactorError::Symbolic(e) => {
-                        WarpingError(format!("symbolic factorization failed: {e}"))
-                    }
-                    FactorError::NotPositiveDefinite(e) => not_positive_definite(&e),
-                })?;
-                (Factor::Supernodal(l), row)
-            }
-        };
-        let gram = tr_mul(&psi, &h_psi);
-        let gram = Matrix4::from_fn(|i, j| gram[(i, j)]);
-        let gram_inv = gram
-            .try_inverse()
-            .ok_or_else(|| WarpingError("the rigid-mode Gram matrix is singular".into()))?;
-        Ok(WarpingSolver {
-            free: self.free,
-            row,
-            factor,
-            psi,
-            h_psi,
-            gram_inv,
         })
     }
 }
