@@ -12,7 +12,9 @@
 //! contiguous buffer, meet each column of the block as one contiguous column of an envelope
 //! factor, and the sweeps are the envelope factor's column kernels ([`super::sweep`]):
 //!   forward, L y = b:  y_j ← y_j / L_jj,  y_i −= L_ij y_j  (i below j in the block);
-//!   backward, Lᵀ x = y: x_j = (y_j − Σ_i L_ij x_i) / L_jj, supernodes in reverse order.
+//!   backward, Lᵀ x = y: x_j = (y_j − Σ_{i in pattern} L_ij x_i − Σ_{i in block, i>j} L_ij x_i)
+//!   / L_jj, supernodes in reverse order; the pattern sums of all the block's columns first,
+//!   in the columns' memory order (so that L streams forward in both sweeps).
 //! One vector operation per entry of L and sweep, with no per-supernode dense-kernel
 //! dispatch: faer's own solve, which calls its matrix kernels for every supernode (and
 //! permutes the right-hand sides), took 93–108 ms against this one's 58–66 ms on the
@@ -224,15 +226,20 @@ impl SupernodalCholesky {
                 x[i] = *wi;
             }
         }
+        let mut below_sums: Vec<Rhs> = Vec::with_capacity(self.longest);
         for s in (0..symbolic.n_supernodes()).rev() {
             let (begin, c, pattern, block) = self.supernode(s);
             gather(&mut w, x, begin, c, pattern);
             let ld = w.len();
+            // the pattern rows' part of each column's sum first, the columns in memory order
+            // (a forward stream of L), then the diagonal block's columns in reverse
+            below_sums.clear();
+            below_sums.extend(block.chunks_exact(ld).map(|col| dot(&col[c..], &w[c..])));
             for (j, col) in block.chunks_exact(ld).enumerate().rev() {
-                let (head, below) = w[j..].split_at_mut(1);
-                let sum = dot(&col[j + 1..], below);
+                let (head, below) = w[j..c].split_at_mut(1);
+                let top = dot(&col[j + 1..c], below);
                 for k in 0..4 {
-                    head[0][k] = (head[0][k] - sum[k]) / col[j];
+                    head[0][k] = (head[0][k] - (below_sums[j][k] + top[k])) / col[j];
                 }
             }
             x[begin..begin + c].copy_from_slice(&w[..c]);
