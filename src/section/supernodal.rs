@@ -41,6 +41,7 @@ use faer::sparse::linalg::cholesky::supernodal::{
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::Par;
+use std::mem::MaybeUninit;
 
 /// The pattern of the lower triangle of a symmetric matrix in compressed columns (the rows
 /// of a column in any order, each at most once): column j's rows are
@@ -97,12 +98,7 @@ impl SymbolicFactor {
             Default::default(),
         )
         .map_err(symbolic_error)?;
-        // zeros written, not calloc'ed, so that the pages are touched now
-        let mut values = Vec::new();
-        values
-            .try_reserve_exact(symbolic.len_val())
-            .map_err(symbolic_error)?;
-        values.resize(symbolic.len_val(), 0.0);
+        let values = touched_zeros(symbolic.len_val()).map_err(symbolic_error)?;
         let lower = SymbolicSparseColMat::new_unsorted_checked(
             n,
             n,
@@ -266,6 +262,40 @@ fn gather(w: &mut Vec<Rhs>, x: &[Rhs], begin: usize, c: usize, pattern: &[usize]
     w.clear();
     w.extend_from_slice(&x[begin..begin + c]);
     w.extend(pattern.iter().map(|&i| x[i]));
+}
+
+/// Below this many entries (4 MiB) the pages of a new array are touched on one thread.
+const TOUCH_ALONE: usize = 1 << 19;
+
+/// `len` zeros with every page already written: the allocation's fresh pages fault on
+/// their first write (2.9 µs each here, 37 000 of them for the 151 MB factor of a 20 000-Q8
+/// section), on two threads for a large array (half the pages each).
+fn touched_zeros(len: usize) -> Result<Vec<f64>, std::collections::TryReserveError> {
+    let mut values: Vec<f64> = Vec::new();
+    values.try_reserve_exact(len)?;
+    let zero = |part: &mut [MaybeUninit<f64>]| part.fill(MaybeUninit::new(0.0));
+    let half = len / 2;
+    let spare = &mut values.spare_capacity_mut()[..len];
+    if len < TOUCH_ALONE {
+        zero(spare);
+    } else {
+        let (first, second) = spare.split_at_mut(half);
+        let helped = std::thread::scope(|scope| {
+            let helper = std::thread::Builder::new().spawn_scoped(scope, move || zero(second));
+            zero(first);
+            helper.is_ok()
+        });
+        if !helped {
+            zero(&mut values.spare_capacity_mut()[half..len]);
+        }
+    }
+    // SAFETY: the first `len` elements were all written above (both halves, the second by
+    // the helper thread, joined at the end of the scope, or here without one).
+    #[allow(unsafe_code)]
+    unsafe {
+        values.set_len(len)
+    };
+    Ok(values)
 }
 
 /// faer's error of the symbolic analysis or of a workspace allocation.
