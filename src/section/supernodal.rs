@@ -10,7 +10,7 @@
 //! (c + m) × c block: the c rows of the diagonal block, then the m rows of the pattern. So
 //! the rows j₀..j₀+c of the solution followed by its pattern rows, gathered into one
 //! contiguous buffer, meet each column of the block as one contiguous column of an envelope
-//! factor, and the sweeps are the envelope factor's column kernels ([`super::sweep`]):
+//! factor, and the sweeps are the envelope factor's column kernels (`sweep.rs`):
 //!   forward, L y = b:  y_j ← y_j / L_jj,  y_i −= L_ij y_j  (i below j in the block);
 //!   backward, Lᵀ x = y: x_j = (y_j − Σ_{i in pattern} L_ij x_i − Σ_{i in block, i>j} L_ij x_i)
 //!   / L_jj, supernodes in reverse order; the pattern sums of all the block's columns first,
