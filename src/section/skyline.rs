@@ -16,9 +16,7 @@
 //! needs.
 
 pub use super::sweep::Rhs;
-use super::sweep::{dot2, sub_scaled};
-#[cfg(target_arch = "x86_64")]
-use super::sweep::{dot2_avx2, sub_scaled_avx2};
+use super::sweep::{self, Sweeps};
 
 /// Columns per panel of the blocked factorization.
 const PANEL: usize = 4;
@@ -162,35 +160,19 @@ impl SkylineCholesky {
     /// Solves L Lᵀ X = B in place, four right-hand sides at a time (`x[i]` is row i). AVX2
     /// where the processor has it (the same operations: the same result bit for bit).
     pub fn solve_in_place(&self, x: &mut [Rhs]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor supports AVX2 (checked on the line above).
-            #[allow(unsafe_code)]
-            unsafe {
-                self.solve_avx2(x)
-            };
-            return;
-        }
-        self.solve_sweeps(x);
+        sweep::solve(self, x);
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn solve_avx2(&self, x: &mut [Rhs]) {
-        self.solve_sweeps_with(
-            x,
-            |y, l, yj| sub_scaled_avx2(y, l, yj),
-            |l, x| dot2_avx2(l, x),
-        );
+    /// Column j of L (rows `j..=last[j]`).
+    fn column(&self, j: usize) -> &[f64] {
+        &self.values[self.start[j]..self.start[j + 1]]
     }
+}
 
-    fn solve_sweeps(&self, x: &mut [Rhs]) {
-        self.solve_sweeps_with(x, sub_scaled, dot2);
-    }
-
-    /// The two sweeps with the column kernels `sub` ([`sub_scaled`]) and `dot` ([`dot2`]).
+impl Sweeps for SkylineCholesky {
+    /// The two sweeps over the envelope's columns.
     #[inline(always)]
-    fn solve_sweeps_with(
+    fn sweeps_with(
         &self,
         x: &mut [Rhs],
         sub: impl Fn(&mut [Rhs], &[f64], &Rhs),
@@ -217,11 +199,6 @@ impl SkylineCholesky {
                 head[0][c] = (head[0][c] - sum[c]) / col[0];
             }
         }
-    }
-
-    /// Column j of L (rows `j..=last[j]`).
-    fn column(&self, j: usize) -> &[f64] {
-        &self.values[self.start[j]..self.start[j + 1]]
     }
 }
 
@@ -459,9 +436,9 @@ mod tests {
             .map(|i| std::array::from_fn(|c| (i * 4 + c) as f64))
             .collect();
         let (mut x1, mut x2) = (rhs.clone(), rhs);
-        portable.solve_sweeps(&mut x1);
+        sweep::solve_portable(&portable, &mut x1);
         // SAFETY: as above.
-        unsafe { portable.solve_avx2(&mut x2) };
+        unsafe { sweep::solve_avx2(&portable, &mut x2) };
         let flat = |x: &[Rhs]| x.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
         assert_eq!(flat(&x1), flat(&x2));
     }

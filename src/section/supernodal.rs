@@ -27,9 +27,7 @@
 //! separate steps ([`SymbolicFactor::analyze`], [`SymbolicFactor::factor`]): the analysis
 //! needs only the pattern, so it can run while the matrix is being assembled.
 
-use super::sweep::{dot2, sub_scaled, Rhs};
-#[cfg(target_arch = "x86_64")]
-use super::sweep::{dot2_avx2, sub_scaled_avx2};
+use super::sweep::{self, Rhs, Sweeps};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::cholesky::simplicial::{
     prefactorize_symbolic_cholesky, prefactorize_symbolic_cholesky_scratch,
@@ -171,32 +169,29 @@ impl SupernodalCholesky {
     /// Solves L Lᵀ X = B in place, four right-hand sides at a time (`x[i]` is row i). AVX2
     /// where the processor has it (the same operations: the same result bit for bit).
     pub fn solve_in_place(&self, x: &mut [Rhs]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor supports AVX2 (checked on the line above).
-            #[allow(unsafe_code)]
-            unsafe {
-                self.solve_avx2(x)
-            };
-            return;
-        }
-        self.solve_sweeps_with(x, sub_scaled, dot2);
+        sweep::solve(self, x);
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn solve_avx2(&self, x: &mut [Rhs]) {
-        self.solve_sweeps_with(
-            x,
-            |y, l, yj| sub_scaled_avx2(y, l, yj),
-            |l, x| dot2_avx2(l, x),
-        );
+    /// Supernode s: its first column, its number of columns, the rows of its pattern and its
+    /// values (column-major, the diagonal block's rows then the pattern's).
+    fn supernode(&self, s: usize) -> (usize, usize, &[usize], &[f64]) {
+        let symbolic = &self.symbolic;
+        let ptr = symbolic.col_ptr_for_val();
+        let begin = symbolic.supernode_begin()[s];
+        (
+            begin,
+            symbolic.supernode_end()[s] - begin,
+            symbolic.supernode(s).pattern(),
+            &self.values[ptr[s]..ptr[s + 1]],
+        )
     }
+}
 
-    /// The two sweeps with the column kernels `sub` ([`sub_scaled`]) and `dot` ([`dot2`]),
-    /// each supernode's rows gathered into `w` (its diagonal block's rows, then its pattern).
+impl Sweeps for SupernodalCholesky {
+    /// The two sweeps, each supernode's rows gathered into `w` (its diagonal block's rows,
+    /// then its pattern).
     #[inline(always)]
-    fn solve_sweeps_with(
+    fn sweeps_with(
         &self,
         x: &mut [Rhs],
         sub: impl Fn(&mut [Rhs], &[f64], &Rhs),
@@ -240,20 +235,6 @@ impl SupernodalCholesky {
             }
             x[begin..begin + c].copy_from_slice(&w[..c]);
         }
-    }
-
-    /// Supernode s: its first column, its number of columns, the rows of its pattern and its
-    /// values (column-major, the diagonal block's rows then the pattern's).
-    fn supernode(&self, s: usize) -> (usize, usize, &[usize], &[f64]) {
-        let symbolic = &self.symbolic;
-        let ptr = symbolic.col_ptr_for_val();
-        let begin = symbolic.supernode_begin()[s];
-        (
-            begin,
-            symbolic.supernode_end()[s] - begin,
-            symbolic.supernode(s).pattern(),
-            &self.values[ptr[s]..ptr[s + 1]],
-        )
     }
 }
 
@@ -405,7 +386,7 @@ mod tests {
             .map(|i| std::array::from_fn(|k| 1.0 / (1.0 + i as f64 + k as f64)))
             .collect();
         let mut portable = b.clone();
-        l.solve_sweeps_with(&mut portable, sub_scaled, dot2);
+        sweep::solve_portable(&l, &mut portable);
         let mut dispatched = b;
         l.solve_in_place(&mut dispatched);
         let bits = |x: &[Rhs]| x.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();

@@ -7,6 +7,49 @@
 /// Right-hand sides are solved four at a time (the warping solves have four columns).
 pub type Rhs = [f64; 4];
 
+/// A Cholesky factor whose two sweeps, L y = b then Lᵀ x = y, are written over the column
+/// kernels `sub` ([`sub_scaled`]) and `dot` ([`dot2`]).
+pub(super) trait Sweeps {
+    /// The two sweeps in place (`x[i]` is row i), with the kernels given.
+    fn sweeps_with(
+        &self,
+        x: &mut [Rhs],
+        sub: impl Fn(&mut [Rhs], &[f64], &Rhs),
+        dot: impl Fn(&[f64], &[Rhs]) -> Rhs,
+    );
+}
+
+/// Solves L Lᵀ X = B in place by `factor`'s sweeps, with the AVX2 kernels where the
+/// processor has them (the same operations: the same result bit for bit).
+pub(super) fn solve(factor: &impl Sweeps, x: &mut [Rhs]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor supports AVX2 (checked on the line above).
+        #[allow(unsafe_code)]
+        unsafe {
+            solve_avx2(factor, x)
+        };
+        return;
+    }
+    solve_portable(factor, x);
+}
+
+/// [`solve`] with the portable kernels.
+pub(super) fn solve_portable(factor: &impl Sweeps, x: &mut [Rhs]) {
+    factor.sweeps_with(x, sub_scaled, dot2);
+}
+
+/// [`solve`] with the AVX2 kernels.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+pub(super) fn solve_avx2(factor: &impl Sweeps, x: &mut [Rhs]) {
+    factor.sweeps_with(
+        x,
+        |y, l, yj| sub_scaled_avx2(y, l, yj),
+        |l, x| dot2_avx2(l, x),
+    );
+}
+
 /// `y_i −= l_i y_j` for the rows `below` of a column `l` (the forward sweep's update).
 #[inline(always)]
 pub(super) fn sub_scaled(below: &mut [Rhs], l: &[f64], yj: &Rhs) {
