@@ -12,9 +12,10 @@
 //! The pinned E is symmetric positive definite and factored once: for small sections by the
 //! envelope Cholesky of [`super::skyline`] in the order along the section's longer side, for
 //! the others by the supernodal Cholesky of [`super::supernodal`] in the nested-dissection
-//! order of the node graph ([`super::ordering`]), E assembled straight in that order. Where no material couples the
-//! antiplane warping w1 with the in-plane (w2, w3) (isotropic materials, orthotropic ones with
-//! an axis along x1), E is block diagonal and its two blocks are factored apart.
+//! order of the node graph ([`super::ordering`]), E assembled straight in that order.
+//! Where no material couples the antiplane warping w1 with the in-plane (w2, w3) (isotropic
+//! materials, orthotropic ones with an axis along x1), E is block diagonal and its two
+//! blocks are factored apart.
 
 use super::ordering::{nested_dissection, sweep_order, NodeGraph};
 use super::skyline::{Rhs, SkylineCholesky};
@@ -64,7 +65,10 @@ impl Factor {
 /// kernels cost more than the flops of small sections. Measured (`cargo bench --bench
 /// section`, layered rectangles of Q8): the paper's 192 Q8, 1.85e6 multiply-adds, 4.0 against
 /// 6.3 ms; even at 2.5e7 (768 Q8, 27.5 against 28.0 ms); at 1.2e8 (1 728 Q8) the supernodal
-/// one is faster, 75 against 96 ms.
+/// one is faster, 75 against 96 ms. (Measured with faer's own triangular solves, before
+/// [`super::supernodal`]'s sweeps and its analysis beside the assembly, which make the
+/// supernodal path faster; not re-measured, the hosts' noise at the time, ±40 % between runs
+/// of one binary, would have hidden the shift.)
 const SKYLINE_MAX_FLOPS: f64 = 2.0e7;
 
 /// The message for a factorization that meets a non-positive pivot.
@@ -161,7 +165,8 @@ impl EnergyAssembly {
     }
 
     /// [`EnergyAssembly::new`] with the envelope factorization taken up to `max_flops`
-    /// multiply-adds (0: always the supernodal one; infinity: always the envelope).
+    /// multiply-adds (0: the supernodal one unless E is diagonal; infinity: always the
+    /// envelope).
     pub fn with_envelope_limit(
         nodes: &[[f64; 2]],
         elements: &[&[usize]],
@@ -233,7 +238,11 @@ impl EnergyAssembly {
                 let shared = Arc::clone(&topology);
                 let analysis = std::thread::Builder::new()
                     .name("beamfmu section ordering".into())
-                    .spawn(move || shared.plan())
+                    // a panic there (a bug) comes back as an error, not as an unwinding join
+                    .spawn(move || {
+                        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| shared.plan()))
+                            .unwrap_or_else(|panic| Err(analysis_panicked(panic.as_ref())))
+                    })
                     .map_or(Analysis::Deferred, Analysis::Running);
                 // zeros written, not calloc'ed (one fault a page instead of two, see
                 // `SkylineCholesky::zeros`)
@@ -290,11 +299,18 @@ impl EnergyAssembly {
     /// The envelope matrix is factored in place; the node blocks are turned into the lower
     /// triangle in nested-dissection order and factored by the supernodal Cholesky.
     pub fn factor(
-        self,
+        mut self,
         psi: DMatrix<f64>,
         h_psi: DMatrix<f64>,
     ) -> Result<WarpingSolver, WarpingError> {
-        let EnergyAssembly { topology, storage } = self;
+        let topology = Arc::clone(&self.topology);
+        let storage = std::mem::replace(
+            &mut self.storage,
+            Storage::Blocks {
+                blocks: Vec::new(),
+                analysis: Analysis::Deferred,
+            },
+        );
         let (factor, row) = match storage {
             Storage::Skyline { mut l, row } => {
                 l.factor()
@@ -303,10 +319,9 @@ impl EnergyAssembly {
             }
             Storage::Blocks { blocks, analysis } => {
                 let plan = match analysis {
-                    // a panic of the analysis goes on here (the FMI layer catches it)
                     Analysis::Running(thread) => thread
                         .join()
-                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?,
+                        .unwrap_or_else(|panic| Err(analysis_panicked(panic.as_ref())))?,
                     Analysis::Deferred => topology.plan()?,
                 };
                 let values = topology.lower_values(&blocks, &plan.row, plan.symbolic.col_ptr());
@@ -329,6 +344,29 @@ impl EnergyAssembly {
             gram_inv,
         })
     }
+}
+
+impl Drop for EnergyAssembly {
+    /// Waits for a running analysis (an assembly dropped before [`EnergyAssembly::factor`],
+    /// on an error or a panic): no thread of the library runs on after the call that made
+    /// it has returned (an importer may unload the library then).
+    fn drop(&mut self) {
+        if let Storage::Blocks { analysis, .. } = &mut self.storage {
+            if let Analysis::Running(thread) = std::mem::replace(analysis, Analysis::Deferred) {
+                let _ = thread.join();
+            }
+        }
+    }
+}
+
+/// The error of an analysis thread that panicked (a bug), with the panic's message.
+fn analysis_panicked(panic: &(dyn std::any::Any + Send)) -> WarpingError {
+    let what = panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic without a message".into());
+    WarpingError(format!("the symbolic analysis of E failed: {what}"))
 }
 
 /// The message of a failed supernodal factorization.
