@@ -238,11 +238,7 @@ impl EnergyAssembly {
                 let shared = Arc::clone(&topology);
                 let analysis = std::thread::Builder::new()
                     .name("beamfmu section ordering".into())
-                    // a panic there (a bug) comes back as an error, not as an unwinding join
-                    .spawn(move || {
-                        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| shared.plan()))
-                            .unwrap_or_else(|panic| Err(analysis_panicked(panic.as_ref())))
-                    })
+                    .spawn(move || shared.plan())
                     .map_or(Analysis::Deferred, Analysis::Running);
                 // zeros written, not calloc'ed (one fault a page instead of two, see
                 // `SkylineCholesky::zeros`)
@@ -319,6 +315,7 @@ impl EnergyAssembly {
             }
             Storage::Blocks { blocks, analysis } => {
                 let plan = match analysis {
+                    // a panic there (a bug) comes back as an error, with its message
                     Analysis::Running(thread) => thread
                         .join()
                         .unwrap_or_else(|panic| Err(analysis_panicked(panic.as_ref())))?,
