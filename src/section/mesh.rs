@@ -53,6 +53,11 @@ pub enum MeshError {
         /// Node index.
         node: usize,
     },
+    /// A node belongs to no element: its warping would be free (E singular).
+    UnusedNode {
+        /// Node index.
+        node: usize,
+    },
     /// The mesh falls into several parts that share no node.
     Disconnected {
         /// Number of parts.
@@ -95,6 +100,11 @@ impl fmt::Display for MeshError {
                 }
             }
             MeshError::BadNode { node } => write!(f, "node {node} has a non-finite coordinate"),
+            MeshError::UnusedNode { node } => write!(
+                f,
+                "node {node} belongs to no element (its warping would be undetermined); drop \
+                 the nodes that no element uses (Mesh::compact)"
+            ),
             MeshError::Disconnected { parts, examples } => write!(
                 f,
                 "the section mesh has {parts} disconnected parts (elements {examples:?} lie in \
@@ -117,7 +127,8 @@ const DEGENERATE: f64 = 1e-10;
 
 impl Mesh {
     /// Checks coordinates, connectivity, orientation (positive Jacobian at every quadrature
-    /// point and corner), material indices (`< material_count`) and connectedness.
+    /// point and corner), material indices (`< material_count`), that every node belongs to
+    /// an element, and connectedness.
     pub fn validate(&self, material_count: usize) -> Result<(), MeshError> {
         if self.elements.is_empty() {
             return Err(MeshError::Empty);
@@ -168,6 +179,15 @@ impl Mesh {
                     relative_jacobian: rel,
                 });
             }
+        }
+        let mut used = vec![false; self.nodes.len()];
+        for el in &self.elements {
+            for &n in &el.nodes {
+                used[n] = true;
+            }
+        }
+        if let Some(node) = used.iter().position(|&u| !u) {
+            return Err(MeshError::UnusedNode { node });
         }
         self.check_connected()
     }
@@ -366,5 +386,35 @@ mod tests {
         m.nodes[0][0] = f64::NAN;
         assert_eq!(m.validate(1), Err(MeshError::BadNode { node: 0 }));
         assert_eq!(Mesh::default().validate(1), Err(MeshError::Empty));
+    }
+
+    #[test]
+    fn a_node_of_no_element_is_named_and_compact_drops_it() {
+        // E would have a zero row there: the node named, at the front and in the middle
+        let mut m = rectangle(1.0, 1.0, 2, 1, ElementKind::Q8, 0);
+        m.nodes.insert(0, [5.0, 5.0]);
+        for el in &mut m.elements {
+            for n in &mut el.nodes {
+                *n += 1;
+            }
+        }
+        assert_eq!(m.validate(1), Err(MeshError::UnusedNode { node: 0 }));
+        m.nodes.push([0.1, 0.2]);
+        m.compact();
+        assert_eq!(m.validate(1), Ok(()));
+        m.nodes.insert(3, [0.3, 0.3]);
+        for el in &mut m.elements {
+            for n in &mut el.nodes {
+                if *n >= 3 {
+                    *n += 1;
+                }
+            }
+        }
+        let e = m.validate(1).unwrap_err();
+        assert_eq!(e, MeshError::UnusedNode { node: 3 });
+        assert!(
+            e.to_string().contains("node 3 belongs to no element"),
+            "{e}"
+        );
     }
 }

@@ -303,6 +303,11 @@ pub(super) fn mesh_error(e: MeshError, raw: &RawMesh, mesh: &Mesh, used: &[usize
             ),
             None => GmshError::general(format!("node #{node} has a non-finite coordinate")),
         },
+        // not met from a file: the reader drops the nodes no element uses before the check
+        MeshError::UnusedNode { node } => match used.get(node).and_then(|&i| raw.nodes.get(i)) {
+            Some(n) => GmshError::at(n.line, format!("node {} belongs to no element", n.tag)),
+            None => GmshError::general(format!("node #{node} belongs to no element")),
+        },
         MeshError::Disconnected { parts, examples } => {
             let tags: Vec<String> = examples.iter().map(|&i| tag(i)).collect();
             let apart = match tags.as_slice() {
