@@ -7,11 +7,17 @@
 //! installed before, so a Rust host keeps its own reporting). The caller logs the message
 //! and poisons the instance (fmi2Fatal).
 //!
+//! The library's own helper threads (the section analysis in `fmi2Instantiate`) are named
+//! `beamfmu …` and joined before the call that started them returns; a panic on one comes
+//! back to that call through the join, as an error with the panic's message. So while an
+//! FMI call runs, the hook prints nothing for them either.
+//!
 //! This needs unwinding: `panic = "abort"` must never be set in Cargo.toml's profiles.
 
 use std::any::Any;
 use std::cell::{Cell, RefCell};
 use std::panic::{self, AssertUnwindSafe, PanicHookInfo};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Once;
 
 thread_local! {
@@ -23,17 +29,50 @@ thread_local! {
 
 static HOOK: Once = Once::new();
 
+/// How many [`catch`] calls are running in the process, on any thread.
+static RUNNING: AtomicUsize = AtomicUsize::new(0);
+
+/// The start of the names of the library's helper threads (module documentation).
+const HELPER: &str = "beamfmu ";
+
+/// What the hook does with a panic.
+#[derive(Debug, PartialEq)]
+enum Route {
+    /// Record its message for the [`catch`] running on its thread.
+    Record,
+    /// Nothing: a helper thread's panic returns through its join.
+    Silence,
+    /// Hand it to the hook installed before.
+    Forward,
+}
+
+/// The route of a panic on a thread named `thread`, with `depth` [`catch`] calls running on
+/// that thread and `running` in the process.
+fn route(depth: usize, running: usize, thread: Option<&str>) -> Route {
+    if depth > 0 {
+        Route::Record
+    } else if running > 0 && thread.is_some_and(|name| name.starts_with(HELPER)) {
+        Route::Silence
+    } else {
+        Route::Forward
+    }
+}
+
 /// Installs (once per process) the hook that records the panics inside [`catch`] and
 /// forwards the others to the previous hook.
 fn install_hook() {
     HOOK.call_once(|| {
         let previous = panic::take_hook();
         panic::set_hook(Box::new(move |info| {
-            if DEPTH.try_with(Cell::get).unwrap_or(0) > 0 {
-                let text = describe(info);
-                let _ = MESSAGE.try_with(|m| *m.borrow_mut() = Some(text));
-            } else {
-                previous(info);
+            let depth = DEPTH.try_with(Cell::get).unwrap_or(0);
+            let thread = std::thread::current();
+            match route(depth, RUNNING.load(Ordering::SeqCst), thread.name()) {
+                Route::Record => {
+                    let text = describe(info);
+                    let _ = MESSAGE.try_with(|m| *m.borrow_mut() = Some(text));
+                }
+                Route::Silence => {}
+                Route::Forward => previous(info),
             }
         }));
     });
@@ -74,12 +113,13 @@ fn payload_text(payload: &(dyn Any + Send)) -> String {
         .unwrap_or_else(|| "a panic without a message".to_string())
 }
 
-/// Decrements the depth when [`catch`] ends, however it ends.
+/// Decrements the depth and the running count when [`catch`] ends, however it ends.
 struct Depth;
 
 impl Drop for Depth {
     fn drop(&mut self) {
         let _ = DEPTH.try_with(|d| d.set(d.get().saturating_sub(1)));
+        RUNNING.fetch_sub(1, Ordering::SeqCst);
     }
 }
 
@@ -88,6 +128,7 @@ impl Drop for Depth {
 pub fn catch<R>(f: impl FnOnce() -> R) -> Result<R, String> {
     install_hook();
     let _ = DEPTH.try_with(|d| d.set(d.get() + 1));
+    RUNNING.fetch_add(1, Ordering::SeqCst);
     let _depth = Depth;
     panic::catch_unwind(AssertUnwindSafe(f)).map_err(|payload| {
         MESSAGE
@@ -110,5 +151,22 @@ mod tests {
         let nested = catch(|| catch(|| -> u8 { panic!("inner") }).unwrap_err()).unwrap();
         assert!(nested.starts_with("inner at "), "{nested}");
         assert_eq!(DEPTH.with(Cell::get), 0);
+    }
+
+    #[test]
+    fn a_helper_threads_panic_is_silent_only_while_an_fmi_call_runs() {
+        assert_eq!(route(1, 1, Some("main")), Route::Record);
+        assert_eq!(route(1, 3, Some("beamfmu section ordering")), Route::Record);
+        assert_eq!(
+            route(0, 1, Some("beamfmu section ordering")),
+            Route::Silence
+        );
+        // another thread of the host, or no FMI call running (the library used from Rust)
+        assert_eq!(route(0, 1, Some("host worker")), Route::Forward);
+        assert_eq!(route(0, 1, None), Route::Forward);
+        assert_eq!(
+            route(0, 0, Some("beamfmu section ordering")),
+            Route::Forward
+        );
     }
 }

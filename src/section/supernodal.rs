@@ -27,8 +27,10 @@
 //! separate steps ([`SymbolicFactor::analyze`], [`SymbolicFactor::factor`]): the analysis
 //! needs only the pattern, so it can run while the matrix is being assembled.
 
+use super::skyline::NotPositiveDefinite;
 use super::sweep::{self, Rhs, Sweeps};
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltError;
 use faer::sparse::linalg::cholesky::simplicial::{
     prefactorize_symbolic_cholesky, prefactorize_symbolic_cholesky_scratch,
 };
@@ -60,7 +62,7 @@ pub enum FactorError {
     /// The symbolic analysis failed (faer's message: out of memory, index overflow).
     Symbolic(String),
     /// A pivot was not positive: the matrix is not positive definite.
-    NotPositiveDefinite(String),
+    NotPositiveDefinite(NotPositiveDefinite),
 }
 
 /// The symbolic factor of a pattern: its supernodes, and the storage of L with its pages
@@ -141,7 +143,9 @@ impl SymbolicFactor {
             MemStack::new(&mut scratch),
             Default::default(),
         )
-        .map_err(|e| FactorError::NotPositiveDefinite(format!("{e:?}")))?;
+        .map_err(|LltError::NonPositivePivot { index }| {
+            FactorError::NotPositiveDefinite(NotPositiveDefinite { column: index })
+        })?;
         let longest = (0..symbolic.n_supernodes())
             .map(|s| {
                 let (begin, end) = (symbolic.supernode_begin()[s], symbolic.supernode_end()[s]);
@@ -262,7 +266,9 @@ fn touched_zeros(len: usize) -> Result<Vec<f64>, std::collections::TryReserveErr
     } else {
         let (first, second) = spare.split_at_mut(half);
         let helped = std::thread::scope(|scope| {
-            let helper = std::thread::Builder::new().spawn_scoped(scope, move || zero(second));
+            let helper = std::thread::Builder::new()
+                .name("beamfmu section pages".into())
+                .spawn_scoped(scope, move || zero(second));
             zero(first);
             helper.is_ok()
         });
@@ -398,9 +404,13 @@ mod tests {
         let mut a = grid(4, 4);
         // the diagonal entry of column 5 (the last of its reversed rows) made negative
         a.1[a.0.col_ptr[6] - 1] = -3.0;
+        // the pivot named by its column in the matrix's own order (5: its leading 5 × 5
+        // block is positive definite)
         assert!(matches!(
             factor(&a),
-            Err(FactorError::NotPositiveDefinite(_))
+            Err(FactorError::NotPositiveDefinite(NotPositiveDefinite {
+                column: 5
+            }))
         ));
     }
 }

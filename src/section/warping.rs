@@ -18,7 +18,7 @@
 //! blocks are factored apart.
 
 use super::ordering::{nested_dissection, sweep_order, NodeGraph};
-use super::skyline::{Rhs, SkylineCholesky};
+use super::skyline::{NotPositiveDefinite, Rhs, SkylineCholesky};
 use super::supernodal::{FactorError, LowerPattern, SupernodalCholesky, SymbolicFactor};
 use nalgebra::{DMatrix, Matrix4};
 use std::sync::Arc;
@@ -236,6 +236,8 @@ impl EnergyAssembly {
             Some(skyline) => skyline,
             None => {
                 let shared = Arc::clone(&topology);
+                // the library's helper threads are named "beamfmu …": under an FMI call their
+                // panics print nothing and come back through the join (fmi2::panic)
                 let analysis = std::thread::Builder::new()
                     .name("beamfmu section ordering".into())
                     .spawn(move || shared.plan())
@@ -310,7 +312,7 @@ impl EnergyAssembly {
         let (factor, row) = match storage {
             Storage::Skyline { mut l, row } => {
                 l.factor()
-                    .map_err(|p| not_positive_definite(&format!("pivot of column {}", p.column)))?;
+                    .map_err(|p| topology.not_positive_definite(&row, p))?;
                 (Factor::Skyline(l), row)
             }
             Storage::Blocks { blocks, analysis } => {
@@ -323,7 +325,10 @@ impl EnergyAssembly {
                 };
                 let values = topology.lower_values(&blocks, &plan.row, plan.symbolic.col_ptr());
                 drop(blocks);
-                let l = plan.symbolic.factor(&values).map_err(factor_error)?;
+                let l = plan
+                    .symbolic
+                    .factor(&values)
+                    .map_err(|e| topology.factor_error(&plan.row, e))?;
                 (Factor::Supernodal(l), plan.row)
             }
         };
@@ -366,15 +371,28 @@ fn analysis_panicked(panic: &(dyn std::any::Any + Send)) -> WarpingError {
     WarpingError(format!("the symbolic analysis of E failed: {what}"))
 }
 
-/// The message of a failed supernodal factorization.
-fn factor_error(e: FactorError) -> WarpingError {
-    match e {
-        FactorError::Symbolic(e) => WarpingError(format!("symbolic factorization failed: {e}")),
-        FactorError::NotPositiveDefinite(e) => not_positive_definite(&e),
-    }
-}
-
 impl Topology {
+    /// The error of a failed supernodal factorization in the free dofs' rows `row`.
+    fn factor_error(&self, row: &[usize], e: FactorError) -> WarpingError {
+        match e {
+            FactorError::Symbolic(e) => WarpingError(format!("symbolic factorization failed: {e}")),
+            FactorError::NotPositiveDefinite(p) => self.not_positive_definite(row, p),
+        }
+    }
+
+    /// The error of a pivot that is not positive, named by its node and warping component
+    /// (the factor's column, in the free dofs' rows `row`, means nothing to a user).
+    fn not_positive_definite(&self, row: &[usize], p: NotPositiveDefinite) -> WarpingError {
+        let dof = self
+            .free
+            .iter()
+            .position(|&f| f != usize::MAX && row.get(f) == Some(&p.column));
+        not_positive_definite(&match dof {
+            Some(g) => format!("at the warping w{} of node {}", g % 3 + 1, g / 3),
+            None => format!("at column {} of the factor", p.column),
+        })
+    }
+
     /// The envelope matrix of the node order `sweep`, if its factorization costs at most
     /// `max_flops` multiply-adds. A lower bound from the node envelope rules large meshes out
     /// before the dof envelope is built: a node's columns reach at least two dofs per node
@@ -428,7 +446,8 @@ impl Topology {
     /// it and its symbolic factor.
     fn plan(&self) -> Result<Plan, WarpingError> {
         let row = inverse(&self.dof_order(&self.dissection_order()));
-        let symbolic = SymbolicFactor::analyze(self.lower_pattern(&row)).map_err(factor_error)?;
+        let symbolic = SymbolicFactor::analyze(self.lower_pattern(&row))
+            .map_err(|e| self.factor_error(&row, e))?;
         Ok(Plan { row, symbolic })
     }
 
@@ -611,6 +630,39 @@ fn sub_mul(a: &mut DMatrix<f64>, b: &DMatrix<f64>, m: &DMatrix<f64>) {
     for j in 0..a.ncols() {
         for i in 0..b.ncols() {
             a.column_mut(j).axpy(-m[(i, j)], &b.column(i), 1.0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::section::generate;
+    use crate::section::ElementKind;
+
+    #[test]
+    fn a_pivot_that_is_not_positive_is_named_by_its_node_and_component() {
+        // E = I but for a negative w2 diagonal at node 7 (no pinned dof): both
+        // factorizations must name that dof, not a column of their own orders
+        let mesh = generate::rectangle(0.04, 0.02, 4, 3, ElementKind::Q8, 0);
+        let elements: Vec<&[usize]> = mesh.elements.iter().map(|e| e.nodes.as_slice()).collect();
+        let n = 3 * mesh.nodes.len();
+        for max_flops in [f64::INFINITY, 0.0] {
+            let mut a =
+                EnergyAssembly::with_envelope_limit(&mesh.nodes, &elements, false, max_flops);
+            for k in 0..mesh.nodes.len() {
+                let w2 = if k == 7 { -1.0 } else { 1.0 };
+                a.add_block(k, k, &[[1.0, 0.0, 0.0], [0.0, w2, 0.0], [0.0, 0.0, 1.0]]);
+            }
+            let e = a
+                .factor(DMatrix::zeros(n, 4), DMatrix::zeros(n, 4))
+                .err()
+                .expect("not positive definite");
+            assert!(
+                e.0.contains("at the warping w2 of node 7"),
+                "{max_flops}: {}",
+                e.0
+            );
         }
     }
 }
