@@ -63,12 +63,12 @@ impl Factor {
 /// The envelope factorization is taken when it costs at most this many multiply-adds: up to
 /// there it beats the supernodal one, whose symbolic analysis and per-supernode dense
 /// kernels cost more than the flops of small sections. Measured (`cargo bench --bench
-/// section`, layered rectangles of Q8): the paper's 192 Q8, 1.85e6 multiply-adds, 4.0 against
-/// 6.3 ms; even at 2.5e7 (768 Q8, 27.5 against 28.0 ms); at 1.2e8 (1 728 Q8) the supernodal
-/// one is faster, 75 against 96 ms. (Measured with faer's own triangular solves, before
-/// [`super::supernodal`]'s sweeps and its analysis beside the assembly, which make the
-/// supernodal path faster; not re-measured, the hosts' noise at the time, ±40 % between runs
-/// of one binary, would have hidden the shift.)
+/// section`, layered rectangles of Q8, each section forced down either path, four
+/// interleaved runs of the best of 4–50 analyses, on a loaded 2-core host): the paper's
+/// 192 Q8 (1.85e6 multiply-adds) 1.1–1.6 ms by the envelope against 1.7–2.7 supernodal;
+/// 432 Q8 3.6–4.5 against 4.4–7.6 ms; 768 Q8 (2.5e7) 8.4–15.3 against 7.9–16.6 ms, a tie;
+/// 1 728 Q8 (1.2e8) 39–53 against 23–42 ms; 3 072 Q8 113–163 against 53–86 ms. The
+/// crossover lies between 2.5e7 and 1.2e8 multiply-adds.
 const SKYLINE_MAX_FLOPS: f64 = 2.0e7;
 
 /// The message for a factorization that meets a non-positive pivot.
