@@ -65,8 +65,11 @@ fn install_hook() {
         let previous = panic::take_hook();
         panic::set_hook(Box::new(move |info| {
             let depth = DEPTH.try_with(Cell::get).unwrap_or(0);
-            let thread = std::thread::current();
-            match route(depth, RUNNING.load(Ordering::SeqCst), thread.name()) {
+            let running = RUNNING.load(Ordering::SeqCst);
+            // the thread's name only where it decides (a thread whose locals are being
+            // destroyed may have none to give)
+            let thread = (depth == 0 && running > 0).then(std::thread::current);
+            match route(depth, running, thread.as_ref().and_then(|t| t.name())) {
                 Route::Record => {
                     let text = describe(info);
                     let _ = MESSAGE.try_with(|m| *m.borrow_mut() = Some(text));
