@@ -270,7 +270,11 @@ fn touched_zeros(len: usize) -> Result<Vec<f64>, std::collections::TryReserveErr
                 .name("beamfmu section pages".into())
                 .spawn_scoped(scope, move || zero(second));
             zero(first);
-            helper.is_ok()
+            match helper.map(|h| h.join()) {
+                // the helper's own panic, not the scope's "a scoped thread panicked"
+                Ok(Err(panic)) => std::panic::resume_unwind(panic),
+                joined => joined.is_ok(),
+            }
         });
         if !helped {
             zero(&mut values.spare_capacity_mut()[half..len]);

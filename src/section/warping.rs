@@ -380,16 +380,25 @@ impl Topology {
         }
     }
 
-    /// The error of a pivot that is not positive, named by its node and warping component
-    /// (the factor's column, in the free dofs' rows `row`, means nothing to a user).
+    /// The error of a pivot that is not positive, named by its node (index and coordinates:
+    /// a Gmsh file's node tags are not known here) and warping component (the factor's
+    /// column, in the free dofs' rows `row`, means nothing to a user). It is where the
+    /// elimination order first meets the deficiency, not necessarily its cause.
     fn not_positive_definite(&self, row: &[usize], p: NotPositiveDefinite) -> WarpingError {
         let dof = self
             .free
             .iter()
             .position(|&f| f != usize::MAX && row.get(f) == Some(&p.column));
         not_positive_definite(&match dof {
-            Some(g) => format!("at the warping w{} of node {}", g % 3 + 1, g / 3),
-            None => format!("at column {} of the factor", p.column),
+            Some(g) => {
+                let [x2, x3] = self.coords[g / 3];
+                format!(
+                    "first met at the warping w{} of node {} at (x2, x3) = ({x2}, {x3})",
+                    g % 3 + 1,
+                    g / 3
+                )
+            }
+            None => format!("first met at column {} of the factor", p.column),
         })
     }
 
