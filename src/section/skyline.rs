@@ -175,8 +175,8 @@ impl Sweeps for SkylineCholesky {
     fn sweeps_with(
         &self,
         x: &mut [Rhs],
-        sub: impl Fn(&mut [Rhs], &[f64], &Rhs),
-        dot: impl Fn(&[f64], &[Rhs]) -> Rhs,
+        sub: impl Fn(&mut [Rhs], &[f64], &Rhs) + Sync,
+        dot: impl Fn(&[f64], &[Rhs]) -> Rhs + Sync,
     ) {
         let n = self.last.len();
         debug_assert_eq!(x.len(), n);

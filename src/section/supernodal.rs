@@ -21,6 +21,18 @@
 //! 181 799 unknowns of a 20 000-Q8 section (four right-hand sides, three runs each), where
 //! streaming the 151 MB of L twice sets the floor.
 //!
+//! A large factor's sweeps run on two threads (`Split`): two parts of the elimination
+//! forest that share no row of L, each a run of supernodes (a postorder: a subtree is a run
+//! ending at its root), below the supernodes of their common ancestors. Forward, each part
+//! updates its own rows and, in a buffer of its own, the ancestors' rows; the buffers are
+//! added to those rows in a fixed order, then the ancestors are swept. Backward, the
+//! ancestors first, then the two parts, which only read the ancestors' rows. The same
+//! operations whether or not the helper thread starts, so the same bits; against one thread
+//! the ancestors' rows sum their updates in another order (round-off). The 20 000-Q8
+//! section (w1 and (w2, w3) apart: the w1 block and part of the other against the rest,
+//! 11.3 and 6.9 million entries, 0.6 million in the ancestors): 63–76 ms a solve on one
+//! thread, 36–42 ms on two.
+//!
 //! The matrix comes already permuted to its elimination order (the nested dissection of
 //! [`super::ordering`]): the symbolic analysis reads the upper triangle's pattern, the
 //! numeric factorization the lower triangle, and neither copies A to permute it. The two are
@@ -154,6 +166,7 @@ impl SymbolicFactor {
             .max()
             .unwrap_or(0);
         Ok(SupernodalCholesky {
+            split: split(&symbolic, SPLIT_MIN),
             symbolic,
             values: l_values,
             longest,
@@ -167,6 +180,82 @@ pub struct SupernodalCholesky {
     values: Vec<f64>,
     /// The longest supernode, rows of its diagonal block and pattern (the sweeps' buffer).
     longest: usize,
+    /// Where the sweeps split in two, for a large factor whose tree branches.
+    split: Option<Split>,
+}
+
+/// Two parts of the supernodes that share no row of L: the supernodes `0..a` and `a..b` are
+/// the subtrees of children of one supernode of the elimination tree (or roots of its forest),
+/// `b..` their ancestors. In the forward sweep each part updates only its own rows and the
+/// later ones, in the backward sweep it reads only those: the two run on two threads, the
+/// forward one with a buffer of its updates of the later rows each.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Split {
+    a: usize,
+    b: usize,
+}
+
+/// Below this many entries of L (8 MiB) the sweeps run on one thread (a thread costs some
+/// 50 µs to start; a sweep over 8 MiB some 3 ms).
+const SPLIT_MIN: usize = 1 << 20;
+
+/// The split of the sweeps of `symbolic` (none below `min_len` entries of L): of the cuts
+/// between the subtrees at the top of the elimination forest, the one of the shortest
+/// critical path, max(part a, part b) + later supernodes, in entries of L. The top subtrees
+/// are refined from the last: its root joins the later supernodes and its children's
+/// subtrees take its place (supernodes come in a postorder: a subtree is a run of them that
+/// ends at its root, so the parts stay runs). `None` where no cut beats one thread by a
+/// tenth.
+fn split(symbolic: &SymbolicSupernodalCholesky<usize>, min_len: usize) -> Option<Split> {
+    let n_s = symbolic.n_supernodes();
+    if symbolic.len_val() < min_len || n_s < 2 {
+        return None;
+    }
+    let begin = symbolic.supernode_begin();
+    let supernode_of = |row: usize| begin.partition_point(|&b| b <= row) - 1;
+    // children (the parent: the supernode of the first pattern row), each subtree's first
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); n_s];
+    let mut top: Vec<usize> = Vec::new();
+    let mut first = (0..n_s).collect::<Vec<_>>();
+    for s in 0..n_s {
+        match symbolic.supernode(s).pattern().first() {
+            Some(&row) => {
+                let p = supernode_of(row);
+                if p <= s {
+                    return None;
+                }
+                children[p].push(s);
+                first[p] = first[p].min(first[s]);
+            }
+            None => top.push(s),
+        }
+    }
+    let ptr = symbolic.col_ptr_for_val();
+    let entries = |from: usize, to: usize| ptr[to] - ptr[from];
+    let total = entries(0, n_s);
+    let (mut best, mut best_path) = (None, total - total / 10);
+    let mut later = n_s;
+    loop {
+        // the subtrees must tile 0..later in order
+        let tiles = top.first().is_some_and(|&k| first[k] == 0)
+            && top.windows(2).all(|k| first[k[1]] == k[0] + 1)
+            && top.last() == Some(&(later - 1));
+        if !tiles {
+            return best;
+        }
+        for &k in &top[..top.len() - 1] {
+            let a = k + 1;
+            let path = entries(0, a).max(entries(a, later)) + entries(later, n_s);
+            if path < best_path {
+                (best, best_path) = (Some(Split { a, b: later }), path);
+            }
+        }
+        let Some(last) = top.pop() else {
+            return best;
+        };
+        later = last;
+        top.append(&mut children[last]);
+    }
 }
 
 impl SupernodalCholesky {
@@ -191,22 +280,46 @@ impl SupernodalCholesky {
     }
 }
 
-impl Sweeps for SupernodalCholesky {
-    /// The two sweeps, each supernode's rows gathered into `w` (its diagonal block's rows,
-    /// then its pattern).
+/// The rows of the solution that one part of a sweep works on: its own rows `own`, from row
+/// `first`, and the rows from `top` on in `rest` (the later parts' rows: a buffer of their
+/// updates in the forward sweep, their final values in the backward one). A supernode's rows
+/// and pattern lie in these two ranges.
+struct Rows<'a, R> {
+    own: &'a mut [Rhs],
+    first: usize,
+    rest: R,
+    top: usize,
+}
+
+impl<R: AsRef<[Rhs]>> Rows<'_, R> {
+    /// `w` ← the rows begin..begin + c, then the rows `pattern`.
+    fn gather(&self, w: &mut Vec<Rhs>, begin: usize, c: usize, pattern: &[usize]) {
+        w.clear();
+        w.extend_from_slice(&self.own[begin - self.first..begin - self.first + c]);
+        let rest = self.rest.as_ref();
+        w.extend(pattern.iter().map(|&i| {
+            if i < self.top {
+                self.own[i - self.first]
+            } else {
+                rest[i - self.top]
+            }
+        }));
+    }
+}
+
+impl SupernodalCholesky {
+    /// The forward sweep L y = b over the supernodes `range`.
     #[inline(always)]
-    fn sweeps_with(
+    fn forward(
         &self,
-        x: &mut [Rhs],
-        sub: impl Fn(&mut [Rhs], &[f64], &Rhs),
-        dot: impl Fn(&[f64], &[Rhs]) -> Rhs,
+        range: std::ops::Range<usize>,
+        x: &mut Rows<'_, &mut [Rhs]>,
+        w: &mut Vec<Rhs>,
+        sub: &impl Fn(&mut [Rhs], &[f64], &Rhs),
     ) {
-        let symbolic = &self.symbolic;
-        debug_assert_eq!(x.len(), symbolic.nrows());
-        let mut w: Vec<Rhs> = Vec::with_capacity(self.longest);
-        for s in 0..symbolic.n_supernodes() {
+        for s in range {
             let (begin, c, pattern, block) = self.supernode(s);
-            gather(&mut w, x, begin, c, pattern);
+            x.gather(w, begin, c, pattern);
             let ld = w.len();
             for (j, col) in block.chunks_exact(ld).enumerate() {
                 let (head, below) = w[j..].split_at_mut(1);
@@ -216,15 +329,31 @@ impl Sweeps for SupernodalCholesky {
                 }
                 sub(below, &col[j + 1..], yj);
             }
-            x[begin..begin + c].copy_from_slice(&w[..c]);
+            let first = x.first;
+            x.own[begin - first..begin - first + c].copy_from_slice(&w[..c]);
             for (&i, wi) in pattern.iter().zip(&w[c..]) {
-                x[i] = *wi;
+                if i < x.top {
+                    x.own[i - first] = *wi;
+                } else {
+                    x.rest[i - x.top] = *wi;
+                }
             }
         }
+    }
+
+    /// The backward sweep Lᵀ x = y over the supernodes `range`, in reverse.
+    #[inline(always)]
+    fn backward(
+        &self,
+        range: std::ops::Range<usize>,
+        x: &mut Rows<'_, &[Rhs]>,
+        w: &mut Vec<Rhs>,
+        dot: &impl Fn(&[f64], &[Rhs]) -> Rhs,
+    ) {
         let mut below_sums: Vec<Rhs> = Vec::with_capacity(self.longest);
-        for s in (0..symbolic.n_supernodes()).rev() {
+        for s in range.rev() {
             let (begin, c, pattern, block) = self.supernode(s);
-            gather(&mut w, x, begin, c, pattern);
+            x.gather(w, begin, c, pattern);
             let ld = w.len();
             // the pattern rows' part of each column's sum first, the columns in memory order
             // (a forward stream of L), then the diagonal block's columns in reverse
@@ -237,16 +366,139 @@ impl Sweeps for SupernodalCholesky {
                     head[0][k] = (head[0][k] - (below_sums[j][k] + top[k])) / col[j];
                 }
             }
-            x[begin..begin + c].copy_from_slice(&w[..c]);
+            let first = x.first;
+            x.own[begin - first..begin - first + c].copy_from_slice(&w[..c]);
         }
     }
 }
 
-/// `w` ← the rows begin..begin + c of `x`, then its rows `pattern`.
-fn gather(w: &mut Vec<Rhs>, x: &[Rhs], begin: usize, c: usize, pattern: &[usize]) {
-    w.clear();
-    w.extend_from_slice(&x[begin..begin + c]);
-    w.extend(pattern.iter().map(|&i| x[i]));
+impl Sweeps for SupernodalCholesky {
+    /// The two sweeps, each supernode's rows gathered into `w` (its diagonal block's rows,
+    /// then its pattern). With a [`Split`], its two parts on two threads (module
+    /// documentation).
+    #[inline(always)]
+    fn sweeps_with(
+        &self,
+        x: &mut [Rhs],
+        sub: impl Fn(&mut [Rhs], &[f64], &Rhs) + Sync,
+        dot: impl Fn(&[f64], &[Rhs]) -> Rhs + Sync,
+    ) {
+        let symbolic = &self.symbolic;
+        let (n, n_s) = (symbolic.nrows(), symbolic.n_supernodes());
+        debug_assert_eq!(x.len(), n);
+        let mut w: Vec<Rhs> = Vec::with_capacity(self.longest);
+        let Some(Split { a, b }) = self.split else {
+            let mut rows = Rows {
+                own: x,
+                first: 0,
+                rest: &mut [][..],
+                top: n,
+            };
+            self.forward(0..n_s, &mut rows, &mut w, &sub);
+            let mut rows = Rows {
+                own: rows.own,
+                first: 0,
+                rest: &[][..],
+                top: n,
+            };
+            self.backward(0..n_s, &mut rows, &mut w, &dot);
+            return;
+        };
+        let begin = symbolic.supernode_begin();
+        let (ra, rb) = (begin[a], if b < n_s { begin[b] } else { n });
+        let (xa, rest) = x.split_at_mut(ra);
+        let (xb, xt) = rest.split_at_mut(rb - ra);
+        // forward: the two parts apart, each with its own buffer of updates to the later rows,
+        // added to them in a fixed order; then the rest
+        let (mut da, mut db) = (vec![[0.0; 4]; n - rb], vec![[0.0; 4]; n - rb]);
+        let mut part_a = Rows {
+            own: xa,
+            first: 0,
+            rest: &mut da[..],
+            top: rb,
+        };
+        let mut part_b = Rows {
+            own: xb,
+            first: ra,
+            rest: &mut db[..],
+            top: rb,
+        };
+        self.in_parallel(
+            |w| self.forward(0..a, &mut part_a, w, &sub),
+            |w| self.forward(a..b, &mut part_b, w, &sub),
+        );
+        let (xa, xb) = (part_a.own, part_b.own);
+        for ((xi, ai), bi) in xt.iter_mut().zip(&da).zip(&db) {
+            for k in 0..4 {
+                xi[k] += ai[k];
+                xi[k] += bi[k];
+            }
+        }
+        let mut later = Rows {
+            own: xt,
+            first: rb,
+            rest: &mut [][..],
+            top: n,
+        };
+        self.forward(b..n_s, &mut later, &mut w, &sub);
+        // backward: the later rows first, then the two parts apart, reading them
+        let mut later = Rows {
+            own: later.own,
+            first: rb,
+            rest: &[][..],
+            top: n,
+        };
+        self.backward(b..n_s, &mut later, &mut w, &dot);
+        let xt: &[Rhs] = later.own;
+        let mut part_a = Rows {
+            own: xa,
+            first: 0,
+            rest: xt,
+            top: rb,
+        };
+        let mut part_b = Rows {
+            own: xb,
+            first: ra,
+            rest: xt,
+            top: rb,
+        };
+        self.in_parallel(
+            |w| self.backward(0..a, &mut part_a, w, &dot),
+            |w| self.backward(a..b, &mut part_b, w, &dot),
+        );
+    }
+}
+
+impl SupernodalCholesky {
+    /// Runs `first` here and `second` on a helper thread (each with a buffer of its own), or
+    /// both here where no thread can be started: the same operations either way. A panic of
+    /// the helper is raised again here with its own payload.
+    fn in_parallel(
+        &self,
+        first: impl FnOnce(&mut Vec<Rhs>),
+        second: impl FnOnce(&mut Vec<Rhs>) + Send,
+    ) {
+        let longest = self.longest;
+        let buffer = move || Vec::with_capacity(longest);
+        let mut second = Some(second);
+        std::thread::scope(|scope| {
+            let helper = std::thread::Builder::new()
+                .name("beamfmu section sweeps".into())
+                .spawn_scoped(scope, || {
+                    if let Some(f) = second.take() {
+                        f(&mut buffer())
+                    }
+                });
+            first(&mut buffer());
+            if let Ok(Err(panic)) = helper.map(|h| h.join()) {
+                std::panic::resume_unwind(panic)
+            }
+        });
+        // no helper could be started
+        if let Some(f) = second.take() {
+            f(&mut buffer())
+        }
+    }
 }
 
 /// Below this many entries (4 MiB) the pages of a new array are touched on one thread.
@@ -384,6 +636,87 @@ mod tests {
             for (got, want) in b.iter().flatten().zip(x.iter().flatten()) {
                 assert!((got - want).abs() < 1e-13, "{nx} x {ny}: {got} vs {want}");
             }
+        }
+    }
+
+    /// Two grids that share no entry (rows 0..120 and 120..237) and seven rows coupled to
+    /// both and to each other, last: a tree with two subtrees under a chain, diagonally
+    /// dominant.
+    fn two_grids_and_a_separator() -> (LowerPattern, Vec<f64>) {
+        let (ga, gb) = (grid(12, 10), grid(9, 13));
+        let (na, nb, ns) = (ga.0.n, gb.0.n, 7);
+        let n = na + nb + ns;
+        let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+        for ((g, values), offset) in [(&ga, 0), (&gb, na)] {
+            for j in 0..g.n {
+                let entries = g.col_ptr[j]..g.col_ptr[j + 1];
+                for (&i, &v) in g.row_idx[entries.clone()].iter().zip(&values[entries]) {
+                    cols[j + offset].push((i + offset, v));
+                }
+            }
+        }
+        for r in 0..ns {
+            let sep = na + nb + r;
+            cols[na - 1 - 3 * r].push((sep, -0.5));
+            cols[na + nb - 1 - 5 * r].push((sep, -0.5));
+            cols[sep].push((sep, 6.0));
+            if r + 1 < ns {
+                cols[sep].push((sep + 1, -0.3));
+            }
+        }
+        let mut pattern = LowerPattern {
+            n,
+            col_ptr: vec![0],
+            row_idx: Vec::new(),
+        };
+        let mut values = Vec::new();
+        for col in cols {
+            for (i, v) in col {
+                pattern.row_idx.push(i);
+                values.push(v);
+            }
+            pattern.col_ptr.push(pattern.row_idx.len());
+        }
+        (pattern, values)
+    }
+
+    #[test]
+    fn the_sweeps_split_in_two_solve_as_the_whole() {
+        // the same solve with its two parts apart (as on two threads) and in one piece:
+        // both return X from A X, and agree to round-off (the later rows' updates are summed
+        // in another order)
+        let a = two_grids_and_a_separator();
+        let mut l = factor(&a).expect("positive definite");
+        assert_eq!(l.split, None, "a small factor stays on one thread");
+        let x: Vec<Rhs> = (0..a.0.n)
+            .map(|i| std::array::from_fn(|k| (i as f64 * 0.53 + k as f64).cos() + 0.25))
+            .collect();
+        let b = multiply(&a, &x);
+        let mut whole = b.clone();
+        l.solve_in_place(&mut whole);
+        l.split = split(&l.symbolic, 0);
+        let Some(Split { a: cut, b: top }) = l.split else {
+            panic!("the tree branches below the separator");
+        };
+        assert!(0 < cut && cut < top && top < l.symbolic.n_supernodes());
+        let mut parts = b.clone();
+        l.solve_in_place(&mut parts);
+        let mut portable = b;
+        sweep::solve_portable(&l, &mut portable);
+        for ((p, w), (q, want)) in parts
+            .iter()
+            .flatten()
+            .zip(whole.iter().flatten())
+            .zip(portable.iter().flatten().zip(x.iter().flatten()))
+        {
+            assert!(
+                (p - want).abs() < 1e-13 && (w - want).abs() < 1e-13,
+                "{p} {w} {want}"
+            );
+            assert!(
+                (p - w).abs() < 1e-14 && p.to_bits() == q.to_bits(),
+                "{p} {w} {q}"
+            );
         }
     }
 

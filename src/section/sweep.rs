@@ -14,8 +14,8 @@ pub(super) trait Sweeps {
     fn sweeps_with(
         &self,
         x: &mut [Rhs],
-        sub: impl Fn(&mut [Rhs], &[f64], &Rhs),
-        dot: impl Fn(&[f64], &[Rhs]) -> Rhs,
+        sub: impl Fn(&mut [Rhs], &[f64], &Rhs) + Sync,
+        dot: impl Fn(&[f64], &[Rhs]) -> Rhs + Sync,
     );
 }
 
