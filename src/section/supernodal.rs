@@ -185,10 +185,10 @@ pub struct SupernodalCholesky {
 }
 
 /// Two parts of the supernodes that share no row of L: the supernodes `0..a` and `a..b` are
-/// the subtrees of children of one supernode of the elimination tree (or roots of its forest),
-/// `b..` their ancestors. In the forward sweep each part updates only its own rows and the
-/// later ones, in the backward sweep it reads only those: the two run on two threads, the
-/// forward one with a buffer of its updates of the later rows each.
+/// each a run of whole subtrees of the elimination forest whose roots' parents lie in `b..`
+/// (or that are roots of the forest), `b..` the rest. In the forward sweep each part updates
+/// only its own rows and the later ones, in the backward sweep it reads only those: the two
+/// run on two threads, the forward one with a buffer of its updates of the later rows each.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Split {
     a: usize,
