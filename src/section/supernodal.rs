@@ -36,8 +36,9 @@
 //! The matrix comes already permuted to its elimination order (the nested dissection of
 //! [`super::ordering`]): the symbolic analysis reads the upper triangle's pattern, the
 //! numeric factorization the lower triangle, and neither copies A to permute it. The two are
-//! separate steps ([`SymbolicFactor::analyze`], [`SymbolicFactor::factor`]): the analysis
-//! needs only the pattern, so it can run while the matrix is being assembled.
+//! separate steps ([`SymbolicFactor::analyze`], [`SymbolicFactor::factor`]) on patterns
+//! made apart: the analysis needs only the upper one, so it can run while the matrix is
+//! being assembled and its lower triangle formed.
 
 use super::skyline::NotPositiveDefinite;
 use super::sweep::{self, Rhs, Sweeps};
@@ -55,11 +56,12 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::Par;
 use std::mem::MaybeUninit;
 
-/// The pattern of the lower triangle of a symmetric matrix in compressed columns (the rows
-/// of a column in any order, each at most once): column j's rows are
-/// `row_idx[col_ptr[j]..col_ptr[j + 1]]`, all ≥ j. Its values come in the same order.
+/// The pattern of one triangle of a symmetric matrix in compressed columns (the rows of a
+/// column in any order, each at most once): column j's rows are
+/// `row_idx[col_ptr[j]..col_ptr[j + 1]]`, all ≥ j in the lower triangle, all ≤ j in the
+/// upper one. Its values come in the same order.
 #[derive(Clone)]
-pub struct LowerPattern {
+pub struct Pattern {
     /// The dimension.
     pub n: usize,
     /// Column offsets (n + 1).
@@ -82,16 +84,16 @@ pub enum FactorError {
 /// fall on another thread than the numeric factorization).
 pub struct SymbolicFactor {
     symbolic: SymbolicSupernodalCholesky<usize>,
-    lower: SymbolicSparseColMat<usize>,
     values: Vec<f64>,
 }
 
 impl SymbolicFactor {
-    /// The elimination tree and column counts of the pattern (read through its upper
-    /// triangle), then its supernodes.
-    pub fn analyze(pattern: LowerPattern) -> Result<Self, FactorError> {
-        let n = pattern.n;
-        let upper = upper_pattern(&pattern);
+    /// The elimination tree and column counts of the matrix of `upper` triangle, then its
+    /// supernodes.
+    pub fn analyze(upper: Pattern) -> Result<Self, FactorError> {
+        let n = upper.n;
+        let upper =
+            SymbolicSparseColMat::new_unsorted_checked(n, n, upper.col_ptr, None, upper.row_idx);
         let upper = upper.as_ref();
         let mut etree = vec![0isize; n];
         let mut col_counts = vec![0usize; n];
@@ -111,33 +113,19 @@ impl SymbolicFactor {
         )
         .map_err(symbolic_error)?;
         let values = touched_zeros(symbolic.len_val()).map_err(symbolic_error)?;
-        let lower = SymbolicSparseColMat::new_unsorted_checked(
-            n,
-            n,
-            pattern.col_ptr,
-            None,
-            pattern.row_idx,
-        );
-        Ok(SymbolicFactor {
-            symbolic,
-            lower,
-            values,
-        })
+        Ok(SymbolicFactor { symbolic, values })
     }
 
-    /// The column offsets of the analysed pattern.
-    pub fn col_ptr(&self) -> &[usize] {
-        self.lower.col_ptr()
-    }
-
-    /// The numeric factorization of the matrix whose lower triangle has the entries
-    /// `values` at the places of the analysed pattern.
-    pub fn factor(self, values: &[f64]) -> Result<SupernodalCholesky, FactorError> {
+    /// The numeric factorization of the analysed matrix, whose lower triangle has the
+    /// pattern `lower` (the transpose of the analysed one) and the entries `values`.
+    pub fn factor(self, lower: Pattern, values: &[f64]) -> Result<SupernodalCholesky, FactorError> {
         let SymbolicFactor {
             symbolic,
-            lower,
             values: mut l_values,
         } = self;
+        let n = lower.n;
+        let lower =
+            SymbolicSparseColMat::new_unsorted_checked(n, n, lower.col_ptr, None, lower.row_idx);
         let lower = SparseColMatRef::new(lower.as_ref(), values);
         let mut scratch =
             MemBuffer::try_new(factorize_supernodal_numeric_llt_scratch::<usize, f64>(
@@ -546,35 +534,13 @@ fn symbolic_error(e: impl std::fmt::Debug) -> FactorError {
     FactorError::Symbolic(format!("{e:?}"))
 }
 
-/// The pattern of the upper triangle of the symmetric matrix whose lower triangle is `a`
-/// (column j of the upper triangle holds row j of the lower one).
-fn upper_pattern(a: &LowerPattern) -> SymbolicSparseColMat<usize> {
-    let n = a.n;
-    let mut col_ptr = vec![0; n + 1];
-    for &i in &a.row_idx {
-        col_ptr[i + 1] += 1;
-    }
-    for i in 0..n {
-        col_ptr[i + 1] += col_ptr[i];
-    }
-    let mut next = col_ptr.clone();
-    let mut row_idx = vec![0; a.row_idx.len()];
-    for j in 0..n {
-        for &i in &a.row_idx[a.col_ptr[j]..a.col_ptr[j + 1]] {
-            row_idx[next[i]] = j;
-            next[i] += 1;
-        }
-    }
-    SymbolicSparseColMat::new_unsorted_checked(n, n, col_ptr, None, row_idx)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     /// The five-point Laplacian of an nx × ny grid plus the identity (positive definite), its
     /// lower triangle in the grid's order with the rows of each column reversed (unsorted).
-    fn grid(nx: usize, ny: usize) -> (LowerPattern, Vec<f64>) {
+    fn grid(nx: usize, ny: usize) -> (Pattern, Vec<f64>) {
         let n = nx * ny;
         let mut col_ptr = vec![0];
         let (mut row_idx, mut values) = (Vec::new(), Vec::new());
@@ -592,7 +558,7 @@ mod tests {
             }
             col_ptr.push(row_idx.len());
         }
-        let pattern = LowerPattern {
+        let pattern = Pattern {
             n,
             col_ptr,
             row_idx,
@@ -600,12 +566,38 @@ mod tests {
         (pattern, values)
     }
 
-    fn factor(a: &(LowerPattern, Vec<f64>)) -> Result<SupernodalCholesky, FactorError> {
-        SymbolicFactor::analyze(a.0.clone())?.factor(&a.1)
+    /// The pattern of the upper triangle of the symmetric matrix whose lower triangle is `a`
+    /// (column j of the upper triangle holds row j of the lower one).
+    fn upper_pattern(a: &Pattern) -> Pattern {
+        let n = a.n;
+        let mut col_ptr = vec![0; n + 1];
+        for &i in &a.row_idx {
+            col_ptr[i + 1] += 1;
+        }
+        for i in 0..n {
+            col_ptr[i + 1] += col_ptr[i];
+        }
+        let mut next = col_ptr.clone();
+        let mut row_idx = vec![0; a.row_idx.len()];
+        for j in 0..n {
+            for &i in &a.row_idx[a.col_ptr[j]..a.col_ptr[j + 1]] {
+                row_idx[next[i]] = j;
+                next[i] += 1;
+            }
+        }
+        Pattern {
+            n,
+            col_ptr,
+            row_idx,
+        }
+    }
+
+    fn factor(a: &(Pattern, Vec<f64>)) -> Result<SupernodalCholesky, FactorError> {
+        SymbolicFactor::analyze(upper_pattern(&a.0))?.factor(a.0.clone(), &a.1)
     }
 
     /// y = A x for the symmetric A of lower triangle `a`.
-    fn multiply((a, values): &(LowerPattern, Vec<f64>), x: &[Rhs]) -> Vec<Rhs> {
+    fn multiply((a, values): &(Pattern, Vec<f64>), x: &[Rhs]) -> Vec<Rhs> {
         let mut y = vec![[0.0; 4]; a.n];
         for j in 0..a.n {
             let entries = a.col_ptr[j]..a.col_ptr[j + 1];
@@ -642,7 +634,7 @@ mod tests {
     /// Two grids that share no entry (rows 0..120 and 120..237) and seven rows coupled to
     /// both and to each other, last: a tree with two subtrees under a chain, diagonally
     /// dominant.
-    fn two_grids_and_a_separator() -> (LowerPattern, Vec<f64>) {
+    fn two_grids_and_a_separator() -> (Pattern, Vec<f64>) {
         let (ga, gb) = (grid(12, 10), grid(9, 13));
         let (na, nb, ns) = (ga.0.n, gb.0.n, 7);
         let n = na + nb + ns;
@@ -664,7 +656,7 @@ mod tests {
                 cols[sep].push((sep + 1, -0.3));
             }
         }
-        let mut pattern = LowerPattern {
+        let mut pattern = Pattern {
             n,
             col_ptr: vec![0],
             row_idx: Vec::new(),

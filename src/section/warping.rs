@@ -19,8 +19,9 @@
 
 use super::ordering::{nested_dissection, sweep_order, NodeGraph};
 use super::skyline::{NotPositiveDefinite, Rhs, SkylineCholesky};
-use super::supernodal::{FactorError, LowerPattern, SupernodalCholesky, SymbolicFactor};
+use super::supernodal::{FactorError, Pattern, SupernodalCholesky, SymbolicFactor};
 use nalgebra::{DMatrix, Matrix4};
+use std::sync::mpsc::{self, Receiver};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 
@@ -98,9 +99,10 @@ struct Topology {
 /// section's longer side when its factorization is cheap (at most 2e7 multiply-adds), else as
 /// 3×3 node blocks, one per pair of nodes that share an element, turned into the
 /// compressed-column lower triangle for the supernodal factorization. Its symbolic
-/// analysis (the nested-dissection order and the supernodes) needs only the pattern, so it
-/// runs on a thread of its own while the elements are integrated: the same work either way,
-/// in the same order, so the same factor bit for bit.
+/// analysis (the nested-dissection order, then the supernodes of the upper triangle's
+/// pattern) needs only the pattern, so it runs on a thread of its own while the elements
+/// are integrated and, once the order is sent over, the lower triangle is formed: the same
+/// work either way, in the same order, so the same factor bit for bit.
 pub struct EnergyAssembly {
     topology: Arc<Topology>,
     storage: Storage,
@@ -120,15 +122,59 @@ enum Storage {
 /// The supernodal factor's symbolic analysis: running on its own thread, or, where no thread
 /// could be started, left for [`EnergyAssembly::factor`].
 enum Analysis {
-    Running(JoinHandle<Result<Plan, WarpingError>>),
+    Running(AnalysisThread),
     Deferred,
 }
 
-/// The nested-dissection order of the free dofs (`row[f]`: the row of free dof f), the
-/// pattern of E's lower triangle in it and its symbolic factor.
-struct Plan {
-    row: Vec<usize>,
-    symbolic: SymbolicFactor,
+/// The thread of the symbolic analysis: it sends the nested-dissection order of the free
+/// dofs (`row[f]`: the row of free dof f) as soon as it has it, then analyses the upper
+/// triangle of E in that order. Dropped before it is joined (an assembly dropped on an error
+/// or a panic), it still waits for the thread: no thread of the library runs on after the
+/// call that made it has returned (an importer may unload the library then).
+struct AnalysisThread {
+    rows: Receiver<Vec<usize>>,
+    thread: Option<JoinHandle<Result<SymbolicFactor, WarpingError>>>,
+}
+
+impl AnalysisThread {
+    /// Starts the analysis of `topology`, or gives `None` where no thread can be started.
+    fn start(topology: Arc<Topology>) -> Option<Self> {
+        let (send, rows) = mpsc::channel();
+        // the library's helper threads are named "beamfmu …": under an FMI call their
+        // panics print nothing and come back through the join (fmi2::panic)
+        let thread = std::thread::Builder::new()
+            .name("beamfmu section ordering".into())
+            .spawn(move || {
+                let row = topology.elimination_rows();
+                // cannot fail: the receiver lives until the thread is joined
+                let _ = send.send(row.clone());
+                topology.symbolic(&row)
+            })
+            .ok()?;
+        Some(AnalysisThread {
+            rows,
+            thread: Some(thread),
+        })
+    }
+
+    /// The symbolic factor; a panic there (a bug) comes back as an error, with its message.
+    fn join(mut self) -> Result<SymbolicFactor, WarpingError> {
+        match self.thread.take().map(JoinHandle::join) {
+            Some(Ok(symbolic)) => symbolic,
+            Some(Err(panic)) => Err(analysis_panicked(panic.as_ref())),
+            None => Err(WarpingError(
+                "the symbolic analysis of E was joined twice".into(),
+            )),
+        }
+    }
+}
+
+impl Drop for AnalysisThread {
+    fn drop(&mut self) {
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
 }
 
 /// The four dofs pinned to remove the rigid modes: all of node `a`, and at node `b` (the
@@ -235,12 +281,7 @@ impl EnergyAssembly {
         let storage = match topology.skyline(&sweep_order(nodes), max_flops) {
             Some(skyline) => skyline,
             None => {
-                let shared = Arc::clone(&topology);
-                // the library's helper threads are named "beamfmu …": under an FMI call their
-                // panics print nothing and come back through the join (fmi2::panic)
-                let analysis = std::thread::Builder::new()
-                    .name("beamfmu section ordering".into())
-                    .spawn(move || shared.plan())
+                let analysis = AnalysisThread::start(Arc::clone(&topology))
                     .map_or(Analysis::Deferred, Analysis::Running);
                 // zeros written, not calloc'ed (one fault a page instead of two, see
                 // `SkylineCholesky::zeros`)
@@ -295,20 +336,14 @@ impl EnergyAssembly {
 
     /// Factors the pinned system; `psi` and `h_psi` are the rigid modes and their H-products.
     /// The envelope matrix is factored in place; the node blocks are turned into the lower
-    /// triangle in nested-dissection order and factored by the supernodal Cholesky.
+    /// triangle in nested-dissection order (while the analysis thread, once it has sent the
+    /// order, analyses the upper one) and factored by the supernodal Cholesky.
     pub fn factor(
-        mut self,
+        self,
         psi: DMatrix<f64>,
         h_psi: DMatrix<f64>,
     ) -> Result<WarpingSolver, WarpingError> {
-        let topology = Arc::clone(&self.topology);
-        let storage = std::mem::replace(
-            &mut self.storage,
-            Storage::Blocks {
-                blocks: Vec::new(),
-                analysis: Analysis::Deferred,
-            },
-        );
+        let EnergyAssembly { topology, storage } = self;
         let (factor, row) = match storage {
             Storage::Skyline { mut l, row } => {
                 l.factor()
@@ -316,20 +351,22 @@ impl EnergyAssembly {
                 (Factor::Skyline(l), row)
             }
             Storage::Blocks { blocks, analysis } => {
-                let plan = match analysis {
-                    // a panic there (a bug) comes back as an error, with its message
-                    Analysis::Running(thread) => thread
-                        .join()
-                        .unwrap_or_else(|panic| Err(analysis_panicked(panic.as_ref())))?,
-                    Analysis::Deferred => topology.plan()?,
-                };
-                let values = topology.lower_values(&blocks, &plan.row, plan.symbolic.col_ptr());
+                // no order received: the thread ended without one (a panic, reported by the join)
+                let row = match &analysis {
+                    Analysis::Running(thread) => thread.rows.recv().ok(),
+                    Analysis::Deferred => None,
+                }
+                .unwrap_or_else(|| topology.elimination_rows());
+                let (lower, values) = topology.triangle(&row, |r, c| (r, c), Some(&blocks));
                 drop(blocks);
-                let l = plan
-                    .symbolic
-                    .factor(&values)
-                    .map_err(|e| topology.factor_error(&plan.row, e))?;
-                (Factor::Supernodal(l), plan.row)
+                let symbolic = match analysis {
+                    Analysis::Running(thread) => thread.join()?,
+                    Analysis::Deferred => topology.symbolic(&row)?,
+                };
+                let l = symbolic
+                    .factor(lower, &values)
+                    .map_err(|e| topology.factor_error(&row, e))?;
+                (Factor::Supernodal(l), row)
             }
         };
         let gram = tr_mul(&psi, &h_psi);
@@ -345,19 +382,6 @@ impl EnergyAssembly {
             h_psi,
             gram_inv,
         })
-    }
-}
-
-impl Drop for EnergyAssembly {
-    /// Waits for a running analysis (an assembly dropped before [`EnergyAssembly::factor`],
-    /// on an error or a panic): no thread of the library runs on after the call that made
-    /// it has returned (an importer may unload the library then).
-    fn drop(&mut self) {
-        if let Storage::Blocks { analysis, .. } = &mut self.storage {
-            if let Analysis::Running(thread) = std::mem::replace(analysis, Analysis::Deferred) {
-                let _ = thread.join();
-            }
-        }
     }
 }
 
@@ -451,48 +475,51 @@ impl Topology {
         last
     }
 
-    /// The nested-dissection order of the free dofs, the pattern of E's lower triangle in
-    /// it and its symbolic factor.
-    fn plan(&self) -> Result<Plan, WarpingError> {
-        let row = inverse(&self.dof_order(&self.dissection_order()));
-        let symbolic = SymbolicFactor::analyze(self.lower_pattern(&row))
-            .map_err(|e| self.factor_error(&row, e))?;
-        Ok(Plan { row, symbolic })
+    /// The nested-dissection order of the free dofs: `row[f]` is the row of free dof f.
+    fn elimination_rows(&self) -> Vec<usize> {
+        inverse(&self.dof_order(&self.dissection_order()))
     }
 
-    /// The pattern of the lower triangle of E over the free dofs renumbered by `row`, in
-    /// compressed columns, each column's entries in the order of [`Topology::for_each_entry`].
-    fn lower_pattern(&self, row: &[usize]) -> LowerPattern {
+    /// The symbolic factor of E in the rows `row`, from the pattern of its upper triangle.
+    fn symbolic(&self, row: &[usize]) -> Result<SymbolicFactor, WarpingError> {
+        let (upper, _) = self.triangle(row, |r, c| (c, r), None);
+        SymbolicFactor::analyze(upper).map_err(|e| self.factor_error(row, e))
+    }
+
+    /// One triangle of E over the free dofs renumbered by `row`, in compressed columns: the
+    /// entry (r, c) of the lower triangle (r ≥ c) placed at `at(r, c)` (its row and column
+    /// in the triangle: (r, c) for the lower one, (c, r) for the upper one), with its value
+    /// from the node `blocks` if given; each column's entries in the order of
+    /// [`Topology::for_each_entry`].
+    fn triangle(
+        &self,
+        row: &[usize],
+        at: impl Fn(usize, usize) -> (usize, usize),
+        blocks: Option<&[[[f64; 3]; 3]]>,
+    ) -> (Pattern, Vec<f64>) {
         let n = self.n_free;
         let mut col_ptr = vec![0; n + 1];
-        self.for_each_entry(row, |_, c, _| col_ptr[c + 1] += 1);
+        self.for_each_entry(row, |r, c, _| col_ptr[at(r, c).1 + 1] += 1);
         for c in 0..n {
             col_ptr[c + 1] += col_ptr[c];
         }
         let mut next = col_ptr.clone();
         let mut row_idx = vec![0; col_ptr[n]];
-        self.for_each_entry(row, |r, c, _| {
+        let mut values = vec![0.0; if blocks.is_some() { col_ptr[n] } else { 0 }];
+        self.for_each_entry(row, |r, c, (k, i, j)| {
+            let (r, c) = at(r, c);
             row_idx[next[c]] = r;
+            if let Some(blocks) = blocks {
+                values[next[c]] = blocks[k][i][j];
+            }
             next[c] += 1;
         });
-        LowerPattern {
+        let pattern = Pattern {
             n,
             col_ptr,
             row_idx,
-        }
-    }
-
-    /// The values of E's lower triangle from its node `blocks`, at the places of
-    /// [`Topology::lower_pattern`] of the same `row` (the same visit, the same places), whose
-    /// column offsets are `col_ptr`.
-    fn lower_values(&self, blocks: &[[[f64; 3]; 3]], row: &[usize], col_ptr: &[usize]) -> Vec<f64> {
-        let mut next = col_ptr.to_vec();
-        let mut values = vec![0.0; col_ptr[self.n_free]];
-        self.for_each_entry(row, |_, c, (k, i, j)| {
-            values[next[c]] = blocks[k][i][j];
-            next[c] += 1;
-        });
-        values
+        };
+        (pattern, values)
     }
 
     /// Visits every entry (r ≥ c) of the lower triangle of E in the numbering `row` of the
