@@ -1,7 +1,7 @@
 //! Supernodal Cholesky factor A = L Lᵀ of a large symmetric positive definite matrix given
-//! in its elimination order, for the warping matrix of large sections: faer's symbolic
-//! analysis (elimination tree, column counts, supernodes) and numeric factorization, and
-//! the triangular sweeps written here, four right-hand sides a row.
+//! in its elimination order, for the warping matrix of large sections: faer's supernodes
+//! (from an elimination tree and column counts given, [`super::pattern`]) and numeric
+//! factorization, and the triangular sweeps written here, four right-hand sides a row.
 //!
 //! A supernode is a run of columns j₀..j₀+c of L with one pattern below its diagonal block
 //! (George & Liu 1981, "Computer solution of large sparse positive definite systems", §5.4;
@@ -34,19 +34,17 @@
 //! thread, 36–42 ms on two.
 //!
 //! The matrix comes already permuted to its elimination order (the nested dissection of
-//! [`super::ordering`]): the symbolic analysis reads the upper triangle's pattern, the
-//! numeric factorization the lower triangle, and neither copies A to permute it. The two are
-//! separate steps ([`SymbolicFactor::analyze`], [`SymbolicFactor::factor`]) on patterns
-//! made apart: the analysis needs only the upper one, so it can run while the matrix is
-//! being assembled and its lower triangle formed.
+//! [`super::ordering`]): the symbolic analysis reads a pattern with the upper triangle's
+//! elimination reach, the numeric factorization the lower triangle, and neither copies A to
+//! permute it. The two are separate steps ([`SymbolicFactor::analyze`],
+//! [`SymbolicFactor::factor`]) on patterns made apart: the analysis needs no values, so it
+//! can run while the matrix is being assembled and its lower triangle formed.
 
 use super::skyline::NotPositiveDefinite;
 use super::sweep::{self, Rhs, Sweeps};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
-use faer::sparse::linalg::cholesky::simplicial::{
-    prefactorize_symbolic_cholesky, prefactorize_symbolic_cholesky_scratch,
-};
+use faer::sparse::linalg::cholesky::simplicial::EliminationTreeRef;
 use faer::sparse::linalg::cholesky::supernodal::{
     factorize_supernodal_numeric_llt, factorize_supernodal_numeric_llt_scratch,
     factorize_supernodal_symbolic_cholesky, factorize_supernodal_symbolic_cholesky_scratch,
@@ -70,6 +68,35 @@ pub struct Pattern {
     pub row_idx: Vec<usize>,
 }
 
+/// The elimination tree of a symmetric pattern and the column counts of its Cholesky factor.
+pub struct EliminationTree {
+    /// The parent of each column (the first row below the diagonal of its column of L), or
+    /// −1 for a root.
+    pub parent: Vec<isize>,
+    /// The number of entries of each column of L, its diagonal included.
+    pub col_counts: Vec<usize>,
+}
+
+impl EliminationTree {
+    /// Whether it is a forest of n columns whose parents come after their children and
+    /// whose columns hold at least their diagonal and at most the rows from it to n: the
+    /// invariants faer's supernodal analysis indexes by without checks.
+    fn is_well_formed(&self, n: usize) -> bool {
+        self.parent.len() == n
+            && self.col_counts.len() == n
+            && self
+                .parent
+                .iter()
+                .enumerate()
+                .all(|(j, &p)| p == -1 || (p > j as isize && (p as usize) < n))
+            && self
+                .col_counts
+                .iter()
+                .enumerate()
+                .all(|(j, &c)| c >= 1 && c <= n - j)
+    }
+}
+
 /// Why the factorization failed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum FactorError {
@@ -88,32 +115,49 @@ pub struct SymbolicFactor {
 }
 
 impl SymbolicFactor {
-    /// The elimination tree and column counts of the matrix of `upper` triangle, then its
-    /// supernodes.
-    pub fn analyze(upper: Pattern) -> Result<Self, FactorError> {
-        let n = upper.n;
-        let upper =
-            SymbolicSparseColMat::new_unsorted_checked(n, n, upper.col_ptr, None, upper.row_idx);
-        let upper = upper.as_ref();
-        let mut etree = vec![0isize; n];
-        let mut col_counts = vec![0usize; n];
-        let mut scratch = MemBuffer::try_new(
-            prefactorize_symbolic_cholesky_scratch::<usize>(n, upper.compute_nnz())
-                .or(factorize_supernodal_symbolic_cholesky_scratch::<usize>(n)),
-        )
-        .map_err(symbolic_error)?;
-        let stack = MemStack::new(&mut scratch);
-        let etree = prefactorize_symbolic_cholesky(&mut etree, &mut col_counts, upper, stack);
+    /// The supernodes of the matrix of elimination tree and column counts `tree`, read
+    /// through `reach`: a pattern with the elimination reach of the matrix's upper triangle
+    /// (the upper triangle itself, or fewer entries with the same reach, as
+    /// [`super::pattern::Layout::reach`]).
+    pub fn analyze(reach: Pattern, tree: EliminationTree) -> Result<Self, FactorError> {
+        let n = reach.n;
+        if !tree.is_well_formed(n) {
+            return Err(FactorError::Symbolic(
+                "the elimination tree is not a forest of its columns".into(),
+            ));
+        }
+        let reach =
+            SymbolicSparseColMat::new_unsorted_checked(n, n, reach.col_ptr, None, reach.row_idx);
+        let mut scratch =
+            MemBuffer::try_new(factorize_supernodal_symbolic_cholesky_scratch::<usize>(n))
+                .map_err(symbolic_error)?;
+        // SAFETY: faer asks for the array of `prefactorize_symbolic_cholesky`, i.e. the
+        // elimination tree of the pattern; `tree` is that tree (`Layout::tree`, checked
+        // against faer's in the tests of `warping`), and well formed (checked above), which
+        // is what faer's unchecked indexing relies on.
+        #[allow(unsafe_code)]
+        let etree = unsafe { EliminationTreeRef::<usize>::from_inner(&tree.parent) };
         let symbolic = factorize_supernodal_symbolic_cholesky(
-            upper,
+            reach.as_ref(),
             etree,
-            &col_counts,
-            stack,
+            &tree.col_counts,
+            MemStack::new(&mut scratch),
             Default::default(),
         )
         .map_err(symbolic_error)?;
         let values = touched_zeros(symbolic.len_val()).map_err(symbolic_error)?;
         Ok(SymbolicFactor { symbolic, values })
+    }
+
+    /// The supernodes' first columns and the rows of their patterns.
+    #[cfg(test)]
+    pub fn structure(&self) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
+        let s = &self.symbolic;
+        (
+            s.supernode_begin().to_vec(),
+            s.col_ptr_for_row_idx().to_vec(),
+            s.row_idx().to_vec(),
+        )
     }
 
     /// The numeric factorization of the analysed matrix, whose lower triangle has the
@@ -124,6 +168,12 @@ impl SymbolicFactor {
             values: mut l_values,
         } = self;
         let n = lower.n;
+        if n != symbolic.nrows() {
+            return Err(FactorError::Symbolic(format!(
+                "a matrix of {n} rows given to the analysis of {}",
+                symbolic.nrows()
+            )));
+        }
         let lower =
             SymbolicSparseColMat::new_unsorted_checked(n, n, lower.col_ptr, None, lower.row_idx);
         let lower = SparseColMatRef::new(lower.as_ref(), values);
@@ -535,8 +585,11 @@ fn symbolic_error(e: impl std::fmt::Debug) -> FactorError {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
+    use faer::sparse::linalg::cholesky::simplicial::{
+        prefactorize_symbolic_cholesky, prefactorize_symbolic_cholesky_scratch,
+    };
 
     /// The five-point Laplacian of an nx × ny grid plus the identity (positive definite), its
     /// lower triangle in the grid's order with the rows of each column reversed (unsorted).
@@ -568,7 +621,7 @@ mod tests {
 
     /// The pattern of the upper triangle of the symmetric matrix whose lower triangle is `a`
     /// (column j of the upper triangle holds row j of the lower one).
-    fn upper_pattern(a: &Pattern) -> Pattern {
+    pub(in crate::section) fn upper_pattern(a: &Pattern) -> Pattern {
         let n = a.n;
         let mut col_ptr = vec![0; n + 1];
         for &i in &a.row_idx {
@@ -592,8 +645,35 @@ mod tests {
         }
     }
 
+    /// faer's elimination tree and column counts of the pattern `upper`.
+    pub(in crate::section) fn faer_tree(upper: &Pattern) -> EliminationTree {
+        let n = upper.n;
+        let upper = SymbolicSparseColMat::new_unsorted_checked(
+            n,
+            n,
+            upper.col_ptr.clone(),
+            None,
+            upper.row_idx.clone(),
+        );
+        let mut parent = vec![0isize; n];
+        let mut col_counts = vec![0usize; n];
+        let mut scratch = MemBuffer::new(prefactorize_symbolic_cholesky_scratch::<usize>(
+            n,
+            upper.compute_nnz(),
+        ));
+        prefactorize_symbolic_cholesky(
+            &mut parent,
+            &mut col_counts,
+            upper.as_ref(),
+            MemStack::new(&mut scratch),
+        );
+        EliminationTree { parent, col_counts }
+    }
+
     fn factor(a: &(Pattern, Vec<f64>)) -> Result<SupernodalCholesky, FactorError> {
-        SymbolicFactor::analyze(upper_pattern(&a.0))?.factor(a.0.clone(), &a.1)
+        let upper = upper_pattern(&a.0);
+        let tree = faer_tree(&upper);
+        SymbolicFactor::analyze(upper, tree)?.factor(a.0.clone(), &a.1)
     }
 
     /// y = A x for the symmetric A of lower triangle `a`.

@@ -18,6 +18,7 @@
 //! blocks are factored apart.
 
 use super::ordering::{nested_dissection, sweep_order, NodeGraph};
+use super::pattern::Layout;
 use super::skyline::{NotPositiveDefinite, Rhs, SkylineCholesky};
 use super::supernodal::{FactorError, Pattern, SupernodalCholesky, SymbolicFactor};
 use nalgebra::{DMatrix, Matrix4};
@@ -99,10 +100,11 @@ struct Topology {
 /// section's longer side when its factorization is cheap (at most 2e7 multiply-adds), else as
 /// 3×3 node blocks, one per pair of nodes that share an element, turned into the
 /// compressed-column lower triangle for the supernodal factorization. Its symbolic
-/// analysis (the nested-dissection order, then the supernodes of the upper triangle's
-/// pattern) needs only the pattern, so it runs on a thread of its own while the elements
-/// are integrated and, once the order is sent over, the lower triangle is formed: the same
-/// work either way, in the same order, so the same factor bit for bit.
+/// analysis (the nested-dissection order, then the elimination tree and supernodes from
+/// the node graph, [`super::pattern`]) needs only the pattern, so it runs on a thread of its
+/// own while the elements are integrated and, once the layout is sent over, the lower
+/// triangle is formed: the same work either way, in the same order, so the same factor bit
+/// for bit.
 pub struct EnergyAssembly {
     topology: Arc<Topology>,
     storage: Storage,
@@ -126,33 +128,32 @@ enum Analysis {
     Deferred,
 }
 
-/// The thread of the symbolic analysis: it sends the nested-dissection order of the free
-/// dofs (`row[f]`: the row of free dof f) as soon as it has it, then analyses the upper
-/// triangle of E in that order. Dropped before it is joined (an assembly dropped on an error
+/// The thread of the symbolic analysis: it sends E's layout in the nested-dissection order
+/// of the nodes as soon as it has it, then finds the supernodes from the node graph. Dropped before it is joined (an assembly dropped on an error
 /// or a panic), it still waits for the thread: no thread of the library runs on after the
 /// call that made it has returned (an importer may unload the library then).
 struct AnalysisThread {
-    rows: Receiver<Vec<usize>>,
+    layout: Receiver<Arc<Layout>>,
     thread: Option<JoinHandle<Result<SymbolicFactor, WarpingError>>>,
 }
 
 impl AnalysisThread {
     /// Starts the analysis of `topology`, or gives `None` where no thread can be started.
     fn start(topology: Arc<Topology>) -> Option<Self> {
-        let (send, rows) = mpsc::channel();
+        let (send, layout) = mpsc::channel();
         // the library's helper threads are named "beamfmu …": under an FMI call their
         // panics print nothing and come back through the join (fmi2::panic)
         let thread = std::thread::Builder::new()
             .name("beamfmu section ordering".into())
             .spawn(move || {
-                let row = topology.elimination_rows();
+                let layout = Arc::new(topology.layout()?);
                 // cannot fail: the receiver lives until the thread is joined
-                let _ = send.send(row.clone());
-                topology.symbolic(&row)
+                let _ = send.send(Arc::clone(&layout));
+                topology.symbolic(&layout)
             })
             .ok()?;
         Some(AnalysisThread {
-            rows,
+            layout,
             thread: Some(thread),
         })
     }
@@ -337,7 +338,7 @@ impl EnergyAssembly {
     /// Factors the pinned system; `psi` and `h_psi` are the rigid modes and their H-products.
     /// The envelope matrix is factored in place; the node blocks are turned into the lower
     /// triangle in nested-dissection order (while the analysis thread, once it has sent the
-    /// order, analyses the upper one) and factored by the supernodal Cholesky.
+    /// layout, finds the supernodes) and factored by the supernodal Cholesky.
     pub fn factor(
         self,
         psi: DMatrix<f64>,
@@ -351,22 +352,30 @@ impl EnergyAssembly {
                 (Factor::Skyline(l), row)
             }
             Storage::Blocks { blocks, analysis } => {
-                // no order received: the thread ended without one (a panic, reported by the join)
-                let row = match &analysis {
-                    Analysis::Running(thread) => thread.rows.recv().ok(),
-                    Analysis::Deferred => None,
-                }
-                .unwrap_or_else(|| topology.elimination_rows());
-                let (lower, values) = topology.triangle(&row, |r, c| (r, c), Some(&blocks));
-                drop(blocks);
-                let symbolic = match analysis {
-                    Analysis::Running(thread) => thread.join()?,
-                    Analysis::Deferred => topology.symbolic(&row)?,
+                let (layout, thread) = match analysis {
+                    Analysis::Running(thread) => match thread.layout.recv() {
+                        Ok(layout) => (layout, Some(thread)),
+                        // the thread ended without a layout: its error (or panic)
+                        Err(_) => {
+                            thread.join()?;
+                            return Err(WarpingError(
+                                "the symbolic analysis of E sent no layout".into(),
+                            ));
+                        }
+                    },
+                    Analysis::Deferred => (Arc::new(topology.layout()?), None),
                 };
+                let (lower, values) = topology.lower(&layout, &blocks);
+                drop(blocks);
+                let symbolic = match thread {
+                    Some(thread) => thread.join()?,
+                    None => topology.symbolic(&layout)?,
+                };
+                let row = layout.row();
                 let l = symbolic
                     .factor(lower, &values)
-                    .map_err(|e| topology.factor_error(&row, e))?;
-                (Factor::Supernodal(l), row)
+                    .map_err(|e| topology.factor_error(row, e))?;
+                (Factor::Supernodal(l), row.to_vec())
             }
         };
         let gram = tr_mul(&psi, &h_psi);
@@ -475,43 +484,36 @@ impl Topology {
         last
     }
 
-    /// The nested-dissection order of the free dofs: `row[f]` is the row of free dof f.
-    fn elimination_rows(&self) -> Vec<usize> {
-        inverse(&self.dof_order(&self.dissection_order()))
+    /// E's layout in the nested-dissection order of the nodes.
+    fn layout(&self) -> Result<Layout, WarpingError> {
+        Layout::new(
+            &self.dissection_order(),
+            self.groups(),
+            &self.free,
+            self.n_free,
+            (&self.nbr_ptr, &self.nbr),
+        )
+        .map_err(|e| WarpingError(format!("the section mesh is too large: {}", e.0)))
     }
 
-    /// The symbolic factor of E in the rows `row`, from the pattern of its upper triangle.
-    fn symbolic(&self, row: &[usize]) -> Result<SymbolicFactor, WarpingError> {
-        let (upper, _) = self.triangle(row, |r, c| (c, r), None);
-        SymbolicFactor::analyze(upper).map_err(|e| self.factor_error(row, e))
+    /// The symbolic factor of E in `layout`: its elimination tree, and its supernodes from
+    /// its reach.
+    fn symbolic(&self, layout: &Layout) -> Result<SymbolicFactor, WarpingError> {
+        SymbolicFactor::analyze(layout.reach(), layout.tree())
+            .map_err(|e| self.factor_error(layout.row(), e))
     }
 
-    /// One triangle of E over the free dofs renumbered by `row`, in compressed columns: the
-    /// entry (r, c) of the lower triangle (r ≥ c) placed at `at(r, c)` (its row and column
-    /// in the triangle: (r, c) for the lower one, (c, r) for the upper one), with its value
-    /// from the node `blocks` if given; each column's entries in the order of
-    /// [`Topology::for_each_entry`].
-    fn triangle(
-        &self,
-        row: &[usize],
-        at: impl Fn(usize, usize) -> (usize, usize),
-        blocks: Option<&[[[f64; 3]; 3]]>,
-    ) -> (Pattern, Vec<f64>) {
+    /// E's lower triangle in `layout` from its node `blocks` (pattern and values), the blocks
+    /// read in their order (the layout's node order would read them at random: a cache miss
+    /// each); each column's entries in the order of [`Topology::for_each_entry`].
+    fn lower(&self, layout: &Layout, blocks: &[[[f64; 3]; 3]]) -> (Pattern, Vec<f64>) {
+        let col_ptr = layout.lower_col_ptr();
         let n = self.n_free;
-        let mut col_ptr = vec![0; n + 1];
-        self.for_each_entry(row, |r, c, _| col_ptr[at(r, c).1 + 1] += 1);
-        for c in 0..n {
-            col_ptr[c + 1] += col_ptr[c];
-        }
-        let mut next = col_ptr.clone();
-        let mut row_idx = vec![0; col_ptr[n]];
-        let mut values = vec![0.0; if blocks.is_some() { col_ptr[n] } else { 0 }];
-        self.for_each_entry(row, |r, c, (k, i, j)| {
-            let (r, c) = at(r, c);
+        let mut next = col_ptr[..n].to_vec();
+        let (mut row_idx, mut values) = (vec![0; col_ptr[n]], vec![0.0; col_ptr[n]]);
+        self.for_each_entry(layout.row(), |r, c, (k, i, j)| {
             row_idx[next[c]] = r;
-            if let Some(blocks) = blocks {
-                values[next[c]] = blocks[k][i][j];
-            }
+            values[next[c]] = blocks[k][i][j];
             next[c] += 1;
         });
         let pattern = Pattern {
@@ -552,16 +554,20 @@ impl Topology {
         }
     }
 
+    /// The groups of components that E couples: all three, or, decoupled, w1 and (w2, w3).
+    fn groups(&self) -> &'static [&'static [usize]] {
+        if self.decoupled {
+            &[&[0], &[1, 2]]
+        } else {
+            &[&[0, 1, 2]]
+        }
+    }
+
     /// The free dofs in the order of the nodes `perm` (old index at each new position),
     /// each node's dofs kept together; decoupled, all w1 dofs come first, then all (w2, w3),
     /// so that the two blocks of E factor apart.
     fn dof_order(&self, perm: &[usize]) -> Vec<usize> {
-        let groups: &[&[usize]] = if self.decoupled {
-            &[&[0], &[1, 2]]
-        } else {
-            &[&[0, 1, 2]]
-        };
-        groups
+        self.groups()
             .iter()
             .flat_map(|comps| {
                 perm.iter()
@@ -674,7 +680,88 @@ fn sub_mul(a: &mut DMatrix<f64>, b: &DMatrix<f64>, m: &DMatrix<f64>) {
 mod tests {
     use super::*;
     use crate::section::generate;
+    use crate::section::supernodal::tests::{faer_tree, upper_pattern};
     use crate::section::ElementKind;
+
+    /// The assembly of a mesh with every node block filled with distinct values.
+    fn filled(kind: ElementKind, decoupled: bool) -> (Arc<Topology>, Vec<[[f64; 3]; 3]>) {
+        let mesh = generate::rectangle(0.04, 0.02, 7, 5, kind, 0);
+        let elements: Vec<&[usize]> = mesh.elements.iter().map(|e| e.nodes.as_slice()).collect();
+        let assembly = EnergyAssembly::with_envelope_limit(&mesh.nodes, &elements, decoupled, 0.0);
+        let topology = Arc::clone(&assembly.topology);
+        let blocks = (0..topology.nbr.len())
+            .map(|k| std::array::from_fn(|i| std::array::from_fn(|j| (k * 9 + i * 3 + j) as f64)))
+            .collect();
+        (topology, blocks)
+    }
+
+    #[test]
+    fn the_node_graph_gives_the_dofs_tree_column_counts_and_supernodes() {
+        // against faer's walk over E's whole upper triangle (the transpose of the lower one),
+        // coupled and decoupled, with the four pinned dofs (a whole node and one component of
+        // another) left out; the reach pattern gives the same supernodes as the whole triangle
+        for kind in [ElementKind::Q4, ElementKind::Q8, ElementKind::T6] {
+            for decoupled in [false, true] {
+                let (topology, blocks) = filled(kind, decoupled);
+                let layout = topology.layout().expect("layout");
+                let upper = upper_pattern(&topology.lower(&layout, &blocks).0);
+                let (ours, faers) = (layout.tree(), faer_tree(&upper));
+                assert_eq!(ours.parent, faers.parent, "{kind:?}, decoupled {decoupled}");
+                assert_eq!(
+                    ours.col_counts, faers.col_counts,
+                    "{kind:?}, decoupled {decoupled}"
+                );
+                let reach = SymbolicFactor::analyze(layout.reach(), layout.tree()).expect("reach");
+                let whole = SymbolicFactor::analyze(upper, faers).expect("whole");
+                assert_eq!(
+                    reach.structure(),
+                    whole.structure(),
+                    "{kind:?}, decoupled {decoupled}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_lower_triangle_holds_the_entries_of_e_at_their_rows() {
+        // E's entries read straight from the node blocks, in the layout's rows: the lower
+        // triangle must hold each one (r ≥ c) once, with its value
+        for kind in [ElementKind::Q8, ElementKind::T6] {
+            for decoupled in [false, true] {
+                let (t, blocks) = filled(kind, decoupled);
+                let layout = t.layout().expect("layout");
+                let row = layout.row();
+                let mut want = std::collections::BTreeMap::new();
+                for (k, (&m, block)) in t.nbr.iter().zip(&blocks).enumerate() {
+                    // the node a whose upper neighbours hold block k
+                    let a = t.nbr_ptr.partition_point(|&p| p <= k) - 1;
+                    for (i, block_row) in block.iter().enumerate() {
+                        for (j, &value) in block_row.iter().enumerate() {
+                            let (fa, fm) = (t.free[3 * a + i], t.free[3 * m + j]);
+                            if fa == usize::MAX
+                                || fm == usize::MAX
+                                || (m == a && j < i)
+                                || !coupled(decoupled, i, j)
+                            {
+                                continue;
+                            }
+                            let (r, c) = (row[fa], row[fm]);
+                            want.insert((r.max(c), r.min(c)), value);
+                        }
+                    }
+                }
+                let (lower, values) = t.lower(&layout, &blocks);
+                let mut got = std::collections::BTreeMap::new();
+                for c in 0..lower.n {
+                    let rows = &lower.row_idx[lower.col_ptr[c]..lower.col_ptr[c + 1]];
+                    for (e, &r) in rows.iter().enumerate() {
+                        assert!(got.insert((r, c), values[lower.col_ptr[c] + e]).is_none());
+                    }
+                }
+                assert_eq!(got, want, "{kind:?}, decoupled {decoupled}");
+            }
+        }
+    }
 
     #[test]
     fn a_pivot_that_is_not_positive_is_named_by_its_node_and_component() {
