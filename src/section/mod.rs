@@ -14,7 +14,7 @@ pub use mesh::{Element, Mesh, MeshError};
 pub use shape::ElementKind;
 pub mod operators;
 pub mod ordering;
-pub mod pattern;
+mod pattern;
 pub mod recovery;
 pub mod skyline;
 pub mod supernodal;

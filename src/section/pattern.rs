@@ -72,7 +72,7 @@ impl Layout {
     /// The layout of the nodes in the order `perm` (old index at each new position), with
     /// the groups of components `groups`, the free-dof number of each dof `free`
     /// (`usize::MAX` pinned) and the upper node adjacency (`nbr` of node a: its neighbours
-    /// m ≥ a, itself included, whose blocks are numbered by their place in `nbr`).
+    /// m ≥ a, itself included).
     pub fn new(
         perm: &[usize],
         groups: &[&[usize]],

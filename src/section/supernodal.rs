@@ -1,6 +1,6 @@
 //! Supernodal Cholesky factor A = L Lᵀ of a large symmetric positive definite matrix given
 //! in its elimination order, for the warping matrix of large sections: faer's supernodes
-//! (from an elimination tree and column counts given, [`super::pattern`]) and numeric
+//! (from an elimination tree and column counts given, `pattern.rs`) and numeric
 //! factorization, and the triangular sweeps written here, four right-hand sides a row.
 //!
 //! A supernode is a run of columns j₀..j₀+c of L with one pattern below its diagonal block
@@ -54,10 +54,10 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::Par;
 use std::mem::MaybeUninit;
 
-/// The pattern of one triangle of a symmetric matrix in compressed columns (the rows of a
-/// column in any order, each at most once): column j's rows are
-/// `row_idx[col_ptr[j]..col_ptr[j + 1]]`, all ≥ j in the lower triangle, all ≤ j in the
-/// upper one. Its values come in the same order.
+/// The pattern of one triangle of a symmetric matrix, or of part of one (a reach pattern,
+/// [`SymbolicFactor::analyze`]), in compressed columns (the rows of a column in any order,
+/// each at most once): column j's rows are `row_idx[col_ptr[j]..col_ptr[j + 1]]`, all ≥ j
+/// in the lower triangle, all ≤ j in the upper one. Its values come in the same order.
 #[derive(Clone)]
 pub struct Pattern {
     /// The dimension.
@@ -117,8 +117,10 @@ pub struct SymbolicFactor {
 impl SymbolicFactor {
     /// The supernodes of the matrix of elimination tree and column counts `tree`, read
     /// through `reach`: a pattern with the elimination reach of the matrix's upper triangle
-    /// (the upper triangle itself, or fewer entries with the same reach, as
-    /// [`super::pattern::Layout::reach`]).
+    /// (the upper triangle itself, or fewer entries with the same reach, as the warping
+    /// solve builds from the node graph). A tree that is not a forest whose parents follow
+    /// their children is refused; one that is, but is not the tree of `reach`, may make
+    /// faer panic (a bug of the caller, never memory unsafety).
     pub fn analyze(reach: Pattern, tree: EliminationTree) -> Result<Self, FactorError> {
         let n = reach.n;
         if !tree.is_well_formed(n) {
@@ -131,10 +133,13 @@ impl SymbolicFactor {
         let mut scratch =
             MemBuffer::try_new(factorize_supernodal_symbolic_cholesky_scratch::<usize>(n))
                 .map_err(symbolic_error)?;
-        // SAFETY: faer asks for the array of `prefactorize_symbolic_cholesky`, i.e. the
-        // elimination tree of the pattern; `tree` is that tree (`Layout::tree`, checked
-        // against faer's in the tests of `warping`), and well formed (checked above), which
-        // is what faer's unchecked indexing relies on.
+        // SAFETY: faer's documentation asks for the array of `prefactorize_symbolic_cholesky`;
+        // what faer 0.24.4 relies on without checks (`EliminationTreeRef::as_bound`, read in
+        // its source) is only that each parent is −1 or a column below n, which
+        // `is_well_formed` guarantees for any tree given here (every other index faer derives
+        // from the tree and counts is bounds-checked). Re-read on any upgrade of faer (pinned
+        // in Cargo.toml for that reason). The warping solve's tree is faer's own tree of its
+        // reach pattern (tests of `warping`).
         #[allow(unsafe_code)]
         let etree = unsafe { EliminationTreeRef::<usize>::from_inner(&tree.parent) };
         let symbolic = factorize_supernodal_symbolic_cholesky(
@@ -161,7 +166,7 @@ impl SymbolicFactor {
     }
 
     /// The numeric factorization of the analysed matrix, whose lower triangle has the
-    /// pattern `lower` (the transpose of the analysed one) and the entries `values`.
+    /// pattern `lower` (whose transpose has the analysed reach) and the entries `values`.
     pub fn factor(self, lower: Pattern, values: &[f64]) -> Result<SupernodalCholesky, FactorError> {
         let SymbolicFactor {
             symbolic,

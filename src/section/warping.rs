@@ -12,7 +12,8 @@
 //! The pinned E is symmetric positive definite and factored once: for small sections by the
 //! envelope Cholesky of [`super::skyline`] in the order along the section's longer side, for
 //! the others by the supernodal Cholesky of [`super::supernodal`] in the nested-dissection
-//! order of the node graph ([`super::ordering`]), E assembled straight in that order.
+//! order of the node graph ([`super::ordering`]), E assembled into node blocks and its
+//! lower triangle formed in that order (no copy of E is permuted).
 //! Where no material couples the antiplane warping w1 with the in-plane (w2, w3) (isotropic
 //! materials, orthotropic ones with an axis along x1), E is block diagonal and its two
 //! blocks are factored apart.
@@ -101,7 +102,7 @@ struct Topology {
 /// 3×3 node blocks, one per pair of nodes that share an element, turned into the
 /// compressed-column lower triangle for the supernodal factorization. Its symbolic
 /// analysis (the nested-dissection order, then the elimination tree and supernodes from
-/// the node graph, [`super::pattern`]) needs only the pattern, so it runs on a thread of its
+/// the node graph, `pattern.rs`) needs only the pattern, so it runs on a thread of its
 /// own while the elements are integrated and, once the layout is sent over, the lower
 /// triangle is formed: the same work either way, in the same order, so the same factor bit
 /// for bit.
@@ -129,9 +130,10 @@ enum Analysis {
 }
 
 /// The thread of the symbolic analysis: it sends E's layout in the nested-dissection order
-/// of the nodes as soon as it has it, then finds the supernodes from the node graph. Dropped before it is joined (an assembly dropped on an error
-/// or a panic), it still waits for the thread: no thread of the library runs on after the
-/// call that made it has returned (an importer may unload the library then).
+/// of the nodes as soon as it has it, then finds the supernodes from the node graph.
+/// Dropped before it is joined (an assembly dropped on an error or a panic), it still waits
+/// for the thread: no thread of the library runs on after the call that made it has
+/// returned (an importer may unload the library then).
 struct AnalysisThread {
     layout: Receiver<Arc<Layout>>,
     thread: Option<JoinHandle<Result<SymbolicFactor, WarpingError>>>,
@@ -683,9 +685,36 @@ mod tests {
     use crate::section::supernodal::tests::{faer_tree, upper_pattern};
     use crate::section::ElementKind;
 
-    /// The assembly of a mesh with every node block filled with distinct values.
-    fn filled(kind: ElementKind, decoupled: bool) -> (Arc<Topology>, Vec<[[f64; 3]; 3]>) {
-        let mesh = generate::rectangle(0.04, 0.02, 7, 5, kind, 0);
+    /// The assembly of a 7 × 5 mesh with every node block filled with distinct values; with
+    /// `shuffled`, its nodes renumbered at random (as a Gmsh file may number them).
+    fn filled(
+        kind: ElementKind,
+        decoupled: bool,
+        shuffled: bool,
+    ) -> (Arc<Topology>, Vec<[[f64; 3]; 3]>) {
+        let mut mesh = generate::rectangle(0.04, 0.02, 7, 5, kind, 0);
+        if shuffled {
+            // a fixed pseudo-random permutation (Fisher–Yates on a linear congruential stream)
+            let n = mesh.nodes.len();
+            let mut new: Vec<usize> = (0..n).collect();
+            let mut seed = 12345u64;
+            for i in (1..n).rev() {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                new.swap(i, (seed >> 33) as usize % (i + 1));
+            }
+            let mut nodes = vec![[0.0; 2]; n];
+            for (a, &p) in new.iter().enumerate() {
+                nodes[p] = mesh.nodes[a];
+            }
+            mesh.nodes = nodes;
+            for el in &mut mesh.elements {
+                for a in &mut el.nodes {
+                    *a = new[*a];
+                }
+            }
+        }
         let elements: Vec<&[usize]> = mesh.elements.iter().map(|e| e.nodes.as_slice()).collect();
         let assembly = EnergyAssembly::with_envelope_limit(&mesh.nodes, &elements, decoupled, 0.0);
         let topology = Arc::clone(&assembly.topology);
@@ -699,26 +728,33 @@ mod tests {
     fn the_node_graph_gives_the_dofs_tree_column_counts_and_supernodes() {
         // against faer's walk over E's whole upper triangle (the transpose of the lower one),
         // coupled and decoupled, with the four pinned dofs (a whole node and one component of
-        // another) left out; the reach pattern gives the same supernodes as the whole triangle
-        for kind in [ElementKind::Q4, ElementKind::Q8, ElementKind::T6] {
-            for decoupled in [false, true] {
-                let (topology, blocks) = filled(kind, decoupled);
-                let layout = topology.layout().expect("layout");
-                let upper = upper_pattern(&topology.lower(&layout, &blocks).0);
-                let (ours, faers) = (layout.tree(), faer_tree(&upper));
-                assert_eq!(ours.parent, faers.parent, "{kind:?}, decoupled {decoupled}");
-                assert_eq!(
-                    ours.col_counts, faers.col_counts,
-                    "{kind:?}, decoupled {decoupled}"
-                );
-                let reach = SymbolicFactor::analyze(layout.reach(), layout.tree()).expect("reach");
-                let whole = SymbolicFactor::analyze(upper, faers).expect("whole");
-                assert_eq!(
-                    reach.structure(),
-                    whole.structure(),
-                    "{kind:?}, decoupled {decoupled}"
-                );
-            }
+        // another) left out, the nodes as generated and renumbered at random; the reach
+        // pattern has the tree of the whole triangle (faer's own tree of it) and gives the same
+        // supernodes
+        let kinds = [
+            ElementKind::T3,
+            ElementKind::Q4,
+            ElementKind::T6,
+            ElementKind::Q8,
+        ];
+        for (kind, decoupled, shuffled) in kinds
+            .into_iter()
+            .flat_map(|k| [(k, false), (k, true)])
+            .flat_map(|(k, d)| [(k, d, false), (k, d, true)])
+        {
+            let case = format!("{kind:?}, decoupled {decoupled}, shuffled {shuffled}");
+            let (topology, blocks) = filled(kind, decoupled, shuffled);
+            let layout = topology.layout().expect("layout");
+            let upper = upper_pattern(&topology.lower(&layout, &blocks).0);
+            let (ours, faers) = (layout.tree(), faer_tree(&upper));
+            assert_eq!(ours.parent, faers.parent, "{case}");
+            assert_eq!(ours.col_counts, faers.col_counts, "{case}");
+            let of_reach = faer_tree(&layout.reach());
+            assert_eq!(of_reach.parent, ours.parent, "{case}");
+            assert_eq!(of_reach.col_counts, ours.col_counts, "{case}");
+            let reach = SymbolicFactor::analyze(layout.reach(), layout.tree()).expect("reach");
+            let whole = SymbolicFactor::analyze(upper, faers).expect("whole");
+            assert_eq!(reach.structure(), whole.structure(), "{case}");
         }
     }
 
@@ -728,7 +764,7 @@ mod tests {
         // triangle must hold each one (r ≥ c) once, with its value
         for kind in [ElementKind::Q8, ElementKind::T6] {
             for decoupled in [false, true] {
-                let (t, blocks) = filled(kind, decoupled);
+                let (t, blocks) = filled(kind, decoupled, true);
                 let layout = t.layout().expect("layout");
                 let row = layout.row();
                 let mut want = std::collections::BTreeMap::new();
