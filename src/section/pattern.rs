@@ -247,33 +247,47 @@ impl Layout {
     }
 
     /// The elimination tree of E and the column counts of its factor, from the node graph
-    /// (module documentation).
+    /// (module documentation). Groups whose nodes with free dofs are the same share the node
+    /// graph's tree, so one walk serves them all, each gaining its own weights: decoupled,
+    /// w1 and (w2, w3) are both free at every node but the wholly pinned one.
     pub fn tree(&self) -> EliminationTree {
         let n_nodes = self.n_nodes;
+        let groups = self.groups();
         let mut parent = vec![-1isize; self.n];
         let mut col_counts = vec![0; self.n];
         let mut node_parent = vec![usize::MAX; n_nodes];
         let mut visited = vec![usize::MAX; n_nodes];
-        let mut below = vec![0; n_nodes];
-        for g in 0..self.groups() {
-            let dofs = &self.dofs[g * n_nodes..(g + 1) * n_nodes];
-            let first = &self.first[g * n_nodes..(g + 1) * n_nodes];
+        let mut below = vec![0; groups * n_nodes];
+        let count = |g: usize, p: usize| self.dofs[g * n_nodes + p].count;
+        let shared =
+            (1..groups).all(|g| (0..n_nodes).all(|p| (count(g, p) > 0) == (count(0, p) > 0)));
+        let walks: Vec<std::ops::Range<usize>> = if shared {
+            std::iter::once(0..groups).collect()
+        } else {
+            (0..groups).map(|g| g..g + 1).collect()
+        };
+        for walk in walks {
+            let lead = walk.start;
             node_parent.fill(usize::MAX);
             visited.fill(usize::MAX);
-            below.fill(0);
             for p in 0..n_nodes {
-                let w = dofs[p].count;
-                if w == 0 {
+                if count(lead, p) == 0 {
                     continue;
+                }
+                let mut w = [0; 3];
+                for g in walk.clone() {
+                    w[g - lead] = count(g, p);
                 }
                 visited[p] = p;
                 for mut x in self.neighbours(p).take_while(|&q| q < p) {
-                    if dofs[x].count == 0 {
+                    if count(lead, x) == 0 {
                         continue;
                     }
                     while visited[x] != p {
                         visited[x] = p;
-                        below[x] += w;
+                        for g in walk.clone() {
+                            below[g * n_nodes + x] += w[g - lead];
+                        }
                         if node_parent[x] == usize::MAX {
                             node_parent[x] = p;
                             break;
@@ -282,18 +296,21 @@ impl Layout {
                     }
                 }
             }
-            for p in 0..n_nodes {
-                let w = dofs[p].count;
-                for t in 0..w {
-                    let r = first[p] + t;
-                    parent[r] = if t + 1 < w {
-                        (r + 1) as isize
-                    } else if node_parent[p] != usize::MAX {
-                        first[node_parent[p]] as isize
-                    } else {
-                        -1
-                    };
-                    col_counts[r] = (w - t) + below[p];
+            for g in walk {
+                let first = &self.first[g * n_nodes..(g + 1) * n_nodes];
+                for p in 0..n_nodes {
+                    let w = count(g, p);
+                    for t in 0..w {
+                        let r = first[p] + t;
+                        parent[r] = if t + 1 < w {
+                            (r + 1) as isize
+                        } else if node_parent[p] != usize::MAX {
+                            first[node_parent[p]] as isize
+                        } else {
+                            -1
+                        };
+                        col_counts[r] = (w - t) + below[g * n_nodes + p];
+                    }
                 }
             }
         }

@@ -759,6 +759,37 @@ mod tests {
     }
 
     #[test]
+    fn groups_free_at_different_nodes_get_their_own_trees() {
+        // decoupled, with the w1 dof of a few nodes pinned besides the four rigid-mode pins:
+        // the two groups no longer have free dofs at the same nodes (each its own node walk)
+        for kind in [ElementKind::Q4, ElementKind::T6] {
+            let (t, blocks) = filled(kind, true, true);
+            let mut free = t.free.clone();
+            for a in [3, 11, 12] {
+                free[3 * a] = usize::MAX;
+            }
+            let mut n_free = 0;
+            for f in free.iter_mut().filter(|f| **f != usize::MAX) {
+                *f = n_free;
+                n_free += 1;
+            }
+            let t = Topology {
+                free,
+                n_free,
+                coords: t.coords.clone(),
+                decoupled: true,
+                nbr_ptr: t.nbr_ptr.clone(),
+                nbr: t.nbr.clone(),
+            };
+            let layout = t.layout().expect("layout");
+            let upper = upper_pattern(&t.lower(&layout, &blocks).0);
+            let (ours, faers) = (layout.tree(), faer_tree(&upper));
+            assert_eq!(ours.parent, faers.parent, "{kind:?}");
+            assert_eq!(ours.col_counts, faers.col_counts, "{kind:?}");
+        }
+    }
+
+    #[test]
     fn the_lower_triangle_holds_the_entries_of_e_at_their_rows() {
         // E's entries read straight from the node blocks, in the layout's rows: the lower
         // triangle must hold each one (r ≥ c) once, with its value
