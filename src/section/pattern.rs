@@ -154,6 +154,13 @@ impl Layout {
         &self.row
     }
 
+    /// The first row of each group but the first: the groups' rows follow one another.
+    pub fn group_starts(&self) -> Vec<usize> {
+        (1..self.groups())
+            .map(|g| self.first[g * self.n_nodes])
+            .collect()
+    }
+
     /// The positions of the neighbours of the node at position p, ascending.
     fn neighbours(&self, p: usize) -> impl Iterator<Item = usize> + '_ {
         self.adj[self.adj_ptr[p]..self.adj_ptr[p + 1]]

@@ -29,9 +29,10 @@
 //! ancestors first, then the two parts, which only read the ancestors' rows. The same
 //! operations whether or not the helper thread starts, so the same bits; against one thread
 //! the ancestors' rows sum their updates in another order (round-off). The 20 000-Q8
-//! section (w1 and (w2, w3) apart: the w1 block and part of the other against the rest,
-//! 11.3 and 6.9 million entries, 0.6 million in the ancestors): 63–76 ms a solve on one
-//! thread, 36–42 ms on two.
+//! section, w1 and (w2, w3) then in one factor (the w1 block and part of the other against
+//! the rest, 11.3 and 6.9 million entries, 0.6 million in the ancestors): 63–76 ms a solve
+//! on one thread, 36–42 ms on two. (The warping solve now factors the two blocks apart, each
+//! split for its sweeps.)
 //!
 //! The matrix comes already permuted to its elimination order (the nested dissection of
 //! [`super::ordering`]): the symbolic analysis reads a pattern with the upper triangle's
@@ -58,7 +59,7 @@ use std::mem::MaybeUninit;
 /// [`SymbolicFactor::analyze`]), in compressed columns (the rows of a column in any order,
 /// each at most once): column j's rows are `row_idx[col_ptr[j]..col_ptr[j + 1]]`, all ≥ j
 /// in the lower triangle, all ≤ j in the upper one. Its values come in the same order.
-#[derive(Clone)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Pattern {
     /// The dimension.
     pub n: usize,
@@ -68,7 +69,32 @@ pub struct Pattern {
     pub row_idx: Vec<usize>,
 }
 
+impl Pattern {
+    /// Splits off the columns from `at` on, renumbered from 0 (`at` becomes 0), as the
+    /// second block of a block-diagonal matrix: its entries must lie in rows ≥ `at` (and
+    /// this pattern's in rows < `at`). The entries' values split at `col_ptr[at]`.
+    pub fn split_off(&mut self, at: usize) -> Pattern {
+        let base = self.col_ptr[at];
+        let col_ptr = self.col_ptr[at..].iter().map(|&p| p - base).collect();
+        self.col_ptr.truncate(at + 1);
+        let row_idx = self
+            .row_idx
+            .split_off(base)
+            .into_iter()
+            .map(|r| r - at)
+            .collect();
+        let n = self.n - at;
+        self.n = at;
+        Pattern {
+            n,
+            col_ptr,
+            row_idx,
+        }
+    }
+}
+
 /// The elimination tree of a symmetric pattern and the column counts of its Cholesky factor.
+#[derive(Clone, Debug, PartialEq)]
 pub struct EliminationTree {
     /// The parent of each column (the first row below the diagonal of its column of L), or
     /// −1 for a root.
@@ -78,6 +104,21 @@ pub struct EliminationTree {
 }
 
 impl EliminationTree {
+    /// Splits off the columns from `at` on, renumbered from 0, as [`Pattern::split_off`]:
+    /// the tree of the second block of a block-diagonal matrix (no parent crosses `at`).
+    pub fn split_off(&mut self, at: usize) -> EliminationTree {
+        let parent = self
+            .parent
+            .split_off(at)
+            .into_iter()
+            .map(|p| if p < 0 { p } else { p - at as isize })
+            .collect();
+        EliminationTree {
+            parent,
+            col_counts: self.col_counts.split_off(at),
+        }
+    }
+
     /// Whether it is a forest of n columns whose parents come after their children and
     /// whose columns hold at least their diagonal and at most the rows from it to n: the
     /// invariants faer's supernodal analysis indexes by without checks.
@@ -104,6 +145,21 @@ pub enum FactorError {
     Symbolic(String),
     /// A pivot was not positive: the matrix is not positive definite.
     NotPositiveDefinite(NotPositiveDefinite),
+}
+
+impl FactorError {
+    /// The error of a block whose rows start at row `start` of the whole matrix, in the
+    /// whole matrix's rows.
+    pub fn shifted(self, start: usize) -> FactorError {
+        match self {
+            FactorError::NotPositiveDefinite(p) => {
+                FactorError::NotPositiveDefinite(NotPositiveDefinite {
+                    column: p.column + start,
+                })
+            }
+            e => e,
+        }
+    }
 }
 
 /// The symbolic factor of a pattern: its supernodes, and the storage of L with its pages
@@ -302,6 +358,11 @@ fn split(symbolic: &SymbolicSupernodalCholesky<usize>, min_len: usize) -> Option
 }
 
 impl SupernodalCholesky {
+    /// The number of rows.
+    pub fn n(&self) -> usize {
+        self.symbolic.nrows()
+    }
+
     /// Solves L Lᵀ X = B in place, four right-hand sides at a time (`x[i]` is row i). AVX2
     /// where the processor has it (the same operations: the same result bit for bit).
     pub fn solve_in_place(&self, x: &mut [Rhs]) {
@@ -696,6 +757,26 @@ pub(super) mod tests {
             }
         }
         y
+    }
+
+    #[test]
+    fn a_block_diagonal_pattern_and_tree_split_into_their_blocks() {
+        // two grids side by side: the columns from the second grid's first on, renumbered,
+        // are the second grid's pattern and tree; what is left is the first grid's
+        let ((a, _), (b, _)) = (grid(3, 2), grid(2, 4));
+        let mut both = a.clone();
+        for j in 0..b.n {
+            let rows = &b.row_idx[b.col_ptr[j]..b.col_ptr[j + 1]];
+            both.row_idx.extend(rows.iter().map(|r| r + a.n));
+            both.col_ptr.push(both.row_idx.len());
+        }
+        both.n += b.n;
+        let mut tree = faer_tree(&upper_pattern(&both));
+        let second_tree = tree.split_off(a.n);
+        assert_eq!(second_tree, faer_tree(&upper_pattern(&b)));
+        assert_eq!(tree, faer_tree(&upper_pattern(&a)));
+        let second = both.split_off(a.n);
+        assert_eq!((both, second), (a, b));
     }
 
     #[test]

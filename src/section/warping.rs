@@ -16,7 +16,8 @@
 //! lower triangle formed in that order (no copy of E is permuted).
 //! Where no material couples the antiplane warping w1 with the in-plane (w2, w3) (isotropic
 //! materials, orthotropic ones with an axis along x1), E is block diagonal and its two
-//! blocks are factored apart.
+//! blocks are factored apart (by the supernodal Cholesky, on two threads: the (w2, w3)
+//! block here, the w1 block, some eight times fewer flops, on a helper).
 
 use super::ordering::{nested_dissection, sweep_order, NodeGraph};
 use super::pattern::Layout;
@@ -50,15 +51,23 @@ pub struct WarpingSolver {
 enum Factor {
     /// The envelope factor in the order along the section's longer side.
     Skyline(SkylineCholesky),
-    /// The supernodal factor in nested-dissection order.
-    Supernodal(SupernodalCholesky),
+    /// The supernodal factor in nested-dissection order, one per block of E (decoupled, the
+    /// (w2, w3) block then the w1 block), their rows following one another.
+    Supernodal(Vec<SupernodalCholesky>),
 }
 
 impl Factor {
     fn solve_in_place(&self, x: &mut [Rhs]) {
         match self {
             Factor::Skyline(l) => l.solve_in_place(x),
-            Factor::Supernodal(l) => l.solve_in_place(x),
+            Factor::Supernodal(blocks) => {
+                let mut rest = x;
+                for l in blocks {
+                    let (block, after) = rest.split_at_mut(l.n());
+                    l.solve_in_place(block);
+                    rest = after;
+                }
+            }
         }
     }
 }
@@ -136,7 +145,7 @@ enum Analysis {
 /// returned (an importer may unload the library then).
 struct AnalysisThread {
     layout: Receiver<Arc<Layout>>,
-    thread: Option<JoinHandle<Result<SymbolicFactor, WarpingError>>>,
+    thread: Option<JoinHandle<Result<Vec<SymbolicFactor>, WarpingError>>>,
 }
 
 impl AnalysisThread {
@@ -160,8 +169,8 @@ impl AnalysisThread {
         })
     }
 
-    /// The symbolic factor; a panic there (a bug) comes back as an error, with its message.
-    fn join(mut self) -> Result<SymbolicFactor, WarpingError> {
+    /// The symbolic factors; a panic there (a bug) comes back as an error, with its message.
+    fn join(mut self) -> Result<Vec<SymbolicFactor>, WarpingError> {
         match self.thread.take().map(JoinHandle::join) {
             Some(Ok(symbolic)) => symbolic,
             Some(Err(panic)) => Err(analysis_panicked(panic.as_ref())),
@@ -367,17 +376,35 @@ impl EnergyAssembly {
                     },
                     Analysis::Deferred => (Arc::new(topology.layout()?), None),
                 };
-                let (lower, values) = topology.lower(&layout, &blocks);
+                let (mut lower, mut values) = topology.lower(&layout, &blocks);
                 drop(blocks);
+                let starts = layout.group_starts();
+                let mut lowers = Vec::with_capacity(starts.len() + 1);
+                for &at in starts.iter().rev() {
+                    let tail = values.split_off(lower.col_ptr[at]);
+                    lowers.push((lower.split_off(at), tail));
+                }
+                lowers.push((lower, values));
+                lowers.reverse();
                 let symbolic = match thread {
                     Some(thread) => thread.join()?,
                     None => topology.symbolic(&layout)?,
                 };
                 let row = layout.row();
-                let l = symbolic
-                    .factor(lower, &values)
-                    .map_err(|e| topology.factor_error(row, e))?;
-                (Factor::Supernodal(l), row.to_vec())
+                let factors = factor_blocks(
+                    symbolic
+                        .into_iter()
+                        .zip(lowers)
+                        .map(|(s, (l, v))| (s, l, v))
+                        .collect(),
+                );
+                let starts = std::iter::once(0).chain(starts);
+                let blocks = factors
+                    .into_iter()
+                    .zip(starts)
+                    .map(|(l, start)| l.map_err(|e| topology.factor_error(row, e.shifted(start))))
+                    .collect::<Result<_, _>>()?;
+                (Factor::Supernodal(blocks), row.to_vec())
             }
         };
         let gram = tr_mul(&psi, &h_psi);
@@ -394,6 +421,43 @@ impl EnergyAssembly {
             gram_inv,
         })
     }
+}
+
+/// A block of E: its symbolic factor, its lower triangle's pattern and values.
+type Block = (SymbolicFactor, Pattern, Vec<f64>);
+
+/// Factors the blocks of E, the first (the largest) on this thread and the others on a
+/// helper thread ("beamfmu section factor"), or all here where none can be started: the same
+/// operations either way, so the same bits.
+fn factor_blocks(blocks: Vec<Block>) -> Vec<Result<SupernodalCholesky, FactorError>> {
+    let factor = |(symbolic, lower, values): Block| symbolic.factor(lower, &values);
+    let mut blocks = blocks.into_iter();
+    let Some(first) = blocks.next() else {
+        return Vec::new();
+    };
+    let mut rest = Some(blocks.collect::<Vec<_>>()).filter(|r| !r.is_empty());
+    if rest.is_none() {
+        return vec![factor(first)];
+    }
+    let mut factors = Vec::new();
+    std::thread::scope(|scope| {
+        let helper = std::thread::Builder::new()
+            .name("beamfmu section factor".into())
+            .spawn_scoped(scope, || {
+                rest.take()
+                    .map(|r| r.into_iter().map(factor).collect::<Vec<_>>())
+            });
+        factors.push(factor(first));
+        if let Ok(helper) = helper {
+            match helper.join() {
+                Ok(others) => factors.extend(others.into_iter().flatten()),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        }
+    });
+    // no helper could be started
+    factors.extend(rest.into_iter().flatten().map(factor));
+    factors
 }
 
 /// The error of an analysis thread that panicked (a bug), with the panic's message.
@@ -498,11 +562,25 @@ impl Topology {
         .map_err(|e| WarpingError(format!("the section mesh is too large: {}", e.0)))
     }
 
-    /// The symbolic factor of E in `layout`: its elimination tree, and its supernodes from
-    /// its reach.
-    fn symbolic(&self, layout: &Layout) -> Result<SymbolicFactor, WarpingError> {
-        SymbolicFactor::analyze(layout.reach(), layout.tree())
-            .map_err(|e| self.factor_error(layout.row(), e))
+    /// The symbolic factors of E's blocks in `layout` (decoupled, the (w2, w3) block and the
+    /// w1 block; else E whole): their elimination trees, and their supernodes from their
+    /// reach.
+    fn symbolic(&self, layout: &Layout) -> Result<Vec<SymbolicFactor>, WarpingError> {
+        let (mut reach, mut tree) = (layout.reach(), layout.tree());
+        let starts = layout.group_starts();
+        let mut blocks = Vec::with_capacity(starts.len() + 1);
+        for &at in starts.iter().rev() {
+            blocks.push((at, reach.split_off(at), tree.split_off(at)));
+        }
+        blocks.push((0, reach, tree));
+        blocks
+            .into_iter()
+            .rev()
+            .map(|(start, reach, tree)| {
+                SymbolicFactor::analyze(reach, tree)
+                    .map_err(|e| self.factor_error(layout.row(), e.shifted(start)))
+            })
+            .collect()
     }
 
     /// E's lower triangle in `layout` from its node `blocks` (pattern and values), the blocks
@@ -556,17 +634,18 @@ impl Topology {
         }
     }
 
-    /// The groups of components that E couples: all three, or, decoupled, w1 and (w2, w3).
+    /// The groups of components that E couples: all three, or, decoupled, (w2, w3) and w1
+    /// (the larger block first).
     fn groups(&self) -> &'static [&'static [usize]] {
         if self.decoupled {
-            &[&[0], &[1, 2]]
+            &[&[1, 2], &[0]]
         } else {
             &[&[0, 1, 2]]
         }
     }
 
     /// The free dofs in the order of the nodes `perm` (old index at each new position),
-    /// each node's dofs kept together; decoupled, all w1 dofs come first, then all (w2, w3),
+    /// each node's dofs kept together; decoupled, all (w2, w3) dofs come first, then all w1,
     /// so that the two blocks of E factor apart.
     fn dof_order(&self, perm: &[usize]) -> Vec<usize> {
         self.groups()
@@ -832,27 +911,40 @@ mod tests {
 
     #[test]
     fn a_pivot_that_is_not_positive_is_named_by_its_node_and_component() {
-        // E = I but for a negative w2 diagonal at node 7 (no pinned dof): both
-        // factorizations must name that dof, not a column of their own orders
+        // E = I but for a negative w1 or w2 diagonal at node 7 (no pinned dof): both
+        // factorizations, coupled and decoupled (the supernodal one then factors the
+        // (w2, w3) and the w1 blocks apart), must name that dof, not a column of their orders
         let mesh = generate::rectangle(0.04, 0.02, 4, 3, ElementKind::Q8, 0);
         let elements: Vec<&[usize]> = mesh.elements.iter().map(|e| e.nodes.as_slice()).collect();
         let n = 3 * mesh.nodes.len();
         for max_flops in [f64::INFINITY, 0.0] {
-            let mut a =
-                EnergyAssembly::with_envelope_limit(&mesh.nodes, &elements, false, max_flops);
-            for k in 0..mesh.nodes.len() {
-                let w2 = if k == 7 { -1.0 } else { 1.0 };
-                a.add_block(k, k, &[[1.0, 0.0, 0.0], [0.0, w2, 0.0], [0.0, 0.0, 1.0]]);
+            for decoupled in [false, true] {
+                for component in [0, 1] {
+                    let mut a = EnergyAssembly::with_envelope_limit(
+                        &mesh.nodes,
+                        &elements,
+                        decoupled,
+                        max_flops,
+                    );
+                    for k in 0..mesh.nodes.len() {
+                        let mut block = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+                        if k == 7 {
+                            block[component][component] = -1.0;
+                        }
+                        a.add_block(k, k, &block);
+                    }
+                    let e = a
+                        .factor(DMatrix::zeros(n, 4), DMatrix::zeros(n, 4))
+                        .err()
+                        .expect("not positive definite");
+                    let want = format!("at the warping w{} of node 7", component + 1);
+                    assert!(
+                        e.0.contains(&want),
+                        "{max_flops}, decoupled {decoupled}: {}",
+                        e.0
+                    );
+                }
             }
-            let e = a
-                .factor(DMatrix::zeros(n, 4), DMatrix::zeros(n, 4))
-                .err()
-                .expect("not positive definite");
-            assert!(
-                e.0.contains("at the warping w2 of node 7"),
-                "{max_flops}: {}",
-                e.0
-            );
         }
     }
 }
