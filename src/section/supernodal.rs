@@ -75,6 +75,11 @@ impl Pattern {
     /// this pattern's in rows < `at`). The entries' values split at `col_ptr[at]`.
     pub fn split_off(&mut self, at: usize) -> Pattern {
         let base = self.col_ptr[at];
+        debug_assert!(
+            self.row_idx[..base].iter().all(|&r| r < at)
+                && self.row_idx[base..].iter().all(|&r| r >= at),
+            "an entry crosses the blocks' boundary"
+        );
         let col_ptr = self.col_ptr[at..].iter().map(|&p| p - base).collect();
         self.col_ptr.truncate(at + 1);
         let row_idx = self
@@ -107,6 +112,11 @@ impl EliminationTree {
     /// Splits off the columns from `at` on, renumbered from 0, as [`Pattern::split_off`]:
     /// the tree of the second block of a block-diagonal matrix (no parent crosses `at`).
     pub fn split_off(&mut self, at: usize) -> EliminationTree {
+        debug_assert!(
+            self.parent[..at].iter().all(|&p| p < at as isize)
+                && self.parent[at..].iter().all(|&p| p < 0 || p >= at as isize),
+            "a parent crosses the blocks' boundary"
+        );
         let parent = self
             .parent
             .split_off(at)
