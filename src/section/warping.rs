@@ -376,16 +376,13 @@ impl EnergyAssembly {
                     },
                     Analysis::Deferred => (Arc::new(topology.layout()?), None),
                 };
-                let (mut lower, mut values) = topology.lower(&layout, &blocks);
+                let lower = topology.lower(&layout, &blocks);
                 drop(blocks);
                 let starts = layout.group_starts();
-                let mut lowers = Vec::with_capacity(starts.len() + 1);
-                for &at in starts.iter().rev() {
+                let lowers = split_blocks(lower, &starts, |(lower, values), at| {
                     let tail = values.split_off(lower.col_ptr[at]);
-                    lowers.push((lower.split_off(at), tail));
-                }
-                lowers.push((lower, values));
-                lowers.reverse();
+                    (lower.split_off(at), tail)
+                });
                 let symbolic = match thread {
                     Some(thread) => thread.join()?,
                     None => topology.symbolic(&layout)?,
@@ -421,6 +418,23 @@ impl EnergyAssembly {
             gram_inv,
         })
     }
+}
+
+/// `whole` split into E's blocks at their first rows `starts` (ascending) by `split_off`,
+/// which keeps the rows before its argument and returns the others: the blocks in order.
+fn split_blocks<T>(
+    mut whole: T,
+    starts: &[usize],
+    mut split_off: impl FnMut(&mut T, usize) -> T,
+) -> Vec<T> {
+    let mut blocks: Vec<T> = starts
+        .iter()
+        .rev()
+        .map(|&at| split_off(&mut whole, at))
+        .collect();
+    blocks.push(whole);
+    blocks.reverse();
+    blocks
 }
 
 /// A block of E: its symbolic factor, its lower triangle's pattern and values.
@@ -566,17 +580,14 @@ impl Topology {
     /// w1 block; else E whole): their elimination trees, and their supernodes from their
     /// reach.
     fn symbolic(&self, layout: &Layout) -> Result<Vec<SymbolicFactor>, WarpingError> {
-        let (mut reach, mut tree) = (layout.reach(), layout.tree());
         let starts = layout.group_starts();
-        let mut blocks = Vec::with_capacity(starts.len() + 1);
-        for &at in starts.iter().rev() {
-            blocks.push((at, reach.split_off(at), tree.split_off(at)));
-        }
-        blocks.push((0, reach, tree));
+        let blocks = split_blocks((layout.reach(), layout.tree()), &starts, |(r, t), at| {
+            (r.split_off(at), t.split_off(at))
+        });
         blocks
             .into_iter()
-            .rev()
-            .map(|(start, reach, tree)| {
+            .zip(std::iter::once(0).chain(starts.iter().copied()))
+            .map(|((reach, tree), start)| {
                 SymbolicFactor::analyze(reach, tree)
                     .map_err(|e| self.factor_error(layout.row(), e.shifted(start)))
             })
