@@ -757,6 +757,21 @@ fn adaptive_steps_and_damping_keys() {
 }
 
 #[test]
+fn threads_is_one_or_two() {
+    // default 2 (a helper thread for beams of many elements); 1 keeps one thread
+    let threads = |text: &str| parse_text(text).expect("model").solver.threads;
+    assert_eq!(threads(CONTRACT_EXAMPLE), 2);
+    assert_eq!(
+        threads(&edited("dt = 1.0e-5", "dt = 1.0e-5\nthreads = 1")),
+        1
+    );
+    for bad in ["0", "3", "1.5", "-1"] {
+        let text = edited("dt = 1.0e-5", &format!("dt = 1.0e-5\nthreads = {bad}"));
+        assert_error(&text, "threads =", "solver.threads", "must be 1 or 2");
+    }
+}
+
+#[test]
 fn max_steps_bounds_the_work_of_one_communication_step() {
     use beamfmu::simulation::Simulation;
     // default 10⁶; a whole number in [1, 1e12], else refused at its key

@@ -21,8 +21,10 @@ use crate::rotation::{
     compose, compose_inverse, from_rotation_vector, h_derivative, h_matrix, rotation_matrix,
     to_rotation_vector,
 };
+use crate::worker::Helper;
 use faer::sparse::{SparseColMat, Triplet};
 use nalgebra::{DMatrix, Matrix3, Vector3};
+use std::sync::Mutex;
 
 /// The beam as an implicit system; its model's state holds the rotations R_n of the chart.
 pub struct BeamDynamics {
@@ -45,6 +47,55 @@ pub struct BeamDynamics {
     corotation: Corotation,
     /// Zero rates for [`BeamDynamics::sync`] (kept: it runs after every accepted step).
     zero_rates: Vec<f64>,
+    /// A helper thread for the elements of a long beam ([`BeamDynamics::set_threads`]).
+    parallel: Option<Parallel>,
+}
+
+/// From this many elements [`BeamDynamics::set_threads`] with two threads starts a helper.
+/// P2 with 100, 300 and 1000 cubic elements, radau2, 200–1000 steps, the best of six runs
+/// alternated with one thread: the residual's time −10 %, −23 %, −24 % (the run's −4 %,
+/// −12 %, −9 %); the helper spins for a while after each job (`crate::worker`), nearly
+/// always busy with few elements.
+pub const PARALLEL_ELEMENTS: usize = 256;
+
+/// Elements per chunk of the forces handed out to the two threads.
+const CHUNK: usize = 16;
+
+/// Room for one element's nodal forces.
+const STRIDE: usize = 6 * MAX_NODES;
+
+/// The helper thread and the element forces it fills.
+struct Parallel {
+    helper: Helper,
+    /// `STRIDE` entries per element.
+    forces: Vec<f64>,
+}
+
+impl Parallel {
+    /// A helper for `model` if it has [`PARALLEL_ELEMENTS`] and the machine two cores.
+    fn of(model: &BeamModel) -> Option<Self> {
+        let elements = model.elements.len();
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        (elements >= PARALLEL_ELEMENTS && cores >= 2).then_some(())?;
+        Some(Self {
+            helper: Helper::new("beamfmu beam elements")?,
+            forces: vec![0.0; elements * STRIDE],
+        })
+    }
+}
+
+/// The nodal forces of element `e` into `fe` (its state gathered into `m`).
+#[inline(always)]
+fn element_forces(
+    model: &BeamModel,
+    d: &Decoded,
+    damping: Damping,
+    e: usize,
+    m: &mut ElementMotion,
+    fe: &mut [f64],
+) {
+    m.fill(model, d, &model.geometry.elements[e].nodes);
+    model.elements[e].dynamic_forces(m.state(), &m.rates(), damping, fe);
 }
 
 /// The per-node rotations that carry the Newton matrices of the linearisation point to a
@@ -286,6 +337,7 @@ impl BeamDynamics {
             assembly: Default::default(),
             corotation: Corotation::new(&model),
             zero_rates: Vec::new(),
+            parallel: None,
             model,
         }
     }
@@ -293,6 +345,20 @@ impl BeamDynamics {
     /// Sets the Rayleigh damping (see [`Damping`]).
     pub fn set_damping(&mut self, damping: Damping) {
         self.damping = damping;
+    }
+
+    /// The threads of the element loops (forces and tangents): 1 (the default), or 2 for a
+    /// beam of [`PARALLEL_ELEMENTS`] or more on a machine with two cores, the second a
+    /// helper started here (where none can be started, one). The elements' forces are added
+    /// to the nodes in element order either way: the same bits (as long as the calling
+    /// thread keeps the floating-point environment the helper inherited here: Rust code
+    /// never changes it).
+    pub fn set_threads(&mut self, threads: usize) {
+        self.parallel = if threads >= 2 {
+            self.parallel.take().or_else(|| Parallel::of(&self.model))
+        } else {
+            None
+        };
     }
 
     /// The model (its state is that of the last decoded y).
@@ -433,23 +499,51 @@ impl BeamDynamics {
             d,
             forces,
             fext,
+            parallel,
             ..
         } = self;
         for f in forces.iter_mut() {
             *f = [0.0; 6];
         }
-        let mut fe = [0.0; 6 * MAX_NODES];
-        let mut m = ElementMotion::empty();
-        for (e, el) in model.elements.iter().enumerate() {
-            if only.is_some_and(|o| !o.contains(&e)) {
-                continue;
-            }
-            let idx = &model.geometry.elements[e].nodes;
-            m.fill(model, d, idx);
-            el.dynamic_forces(m.state(), &m.rates(), *damping, &mut fe);
-            for (k, &node) in idx.iter().enumerate() {
+        let add = |forces: &mut [[f64; 6]], e: usize, fe: &[f64]| {
+            for (k, &node) in model.geometry.elements[e].nodes.iter().enumerate() {
                 for a in 0..6 {
                     forces[node][a] += fe[6 * k + a];
+                }
+            }
+        };
+        match (only, parallel.as_mut()) {
+            (None, Some(p)) => {
+                // chunks of elements taken in turn by this thread and the helper, each
+                // element's forces kept apart, then added in element order: the same sums
+                // in the same order as on one thread
+                let (model, d, damping) = (&*model, &*d, *damping);
+                debug_assert_eq!(p.forces.len(), model.elements.len() * STRIDE);
+                let chunks = Mutex::new(p.forces.chunks_mut(CHUNK * STRIDE).enumerate());
+                let work = || {
+                    let mut m = ElementMotion::empty();
+                    loop {
+                        let next = chunks.lock().unwrap_or_else(|p| p.into_inner()).next();
+                        let Some((c, part)) = next else { break };
+                        for (k, fe) in part.chunks_exact_mut(STRIDE).enumerate() {
+                            element_forces(model, d, damping, CHUNK * c + k, &mut m, fe);
+                        }
+                    }
+                };
+                p.helper.join(work, work);
+                for (e, fe) in p.forces.chunks_exact(STRIDE).enumerate() {
+                    add(forces, e, fe);
+                }
+            }
+            _ => {
+                let mut fe = [0.0; STRIDE];
+                let mut m = ElementMotion::empty();
+                for e in 0..model.elements.len() {
+                    if only.is_some_and(|o| !o.contains(&e)) {
+                        continue;
+                    }
+                    element_forces(model, d, *damping, e, &mut m, &mut fe);
+                    add(forces, e, &fe);
                 }
             }
         }
@@ -903,12 +997,29 @@ impl ImplicitSystem for BeamDynamics {
         dg_dydot: &mut SparseColMat<usize, f64>,
     ) -> Result<(), SystemError> {
         self.decode(t, y, ydot);
-        let tangents: Vec<DynamicTangent> = (0..self.model.elements.len())
-            .map(|e| {
-                let m = self.motion_of(e);
-                self.model.elements[e].dynamic_tangent(m.state(), &m.rates(), self.damping)
-            })
-            .collect();
+        let (model, d, damping) = (&self.model, &self.d, self.damping);
+        let tangent = |e: usize| {
+            let m = ElementMotion::gather(model, d, &model.geometry.elements[e].nodes);
+            model.elements[e].dynamic_tangent(m.state(), &m.rates(), damping)
+        };
+        let count = model.elements.len();
+        let tangents: Vec<DynamicTangent> = match self.parallel.as_mut() {
+            // two halves (an element's tangent is some hundred times its forces)
+            Some(p) => {
+                let mut second = Vec::new();
+                let mut all = p.helper.join(
+                    || {
+                        let mut all = Vec::with_capacity(count);
+                        all.extend((0..count / 2).map(tangent));
+                        all
+                    },
+                    || second = (count / 2..count).map(tangent).collect(),
+                );
+                all.append(&mut second);
+                all
+            }
+            None => (0..count).map(tangent).collect(),
+        };
         let masses: Vec<&DMatrix<f64>> = tangents.iter().map(|t| &t.mass).collect();
         let jyd = self.mass_triplets(&masses);
         let jy = self.state_triplets(&tangents);

@@ -437,6 +437,9 @@ pub struct Solver {
     pub max_steps: usize,
     /// What the adaptive error control measures.
     pub error_norm: ErrorNorm,
+    /// Threads of the element loops of a beam of many elements: 1, or 2 (a helper thread
+    /// where the machine has two cores; `crate::beam::dynamics`).
+    pub threads: usize,
     /// Rayleigh damping.
     pub damping: RayleighDamping,
 }

@@ -668,6 +668,8 @@ pub(crate) struct SolverEntry {
     /// What the adaptive error control measures.
     #[serde(default)]
     pub error_norm: ErrorNorm,
+    /// Threads of a long beam's element loops, 1 or 2 (an integer).
+    pub threads: Option<f64>,
     /// Rayleigh damping, default none.
     #[serde(default)]
     pub damping: DampingEntry,
@@ -702,6 +704,7 @@ impl Default for SolverEntry {
             dt_min: None,
             dt_max: None,
             max_steps: None,
+            threads: None,
             error_norm: ErrorNorm::default(),
             damping: DampingEntry::default(),
         }

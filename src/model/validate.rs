@@ -364,7 +364,8 @@ pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
 pub const MAX_STEPS_LIMIT: usize = 1_000_000_000_000;
 
 /// `dt > 0`, `0 < tolerance < 1`; `atol`, `dt_min < dt_max` positive and only with
-/// `adaptive`; damping coefficients ≥ 0; `max_steps` a whole number in `[1, 1e12]`.
+/// `adaptive`; damping coefficients ≥ 0; `max_steps` a whole number in `[1, 1e12]`;
+/// `threads` 1 or 2.
 pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
     if let Some(dt) = s.dt {
         positive("solver.dt".to_string(), dt)?;
@@ -411,6 +412,16 @@ pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
             ))
         }
     };
+    let threads = match s.threads {
+        None => 2,
+        Some(v) if v == 1.0 || v == 2.0 => v as usize,
+        Some(v) => {
+            return Err(Fault::new(
+                "solver.threads",
+                format!("must be 1 or 2, got {v}"),
+            ))
+        }
+    };
     for (key, v) in [("stiffness", s.damping.stiffness), ("mass", s.damping.mass)] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(Fault::new(
@@ -431,6 +442,7 @@ pub(crate) fn solver(s: &SolverEntry) -> Checked<Solver> {
         dt_max: s.dt_max,
         max_steps,
         error_norm: s.error_norm,
+        threads,
         damping: RayleighDamping {
             stiffness: s.damping.stiffness,
             mass: s.damping.mass,

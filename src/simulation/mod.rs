@@ -203,6 +203,7 @@ impl Simulation {
                 let velocities = initial_velocities(&beam.model, &model.initial);
                 let mut system = BeamDynamics::new(beam.model);
                 system.set_damping(damping(&model.solver.damping));
+                system.set_threads(model.solver.threads);
                 let y0 = system.initial_state(&velocities);
                 // y = [q, q̇]: the rates are the second half
                 let options = integrator_options(&model.solver, y0.len() / 2);

@@ -85,3 +85,79 @@ fn flatten_gives_the_rotation_vectors_of_the_rotation_increments() {
     }
     assert!(rotations > 10, "{rotations}");
 }
+
+/// A damped cantilever of `elements` cubic elements with a rigid tip mass (P2's section).
+fn long_cantilever(elements: usize) -> BeamDynamics {
+    let text = format!(
+        r#"
+[model]
+name = "long"
+[[section]]
+name = "sq"
+stiffness = [[8.4e7, 0, 0, 0, 0, 0], [0, 2.7e7, 0, 0, 0, 0], [0, 0, 2.7e7, 0, 0, 0],
+             [0, 0, 0, 1817.0, 0, 0], [0, 0, 0, 0, 2800.0, 0], [0, 0, 0, 0, 0, 2800.0]]
+mass = [[3.14, 0, 0, 0, 0, 0], [0, 3.14, 0, 0, 0, 0], [0, 0, 3.14, 0, 0, 0],
+        [0, 0, 0, 2.1e-4, 0, 0], [0, 0, 0, 0, 1.05e-4, 0], [0, 0, 0, 0, 0, 1.05e-4]]
+[beam]
+points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+elements = {elements}
+order = 3
+section = "sq"
+x2 = [0.0, 1.0, 0.0]
+[[support]]
+at = "root"
+fix = "clamp"
+[[rigid_body]]
+name = "tip"
+at = "tip"
+mass = 0.5
+offset = [0.0, 0.01, 0.0]
+[solver]
+dt = 1.0e-5
+damping = {{ stiffness = 1.0e-5, mass = 0.3 }}
+"#
+    );
+    let m = crate::model::parse(&text, "long.toml", Path::new(".")).expect("model");
+    let mut sys = BeamDynamics::new(crate::beam::build::build(&m).expect("beam").model);
+    sys.set_damping(Damping {
+        stiffness: 1.0e-5,
+        mass: 0.3,
+    });
+    sys
+}
+
+#[test]
+fn two_threads_give_the_residual_and_jacobians_of_one_bit_for_bit() {
+    let mut sys = long_cantilever(PARALLEL_ELEMENTS + 7);
+    let dim = sys.dim();
+    let (y, ydot) = (wave(dim, 0.4, 0.05), wave(dim, 1.9, 3.0));
+    let evaluate = |sys: &mut BeamDynamics| {
+        let mut g = vec![0.0; dim];
+        sys.residual(0.01, &y, &ydot, &mut g).expect("residual");
+        let empty = || SparseColMat::<usize, f64>::try_new_from_triplets(dim, dim, &[]);
+        let (mut jy, mut jyd) = (empty().expect("matrix"), empty().expect("matrix"));
+        sys.jacobians(0.01, &y, &ydot, &mut jy, &mut jyd)
+            .expect("jacobians");
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        (bits(&g), bits(jy.val()), bits(jyd.val()))
+    };
+    let one = evaluate(&mut sys);
+    assert!(
+        one.0.iter().any(|&b| f64::from_bits(b).abs() > 1.0),
+        "a residual"
+    );
+    sys.set_threads(2);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    assert_eq!(
+        sys.parallel.is_some(),
+        cores >= 2,
+        "a helper on {cores} cores"
+    );
+    for _ in 0..3 {
+        assert!(evaluate(&mut sys) == one, "two threads changed the bits");
+    }
+    // a beam shorter than the threshold keeps one thread
+    let mut short = long_cantilever(PARALLEL_ELEMENTS - 1);
+    short.set_threads(2);
+    assert!(short.parallel.is_none());
+}
