@@ -34,9 +34,11 @@ use crate::beam::parts::PrescribedMotion;
 use crate::model::{Analysis, ErrorNorm, Integrator as Scheme, Model, ModelError, RevoluteDrive};
 use crate::radau::ImplicitSystem;
 use crate::radau::{Counters, Integrator, Options, Snapshot, Stages, StepMode};
-use crate::statics::{Evaluation, LinearSolver, LoadStepping, ProblemError, StaticProblem};
+use crate::statics::{
+    Evaluation, Factorization, LinearSolver, LoadStepping, ProblemError, StaticProblem,
+};
 use faer::sparse::SparseColMat;
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, Vector3};
 use std::fmt;
 use std::ops::ControlFlow;
 
@@ -464,8 +466,11 @@ impl Simulation {
 
     /// The consistent ẏ at the integrator's current (t, y) under the current inputs:
     /// g(t, y, ẏ) is affine in ẏ, g = M(y) ẏ + g(t, y, 0) with M = ∂g/∂ẏ, so
-    /// ẏ = −M⁻¹ g(t, y, 0). Also returns the LU of M for the input derivatives. The integrator's own state (y, its ẏ, its Jacobians) is untouched; the
-    /// system's loads are set to the current inputs (as every step sets them anyway).
+    /// ẏ = −M⁻¹ g(t, y, 0), M factored by the sparse LU of the statics (a dense LU of the
+    /// 2n × 2n M took minutes for 300 cubic elements, in an FMU's first `fmi2GetReal`). Also
+    /// returns the factors for the input derivatives. The integrator's own state (y, its ẏ,
+    /// its Jacobians) is untouched; the system's loads are set to the current inputs (as
+    /// every step sets them anyway).
     fn consistent_rates(&mut self) -> Result<ConsistentRates, SimulationError> {
         let Engine::Dynamic(integ) = &mut self.engine else {
             return Err(SimulationError("not a dynamic simulation".into()));
@@ -481,24 +486,19 @@ impl Simulation {
         system
             .residual(t, &y, &zero, &mut g0)
             .map_err(|e| SimulationError(format!("residual at the current state: {e}")))?;
-        let mut jy = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &[])
+        let mut jyd = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &[])
             .map_err(|e| SimulationError(format!("{e:?}")))?;
-        let mut jyd = jy.clone();
         system
-            .jacobians(t, &y, &zero, &mut jy, &mut jyd)
+            .mass_matrix(t, &y, &zero, &mut jyd)
             .map_err(|e| SimulationError(format!("mass matrix at the current state: {e}")))?;
-        let mut m = DMatrix::<f64>::zeros(n, n);
-        for_each_entry(&jyd, |i, j, v| m[(i, j)] += v);
-        let lu = m.lu();
+        let lu = LinearSolver::new()
+            .factor(&jyd)
+            .map_err(|e| SimulationError(format!("mass matrix at the current state: {e}")))?;
+        let minus_g0: Vec<f64> = g0.iter().map(|v| -v).collect();
         let ydot = lu
-            .solve(&-DVector::from_column_slice(&g0))
-            .ok_or_else(|| SimulationError("singular mass matrix".into()))?;
-        Ok(ConsistentRates {
-            t,
-            y,
-            lu,
-            ydot: ydot.as_slice().to_vec(),
-        })
+            .solve(&minus_g0)
+            .map_err(|e| SimulationError(format!("singular mass matrix: {e}")))?;
+        Ok(ConsistentRates { t, y, lu, ydot })
     }
 
     /// Recomputes the feedthrough outputs at the current time under the current inputs
@@ -606,11 +606,11 @@ impl Simulation {
                 self.ports.apply_at(system.model_mut(), &u0, rates.t);
                 r.map_err(|e| SimulationError(format!("residual at the current state: {e}")))?;
             }
-            let dg = DVector::from_iterator(n, (0..n).map(|i| (g[0][i] - g[1][i]) / (2.0 * d)));
+            let minus_dg: Vec<f64> = (0..n).map(|i| -(g[0][i] - g[1][i]) / (2.0 * d)).collect();
             let dydot = rates
                 .lu
-                .solve(&-dg)
-                .ok_or_else(|| SimulationError("singular mass matrix".into()))?;
+                .solve(&minus_dg)
+                .map_err(|e| SimulationError(format!("singular mass matrix: {e}")))?;
             let mut side = |s: f64| {
                 let yd: Vec<f64> = rates
                     .ydot
@@ -823,7 +823,7 @@ struct ConsistentRates {
     t: f64,
     y: Vec<f64>,
     /// LU of M = ∂g/∂ẏ at (t, y).
-    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    lu: Factorization,
     ydot: Vec<f64>,
 }
 
