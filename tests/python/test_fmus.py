@@ -282,3 +282,55 @@ def test_fmpy_reproduces_beamfmu_simulate(tmp_path):
         scale = np.max(np.abs(ref[name]))
         assert scale > 0
         assert np.max(np.abs(r[name] - ref[name])) <= 1e-10 * scale, name
+
+
+LONG_BEAM = """
+[model]
+name = "LongBeam"
+[[section]]
+name = "sq"
+stiffness = [[8.4e7, 0, 0, 0, 0, 0], [0, 2.7e7, 0, 0, 0, 0], [0, 0, 2.7e7, 0, 0, 0],
+             [0, 0, 0, 1817.0, 0, 0], [0, 0, 0, 0, 2800.0, 0], [0, 0, 0, 0, 0, 2800.0]]
+mass = [[3.14, 0, 0, 0, 0, 0], [0, 3.14, 0, 0, 0, 0], [0, 0, 3.14, 0, 0, 0],
+        [0, 0, 0, 2.1e-4, 0, 0], [0, 0, 0, 0, 1.05e-4, 0], [0, 0, 0, 0, 0, 1.05e-4]]
+[beam]
+points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+elements = 300
+order = 3
+section = "sq"
+x2 = [0.0, 1.0, 0.0]
+[[support]]
+at = "root"
+fix = "clamp"
+[[load]]
+name = "tip"
+at = "tip"
+force = [0.0, 1000.0, 0.0]
+[[sensor]]
+name = "tip"
+at = "tip"
+[solver]
+dt = 1.0e-5
+"""
+
+
+def test_a_long_beam_on_two_threads_gives_the_bits_of_one(tmp_path):
+    # 300 elements: the FMU keeps a helper thread for its element loops (threads = 2, the
+    # default, from 256 elements), joined in fmi2FreeInstance before fmpy unloads the
+    # library; `threads = 1` must give the same outputs bit for bit, over instances loaded
+    # and freed in turn
+    tool = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "beamfmu"
+    library = ROOT / "out" / "lib" / "libbeamfmu.so"
+    results = {}
+    for threads in (2, 1, 2):
+        model = tmp_path / f"long{threads}.toml"
+        model.write_text(LONG_BEAM + f"threads = {threads}\n")
+        fmu = tmp_path / f"long{threads}.fmu"
+        subprocess.run([str(tool), "export", str(model), "-o", str(fmu), "--binary",
+                        str(library)], check=True, capture_output=True)
+        r = simulate_fmu(str(fmu), stop_time=2e-4, output_interval=5e-5)
+        assert np.max(np.abs(r["tip.u[2]"])) > 1e-7
+        if threads in results:
+            assert r.tobytes() == results[threads].tobytes()
+        results[threads] = r
+    assert results[1].tobytes() == results[2].tobytes()
