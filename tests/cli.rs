@@ -288,6 +288,31 @@ fn static_and_simulate_csv_have_the_reactions_of_named_supports() {
         .collect();
     assert_eq!(header[header.len() - 6..], reactions[..]);
     assert_eq!(rows.len(), 3);
+    // a static model file without dt: simulate says so and names the two ways out; with
+    // --dt it integrates
+    let text = std::fs::read_to_string("tests/models/fmu_static.toml").expect("model");
+    assert!(text.contains("\ndt = 0.01\n"));
+    let model = TempModel::new("static_no_dt", &text.replace("\ndt = 0.01\n", "\n"));
+    let out = beamfmu(&["simulate", model.path(), "--t-end", "1e-4"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("this static model")
+            && stderr.contains("--dt")
+            && stderr.contains("beamfmu static"),
+        "{stderr}"
+    );
+    let (_, rows) = csv_of(&[
+        "simulate",
+        model.path(),
+        "--t-end",
+        "2e-4",
+        "--dt",
+        "1e-4",
+        "--interval",
+        "1e-4",
+    ]);
+    assert_eq!(rows.len(), 3);
 }
 
 #[test]

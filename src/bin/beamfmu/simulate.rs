@@ -124,6 +124,15 @@ pub(super) fn simulate_command(
         }
         model.solver.dt = Some(h);
     }
+    if model.solver.analysis == model::Analysis::Static
+        && model.solver.dt.is_none()
+        && !model.solver.adaptive
+    {
+        return Err(format!(
+            "{}: `simulate` integrates in time, and this static model (`[solver] analysis = \"static\"`) has no `dt`: give `--dt`, or follow its equilibrium path with `beamfmu static`",
+            path.display()
+        ));
+    }
     model.solver.analysis = model::Analysis::Dynamic;
     let mut sim = Simulation::from_model(&model).map_err(|e| e.to_string())?;
     let t_end = t_end.unwrap_or(1.0);
