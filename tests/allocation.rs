@@ -1,7 +1,8 @@
 //! A communication step allocates nothing once the simulation is warm, unless it evaluates a
 //! new Jacobian: a counting global allocator around `Simulation::advance` of the shipped
-//! dynamic models and the slewing beam (motion-driven hub, energy outputs), whose internal
-//! steps, Newton iterations, solves, state snapshot and outputs reuse their buffers. (A new
+//! dynamic models, the slewing beam (motion-driven hub, energy outputs) and a 300-element
+//! cantilever (element loops on two threads), whose internal steps, Newton iterations,
+//! solves, state snapshot and outputs reuse their buffers. (A new
 //! Jacobian allocates its element tangents and the copy the FMU state shares; it costs as
 //! much as 50–100 residuals anyway. A rejected adaptive step allocates its log message.)
 
@@ -74,6 +75,9 @@ fn a_warm_communication_step_allocates_nothing() {
         ("fmu/IBeamCantilever/model.toml", 3e-4),
         ("fmu/ArchSnapThrough/model.toml", 2e-3),
         ("tests/models/slewing_beam.toml", 3e-3),
+        // the element loops on two threads (the helper's own work allocates nothing either,
+        // but this counts the calling thread only)
+        ("tests/models/long_cantilever.toml", 3e-5),
     ];
     for (file, h) in cases {
         let mut sim = simulation(file);
