@@ -4,10 +4,11 @@
 //! when both have finished, like `std::thread::scope` with one spawned thread, but without
 //! creating a thread per call: starting a thread costs tens of microseconds here (measured
 //! on the residual of a 100-element beam: ~80 µs per call, more than half the residual
-//! itself), waking a sleeping one a few. The helper lives as long as its owner (a model of
-//! many elements keeps one for its residuals and Jacobians) and is joined when it is dropped,
-//! so no thread outlives the library that started it (an FMU's shared library may be
-//! unloaded after its instance is freed).
+//! itself), waking a sleeping one 25–70 µs (so both sides spin a while before they sleep:
+//! [`SPIN`]). The helper lives as long as its owner (a model of many elements keeps one for
+//! its residuals and Jacobians) and is joined when it is dropped, so no thread outlives the
+//! library that started it (an FMU's shared library may be unloaded after its instance is
+//! freed). In a process forked from the owner's, `join` runs both halves on the caller.
 //!
 //! A panic of `b` is caught on the helper and resumed on the caller after both have
 //! finished; a panic of `a` waits for `b` before it unwinds. Where no thread can be started,
@@ -81,6 +82,10 @@ impl Shared {
 pub struct Helper {
     shared: Arc<Shared>,
     thread: Option<JoinHandle<()>>,
+    /// The process that started the helper: a child forked from it (Python's
+    /// multiprocessing forks by default on Linux) has no helper thread, only a copy of its
+    /// slot, so there `join` runs both halves itself and `drop` joins nothing.
+    process: u32,
 }
 
 impl Helper {
@@ -100,12 +105,18 @@ impl Helper {
         Some(Self {
             shared,
             thread: Some(thread),
+            process: std::process::id(),
         })
     }
 
     /// Runs `a` here and `b` on the helper; returns `a`'s result when both are done. A panic
     /// of either is resumed here after both have finished.
     pub fn join<R>(&mut self, a: impl FnOnce() -> R, b: impl FnOnce() + Send) -> R {
+        if std::process::id() != self.process {
+            let r = a();
+            b();
+            return r;
+        }
         let mut b = Some(b);
         let mut call = move || {
             if let Some(b) = b.take() {
@@ -136,6 +147,12 @@ impl Helper {
 
 impl Drop for Helper {
     fn drop(&mut self) {
+        if std::process::id() != self.process {
+            // a forked child: the thread is its parent's (the handle is forgotten; the
+            // lock may have been copied held, so it is not touched)
+            std::mem::forget(self.thread.take());
+            return;
+        }
         *self.shared.lock() = Slot::Quit;
         self.shared.job.store(true, Ordering::Release);
         self.shared.changed.notify_all();
@@ -238,6 +255,62 @@ mod tests {
             assert_eq!(first + second, 500 * 1001);
             assert_eq!(name.as_deref(), Some("beamfmu test helper"));
         }
+    }
+
+    #[test]
+    fn a_forked_child_runs_both_halves_itself() {
+        let mut helper = Helper::new("beamfmu test helper").expect("a thread");
+        // SAFETY: the child only computes on the stack, calls getpid and `_exit`s: no lock
+        // or allocation another thread could have held at the fork.
+        #[allow(unsafe_code)]
+        let pid = unsafe { libc::fork() };
+        assert!(pid >= 0, "fork");
+        if pid == 0 {
+            let (mut x, mut name_ok) = (0u64, false);
+            let y = helper.join(
+                || 5u64,
+                || {
+                    x = 7;
+                    name_ok = std::thread::current().name() != Some("beamfmu test helper");
+                },
+            );
+            std::mem::forget(helper);
+            // SAFETY: ends the child at once (no destructors, no atexit handlers).
+            #[allow(unsafe_code)]
+            unsafe {
+                libc::_exit(if x + y == 12 && name_ok { 0 } else { 1 })
+            };
+        }
+        // a child that waits for a helper it does not have hangs: give it 10 s
+        let mut status = 0;
+        let start = std::time::Instant::now();
+        let waited = loop {
+            // SAFETY: polls the child forked above; `status` is a valid out-pointer.
+            #[allow(unsafe_code)]
+            let waited = unsafe { libc::waitpid(pid, &mut status, libc::WNOHANG) };
+            if waited != 0 || start.elapsed() > std::time::Duration::from_secs(10) {
+                break waited;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        };
+        if waited == 0 {
+            // SAFETY: kills and reaps the hung child forked above.
+            #[allow(unsafe_code)]
+            unsafe {
+                libc::kill(pid, libc::SIGKILL);
+                libc::waitpid(pid, &mut status, 0);
+            }
+            panic!("the forked child's join hung");
+        }
+        assert_eq!(waited, pid);
+        assert!(
+            libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
+            "the child's join failed (status {status})"
+        );
+        // the parent's helper still serves
+        let mut x = 0;
+        helper.join(|| (), || x = 3);
+        assert_eq!(x, 3);
     }
 
     #[test]
