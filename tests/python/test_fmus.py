@@ -284,38 +284,11 @@ def test_fmpy_reproduces_beamfmu_simulate(tmp_path):
         assert np.max(np.abs(r[name] - ref[name])) <= 1e-10 * scale, name
 
 
-LONG_BEAM = """
-[model]
-name = "LongBeam"
-[[section]]
-name = "sq"
-stiffness = [[8.4e7, 0, 0, 0, 0, 0], [0, 2.7e7, 0, 0, 0, 0], [0, 0, 2.7e7, 0, 0, 0],
-             [0, 0, 0, 1817.0, 0, 0], [0, 0, 0, 0, 2800.0, 0], [0, 0, 0, 0, 0, 2800.0]]
-mass = [[3.14, 0, 0, 0, 0, 0], [0, 3.14, 0, 0, 0, 0], [0, 0, 3.14, 0, 0, 0],
-        [0, 0, 0, 2.1e-4, 0, 0], [0, 0, 0, 0, 1.05e-4, 0], [0, 0, 0, 0, 0, 1.05e-4]]
-[beam]
-points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
-elements = 300
-order = 3
-section = "sq"
-x2 = [0.0, 1.0, 0.0]
-[[support]]
-at = "root"
-fix = "clamp"
-[[load]]
-name = "tip"
-at = "tip"
-force = [0.0, 1000.0, 0.0]
-[[sensor]]
-name = "tip"
-at = "tip"
-[solver]
-dt = 1.0e-5
-"""
+LONG_BEAM = (ROOT / "tests" / "models" / "long_cantilever.toml").read_text()
 
 
 def test_a_long_beam_on_two_threads_gives_the_bits_of_one(tmp_path):
-    # 300 elements: the FMU keeps a helper thread for its element loops (threads = 2, the
+    # tests/models/long_cantilever.toml, 300 elements: the FMU keeps a helper thread for its element loops (threads = 2, the
     # default, from 256 elements), joined in fmi2FreeInstance before fmpy unloads the
     # library; `threads = 1` must give the same outputs bit for bit, over instances loaded
     # and freed in turn
@@ -324,7 +297,7 @@ def test_a_long_beam_on_two_threads_gives_the_bits_of_one(tmp_path):
     results = {}
     for threads in (2, 1, 2):
         model = tmp_path / f"long{threads}.toml"
-        model.write_text(LONG_BEAM + f"threads = {threads}\n")
+        model.write_text(LONG_BEAM.rstrip() + f"\nthreads = {threads}\n")
         fmu = tmp_path / f"long{threads}.fmu"
         subprocess.run([str(tool), "export", str(model), "-o", str(fmu), "--binary",
                         str(library)], check=True, capture_output=True)

@@ -86,37 +86,18 @@ fn flatten_gives_the_rotation_vectors_of_the_rotation_increments() {
     assert!(rotations > 10, "{rotations}");
 }
 
-/// A damped cantilever of `elements` cubic elements with a rigid tip mass (P2's section).
+/// tests/models/long_cantilever.toml (P2's section) in `elements` cubic elements, damped,
+/// with an off-centre rigid tip body.
 fn long_cantilever(elements: usize) -> BeamDynamics {
-    let text = format!(
-        r#"
-[model]
-name = "long"
-[[section]]
-name = "sq"
-stiffness = [[8.4e7, 0, 0, 0, 0, 0], [0, 2.7e7, 0, 0, 0, 0], [0, 0, 2.7e7, 0, 0, 0],
-             [0, 0, 0, 1817.0, 0, 0], [0, 0, 0, 0, 2800.0, 0], [0, 0, 0, 0, 0, 2800.0]]
-mass = [[3.14, 0, 0, 0, 0, 0], [0, 3.14, 0, 0, 0, 0], [0, 0, 3.14, 0, 0, 0],
-        [0, 0, 0, 2.1e-4, 0, 0], [0, 0, 0, 0, 1.05e-4, 0], [0, 0, 0, 0, 0, 1.05e-4]]
-[beam]
-points = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
-elements = {elements}
-order = 3
-section = "sq"
-x2 = [0.0, 1.0, 0.0]
-[[support]]
-at = "root"
-fix = "clamp"
-[[rigid_body]]
-name = "tip"
-at = "tip"
-mass = 0.5
-offset = [0.0, 0.01, 0.0]
-[solver]
-dt = 1.0e-5
-damping = {{ stiffness = 1.0e-5, mass = 0.3 }}
-"#
-    );
+    let file = std::fs::read_to_string("tests/models/long_cantilever.toml").expect("model file");
+    assert!(file.contains("elements = 300\n") && file.trim_end().ends_with("dt = 1.0e-5"));
+    let text = file
+        .replace("elements = 300\n", &format!("elements = {elements}\n"))
+        .replace(
+            "\n[solver]\n",
+            "\n[[rigid_body]]\nname = \"tip_mass\"\nat = \"tip\"\nmass = 0.5\noffset = [0.0, 0.01, 0.0]\n\n[solver]\n",
+        )
+        + "\ndamping = { stiffness = 1.0e-5, mass = 0.3 }\n";
     let m = crate::model::parse(&text, "long.toml", Path::new(".")).expect("model");
     let mut sys = BeamDynamics::new(crate::beam::build::build(&m).expect("beam").model);
     sys.set_damping(Damping {
