@@ -35,7 +35,7 @@ use crate::model::{Analysis, ErrorNorm, Integrator as Scheme, Model, ModelError,
 use crate::radau::ImplicitSystem;
 use crate::radau::{Counters, Integrator, Options, Snapshot, Stages, StepMode};
 use crate::statics::{
-    Evaluation, Factorization, LinearSolver, LoadStepping, ProblemError, StaticProblem,
+    Evaluation, Factorization, Failure, LinearSolver, LoadStepping, ProblemError, StaticProblem,
 };
 use faer::sparse::SparseColMat;
 use nalgebra::{DMatrix, Vector3};
@@ -491,13 +491,9 @@ impl Simulation {
         system
             .mass_matrix(t, &y, &zero, &mut jyd)
             .map_err(|e| SimulationError(format!("mass matrix at the current state: {e}")))?;
-        let lu = LinearSolver::new()
-            .factor(&jyd)
-            .map_err(|e| SimulationError(format!("mass matrix at the current state: {e}")))?;
+        let lu = LinearSolver::new().factor(&jyd).map_err(mass_failure)?;
         let minus_g0: Vec<f64> = g0.iter().map(|v| -v).collect();
-        let ydot = lu
-            .solve(&minus_g0)
-            .map_err(|e| SimulationError(format!("singular mass matrix: {e}")))?;
+        let ydot = lu.solve(&minus_g0).map_err(mass_failure)?;
         Ok(ConsistentRates { t, y, lu, ydot })
     }
 
@@ -607,10 +603,7 @@ impl Simulation {
                 r.map_err(|e| SimulationError(format!("residual at the current state: {e}")))?;
             }
             let minus_dg: Vec<f64> = (0..n).map(|i| -(g[0][i] - g[1][i]) / (2.0 * d)).collect();
-            let dydot = rates
-                .lu
-                .solve(&minus_dg)
-                .map_err(|e| SimulationError(format!("singular mass matrix: {e}")))?;
+            let dydot = rates.lu.solve(&minus_dg).map_err(mass_failure)?;
             let mut side = |s: f64| {
                 let yd: Vec<f64> = rates
                     .ydot
@@ -816,6 +809,14 @@ fn damping(d: &crate::model::RayleighDamping) -> Damping {
         stiffness: d.stiffness,
         mass: d.mass,
     }
+}
+
+/// A failed factorization or solve of the mass matrix M = ∂g/∂ẏ.
+fn mass_failure(e: Failure) -> SimulationError {
+    SimulationError(match e {
+        Failure::SingularTangent(m) => format!("singular mass matrix at the current state: {m}"),
+        e => format!("mass matrix at the current state: {e}"),
+    })
 }
 
 /// The consistent ẏ at (t, y) and what its input derivatives need.
