@@ -109,6 +109,9 @@ pub struct Simulation {
     rates: Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
     thetas: Vec<Vector3<f64>>,
     watched: Vec<f64>,
+    /// The sparse LU of M for the feedthrough outputs (`consistent_rates`), its symbolic
+    /// analysis kept while M's pattern is unchanged.
+    mass_solver: LinearSolver,
 }
 
 impl Simulation {
@@ -239,6 +242,7 @@ impl Simulation {
             rates: Vec::new(),
             thetas: Vec::new(),
             watched: Vec::new(),
+            mass_solver: LinearSolver::new(),
         };
         sim.record();
         Ok(sim)
@@ -491,7 +495,7 @@ impl Simulation {
         system
             .mass_matrix(t, &y, &zero, &mut jyd)
             .map_err(|e| SimulationError(format!("mass matrix at the current state: {e}")))?;
-        let lu = LinearSolver::new().factor(&jyd).map_err(mass_failure)?;
+        let lu = self.mass_solver.factor(&jyd).map_err(mass_failure)?;
         let minus_g0: Vec<f64> = g0.iter().map(|v| -v).collect();
         let ydot = lu.solve(&minus_g0).map_err(mass_failure)?;
         Ok(ConsistentRates { t, y, lu, ydot })
