@@ -46,7 +46,7 @@ pub mod units;
 pub mod variables;
 #[cfg(feature = "cli")]
 pub mod viz;
-mod worker;
+pub mod worker;
 
 /// The kinds of model file the exported FMI functions serve: the one registration point
 /// between the model-agnostic FMI layer and the models (a beam or a controller model file,

@@ -323,6 +323,12 @@ pub trait ImplicitSystem {
     fn restore_chart(&mut self, _data: &[f64]) -> Result<(), SystemError> {
         Ok(())
     }
+
+    /// The system's helper thread, which the factorisations and solves of long bands share
+    /// between the system's own calls (it is idle then). Default: none.
+    fn helper(&mut self) -> Option<&mut crate::worker::Helper> {
+        None
+    }
 }
 
 /// Seconds since `start`.

@@ -5,8 +5,9 @@
 //! creating a thread per call: starting a thread costs tens of microseconds here (measured
 //! on the residual of a 100-element beam: ~80 µs per call, more than half the residual
 //! itself), waking a sleeping one 25–70 µs (so both sides spin a while before they sleep:
-//! [`SPIN`]). The helper lives as long as its owner (a model of many elements keeps one for
-//! its residuals and Jacobians) and is joined when it is dropped, so no thread outlives the
+//! `SPIN`). The helper lives as long as its owner (a model of many elements keeps one for
+//! its residuals and Jacobians, and lends it to the factorisations and solves of its Newton
+//! matrices) and is joined when it is dropped, so no thread outlives the
 //! library that started it (an FMU's shared library may be unloaded after its instance is
 //! freed). In a process forked from the owner's, `join` runs both halves on the caller.
 //!

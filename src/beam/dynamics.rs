@@ -1159,6 +1159,10 @@ impl ImplicitSystem for BeamDynamics {
         self.corotation.keep(&self.model.state().c);
     }
 
+    fn helper(&mut self) -> Option<&mut crate::worker::Helper> {
+        self.parallel.as_mut().map(|p| &mut p.helper)
+    }
+
     fn stage_basis(&mut self, stage: usize) -> bool {
         let co = &mut self.corotation;
         let c = &self.model.state().c;

@@ -30,6 +30,12 @@
 //! outside it. Of the given order and the RCM order, the one with the smaller envelope is
 //! taken (example 1: `n = 90`, RCM half-bandwidth 28, 2055 non-zeros).
 //!
+//! # Two halves
+//!
+//! A band of [`split::SPLIT_MIN`] unknowns or more is cut at a narrow separator in its middle
+//! and factored, and solved, in two halves that meet there, on the calling thread and the
+//! system's helper thread ([`split`]).
+//!
 //! # Vector instructions
 //!
 //! The solves are column sweeps `x[i] −= l_ij x_j` over contiguous slices, real and imaginary
@@ -42,7 +48,31 @@ use super::kernels::{axpy, caxpy};
 #[cfg(target_arch = "x86_64")]
 use super::kernels::{axpy_avx2, caxpy_avx2};
 use super::linsys::Entry;
+use crate::worker::Helper;
 use faer::c64;
+
+mod split;
+
+/// The direction of a triangular sweep: `L` forward, then `U` backward.
+#[derive(Clone, Copy)]
+enum Sweep {
+    Forward,
+    Backward,
+}
+
+/// The positions `(row, column)` in the order `inv` (`inv[old] = new`) of the entries of the
+/// compressed-column pattern, in storage order.
+fn cells<'a>(
+    col_ptr: &'a [usize],
+    row_idx: &'a [usize],
+    inv: &'a [usize],
+) -> impl Iterator<Item = (usize, usize)> + 'a {
+    (0..col_ptr.len() - 1).flat_map(move |c| {
+        row_idx[col_ptr[c]..col_ptr[c + 1]]
+            .iter()
+            .map(move |&r| (inv[r], inv[c]))
+    })
+}
 
 /// A pivot smaller than this fraction of the largest entry of its row in the assembled
 /// matrix stops the factorisation (the caller pivots instead).
@@ -87,8 +117,15 @@ pub(crate) struct Band {
     l_start: Vec<usize>,
     u_start: Vec<usize>,
     /// Band storage position (row-major, `p + q + 1` per row) of each stored entry of the
-    /// compressed-column pattern.
+    /// compressed-column pattern (of a half: of its entries [`Band::take`]).
     pos: Vec<usize>,
+    /// The pivots eliminated: `n`, or for a half of a split the rows before its separator.
+    pivots: usize,
+    /// Of a half: the entry of the whole pattern that each of `pos` takes (empty: all, in
+    /// order).
+    take: Vec<usize>,
+    /// A long band in two halves ([`split`]).
+    split: Option<Box<split::Split>>,
 }
 
 /// Numeric band factors. The factorisation works row by row in the band storage (`vals`);
@@ -101,6 +138,8 @@ pub(crate) struct BandFactors<T> {
     row_max: Vec<f64>,
     re: Columns,
     im: Columns,
+    /// Of a split band: the factors of its halves and of the separator.
+    split: Option<Box<split::SplitFactors<T>>>,
 }
 
 /// One real part of the factors by columns, each as long as the solves read it (the
@@ -133,14 +172,16 @@ struct Envelope {
 
 impl Envelope {
     fn of(n: usize, col_ptr: &[usize], row_idx: &[usize], inv: &[usize]) -> Self {
+        Self::of_cells(n, cells(col_ptr, row_idx, inv))
+    }
+
+    /// The envelope of the positions `(row, column)`.
+    fn of_cells(n: usize, cells: impl Iterator<Item = (usize, usize)>) -> Self {
         let mut first_col: Vec<usize> = (0..n).collect();
         let mut first_row: Vec<usize> = (0..n).collect();
-        for c in 0..n {
-            for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
-                let (i, j) = (inv[r], inv[c]);
-                first_col[i] = first_col[i].min(j);
-                first_row[j] = first_row[j].min(i);
-            }
+        for (i, j) in cells {
+            first_col[i] = first_col[i].min(j);
+            first_row[j] = first_row[j].min(i);
         }
         Self {
             first_col,
@@ -199,6 +240,23 @@ impl Band {
         } else {
             (rcm, inv_rcm, env_rcm)
         };
+        let mut band = Self::of_envelope(n, n, env, cells(col_ptr, row_idx, &inv), perm)?;
+        if n >= split::SPLIT_MIN {
+            band.split = split::Split::of(&band, col_ptr, row_idx, &inv).map(Box::new);
+        }
+        Some(band)
+    }
+
+    /// The band of the positions `cells` (in the band's order) with the envelope `env`,
+    /// eliminating the first `pivots` rows; `None` if the half-bandwidth exceeds
+    /// [`MAX_HALF_BANDWIDTH`].
+    fn of_envelope(
+        n: usize,
+        pivots: usize,
+        env: Envelope,
+        cells: impl Iterator<Item = (usize, usize)>,
+        perm: Vec<usize>,
+    ) -> Option<Self> {
         let l_len = Envelope::reach(&env.first_col);
         let u_row = Envelope::reach(&env.first_row);
         let u_len: Vec<usize> = env
@@ -213,15 +271,18 @@ impl Band {
             return None;
         }
         let w = p + q + 1;
-        let mut pos = Vec::with_capacity(row_idx.len());
-        for c in 0..n {
-            for &r in &row_idx[col_ptr[c]..col_ptr[c + 1]] {
-                let (i, j) = (inv[r], inv[c]);
-                pos.push(i * w + j + p - i);
-            }
-        }
+        let pos = cells.map(|(i, j)| i * w + j + p - i).collect();
         let pad = |len: usize, limit: usize| len.next_multiple_of(4).min(limit).max(len);
-        let l_run: Vec<usize> = (0..n).map(|j| pad(l_len[j], p.min(n - 1 - j))).collect();
+        // no columns of L past the pivots (a half's separator: its Schur complement)
+        let l_run: Vec<usize> = (0..n)
+            .map(|j| {
+                if j < pivots {
+                    pad(l_len[j], p.min(n - 1 - j))
+                } else {
+                    0
+                }
+            })
+            .collect();
         let u_run: Vec<usize> = (0..n).map(|j| pad(u_len[j], q.min(j))).collect();
         let starts = |run: &[usize]| {
             let mut start = Vec::with_capacity(n + 1);
@@ -244,6 +305,9 @@ impl Band {
             u_start,
             u_row,
             pos,
+            pivots,
+            take: Vec::new(),
+            split: None,
         })
     }
 
@@ -260,20 +324,40 @@ impl Band {
     /// Assemble the matrix with the values `vals` of the pattern and factor it without
     /// pivoting into `f` (Golub & Van Loan Alg. 4.3.1, row-oriented). Does not allocate once
     /// `f` has grown.
-    pub fn factor<T: Entry>(&self, vals: &[T], f: &mut BandFactors<T>) -> Result<(), Breakdown> {
+    /// A split band factors its halves on the calling thread and `helper`, if any.
+    pub fn factor<T: Entry>(
+        &self,
+        vals: &[T],
+        f: &mut BandFactors<T>,
+        helper: Option<&mut Helper>,
+    ) -> Result<(), Breakdown> {
+        match &self.split {
+            Some(split) => split.factor(vals, f, helper),
+            None => self.factor_rows(vals, f),
+        }
+    }
+
+    /// [`factor`](Self::factor) of an unsplit band, or of a half up to its separator.
+    fn factor_rows<T: Entry>(&self, vals: &[T], f: &mut BandFactors<T>) -> Result<(), Breakdown> {
         let (n, p, w) = (self.n, self.p, self.width());
         f.vals.clear();
         f.vals.resize(n * w, T::real(0.0));
         f.row_max.clear();
         f.row_max.resize(n, 0.0);
-        for (&v, &at) in vals.iter().zip(&self.pos) {
-            f.vals[at] += v;
+        if self.take.is_empty() {
+            for (&v, &at) in vals.iter().zip(&self.pos) {
+                f.vals[at] += v;
+            }
+        } else {
+            for (&e, &at) in self.take.iter().zip(&self.pos) {
+                f.vals[at] += vals[e];
+            }
         }
         for (m, row) in f.row_max.iter_mut().zip(f.vals.chunks_exact(w)) {
             *m = row.iter().fold(0.0, |m, v| m.max(v.abs1()));
         }
         let a = &mut f.vals;
-        for k in 0..n {
+        for k in 0..self.pivots {
             let pivot = a[k * w + p];
             let size = pivot.abs1();
             if !size.is_finite() || !f.row_max[k].is_finite() || size <= PIVOT_FLOOR * f.row_max[k]
@@ -313,64 +397,46 @@ impl Band {
             }
             let m = self.u_run[j];
             for k in 0..m {
-                let (re, im) = entry(j - m + k, j);
+                // past the pivots (a separator) the rows of the separator are its Schur
+                // complement's, not U's
+                let i = j - m + k;
+                let (re, im) = if i < self.pivots {
+                    entry(i, j)
+                } else {
+                    (0.0, 0.0)
+                };
                 f.re.u[self.u_start[j] + k] = re;
                 f.im.u[self.u_start[j] + k] = im;
             }
-            let (re, im) = (T::real(1.0) / a[j * w + p]).parts();
+            let (re, im) = if j < self.pivots {
+                (T::real(1.0) / a[j * w + p]).parts()
+            } else {
+                (0.0, 0.0)
+            };
             f.re.inv[j] = re;
             f.im.inv[j] = im;
         }
     }
 
     /// Solve `A x = b` in place (`rhs` = `b` on entry, `x` on return) with the real factors
-    /// `f`; `work` has length `n`. Uses AVX2 where the processor has it (module documentation).
-    pub fn solve_real(&self, f: &BandFactors<f64>, rhs: &mut [f64], work: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor supports AVX2 (checked on the line above).
-            #[allow(unsafe_code)]
-            unsafe {
-                self.solve_real_avx2(f, rhs, work)
-            };
-            return;
-        }
-        self.solve_real_sweeps(f, rhs, work, axpy);
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn solve_real_avx2(&self, f: &BandFactors<f64>, rhs: &mut [f64], work: &mut [f64]) {
-        self.solve_real_sweeps(f, rhs, work, |y, b, x| axpy_avx2(y, b, x));
-    }
-
-    /// The permutation and the two triangular sweeps of a real solve, `kernel` the column
-    /// update `y += b x` (`x` negated, exactly: the update `y −= b x`), over the padded
-    /// lengths [`Band::l_run`], [`Band::u_run`].
-    #[inline(always)]
-    fn solve_real_sweeps(
+    /// `f`; `work` has length `n`. Uses AVX2 where the processor has it (module
+    /// documentation); a split band sweeps its halves on the calling thread and `helper`.
+    pub fn solve_real(
         &self,
-        f: &BandFactors<f64>,
+        f: &mut BandFactors<f64>,
         rhs: &mut [f64],
         work: &mut [f64],
-        kernel: impl Fn(&mut [f64], &[f64], f64),
+        helper: Option<&mut Helper>,
     ) {
-        let n = self.n;
         for (x, &old) in work.iter_mut().zip(&self.perm) {
             *x = rhs[old];
         }
-        let c = &f.re;
-        for j in 0..n {
-            let (m, at) = (self.l_run[j], self.l_start[j]);
-            let (head, tail) = work.split_at_mut(j + 1);
-            kernel(&mut tail[..m], &c.l[at..at + m], -head[j]);
-        }
-        for j in (0..n).rev() {
-            let (m, at) = (self.u_run[j], self.u_start[j]);
-            let (head, tail) = work.split_at_mut(j);
-            let xj = tail[0] * c.inv[j];
-            tail[0] = xj;
-            kernel(&mut head[j - m..], &c.u[at..at + m], -xj);
+        match &self.split {
+            Some(split) => split.solve_real(f, work, helper),
+            None => {
+                self.real_sweep(f, work, Sweep::Forward);
+                self.real_sweep(f, work, Sweep::Backward);
+            }
         }
         for (&x, &old) in work.iter().zip(&self.perm) {
             rhs[old] = x;
@@ -382,15 +448,16 @@ impl Band {
     /// AVX2 where the processor has it (module documentation).
     pub fn solve_complex(
         &self,
-        f: &BandFactors<c64>,
+        f: &mut BandFactors<c64>,
         rhs: &mut [c64],
         work: (&mut [f64], &mut [f64]),
+        helper: Option<&mut Helper>,
     ) {
         let (wr, wi) = work;
         for ((a, b), &old) in wr.iter_mut().zip(wi.iter_mut()).zip(&self.perm) {
             (*a, *b) = (rhs[old].re, rhs[old].im);
         }
-        self.complex_sweeps(f, wr, wi);
+        self.complex_sweeps(f, wr, wi, helper);
         for ((&a, &b), &old) in wr.iter().zip(wi.iter()).zip(&self.perm) {
             rhs[old] = c64::new(a, b);
         }
@@ -400,80 +467,173 @@ impl Band {
     /// return in `re`, `im`): the same sweeps without a complex vector in between.
     pub fn solve_complex_parts(
         &self,
-        f: &BandFactors<c64>,
+        f: &mut BandFactors<c64>,
         (re, im): (&mut [f64], &mut [f64]),
         work: &mut (Vec<f64>, Vec<f64>),
+        helper: Option<&mut Helper>,
     ) {
         let (wr, wi) = (&mut work.0[..self.n], &mut work.1[..self.n]);
         for ((a, b), &old) in wr.iter_mut().zip(wi.iter_mut()).zip(&self.perm) {
             (*a, *b) = (re[old], im[old]);
         }
-        self.complex_sweeps(f, wr, wi);
+        self.complex_sweeps(f, wr, wi, helper);
         for ((&a, &b), &old) in wr.iter().zip(wi.iter()).zip(&self.perm) {
             (re[old], im[old]) = (a, b);
         }
     }
 
     /// The two triangular sweeps of a complex solve on the permuted parts `wr + i wi`.
-    fn complex_sweeps(&self, f: &BandFactors<c64>, wr: &mut [f64], wi: &mut [f64]) {
+    fn complex_sweeps(
+        &self,
+        f: &mut BandFactors<c64>,
+        wr: &mut [f64],
+        wi: &mut [f64],
+        helper: Option<&mut Helper>,
+    ) {
+        match &self.split {
+            Some(split) => split.solve_complex(f, wr, wi, helper),
+            None => {
+                self.complex_sweep(f, wr, wi, Sweep::Forward);
+                self.complex_sweep(f, wr, wi, Sweep::Backward);
+            }
+        }
+    }
+
+    /// One triangular sweep of a real solve in the band order, by AVX2 where the processor
+    /// has it.
+    fn real_sweep(&self, f: &BandFactors<f64>, x: &mut [f64], sweep: Sweep) {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2 (checked on the line above).
             #[allow(unsafe_code)]
             unsafe {
-                self.complex_sweeps_avx2(f, wr, wi)
+                self.real_sweep_avx2(f, x, sweep)
             };
             return;
         }
-        self.complex_sweeps_with(f, wr, wi, caxpy);
+        self.real_sweep_with(f, x, sweep, axpy);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn complex_sweeps_avx2(&self, f: &BandFactors<c64>, wr: &mut [f64], wi: &mut [f64]) {
-        self.complex_sweeps_with(f, wr, wi, |y, b, x| caxpy_avx2(y, b, x));
+    fn real_sweep_avx2(&self, f: &BandFactors<f64>, x: &mut [f64], sweep: Sweep) {
+        self.real_sweep_with(f, x, sweep, |y, b, x| axpy_avx2(y, b, x));
     }
 
-    /// The two triangular sweeps of a complex solve, `kernel` the column update
-    /// `y += b x` on the parts (`x` negated, exactly: the update `y −= b x`), over the padded
-    /// lengths [`Band::l_run`], [`Band::u_run`].
+    /// A triangular sweep of a real solve, `kernel` the column update `y += b x` (`x`
+    /// negated, exactly: the update `y −= b x`), over the padded lengths [`Band::l_run`],
+    /// [`Band::u_run`]. Forward: the columns of `L` up to the pivots. Backward: every column
+    /// of `U`, those past the pivots (a half's separator, `x` already known there) without
+    /// the division by the diagonal.
     #[inline(always)]
-    fn complex_sweeps_with(
+    fn real_sweep_with(
+        &self,
+        f: &BandFactors<f64>,
+        work: &mut [f64],
+        sweep: Sweep,
+        kernel: impl Fn(&mut [f64], &[f64], f64),
+    ) {
+        let c = &f.re;
+        match sweep {
+            Sweep::Forward => {
+                for j in 0..self.pivots {
+                    let (m, at) = (self.l_run[j], self.l_start[j]);
+                    let (head, tail) = work.split_at_mut(j + 1);
+                    kernel(&mut tail[..m], &c.l[at..at + m], -head[j]);
+                }
+            }
+            Sweep::Backward => {
+                for j in (0..self.n).rev() {
+                    let (m, at) = (self.u_run[j], self.u_start[j]);
+                    let (head, tail) = work.split_at_mut(j);
+                    let xj = if j < self.pivots {
+                        tail[0] * c.inv[j]
+                    } else {
+                        tail[0]
+                    };
+                    tail[0] = xj;
+                    kernel(&mut head[j - m..], &c.u[at..at + m], -xj);
+                }
+            }
+        }
+    }
+
+    /// One triangular sweep of a complex solve on the parts in the band order, by AVX2
+    /// where the processor has it.
+    fn complex_sweep(&self, f: &BandFactors<c64>, wr: &mut [f64], wi: &mut [f64], sweep: Sweep) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            #[allow(unsafe_code)]
+            unsafe {
+                self.complex_sweep_avx2(f, wr, wi, sweep)
+            };
+            return;
+        }
+        self.complex_sweep_with(f, wr, wi, sweep, caxpy);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn complex_sweep_avx2(
         &self,
         f: &BandFactors<c64>,
         wr: &mut [f64],
         wi: &mut [f64],
+        sweep: Sweep,
+    ) {
+        self.complex_sweep_with(f, wr, wi, sweep, |y, b, x| caxpy_avx2(y, b, x));
+    }
+
+    /// [`real_sweep_with`](Self::real_sweep_with) of a complex solve, `kernel` the column
+    /// update `y += b x` on the parts.
+    #[inline(always)]
+    fn complex_sweep_with(
+        &self,
+        f: &BandFactors<c64>,
+        wr: &mut [f64],
+        wi: &mut [f64],
+        sweep: Sweep,
         kernel: impl Fn((&mut [f64], &mut [f64]), (&[f64], &[f64]), (f64, f64)),
     ) {
-        let n = self.n;
         let (cr, ci) = (&f.re, &f.im);
-        for j in 0..n {
-            let m = self.l_run[j];
-            let (hr, tr) = wr.split_at_mut(j + 1);
-            let (hi, ti) = wi.split_at_mut(j + 1);
-            let cols = self.l_start[j]..self.l_start[j] + m;
-            kernel(
-                (&mut tr[..m], &mut ti[..m]),
-                (&cr.l[cols.clone()], &ci.l[cols]),
-                (-hr[j], -hi[j]),
-            );
-        }
-        for j in (0..n).rev() {
-            let m = self.u_run[j];
-            let (hr, tr) = wr.split_at_mut(j);
-            let (hi, ti) = wi.split_at_mut(j);
-            let (vr, vi) = (tr[0], ti[0]);
-            let (xr, xi) = (
-                vr * cr.inv[j] - vi * ci.inv[j],
-                vr * ci.inv[j] + vi * cr.inv[j],
-            );
-            (tr[0], ti[0]) = (xr, xi);
-            let cols = self.u_start[j]..self.u_start[j] + m;
-            kernel(
-                (&mut hr[j - m..], &mut hi[j - m..]),
-                (&cr.u[cols.clone()], &ci.u[cols]),
-                (-xr, -xi),
-            );
+        match sweep {
+            Sweep::Forward => {
+                for j in 0..self.pivots {
+                    let m = self.l_run[j];
+                    let (hr, tr) = wr.split_at_mut(j + 1);
+                    let (hi, ti) = wi.split_at_mut(j + 1);
+                    let cols = self.l_start[j]..self.l_start[j] + m;
+                    kernel(
+                        (&mut tr[..m], &mut ti[..m]),
+                        (&cr.l[cols.clone()], &ci.l[cols]),
+                        (-hr[j], -hi[j]),
+                    );
+                }
+            }
+            Sweep::Backward => {
+                for j in (0..self.n).rev() {
+                    let m = self.u_run[j];
+                    let (hr, tr) = wr.split_at_mut(j);
+                    let (hi, ti) = wi.split_at_mut(j);
+                    let (vr, vi) = (tr[0], ti[0]);
+                    let (xr, xi) = if j < self.pivots {
+                        (
+                            vr * cr.inv[j] - vi * ci.inv[j],
+                            vr * ci.inv[j] + vi * cr.inv[j],
+                        )
+                    } else {
+                        (vr, vi)
+                    };
+                    (tr[0], ti[0]) = (xr, xi);
+                    let cols = self.u_start[j]..self.u_start[j] + m;
+                    kernel(
+                        (&mut hr[j - m..], &mut hi[j - m..]),
+                        (&cr.u[cols.clone()], &ci.u[cols]),
+                        (-xr, -xi),
+                    );
+                }
+            }
         }
     }
 }
@@ -627,11 +787,11 @@ mod tests {
         assert!(p <= b && q <= b, "RCM half-bandwidths {p}, {q} > {b}");
         let mut work = vec![0.0; n];
         let mut f = BandFactors::default();
-        band.factor(&vals, &mut f)
+        band.factor(&vals, &mut f, None)
             .expect("dominant diagonal: no pivoting needed");
         let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).sin()).collect();
         let mut rhs = matvec(&ptr, &rows, &vals, &x);
-        band.solve_real(&f, &mut rhs, &mut work);
+        band.solve_real(&mut f, &mut rhs, &mut work, None);
         let err = rhs
             .iter()
             .zip(&x)
@@ -645,11 +805,11 @@ mod tests {
             .map(|(k, &v)| c64::new(v, 0.5 * (k as f64).cos()))
             .collect();
         let mut fc = BandFactors::default();
-        band.factor(&cv, &mut fc).expect("complex factor");
+        band.factor(&cv, &mut fc, None).expect("complex factor");
         let xc: Vec<c64> = x.iter().map(|&v| c64::new(v, 1.0 - v)).collect();
         let mut rhs = matvec(&ptr, &rows, &cv, &xc);
         let (mut wr, mut wi) = (vec![0.0; n], vec![0.0; n]);
-        band.solve_complex(&fc, &mut rhs, (&mut wr, &mut wi));
+        band.solve_complex(&mut fc, &mut rhs, (&mut wr, &mut wi), None);
         let err = rhs
             .iter()
             .zip(&xc)
@@ -659,13 +819,80 @@ mod tests {
         // the solve on the parts apart gives the same bits
         let mut rhs = matvec(&ptr, &rows, &cv, &xc);
         let (mut re, mut im): (Vec<f64>, Vec<f64>) = rhs.iter().map(|v| (v.re, v.im)).unzip();
-        band.solve_complex(&fc, &mut rhs, (&mut wr, &mut wi));
+        band.solve_complex(&mut fc, &mut rhs, (&mut wr, &mut wi), None);
         let mut work = (vec![0.0; n], vec![0.0; n]);
-        band.solve_complex_parts(&fc, (&mut re, &mut im), &mut work);
+        band.solve_complex_parts(&mut fc, (&mut re, &mut im), &mut work, None);
         assert!(rhs
             .iter()
             .zip(re.iter().zip(&im))
             .all(|(c, (r, i))| c.re == *r && c.im == *i));
+    }
+
+    #[test]
+    fn a_long_band_is_split_and_solved_alike_on_one_thread_and_two() {
+        let (n, b) = (split::SPLIT_MIN + 905, 7);
+        let shuffle: Vec<usize> = (0..n).map(|i| (i * 37 + 11) % n).collect();
+        let (ptr, rows, vals) = banded(n, b, &shuffle);
+        let band = Band::new(n, &ptr, &rows).expect("narrow band");
+        let split = band.split.as_deref().expect("a band this long is split");
+        assert!(
+            split.w <= b,
+            "separator of {} rows, half-bandwidth {b}",
+            split.w
+        );
+        assert!(
+            split.m.abs_diff(n - split.m - split.w) <= b,
+            "unbalanced halves"
+        );
+        let mut helper = crate::worker::Helper::new("band test");
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).sin()).collect();
+        let cv: Vec<c64> = vals
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| c64::new(v, 0.5 * (k as f64).cos()))
+            .collect();
+        let xc: Vec<c64> = x.iter().map(|&v| c64::new(v, 1.0 - v)).collect();
+        let mut results = Vec::new();
+        for threads in [1, 2, 1] {
+            let mut h = if threads == 2 { helper.as_mut() } else { None };
+            let mut f = BandFactors::default();
+            band.factor(&vals, &mut f, h.as_deref_mut())
+                .expect("real factor");
+            let mut rhs = matvec(&ptr, &rows, &vals, &x);
+            band.solve_real(&mut f, &mut rhs, &mut vec![0.0; n], h.as_deref_mut());
+            let err = rhs
+                .iter()
+                .zip(&x)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(err < 1e-13, "real: {err}");
+            let mut fc = BandFactors::default();
+            band.factor(&cv, &mut fc, h.as_deref_mut())
+                .expect("complex factor");
+            let rc = matvec(&ptr, &rows, &cv, &xc);
+            let (mut re, mut im): (Vec<f64>, Vec<f64>) = rc.iter().map(|v| (v.re, v.im)).unzip();
+            let mut work = (vec![0.0; n], vec![0.0; n]);
+            band.solve_complex_parts(&mut fc, (&mut re, &mut im), &mut work, h.as_deref_mut());
+            let err = re
+                .iter()
+                .zip(&im)
+                .zip(&xc)
+                .map(|((r, i), v)| (r - v.re).abs() + (i - v.im).abs())
+                .fold(0.0, f64::max);
+            assert!(err < 1e-13, "complex: {err}");
+            let mut rc = rc;
+            let (mut wr, mut wi) = (vec![0.0; n], vec![0.0; n]);
+            band.solve_complex(&mut fc, &mut rc, (&mut wr, &mut wi), h);
+            assert!(rc
+                .iter()
+                .zip(re.iter().zip(&im))
+                .all(|(c, (r, i))| c.re == *r && c.im == *i));
+            results.push((rhs, re, im));
+        }
+        assert!(
+            results.windows(2).all(|w| w[0] == w[1]),
+            "the threads change the bits"
+        );
     }
 
     #[test]
@@ -674,10 +901,10 @@ mod tests {
         let (ptr, rows, vals) = (vec![0, 2, 4], vec![0, 1, 0, 1], vec![0.0, 1.0, 1.0, 0.0]);
         let band = Band::new(2, &ptr, &rows).expect("band");
         let mut f = BandFactors::default();
-        assert!(band.factor(&vals, &mut f).is_err());
+        assert!(band.factor(&vals, &mut f, None).is_err());
         // a pivot that cancels to round-off during the elimination
         let vals = [1.0, 1.0, 1.0, 1.0 + 1e-15];
-        assert!(band.factor(&vals, &mut f).is_err());
+        assert!(band.factor(&vals, &mut f, None).is_err());
     }
 
     #[test]

@@ -50,6 +50,7 @@ use super::band::{Band, BandFactors};
 use super::kernels::{axpy, caxpy};
 #[cfg(target_arch = "x86_64")]
 use super::kernels::{axpy_avx2, caxpy_avx2};
+use crate::worker::Helper;
 use faer::c64;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::lu::{
@@ -77,7 +78,15 @@ pub(crate) enum RealSlot {
 
 /// Matrix entries: `f64` and `c64`.
 pub(crate) trait Entry:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + AddAssign
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + AddAssign
+    + Send
+    + Sync
+    + Default
 {
     /// The entry of real value `x`.
     fn real(x: f64) -> Self;
@@ -224,10 +233,15 @@ impl Lu {
         }
     }
 
-    fn factor_real(&mut self, k: usize, vals: &[f64]) -> Result<(), LinearError> {
+    fn factor_real(
+        &mut self,
+        k: usize,
+        vals: &[f64],
+        helper: Option<&mut Helper>,
+    ) -> Result<(), LinearError> {
         self.real_on_band[k] = false;
         if let Some(band) = &self.band {
-            if band.factor(vals, &mut self.band_real[k]).is_ok() {
+            if band.factor(vals, &mut self.band_real[k], helper).is_ok() {
                 self.real_on_band[k] = true;
                 return Ok(());
             }
@@ -236,10 +250,14 @@ impl Lu {
         numeric_lu(&lu.symbolic, pattern, vals, &mut lu.real_lu[k], &mut lu.mem)
     }
 
-    fn factor_complex(&mut self, vals: &[c64]) -> Result<(), LinearError> {
+    fn factor_complex(
+        &mut self,
+        vals: &[c64],
+        helper: Option<&mut Helper>,
+    ) -> Result<(), LinearError> {
         self.cplx_on_band = false;
         if let Some(band) = &self.band {
-            if band.factor(vals, &mut self.band_cplx).is_ok() {
+            if band.factor(vals, &mut self.band_cplx, helper).is_ok() {
                 self.cplx_on_band = true;
                 return Ok(());
             }
@@ -248,21 +266,21 @@ impl Lu {
         numeric_lu(&lu.symbolic, pattern, vals, &mut lu.cplx_lu, &mut lu.mem)
     }
 
-    fn solve_real(&mut self, k: usize, rhs: &mut [f64]) {
+    fn solve_real(&mut self, k: usize, rhs: &mut [f64], helper: Option<&mut Helper>) {
         match (&self.band, &mut self.sparse) {
             (Some(band), _) if self.real_on_band[k] => {
-                band.solve_real(&self.band_real[k], rhs, &mut self.work.0)
+                band.solve_real(&mut self.band_real[k], rhs, &mut self.work.0, helper)
             }
             (_, Some(lu)) => solve_lu(&lu.symbolic, &lu.real_lu[k], rhs, &mut lu.mem),
             _ => {}
         }
     }
 
-    fn solve_complex(&mut self, rhs: &mut [c64]) {
+    fn solve_complex(&mut self, rhs: &mut [c64], helper: Option<&mut Helper>) {
         match (&self.band, &mut self.sparse) {
             (Some(band), _) if self.cplx_on_band => {
                 let (wr, wi) = &mut self.work;
-                band.solve_complex(&self.band_cplx, rhs, (wr, wi))
+                band.solve_complex(&mut self.band_cplx, rhs, (wr, wi), helper)
             }
             (_, Some(lu)) => solve_lu(&lu.symbolic, &lu.cplx_lu, rhs, &mut lu.mem),
             _ => {}
@@ -271,16 +289,16 @@ impl Lu {
 
     /// [`solve_complex`](Self::solve_complex) of `re + i im`, the parts kept apart: the band
     /// solve works on them directly (no complex vector in between).
-    fn solve_complex_parts(&mut self, re: &mut [f64], im: &mut [f64]) {
+    fn solve_complex_parts(&mut self, re: &mut [f64], im: &mut [f64], helper: Option<&mut Helper>) {
         match &self.band {
             Some(band) if self.cplx_on_band => {
-                band.solve_complex_parts(&self.band_cplx, (re, im), &mut self.work)
+                band.solve_complex_parts(&mut self.band_cplx, (re, im), &mut self.work, helper)
             }
             _ => {
                 let mut rhs = std::mem::take(&mut self.cwork);
                 rhs.clear();
                 rhs.extend(re.iter().zip(im.iter()).map(|(&r, &i)| c64::new(r, i)));
-                self.solve_complex(&mut rhs);
+                self.solve_complex(&mut rhs, helper);
                 for ((c, r), i) in rhs.iter().zip(re.iter_mut()).zip(im.iter_mut()) {
                     (*r, *i) = (c.re, c.im);
                 }
@@ -400,13 +418,13 @@ impl MassMatrix {
         let mut f = Full::new(None, m)?;
         assemble(&mut f.real_vals, 1.0, 0.0, &[], m.val(), &f.maps);
         let vals = std::mem::take(&mut f.real_vals);
-        f.lu.factor_real(0, &vals)?;
+        f.lu.factor_real(0, &vals, None)?;
         Ok(Self(f))
     }
 
     /// Solve `M x = b` in place.
     pub fn solve(&mut self, rhs: &mut [f64]) {
-        self.0.lu.solve_real(0, rhs);
+        self.0.lu.solve_real(0, rhs, None);
     }
 }
 
@@ -927,7 +945,7 @@ impl Reduced {
     /// The complex solve of the reduced form on `re + i im` in place, the parts apart:
     /// [`reduce_rhs`](Self::reduce_rhs), the solve of `S`, [`expand`](Self::expand), with the
     /// operations of `c64` in the same order.
-    fn solve_complex_parts(&mut self, re: &mut [f64], im: &mut [f64]) {
+    fn solve_complex_parts(&mut self, re: &mut [f64], im: &mut [f64], helper: Option<&mut Helper>) {
         let h = self.h;
         let p = &self.cplx_products;
         {
@@ -937,7 +955,8 @@ impl Reduced {
             r1.swap_with_slice(r2);
             i1.swap_with_slice(i2);
         }
-        self.lu.solve_complex_parts(&mut re[..h], &mut im[..h]);
+        self.lu
+            .solve_complex_parts(&mut re[..h], &mut im[..h], helper);
         let (xr, zr) = re.split_at_mut(h);
         let (xi, zi) = im.split_at_mut(h);
         for (r, i) in zr.iter_mut().zip(zi.iter_mut()) {
@@ -1027,7 +1046,8 @@ impl NewtonMatrices {
             .ok_or_else(|| LinearError("no full matrix".into()))
     }
 
-    /// Factorise `lambda · M + mu · J` into `slot`.
+    /// Factorise `lambda · M + mu · J` into `slot` (a long band on this thread and
+    /// `helper`).
     pub fn factor_real(
         &mut self,
         slot: RealSlot,
@@ -1035,6 +1055,7 @@ impl NewtonMatrices {
         mu: f64,
         j: &SparseColMat<usize, f64>,
         m: &SparseColMat<usize, f64>,
+        helper: Option<&mut Helper>,
     ) -> Result<(), LinearError> {
         let k = slot as usize;
         self.real_form[k] = Form::None;
@@ -1045,7 +1066,7 @@ impl NewtonMatrices {
                 std::mem::take(&mut r.s_vals.0),
             );
             r.assemble_s(lambda, j, m, &mut blocks, &mut b, &mut s);
-            let result = r.lu.factor_real(k, &s);
+            let result = r.lu.factor_real(k, &s, helper);
             r.real_products[k].a.set_real(&r.a_runs, &blocks.a);
             r.real_products[k].c.set_real(&r.c_runs, &blocks.c);
             r.real = blocks;
@@ -1057,7 +1078,7 @@ impl NewtonMatrices {
             let f = self.full(j, m)?;
             assemble(&mut f.real_vals, lambda, mu, j.val(), m.val(), &f.maps);
             let vals = std::mem::take(&mut f.real_vals);
-            let result = f.lu.factor_real(k, &vals);
+            let result = f.lu.factor_real(k, &vals, helper);
             f.real_vals = vals;
             result?;
             self.real_form[k] = Form::Full;
@@ -1065,12 +1086,14 @@ impl NewtonMatrices {
         Ok(())
     }
 
-    /// Factorise `lambda · M + J` with complex `lambda`.
+    /// Factorise `lambda · M + J` with complex `lambda` (a long band on this thread and
+    /// `helper`).
     pub fn factor_complex(
         &mut self,
         lambda: c64,
         j: &SparseColMat<usize, f64>,
         m: &SparseColMat<usize, f64>,
+        helper: Option<&mut Helper>,
     ) -> Result<(), LinearError> {
         self.cplx_form = Form::None;
         if let Some(r) = self.reduced_for(1.0, j) {
@@ -1080,7 +1103,7 @@ impl NewtonMatrices {
                 std::mem::take(&mut r.s_vals.1),
             );
             r.assemble_s(lambda, j, m, &mut blocks, &mut b, &mut s);
-            let result = r.lu.factor_complex(&s);
+            let result = r.lu.factor_complex(&s, helper);
             r.cplx_products.a.set_complex(&r.a_runs, &blocks.a);
             r.cplx_products.c.set_complex(&r.c_runs, &blocks.c);
             r.cplx = blocks;
@@ -1092,7 +1115,7 @@ impl NewtonMatrices {
             let f = self.full(j, m)?;
             assemble(&mut f.cplx_vals, lambda, 1.0, j.val(), m.val(), &f.maps);
             let vals = std::mem::take(&mut f.cplx_vals);
-            let result = f.lu.factor_complex(&vals);
+            let result = f.lu.factor_complex(&vals, helper);
             f.cplx_vals = vals;
             result?;
             self.cplx_form = Form::Full;
@@ -1100,8 +1123,14 @@ impl NewtonMatrices {
         Ok(())
     }
 
-    /// Solve in place with the real factorisation in `slot`.
-    pub fn solve_real(&mut self, slot: RealSlot, rhs: &mut [f64]) -> Result<(), LinearError> {
+    /// Solve in place with the real factorisation in `slot` (a long band on this thread and
+    /// `helper`).
+    pub fn solve_real(
+        &mut self,
+        slot: RealSlot,
+        rhs: &mut [f64],
+        helper: Option<&mut Helper>,
+    ) -> Result<(), LinearError> {
         let k = slot as usize;
         if rhs.len() != self.n {
             return Err(LinearError("wrong right-hand side length".into()));
@@ -1110,30 +1139,36 @@ impl NewtonMatrices {
             (Form::Reduced, Some(r), _) => {
                 let p = std::mem::take(&mut r.real_products[k]);
                 r.reduce_rhs(&p, rhs);
-                r.lu.solve_real(k, &mut rhs[..r.h]);
+                r.lu.solve_real(k, &mut rhs[..r.h], helper);
                 r.expand(&p, rhs);
                 r.real_products[k] = p;
             }
-            (Form::Full, _, Some(f)) => f.lu.solve_real(k, rhs),
+            (Form::Full, _, Some(f)) => f.lu.solve_real(k, rhs, helper),
             _ => return Err(LinearError("real factorisation not available".into())),
         }
         Ok(())
     }
 
-    /// Solve `(λ M + J)(x + i y) = re + i im` in place with the complex factorisation.
-    pub fn solve_complex(&mut self, re: &mut [f64], im: &mut [f64]) -> Result<(), LinearError> {
+    /// Solve `(λ M + J)(x + i y) = re + i im` in place with the complex factorisation (a
+    /// long band on this thread and `helper`).
+    pub fn solve_complex(
+        &mut self,
+        re: &mut [f64],
+        im: &mut [f64],
+        helper: Option<&mut Helper>,
+    ) -> Result<(), LinearError> {
         if re.len() != self.n || im.len() != self.n {
             return Err(LinearError("wrong right-hand side length".into()));
         }
         if let (Form::Reduced, Some(r)) = (self.cplx_form, &mut self.reduced) {
-            r.solve_complex_parts(re, im);
+            r.solve_complex_parts(re, im, helper);
             return Ok(());
         }
         for ((c, &r), &i) in self.cbuf.iter_mut().zip(re.iter()).zip(im.iter()) {
             *c = c64::new(r, i);
         }
         match (self.cplx_form, &mut self.full) {
-            (Form::Full, Some(f)) => f.lu.solve_complex(&mut self.cbuf),
+            (Form::Full, Some(f)) => f.lu.solve_complex(&mut self.cbuf, helper),
             _ => return Err(LinearError("complex factorisation not available".into())),
         }
         for ((c, r), i) in self.cbuf.iter().zip(re.iter_mut()).zip(im.iter_mut()) {

@@ -228,12 +228,13 @@ impl<S: ImplicitSystem> Integrator<S> {
         let clock = Instant::now();
         if self.tab.gamma.is_some() {
             self.counters.linear_solves += 1;
-            lin.solve_real(RealSlot::Newton, &mut w.dz[..n])
+            lin.solve_real(RealSlot::Newton, &mut w.dz[..n], self.system.helper())
                 .map_err(hard)?;
         }
         let (re, im) = w.dz[fc * n..(fc + 2) * n].split_at_mut(n);
         self.counters.linear_solves += 1;
-        lin.solve_complex(re, im).map_err(hard)?;
+        lin.solve_complex(re, im, self.system.helper())
+            .map_err(hard)?;
         self.counters.time.solve += since(clock);
         // ΔZ = (T ⊗ I) ΔW, using g as scratch; ΔZ_i ← P_i ΔZ_i.
         w.g.copy_from_slice(&w.dz);
@@ -335,8 +336,15 @@ impl<S: ImplicitSystem> Integrator<S> {
         let tab = &self.tab;
         if let Some(g) = tab.gamma {
             self.counters.lu_real += 1;
-            lin.factor_real(RealSlot::Newton, g / h, 1.0, &self.jy, &self.jyd)
-                .map_err(lu_failure)?;
+            lin.factor_real(
+                RealSlot::Newton,
+                g / h,
+                1.0,
+                &self.jy,
+                &self.jyd,
+                self.system.helper(),
+            )
+            .map_err(lu_failure)?;
         } else if self.opts.mode == StepMode::Adaptive {
             self.counters.lu_real += 1;
             lin.factor_real(
@@ -345,12 +353,18 @@ impl<S: ImplicitSystem> Integrator<S> {
                 1.0,
                 &self.jy,
                 &self.jyd,
+                self.system.helper(),
             )
             .map_err(lu_failure)?;
         }
         self.counters.lu_complex += 1;
-        lin.factor_complex(c64::new(tab.alpha / h, tab.beta / h), &self.jy, &self.jyd)
-            .map_err(lu_failure)?;
+        lin.factor_complex(
+            c64::new(tab.alpha / h, tab.beta / h),
+            &self.jy,
+            &self.jyd,
+            self.system.helper(),
+        )
+        .map_err(lu_failure)?;
         self.hist.h_factor = h;
         self.factors_valid = true;
         Ok(())
@@ -408,7 +422,7 @@ pub(super) fn solve_in_basis<S: ImplicitSystem>(
     if let Some(i) = basis {
         system.apply_stage_basis(i, v, true);
     }
-    lin.solve_real(slot, v).map_err(|e| e.0)?;
+    lin.solve_real(slot, v, None).map_err(|e| e.0)?;
     if let Some(i) = basis {
         system.apply_stage_basis(i, v, false);
     }

@@ -60,17 +60,18 @@ fn residuals(
     let b2 = DVector::from_fn(n, |i, _| (i as f64 * 1.3).cos());
     let mut worst = 0.0f64;
     for (lambda, mu) in [(2.3, 1.0), (0.7, 0.0)] {
-        lin.factor_real(RealSlot::Newton, lambda, mu, j, m)
+        lin.factor_real(RealSlot::Newton, lambda, mu, j, m, None)
             .expect("real LU");
         let mut x = b.as_slice().to_vec();
-        lin.solve_real(RealSlot::Newton, &mut x).expect("solve");
+        lin.solve_real(RealSlot::Newton, &mut x, None)
+            .expect("solve");
         let r = (&md * lambda + &jd * mu) * DVector::from_vec(x) - &b;
         worst = worst.max(r.norm() / b.norm());
     }
     let lambda = c64::new(1.7, 0.9);
-    lin.factor_complex(lambda, j, m).expect("complex LU");
+    lin.factor_complex(lambda, j, m, None).expect("complex LU");
     let (mut x, mut y) = (b.as_slice().to_vec(), b2.as_slice().to_vec());
-    lin.solve_complex(&mut x, &mut y).expect("solve");
+    lin.solve_complex(&mut x, &mut y, None).expect("solve");
     let (x, y) = (DVector::from_vec(x), DVector::from_vec(y));
     let re = (&md * lambda.re + &jd) * &x - &md * lambda.im * &y - &b;
     let im = &md * lambda.im * &x + (&md * lambda.re + &jd) * &y - &b2;
@@ -83,18 +84,18 @@ fn a_matrix_the_band_lu_cannot_take_unpivoted_is_solved_by_the_sparse_lu() {
     let pattern = (vec![0, 2, 4, 5], vec![0, 1, 0, 1, 2]);
     let mut lu = Lu::new(3, pattern).expect("analysis");
     assert!(lu.band.is_some() && lu.sparse.is_none());
-    lu.factor_real(0, &[0.0, 1.0, 2.0, 0.0, 3.0])
+    lu.factor_real(0, &[0.0, 1.0, 2.0, 0.0, 3.0], None)
         .expect("factor");
     assert!(!lu.real_on_band[0] && lu.sparse.is_some());
     let mut x = vec![4.0, 1.0, 6.0];
-    lu.solve_real(0, &mut x);
+    lu.solve_real(0, &mut x, None);
     assert_eq!(x, vec![1.0, 2.0, 2.0]);
     // a matrix of the same pattern with a dominant diagonal stays on the band
-    lu.factor_real(1, &[4.0, 1.0, 2.0, 5.0, 3.0])
+    lu.factor_real(1, &[4.0, 1.0, 2.0, 5.0, 3.0], None)
         .expect("factor");
     assert!(lu.real_on_band[1]);
     let mut x = vec![8.0, 11.0, 3.0];
-    lu.solve_real(1, &mut x);
+    lu.solve_real(1, &mut x, None);
     assert!((x[0] - 1.0).abs() < 1e-15 && (x[1] - 2.0).abs() < 1e-15 && x[2] == 1.0);
 }
 
@@ -126,12 +127,12 @@ fn the_complex_solve_by_parts_equals_the_complex_solve_on_the_band_and_the_spars
         ),
     ] {
         let mut lu = Lu::new(3, pattern.clone()).expect("analysis");
-        lu.factor_complex(&vals).expect("factor");
+        lu.factor_complex(&vals, None).expect("factor");
         assert_eq!(lu.cplx_on_band, on_band);
         let mut rhs = vec![c(4.0, -1.0), c(1.0, 2.0), c(6.0, 0.5)];
         let (mut re, mut im): (Vec<f64>, Vec<f64>) = rhs.iter().map(|v| (v.re, v.im)).unzip();
-        lu.solve_complex(&mut rhs);
-        lu.solve_complex_parts(&mut re, &mut im);
+        lu.solve_complex(&mut rhs, None);
+        lu.solve_complex_parts(&mut re, &mut im, None);
         for ((v, r), i) in rhs.iter().zip(&re).zip(&im) {
             assert_eq!((v.re, v.im), (*r, *i));
         }
