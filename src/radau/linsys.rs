@@ -480,6 +480,10 @@ struct Runs {
     slots: Vec<usize>,
     /// Number of slots.
     len: usize,
+    /// The rows of the two halves of a product on two threads: `0 .. split_row` and
+    /// `split_row ..`; and the runs clipped to each (the second's rows from `split_row`).
+    split_row: usize,
+    halves: [Vec<(usize, usize, usize, usize)>; 2],
 }
 
 impl Runs {
@@ -492,12 +496,15 @@ impl Runs {
             .flat_map(groups)
             .map(|(entries, run)| run.map_or(entries.len(), |(_, padded)| padded))
             .sum();
+        let split_row = nrows / 2;
         if 8 * run_slots > RUN_SLOTS_PER_ENTRY_8 * rows.len() {
             return Self {
                 runs: Vec::new(),
                 pattern: (ptr.clone(), rows.clone()),
                 slots: (0..rows.len()).collect(),
                 len: rows.len(),
+                split_row,
+                halves: Default::default(),
             };
         }
         let (mut runs, mut slots, mut len) = (Vec::new(), Vec::with_capacity(rows.len()), 0);
@@ -513,11 +520,23 @@ impl Runs {
                 len += n;
             }
         }
+        let mut halves: [Vec<_>; 2] = Default::default();
+        for &(c, lo, start, n) in &runs {
+            if lo < split_row {
+                halves[0].push((c, lo, start, n.min(split_row - lo)));
+            }
+            if lo + n > split_row {
+                let skip = split_row.saturating_sub(lo);
+                halves[1].push((c, lo + skip - split_row, start + skip, n - skip));
+            }
+        }
         Self {
             runs,
             pattern: Default::default(),
             slots,
             len,
+            split_row,
+            halves,
         }
     }
 
@@ -575,7 +594,25 @@ impl Runs {
     /// `y += B x` for a complex block `B` of values `b` (real and imaginary parts) in this
     /// layout, the parts apart: `(yr, yi) += (Br + i Bi)(xr + i xi)` with the arithmetic of
     /// `c64`.
-    fn mul_add_complex(&self, b: &RunValues, x: (&[f64], &[f64]), y: (&mut [f64], &mut [f64])) {
+    /// With a helper, the rows `split_row ..` are computed on it: each row receives the
+    /// same terms in the same order, the same bits.
+    fn mul_add_complex(
+        &self,
+        b: &RunValues,
+        x: (&[f64], &[f64]),
+        y: (&mut [f64], &mut [f64]),
+        helper: Option<&mut Helper>,
+    ) {
+        if let Some(h) = helper {
+            let r0 = self.split_row;
+            let (yr0, yr1) = y.0.split_at_mut(r0);
+            let (yi0, yi1) = y.1.split_at_mut(r0);
+            h.join(
+                || self.mul_add_complex_half(0, b, x, (yr0, yi0)),
+                || self.mul_add_complex_half(1, b, x, (yr1, yi1)),
+            );
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2 (checked on the line above).
@@ -626,6 +663,76 @@ impl Runs {
             );
         }
         Self::mul_add_complex_pattern(b, (xr, xi), (yr, yi));
+    }
+
+    /// Half `k` of the complex product (rows `0 .. split_row` or `split_row ..`, `y` those
+    /// rows), by AVX2 where the processor has it.
+    fn mul_add_complex_half(
+        &self,
+        k: usize,
+        b: &RunValues,
+        x: (&[f64], &[f64]),
+        y: (&mut [f64], &mut [f64]),
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2 (checked on the line above).
+            #[allow(unsafe_code)]
+            unsafe {
+                self.mul_add_complex_half_avx2(k, b, x, y)
+            };
+            return;
+        }
+        self.mul_add_complex_half_with(k, b, x, y, caxpy);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn mul_add_complex_half_avx2(
+        &self,
+        k: usize,
+        b: &RunValues,
+        x: (&[f64], &[f64]),
+        y: (&mut [f64], &mut [f64]),
+    ) {
+        self.mul_add_complex_half_with(k, b, x, y, |y, b, x| caxpy_avx2(y, b, x));
+    }
+
+    /// [`mul_add_complex_with`](Self::mul_add_complex_with) of the rows of half `k`: the
+    /// runs clipped to them, and of each column of a block that keeps its pattern the
+    /// entries before or from [`RunValues::mid`].
+    #[inline(always)]
+    fn mul_add_complex_half_with(
+        &self,
+        k: usize,
+        b: &RunValues,
+        (xr, xi): (&[f64], &[f64]),
+        (yr, yi): (&mut [f64], &mut [f64]),
+        kernel: impl Fn((&mut [f64], &mut [f64]), (&[f64], &[f64]), (f64, f64)),
+    ) {
+        for &(col, row, start, len) in &self.halves[k] {
+            let (rows, vals) = (row..row + len, start..start + len);
+            kernel(
+                (&mut yr[rows.clone()], &mut yi[rows]),
+                (&b.re[vals.clone()], &b.im[vals]),
+                (xr[col], xi[col]),
+            );
+        }
+        let (ptr, rows) = &b.nonzero;
+        let off = if k == 0 { 0 } else { self.split_row };
+        for (col, r) in ptr.windows(2).enumerate() {
+            let (ar, ai) = (xr[col], xi[col]);
+            let range = if k == 0 {
+                r[0]..b.mid[col]
+            } else {
+                b.mid[col]..r[1]
+            };
+            let vals = b.re[range.clone()].iter().zip(&b.im[range.clone()]);
+            for (&row, (&vr, &vi)) in rows[range].iter().zip(vals) {
+                yr[row - off] += vr * ar - vi * ai;
+                yi[row - off] += vr * ai + vi * ar;
+            }
+        }
     }
 
     /// The complex product over the non-zero entries of a block that keeps its pattern.
@@ -689,6 +796,8 @@ struct RunValues {
     /// The non-zero entries' pattern `(ptr, rows)` of a block that keeps its pattern (empty
     /// for a block in runs).
     nonzero: Csc,
+    /// Of each column of `nonzero`: where its rows from [`Runs::split_row`] start.
+    mid: Vec<usize>,
 }
 
 impl RunValues {
@@ -716,13 +825,20 @@ impl RunValues {
         nonzero.1.reserve(rows.len());
         self.re.reserve(rows.len());
         nonzero.0.push(0);
+        self.mid.clear();
+        self.mid.reserve(ptr.len());
         for r in ptr.windows(2) {
+            let mut mid = None;
             for (&row, &v) in rows[r[0]..r[1]].iter().zip(&values[r[0]..r[1]]) {
                 if !is_zero(v) {
+                    if row >= layout.split_row && mid.is_none() {
+                        mid = Some(nonzero.1.len());
+                    }
                     nonzero.1.push(row);
                     push(self, v);
                 }
             }
+            self.mid.push(mid.unwrap_or(nonzero.1.len()));
             nonzero.0.push(nonzero.1.len());
         }
         self.nonzero = nonzero;
@@ -945,24 +1061,31 @@ impl Reduced {
     /// The complex solve of the reduced form on `re + i im` in place, the parts apart:
     /// [`reduce_rhs`](Self::reduce_rhs), the solve of `S`, [`expand`](Self::expand), with the
     /// operations of `c64` in the same order.
-    fn solve_complex_parts(&mut self, re: &mut [f64], im: &mut [f64], helper: Option<&mut Helper>) {
+    fn solve_complex_parts(
+        &mut self,
+        re: &mut [f64],
+        im: &mut [f64],
+        mut helper: Option<&mut Helper>,
+    ) {
         let h = self.h;
         let p = &self.cplx_products;
         {
             let (r1, r2) = re.split_at_mut(h);
             let (i1, i2) = im.split_at_mut(h);
-            self.c_runs.mul_add_complex(&p.c, (r1, i1), (r2, i2));
+            self.c_runs
+                .mul_add_complex(&p.c, (r1, i1), (r2, i2), helper.as_deref_mut());
             r1.swap_with_slice(r2);
             i1.swap_with_slice(i2);
         }
         self.lu
-            .solve_complex_parts(&mut re[..h], &mut im[..h], helper);
+            .solve_complex_parts(&mut re[..h], &mut im[..h], helper.as_deref_mut());
         let (xr, zr) = re.split_at_mut(h);
         let (xi, zi) = im.split_at_mut(h);
         for (r, i) in zr.iter_mut().zip(zi.iter_mut()) {
             (*r, *i) = (0.0 - *r, 0.0 - *i);
         }
-        self.a_runs.mul_add_complex(&p.a, (xr, xi), (zr, zi));
+        self.a_runs
+            .mul_add_complex(&p.a, (xr, xi), (zr, zi), helper);
     }
 }
 

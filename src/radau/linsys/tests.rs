@@ -216,6 +216,7 @@ fn products_by_runs_equal_the_sparse_products_bit_for_bit() {
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     let mut laid_out = (0, 0);
     let sizes = [(1, 1), (3, 2), (5, 9), (40, 40), (97, 61)];
+    let mut helper = crate::worker::Helper::new("products test");
     for ((nrows, ncols), sparse) in sizes.into_iter().flat_map(|s| [(s, false), (s, true)]) {
         let (pattern, vals) = run_pattern(nrows, ncols, sparse);
         // stored zeros, which a block that keeps its pattern skips
@@ -286,9 +287,25 @@ fn products_by_runs_equal_the_sparse_products_bit_for_bit() {
             bits(&expected.iter().map(|c| c.im).collect::<Vec<_>>()),
         );
         let portable = run(&|yr, yi| layout.mul_add_complex_portable(&cv, (&x, &xi), (yr, yi)));
-        let dispatched = run(&|yr, yi| layout.mul_add_complex(&cv, (&x, &xi), (yr, yi)));
+        let dispatched = run(&|yr, yi| layout.mul_add_complex(&cv, (&x, &xi), (yr, yi), None));
         assert_eq!(portable, want, "{nrows} × {ncols}, complex portable");
         assert_eq!(dispatched, want, "{nrows} × {ncols}, complex dispatched");
+        // by halves of the rows, here and on a helper thread
+        let halves = run(&|yr, yi| {
+            let r0 = layout.split_row;
+            let (yr, yi) = (yr.split_at_mut(r0), yi.split_at_mut(r0));
+            layout.mul_add_complex_half(0, &cv, (&x, &xi), (yr.0, yi.0));
+            layout.mul_add_complex_half(1, &cv, (&x, &xi), (yr.1, yi.1));
+        });
+        assert_eq!(halves, want, "{nrows} × {ncols}, complex by halves");
+        let mut yr = y0.clone();
+        let mut yi: Vec<f64> = y0.iter().map(|y| -y).collect();
+        layout.mul_add_complex(&cv, (&x, &xi), (&mut yr, &mut yi), helper.as_mut());
+        assert_eq!(
+            (bits(&yr), bits(&yi)),
+            want,
+            "{nrows} × {ncols}, complex, two threads"
+        );
     }
     assert!(
         laid_out.0 >= 3 && laid_out.1 >= 3,
