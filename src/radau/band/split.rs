@@ -192,10 +192,13 @@ impl Split {
         // the separator's right-hand side is taken once, by the first half
         x2[n2 - w..].fill(0.0);
         let (x1, rest) = x.split_at_mut(m + w);
+        // the second half (its unknowns just copied here) on this thread: with the first
+        // half here the helper's sweeps took a third longer than this thread's (perf, P2
+        // with 1000 elements), with the second half here the same time
         pair(
             helper.as_deref_mut(),
-            || h1.real_sweep(f1, x1, Sweep::Forward),
             || h2.real_sweep(f2, x2, Sweep::Forward),
+            || h1.real_sweep(f1, x1, Sweep::Forward),
         );
         for a in 0..w {
             schur.rhs[a] = x1[m + a] + x2[n2 - 1 - a];
@@ -207,8 +210,8 @@ impl Split {
         }
         pair(
             helper,
-            || h1.real_sweep(f1, x1, Sweep::Backward),
             || h2.real_sweep(f2, x2, Sweep::Backward),
+            || h1.real_sweep(f1, x1, Sweep::Backward),
         );
         for (v, &x2k) in rest.iter_mut().rev().zip(x2.iter()) {
             *v = x2k;
@@ -241,10 +244,11 @@ impl Split {
         }
         let (xr1, rest_r) = xr.split_at_mut(m + w);
         let (xi1, rest_i) = xi.split_at_mut(m + w);
+        // the second half here (see `solve_real`)
         pair(
             helper.as_deref_mut(),
-            || h1.complex_sweep(f1, xr1, xi1, Sweep::Forward),
             || h2.complex_sweep(f2, yr, yi, Sweep::Forward),
+            || h1.complex_sweep(f1, xr1, xi1, Sweep::Forward),
         );
         for a in 0..w {
             let k = n2 - 1 - a;
@@ -259,8 +263,8 @@ impl Split {
         }
         pair(
             helper,
-            || h1.complex_sweep(f1, xr1, xi1, Sweep::Backward),
             || h2.complex_sweep(f2, yr, yi, Sweep::Backward),
+            || h1.complex_sweep(f1, xr1, xi1, Sweep::Backward),
         );
         for (v, &y) in rest_r.iter_mut().rev().zip(yr.iter()) {
             *v = y;
