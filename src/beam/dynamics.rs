@@ -18,7 +18,7 @@ use super::assembly::{BeamModel, HELD};
 use super::element::{Damping, DynamicTangent, NodalRates, NodalState, MAX_NODES};
 use crate::radau::{ImplicitSystem, SystemError};
 use crate::rotation::{
-    compose, compose_inverse, from_rotation_vector, h_derivative, h_matrix, rotation_matrix,
+    compose_inverse, from_rotation_vector, h_derivative, h_matrix, rotation_matrix,
     to_rotation_vector,
 };
 use crate::worker::Helper;
@@ -247,6 +247,8 @@ struct Decoded {
     /// ẍ − g.
     acc: Vec<Vector3<f64>>,
     alpha: Vec<Vector3<f64>>,
+    /// The kinematic rows `u̇ − v`, `H(Δc) Δċ − ω` in the node's dof basis.
+    kin: Vec<[f64; 6]>,
 }
 
 /// An element's nodal state and rates, gathered on the stack.
@@ -326,6 +328,7 @@ impl BeamDynamics {
             omega: zeros.clone(),
             acc: zeros.clone(),
             alpha: zeros,
+            kin: vec![[0.0; 6]; nodes],
         };
         BeamDynamics {
             chart,
@@ -423,46 +426,27 @@ impl BeamDynamics {
             chart,
             x0,
             d,
+            parallel,
             ..
         } = self;
         // refill the model's own vectors (no allocation per residual)
         let super::assembly::BeamState { mut x, mut c } = model.take_state();
-        x.clear();
-        c.clear();
-        let free = &model.free;
-        let get = |v: &[f64], node: usize, off: usize, base: usize| -> Vector3<f64> {
-            let mut out = Vector3::zeros();
-            for a in 0..3 {
-                let f = free[node][off + a];
-                if f != HELD {
-                    out[a] = v[base + f];
-                }
-            }
-            out
+        x.resize(x0.len(), Vector3::zeros());
+        c.resize(x0.len(), Vector3::zeros());
+        let inputs = nodes::Inputs {
+            model,
+            chart,
+            x0,
+            gravity,
+            n,
+            y,
+            ydot,
         };
-        for node in 0..x0.len() {
-            // most nodes: six free dofs numbered in a row, in the identity basis (b v = v)
-            let (u, du, w, dw) = if let Some(f) = model.row[node] {
-                let six = |v: &[f64], base: usize| -> [Vector3<f64>; 2] {
-                    let s = &v[base + f..base + f + 6];
-                    [vector3(&s[..3]), vector3(&s[3..])]
-                };
-                (six(y, 0), six(ydot, 0), six(y, n), six(ydot, n))
-            } else {
-                let b = model.basis[node];
-                let six =
-                    |v: &[f64], base: usize| [get(v, node, 0, base), b * get(v, node, 3, base)];
-                (six(y, 0), six(ydot, 0), six(y, n), six(ydot, n))
-            };
-            x.push(x0[node] + u[0]);
-            c.push(compose(&u[1], &chart[node]));
-            d.dc[node] = u[1];
-            d.dc_dot[node] = du[1];
-            d.v[node] = w[0];
-            d.omega[node] = w[1];
-            d.acc[node] = dw[0] - gravity;
-            d.alpha[node] = dw[1];
-        }
+        nodes::run(
+            &inputs,
+            nodes::Outputs::of(&mut x, &mut c, d),
+            parallel.as_mut().map(|p| &mut p.helper),
+        );
         model.set_time_and_state(t, super::assembly::BeamState { x, c });
         for dr in &model.drives {
             d.omega[dr.node] = dr.angular_velocity(t);
@@ -479,6 +463,16 @@ impl BeamDynamics {
                 d.omega[m.node] = w;
                 d.alpha[m.node] = alpha;
             }
+        }
+        // the kinematic rows of the driven nodes with their prescribed rates
+        let driven = model.drives.iter().map(|dr| dr.node);
+        for node in driven.chain(model.motions.iter().map(|m| m.node)) {
+            d.kin[node] = nodes::kinematic_rows(
+                model,
+                ydot,
+                node,
+                [&d.dc[node], &d.dc_dot[node], &d.v[node], &d.omega[node]],
+            );
         }
     }
 
@@ -919,40 +913,15 @@ impl BeamDynamics {
         let n = self.n();
         self.decode(t, y, ydot);
         out.fill(0.0);
-        let d = &self.d;
-        for node in 0..self.x0.len() {
+        // the kinematic rows u̇ − v, H(Δc) Δċ − ω of the node pass (module `nodes`)
+        for (node, kin) in self.d.kin.iter().enumerate() {
             if let Some(f) = self.model.row[node] {
-                // u̇ − v and H(Δc) Δċ − ω in a row, the basis the identity
-                let kin_r = h_matrix(&d.dc[node]) * d.dc_dot[node] - d.omega[node];
-                let (vel, kin) = (&d.v[node], &mut out[f..f + 6]);
-                for a in 0..3 {
-                    kin[a] = ydot[f + a] - vel[a];
-                    kin[3 + a] = kin_r[a];
-                }
+                out[f..f + 6].copy_from_slice(kin);
                 continue;
             }
-            let b = self.model.basis[node];
-            // kinematics: u̇ − v and H(Δc) Δċ − ω, in the node's dof basis
-            let udot = {
-                let mut u = Vector3::zeros();
-                for a in 0..3 {
-                    let f = self.model.free[node][a];
-                    if f != HELD {
-                        u[a] = ydot[f];
-                    }
-                }
-                u
-            };
-            let kin_t = udot - d.v[node];
-            let kin_r = b.transpose() * (h_matrix(&d.dc[node]) * d.dc_dot[node] - d.omega[node]);
-            for a in 0..3 {
-                for (f, v) in [
-                    (self.model.free[node][a], kin_t[a]),
-                    (self.model.free[node][3 + a], kin_r[a]),
-                ] {
-                    if f != HELD {
-                        out[f] = v;
-                    }
+            for (&f, &v) in self.model.free[node].iter().zip(kin) {
+                if f != HELD {
+                    out[f] = v;
                 }
             }
         }
@@ -1337,5 +1306,6 @@ impl BeamDynamics {
     }
 }
 
+mod nodes;
 #[cfg(test)]
 mod tests;

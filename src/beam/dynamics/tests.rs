@@ -1,5 +1,6 @@
 //! Tests of the beam's dynamic system: the chart change of the Newton starting values.
 use super::*;
+use crate::rotation::compose;
 use std::path::Path;
 
 /// The shipped rotor: shaft nodes with three free rotations, the driven revolute's node with
