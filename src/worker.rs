@@ -23,8 +23,12 @@ use std::time::{Duration, Instant};
 
 /// How long a thread spins for the other's signal before it sleeps on the lock: waking a
 /// sleeping thread took 25–70 µs on these machines (measured on the residual of a
-/// 1000-element beam), about a tenth of the work handed over.
-const SPIN: Duration = Duration::from_micros(100);
+/// 1000-element beam), about a tenth of the work handed over. A long beam hands work over
+/// several times per Newton iteration with up to a few hundred µs of serial work between:
+/// 400 µs rather than 100 (perf, P2 with 1000 elements: the helper's context switches 0.56 %
+/// → 0.10 % of the samples, the caller's wake-up calls 1.8 % → 0.8 %; µs per step −7 % at
+/// 300 and 1000 elements, best of 10 alternating runs).
+const SPIN: Duration = Duration::from_micros(400);
 
 /// Spins until `flag` is set or [`SPIN`] has passed.
 fn spin_for(flag: &AtomicBool) {
