@@ -526,3 +526,39 @@ fn a_bar_held_axially_at_one_node_rings_to_twice_its_static_stretch() {
     );
     assert!(transverse < 1e-12 * delta, "transverse {transverse}");
 }
+
+#[test]
+fn a_long_rotor_on_two_threads_gives_the_bits_of_one_and_its_rollback_too() {
+    // The shipped rotor (revolute joints, springs, rigid bodies, a drive) with 300 elements:
+    // its Newton matrices are long enough to be factored and solved in two halves, on the
+    // helper thread with two threads, on the calling thread with one; the same bits either
+    // way, and a rollback replays them.
+    let text = std::fs::read_to_string("fmu/Rotor/model.toml").expect("rotor model");
+    assert!(
+        text.contains("\nelements = 6\n")
+            && text.contains("\n[solver]\n")
+            && !text.contains("threads"),
+        "the rotor's element count and solver table"
+    );
+    let run = |threads: usize| {
+        let text = text
+            .replace("\nelements = 6\n", "\nelements = 300\n")
+            .replace(
+                "\n[solver]\n",
+                &format!("\n[solver]\nthreads = {threads}\n"),
+            );
+        let m = model::parse(&text, "rotor300.toml", Path::new("fmu/Rotor")).expect("model");
+        let mut sim = Simulation::from_model(&m).expect("simulation");
+        sim.advance(1e-3).expect("steps");
+        let saved = sim.snapshot();
+        sim.advance(1e-3).expect("steps");
+        let out = sim.outputs().to_vec();
+        sim.restore(&saved);
+        sim.advance(1e-3).expect("steps");
+        assert_eq!(sim.outputs(), &out[..], "{threads} thread(s): the rollback");
+        out
+    };
+    let one = run(1);
+    assert!(one.iter().any(|v| *v != 0.0), "outputs");
+    assert_eq!(run(2), one, "two threads changed the bits");
+}
