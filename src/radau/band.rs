@@ -896,6 +896,39 @@ mod tests {
     }
 
     #[test]
+    fn a_long_band_of_two_uncoupled_blocks_is_split_and_solved() {
+        // two bands side by side (two beams without a joint): no row couples across the
+        // middle, the separator is one row of one block
+        let (half, b) = (split::SPLIT_MIN / 2 + 300, 3);
+        let identity: Vec<usize> = (0..half).collect();
+        let (p1, r1, v1) = banded(half, b, &identity);
+        let (mut ptr, mut rows, mut vals) = (p1.clone(), r1.clone(), v1.clone());
+        let scale = 1.5;
+        for c in 0..half {
+            for k in p1[c]..p1[c + 1] {
+                rows.push(r1[k] + half);
+                vals.push(scale * v1[k]);
+            }
+            ptr.push(rows.len());
+        }
+        let n = 2 * half;
+        let band = Band::new(n, &ptr, &rows).expect("narrow band");
+        let split = band.split.as_deref().expect("split");
+        assert_eq!(split.w, 1, "a separator of one row");
+        let mut f = BandFactors::default();
+        band.factor(&vals, &mut f, None).expect("factor");
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
+        let mut rhs = matvec(&ptr, &rows, &vals, &x);
+        band.solve_real(&mut f, &mut rhs, &mut vec![0.0; n], None);
+        let err = rhs
+            .iter()
+            .zip(&x)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-13, "{err}");
+    }
+
+    #[test]
     fn a_matrix_that_needs_pivoting_is_reported_not_factored() {
         // [[0, 1], [1, 0]]: the first pivot is zero
         let (ptr, rows, vals) = (vec![0, 2, 4], vec![0, 1, 0, 1], vec![0.0, 1.0, 1.0, 0.0]);
