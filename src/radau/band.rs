@@ -428,16 +428,15 @@ impl Band {
         work: &mut [f64],
         helper: Option<&mut Helper>,
     ) {
+        if let Some(split) = &self.split {
+            split.solve_real(f, rhs, &self.perm, helper);
+            return;
+        }
         for (x, &old) in work.iter_mut().zip(&self.perm) {
             *x = rhs[old];
         }
-        match &self.split {
-            Some(split) => split.solve_real(f, work, helper),
-            None => {
-                self.real_sweep(f, work, Sweep::Forward);
-                self.real_sweep(f, work, Sweep::Backward);
-            }
-        }
+        self.real_sweep(f, work, Sweep::Forward);
+        self.real_sweep(f, work, Sweep::Backward);
         for (&x, &old) in work.iter().zip(&self.perm) {
             rhs[old] = x;
         }
@@ -454,10 +453,21 @@ impl Band {
         helper: Option<&mut Helper>,
     ) {
         let (wr, wi) = work;
+        if let Some(split) = &self.split {
+            for ((a, b), v) in wr.iter_mut().zip(wi.iter_mut()).zip(rhs.iter()) {
+                (*a, *b) = (v.re, v.im);
+            }
+            split.solve_complex(f, (wr, wi), &self.perm, helper);
+            for (v, (&a, &b)) in rhs.iter_mut().zip(wr.iter().zip(wi.iter())) {
+                *v = c64::new(a, b);
+            }
+            return;
+        }
         for ((a, b), &old) in wr.iter_mut().zip(wi.iter_mut()).zip(&self.perm) {
             (*a, *b) = (rhs[old].re, rhs[old].im);
         }
-        self.complex_sweeps(f, wr, wi, helper);
+        self.complex_sweep(f, wr, wi, Sweep::Forward);
+        self.complex_sweep(f, wr, wi, Sweep::Backward);
         for ((&a, &b), &old) in wr.iter().zip(wi.iter()).zip(&self.perm) {
             rhs[old] = c64::new(a, b);
         }
@@ -472,30 +482,18 @@ impl Band {
         work: &mut (Vec<f64>, Vec<f64>),
         helper: Option<&mut Helper>,
     ) {
+        if let Some(split) = &self.split {
+            split.solve_complex(f, (re, im), &self.perm, helper);
+            return;
+        }
         let (wr, wi) = (&mut work.0[..self.n], &mut work.1[..self.n]);
         for ((a, b), &old) in wr.iter_mut().zip(wi.iter_mut()).zip(&self.perm) {
             (*a, *b) = (re[old], im[old]);
         }
-        self.complex_sweeps(f, wr, wi, helper);
+        self.complex_sweep(f, wr, wi, Sweep::Forward);
+        self.complex_sweep(f, wr, wi, Sweep::Backward);
         for ((&a, &b), &old) in wr.iter().zip(wi.iter()).zip(&self.perm) {
             (re[old], im[old]) = (a, b);
-        }
-    }
-
-    /// The two triangular sweeps of a complex solve on the permuted parts `wr + i wi`.
-    fn complex_sweeps(
-        &self,
-        f: &mut BandFactors<c64>,
-        wr: &mut [f64],
-        wi: &mut [f64],
-        helper: Option<&mut Helper>,
-    ) {
-        match &self.split {
-            Some(split) => split.solve_complex(f, wr, wi, helper),
-            None => {
-                self.complex_sweep(f, wr, wi, Sweep::Forward);
-                self.complex_sweep(f, wr, wi, Sweep::Backward);
-            }
         }
     }
 

@@ -53,8 +53,10 @@ pub(super) struct Split {
 #[derive(Debug, Default)]
 pub(crate) struct SplitFactors<T> {
     halves: [BandFactors<T>; 2],
-    /// The second half's unknowns in its order, real and imaginary parts.
-    work: (Vec<f64>, Vec<f64>),
+    /// The unknowns of the first and the second half in their orders, real and imaginary
+    /// parts.
+    head: (Vec<f64>, Vec<f64>),
+    tail: (Vec<f64>, Vec<f64>),
     schur: Dense<T>,
 }
 
@@ -169,32 +171,37 @@ impl Split {
         sf.schur.factor().map_err(|k| Breakdown { row: m + k })
     }
 
-    /// The sweeps of a real solve of `x` (band order, in place).
+    /// Solve `A x = b` in place (`x` = `b` on entry, in the pattern's order; `perm` the
+    /// band order, `perm[new] = old`): the halves' unknowns gathered in their orders, both
+    /// sweeps of both halves (the second on this thread, the first on `helper`), the
+    /// separator's dense solve between them.
     pub(super) fn solve_real(
         &self,
         f: &mut BandFactors<f64>,
         x: &mut [f64],
+        perm: &[usize],
         mut helper: Option<&mut Helper>,
     ) {
         let Some(sf) = f.split.as_deref_mut() else {
             return;
         };
-        let (n, m, w) = (self.n, self.m, self.w);
-        let n2 = n - m;
+        let (m, w, n2) = (self.m, self.w, self.n - self.m);
         let SplitFactors {
             halves: [f1, f2],
-            work: (x2, _),
+            head: (x1, _),
+            tail: (x2, _),
             schur,
         } = sf;
         let [h1, h2] = &self.halves;
+        let (first, second) = perm.split_at(m + w);
+        x1.clear();
+        x1.extend(first.iter().map(|&old| x[old]));
         x2.clear();
-        x2.extend(x[m..].iter().rev());
+        x2.extend(second.iter().rev().map(|&old| x[old]));
         // the separator's right-hand side is taken once, by the first half
-        x2[n2 - w..].fill(0.0);
-        let (x1, rest) = x.split_at_mut(m + w);
-        // the second half (its unknowns just copied here) on this thread: with the first
-        // half here the helper's sweeps took a third longer than this thread's (perf, P2
-        // with 1000 elements), with the second half here the same time
+        x2.resize(n2, 0.0);
+        // the second half on this thread: with the first half here the helper's sweeps took a
+        // third longer than this thread's (perf, P2 with 1000 elements), so the same time
         pair(
             helper.as_deref_mut(),
             || h2.real_sweep(f2, x2, Sweep::Forward),
@@ -213,64 +220,70 @@ impl Split {
             || h2.real_sweep(f2, x2, Sweep::Backward),
             || h1.real_sweep(f1, x1, Sweep::Backward),
         );
-        for (v, &x2k) in rest.iter_mut().rev().zip(x2.iter()) {
-            *v = x2k;
+        for (&v, &old) in x1.iter().zip(first) {
+            x[old] = v;
+        }
+        for (&v, &old) in x2.iter().zip(second.iter().rev()) {
+            x[old] = v;
         }
     }
 
-    /// The sweeps of a complex solve of `xr + i xi` (band order, in place).
+    /// [`solve_real`](Self::solve_real) of `re + i im`, the parts apart.
     pub(super) fn solve_complex(
         &self,
         f: &mut BandFactors<c64>,
-        xr: &mut [f64],
-        xi: &mut [f64],
+        (re, im): (&mut [f64], &mut [f64]),
+        perm: &[usize],
         mut helper: Option<&mut Helper>,
     ) {
         let Some(sf) = f.split.as_deref_mut() else {
             return;
         };
-        let (n, m, w) = (self.n, self.m, self.w);
-        let n2 = n - m;
+        let (m, w, n2) = (self.m, self.w, self.n - self.m);
         let SplitFactors {
             halves: [f1, f2],
-            work: (yr, yi),
+            head: (xr, xi),
+            tail: (yr, yi),
             schur,
         } = sf;
         let [h1, h2] = &self.halves;
-        for (y, x) in [(&mut *yr, &*xr), (&mut *yi, &*xi)] {
+        let (first, second) = perm.split_at(m + w);
+        for (part, (x, y)) in [(&*re, (&mut *xr, &mut *yr)), (&*im, (&mut *xi, &mut *yi))] {
+            x.clear();
+            x.extend(first.iter().map(|&old| part[old]));
             y.clear();
-            y.extend(x[m..].iter().rev());
-            y[n2 - w..].fill(0.0);
+            y.extend(second.iter().rev().map(|&old| part[old]));
+            y.resize(n2, 0.0);
         }
-        let (xr1, rest_r) = xr.split_at_mut(m + w);
-        let (xi1, rest_i) = xi.split_at_mut(m + w);
         // the second half here (see `solve_real`)
         pair(
             helper.as_deref_mut(),
             || h2.complex_sweep(f2, yr, yi, Sweep::Forward),
-            || h1.complex_sweep(f1, xr1, xi1, Sweep::Forward),
+            || h1.complex_sweep(f1, xr, xi, Sweep::Forward),
         );
         for a in 0..w {
             let k = n2 - 1 - a;
-            schur.rhs[a] = c64::new(xr1[m + a] + yr[k], xi1[m + a] + yi[k]);
+            schur.rhs[a] = c64::new(xr[m + a] + yr[k], xi[m + a] + yi[k]);
         }
         schur.solve();
         for a in 0..w {
             let k = n2 - 1 - a;
             let v = schur.rhs[a];
-            (xr1[m + a], xi1[m + a]) = (v.re, v.im);
+            (xr[m + a], xi[m + a]) = (v.re, v.im);
             (yr[k], yi[k]) = (v.re, v.im);
         }
         pair(
             helper,
             || h2.complex_sweep(f2, yr, yi, Sweep::Backward),
-            || h1.complex_sweep(f1, xr1, xi1, Sweep::Backward),
+            || h1.complex_sweep(f1, xr, xi, Sweep::Backward),
         );
-        for (v, &y) in rest_r.iter_mut().rev().zip(yr.iter()) {
-            *v = y;
-        }
-        for (v, &y) in rest_i.iter_mut().rev().zip(yi.iter()) {
-            *v = y;
+        for (part, (x, y)) in [(re, (&*xr, &*yr)), (im, (&*xi, &*yi))] {
+            for (&v, &old) in x.iter().zip(first) {
+                part[old] = v;
+            }
+            for (&v, &old) in y.iter().zip(second.iter().rev()) {
+                part[old] = v;
+            }
         }
     }
 }
