@@ -47,7 +47,8 @@ pub struct BeamDynamics {
     corotation: Corotation,
     /// Zero rates for [`BeamDynamics::sync`] (kept: it runs after every accepted step).
     zero_rates: Vec<f64>,
-    /// A helper thread for the elements of a long beam ([`BeamDynamics::set_threads`]).
+    /// A helper thread for the element loops and the node pass of a long beam, lent to the
+    /// integrator's band factorisations and solves ([`BeamDynamics::set_threads`]).
     parallel: Option<Parallel>,
 }
 
@@ -350,10 +351,11 @@ impl BeamDynamics {
         self.damping = damping;
     }
 
-    /// The threads of the element loops (forces and tangents): 1 (the default), or 2 for a
-    /// beam of [`PARALLEL_ELEMENTS`] or more on a machine with two cores, the second a
-    /// helper started here (where none can be started, one). The elements' forces are added
-    /// to the nodes in element order either way: the same bits (as long as the calling
+    /// The threads of the element loops (forces and tangents), the node pass of the
+    /// residual and the integrator's band solves: 1 (the default), or 2 for a beam of
+    /// [`PARALLEL_ELEMENTS`] or more on a machine with two cores, the second a helper started
+    /// here (where none can be started, one). The elements' forces are added to the nodes in
+    /// element order either way, the other work splits alike: the same bits (as long as the calling
     /// thread keeps the floating-point environment the helper inherited here: Rust code
     /// never changes it).
     pub fn set_threads(&mut self, threads: usize) {

@@ -244,6 +244,20 @@ impl Band {
         if n >= split::SPLIT_MIN {
             band.split = split::Split::of(&band, col_ptr, row_idx, &inv).map(Box::new);
         }
+        if band.split.is_some() {
+            // a split band keeps its order only: its halves hold the rest
+            for v in [
+                &mut band.l_len,
+                &mut band.u_row,
+                &mut band.l_run,
+                &mut band.u_run,
+                &mut band.l_start,
+                &mut band.u_start,
+                &mut band.pos,
+            ] {
+                *v = Vec::new();
+            }
+        }
         Some(band)
     }
 
